@@ -1,0 +1,1 @@
+wt_library(wt_budgets memory_account.cpp)

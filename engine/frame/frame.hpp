@@ -1,0 +1,36 @@
+#pragma once
+// One frame of the walkthrough: the planes the stages pass along (see ARCHITECTURE.md).
+#include "engine/frame/plane.hpp"
+#include "engine/scene/camera.hpp"
+#include "engine/scene/scene.hpp"
+
+#include <cstdint>
+#include <limits>
+
+namespace wt {
+
+struct Frame {
+  int index = 0;
+  Camera camera;
+  Plane<V3f> color;              // linear RGB radiance
+  Plane<float> depth;            // camera-space z; +inf where no geometry
+  Plane<std::uint32_t> id;       // object id, 0 = background
+  Plane<std::uint8_t> material;  // MaterialClass of the visible surface
+  Plane<V3f> normal;             // world-space shading normal (0 for background)
+  Plane<std::uint8_t> traced;    // 1 where the pixel was ray traced
+
+  Frame() = default;
+  Frame(int frame_index, const Camera& cam)
+      : index(frame_index),
+        camera(cam),
+        color(cam.width, cam.height, V3f(0, 0, 0)),
+        depth(cam.width, cam.height, std::numeric_limits<float>::infinity()),
+        id(cam.width, cam.height, 0u),
+        material(cam.width, cam.height, 0),
+        normal(cam.width, cam.height, V3f(0, 0, 0)),
+        traced(cam.width, cam.height, 0) {}
+  int width() const { return camera.width; }
+  int height() const { return camera.height; }
+};
+
+}  // namespace wt

@@ -1,0 +1,8 @@
+wt_library(wt_scene
+  scene.cpp
+  camera.cpp
+  camera_path.cpp
+  atrium.cpp
+  cornell.cpp
+  builder.cpp)
+target_link_libraries(wt_scene PUBLIC Imath::Imath)

@@ -1,0 +1,78 @@
+#pragma once
+// The scene as the engine sees it: triangle meshes ("objects", each with a stable id),
+// materials classed by what the method needs to know about them, and lights.
+#include <Imath/ImathBox.h>
+#include <Imath/ImathVec.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wt {
+
+using Imath::V2d;
+using Imath::V2f;
+using Imath::V3d;
+using Imath::V3f;
+
+// Diffuse surfaces are view-independent and can be warped; glossy, mirror and glass are
+// view-dependent (candidates for re-tracing); emissive surfaces are area lights.
+enum class MaterialClass : std::uint8_t { Diffuse = 0, Glossy = 1, Mirror = 2, Glass = 3, Emissive = 4 };
+
+const char* to_string(MaterialClass c);
+inline bool is_view_dependent(MaterialClass c) {
+  return c == MaterialClass::Glossy || c == MaterialClass::Mirror || c == MaterialClass::Glass;
+}
+
+// A procedural albedo evaluated at the world-space hit point (view-independent).
+enum class Pattern : std::uint8_t { None = 0, Tiles = 1 };
+
+struct Material {
+  std::string name;
+  MaterialClass kind = MaterialClass::Diffuse;
+  V3f diffuse{0.5f, 0.5f, 0.5f};   // Kd: Lambertian albedo
+  V3f specular{0.0f, 0.0f, 0.0f};  // Ks: glossy lobe colour / mirror reflectance
+  float exponent = 1.0f;           // Ns: Phong exponent of the glossy lobe
+  float ior = 1.5f;                // Ni: glass index of refraction
+  V3f transmission{1.0f, 1.0f, 1.0f};  // Tf: glass filter colour
+  V3f emission{0.0f, 0.0f, 0.0f};      // Ke: emitted radiance
+  Pattern pattern = Pattern::None;
+  float pattern_period = 0.05f;    // tile size in metres for Pattern::Tiles
+  V3f pattern_color{0.1f, 0.1f, 0.1f};  // second colour of the pattern
+};
+
+// One object of the scene. Its id is its index in Scene::objects plus one (0 = background).
+struct Mesh {
+  std::string name;
+  std::uint32_t material = 0;
+  std::vector<V3f> positions;
+  std::vector<V3f> normals;  // one per position, unit length (shading normals)
+  std::vector<std::uint32_t> indices;  // three per triangle
+  std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct PointLight {
+  V3f position;
+  V3f intensity;  // W/sr per channel: irradiance at distance d is intensity * cos / d^2
+};
+
+struct Scene {
+  std::string name;
+  std::vector<Material> materials;
+  std::vector<Mesh> objects;
+  std::vector<PointLight> point_lights;
+
+  std::size_t triangle_count() const;
+  Imath::Box3f bounds() const;
+  bool has_view_dependent_materials() const;
+  bool has_emitters() const;
+  // Throws wt::Error when the scene cannot be rendered (no triangles, a NaN vertex,
+  // indices out of range, a material index out of range), naming the object.
+  void validate() const;
+};
+
+// Appends default area lights under the ceiling of the scene's bounds when it has no
+// emitters and no point lights (the conference room ships none).
+void add_default_lights(Scene& scene, V3f up);
+
+}  // namespace wt

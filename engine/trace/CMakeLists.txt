@@ -1,0 +1,8 @@
+wt_library(wt_trace
+  embree_scene.cpp
+  surface.cpp
+  direct_light.cpp
+  indirect_light.cpp
+  integrator.cpp
+  tracer.cpp)
+target_link_libraries(wt_trace PUBLIC wt_scene wt_budgets embree Threads::Threads)

@@ -1,0 +1,134 @@
+#include "engine/trace/direct_light.hpp"
+
+#include "engine/trace/sampling.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace wt {
+
+namespace {
+constexpr float kPi = std::numbers::pi_v<float>;
+// Emitters that give less than this share of a point's unshadowed irradiance are skipped:
+// a far aisle lamp costs shadow rays and changes nothing visible.
+constexpr float kCullShare = 0.002f;
+}  // namespace
+
+DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget) : scene_(scene), rtc_(rtc) {
+  float total_power = 0;
+  for (const Mesh& m : scene.objects) {
+    const Material& mat = scene.materials[m.material];
+    if (mat.kind != MaterialClass::Emissive) continue;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const V3f &a = m.positions[m.indices[3 * t]], &b = m.positions[m.indices[3 * t + 1]], &c = m.positions[m.indices[3 * t + 2]];
+      const V3f cr = (b - a).cross(c - a);
+      const float area = 0.5f * cr.length();
+      if (!(area > 0)) continue;
+      Emitter e;
+      e.centre = (a + b + c) / 3.0f;
+      e.normal = cr.normalized();
+      e.area = area;
+      e.emission = mat.emission;
+      // Vertices stored temporarily: samples are placed once the count is known.
+      e.samples = {a, b, c};
+      total_power += area * luminance(mat.emission);
+      emitters_.push_back(std::move(e));
+    }
+  }
+  for (Emitter& e : emitters_) {
+    const float share = total_power > 0 ? e.area * luminance(e.emission) / total_power : 0.0f;
+    const auto n = static_cast<std::uint32_t>(std::clamp(std::lround(share * static_cast<float>(sample_budget)), 1l, static_cast<long>(sample_budget)));
+    const V3f a = e.samples[0], b = e.samples[1], c = e.samples[2];
+    e.samples.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Imath::V2f bc = uniform_triangle(hammersley(i, n));
+      e.samples.push_back(a * (1.0f - bc.x - bc.y) + b * bc.x + c * bc.y);
+    }
+  }
+}
+
+int DirectLight::sample_count() const {
+  std::size_t n = scene_.point_lights.size();
+  for (const Emitter& e : emitters_) n += e.samples.size();
+  return static_cast<int>(n);
+}
+
+bool DirectLight::visible(const V3f& from, const V3f& to) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray{};
+  ray.org_x = from.x;
+  ray.org_y = from.y;
+  ray.org_z = from.z;
+  const V3f d = to - from;
+  ray.dir_x = d.x;
+  ray.dir_y = d.y;
+  ray.dir_z = d.z;
+  ray.tnear = 0.0f;
+  ray.tfar = 0.9995f;  // stop short of the light sample's own surface
+  ray.mask = 0xFFFFFFFFu;
+  rtcOccluded1(rtc_, &context, &ray);
+  return ray.tfar >= 0.0f;  // Embree sets tfar to -inf on occlusion
+}
+
+void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Material* glossy, const V3f* wo,
+                           V3f* highlight) const {
+  irradiance = V3f(0, 0, 0);
+  if (highlight) *highlight = V3f(0, 0, 0);
+  const V3f origin = offset_origin(p, n);
+  const bool want_highlight = glossy && wo && highlight && glossy->kind == MaterialClass::Glossy;
+  const float exponent = want_highlight ? glossy->exponent : 0.0f;
+  const float lobe_norm = (exponent + 8.0f) / (8.0f * kPi);
+  auto add = [&](const V3f& dir_unit, const V3f& e) {
+    irradiance += e;
+    if (want_highlight) {
+      const V3f h = (dir_unit + *wo).normalized();
+      const float c = std::max(0.0f, n.dot(h));
+      *highlight += glossy->specular * e * (lobe_norm * std::pow(c, exponent));
+    }
+  };
+
+  // Unshadowed estimates first, to skip emitters that do not matter here.
+  float total = 0;
+  thread_local std::vector<float> estimate;
+  estimate.assign(emitters_.size(), 0.0f);
+  for (std::size_t i = 0; i < emitters_.size(); ++i) {
+    const Emitter& e = emitters_[i];
+    const V3f d = e.centre - p;
+    const float d2 = std::max(d.length2(), 1e-8f);
+    const float cos_p = n.dot(d) / std::sqrt(d2);
+    const float cos_l = std::abs(e.normal.dot(d)) / std::sqrt(d2);
+    const float near = std::max(cos_p, 0.0f) + 0.5f * std::sqrt(e.area / d2);  // emitters near the horizon still count
+    estimate[i] = luminance(e.emission) * e.area * near * std::max(cos_l, 0.05f) / (d2 + e.area);
+    total += estimate[i];
+  }
+  for (std::size_t i = 0; i < emitters_.size(); ++i) {
+    const Emitter& e = emitters_[i];
+    if (estimate[i] < kCullShare * total) continue;
+    const float per_sample = e.area / static_cast<float>(e.samples.size());
+    // Keep the 1/d^2 of a sample finite right next to the emitter.
+    const float min_d2 = 0.25f * per_sample;
+    for (const V3f& s : e.samples) {
+      V3f d = s - p;
+      const float d2 = std::max(d.length2(), min_d2);
+      const float dist = std::sqrt(d2);
+      const V3f w = d / dist;
+      const float cos_p = n.dot(w);
+      if (cos_p <= 0.0f) continue;
+      const float cos_l = std::abs(e.normal.dot(w));
+      if (!visible(origin, s)) continue;
+      add(w, e.emission * (cos_p * cos_l * per_sample / d2));
+    }
+  }
+  for (const PointLight& l : scene_.point_lights) {
+    const V3f d = l.position - p;
+    const float d2 = d.length2();
+    if (!(d2 > 0)) continue;
+    const V3f w = d / std::sqrt(d2);
+    const float cos_p = n.dot(w);
+    if (cos_p <= 0.0f || !visible(origin, l.position)) continue;
+    add(w, l.intensity * (cos_p / d2));
+  }
+}
+
+}  // namespace wt

@@ -1,0 +1,43 @@
+#pragma once
+// Direct light from area emitters and point lights with soft shadows. Every shading point
+// uses the same fixed samples on each emitter, so the result depends on the point alone:
+// the same surface point gets the same value from every view and in every frame.
+#include "engine/trace/surface.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+namespace wt {
+
+class DirectLight {
+ public:
+  // sample_budget: shadow rays per shading point, shared among emitters by their power.
+  DirectLight(const Scene& scene, RTCScene rtc, int sample_budget = 64);
+
+  // Irradiance (W/m^2) at p with unit normal n; with a glossy material, also the
+  // radiance of its highlight toward the viewer direction wo (unit, pointing away).
+  void evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Material* glossy = nullptr,
+                const V3f* wo = nullptr, V3f* highlight = nullptr) const;
+  V3f irradiance(const V3f& p, const V3f& n) const {
+    V3f e;
+    evaluate(p, n, e);
+    return e;
+  }
+  int sample_count() const;
+
+ private:
+  struct Emitter {
+    V3f centre, normal;
+    float area = 0;
+    V3f emission;
+    std::vector<V3f> samples;
+  };
+  bool visible(const V3f& from, const V3f& to) const;
+
+  const Scene& scene_;
+  RTCScene rtc_;
+  std::vector<Emitter> emitters_;
+};
+
+}  // namespace wt

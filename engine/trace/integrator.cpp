@@ -1,0 +1,94 @@
+#include "engine/trace/integrator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace wt {
+
+namespace {
+constexpr float kInvPi = std::numbers::inv_pi_v<float>;
+// Branches of the mirror / glass recursion that would add less than this share to the
+// pixel are not followed.
+constexpr float kMinWeight = 0.01f;
+
+V3f reflect(const V3f& d, const V3f& n) { return d - n * (2.0f * d.dot(n)); }
+}  // namespace
+
+float fresnel_dielectric(float cos_i, float eta) {
+  const float sin2_t = eta * eta * std::max(0.0f, 1.0f - cos_i * cos_i);
+  if (sin2_t >= 1.0f) return 1.0f;
+  const float cos_t = std::sqrt(1.0f - sin2_t);
+  const float rs = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+  const float rp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
+Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth)
+    : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth) {}
+
+V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCRayHit rh{};
+  rh.ray.org_x = origin.x;
+  rh.ray.org_y = origin.y;
+  rh.ray.org_z = origin.z;
+  rh.ray.dir_x = wi.x;
+  rh.ray.dir_y = wi.y;
+  rh.ray.dir_z = wi.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(rtc_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
+  return shade(surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi), wi, depth, weight);
+}
+
+V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const {
+  const Material& m = *s.material;
+  const V3f& n = s.shading_normal;
+  const V3f wo = -wi;
+  V3f result(0, 0, 0);
+  if (m.kind == MaterialClass::Emissive) return m.emission;
+
+  // The diffuse part, shared by every class (mirrors and glass have little of it).
+  const V3f albedo = albedo_at(m, s.position);
+  const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
+  if (has_diffuse || m.kind == MaterialClass::Glossy) {
+    V3f e, highlight;
+    direct_.evaluate(s.position, n, e, &m, &wo, &highlight);
+    if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
+    result += highlight;
+  }
+  if (depth >= max_depth_) return result;
+
+  if (m.kind == MaterialClass::Mirror) {
+    const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
+    if (w >= kMinWeight) {
+      const V3f r = reflect(wi, n);
+      result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r, depth + 1, w);
+    }
+  } else if (m.kind == MaterialClass::Glass) {
+    const float eta = s.entering ? 1.0f / m.ior : m.ior;
+    const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
+    const float f = fresnel_dielectric(cos_i, eta);
+    if (weight * f >= kMinWeight) {
+      result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n), depth + 1, weight * f) * f;
+    }
+    const float t = 1.0f - f;
+    if (t > 0.0f && weight * t >= kMinWeight) {
+      const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
+      const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin2_t));
+      const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+      // The filter colour is applied once, on the way in.
+      const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
+      result += filter * radiance(offset_origin(s.position, -s.geometric_normal), refracted, depth + 1, weight * t) * t;
+    }
+  }
+  return result;
+}
+
+}  // namespace wt

@@ -1,0 +1,216 @@
+#include "engine/trace/tracer.hpp"
+
+#include "engine/trace/direct_light.hpp"
+#include "engine/trace/embree_scene.hpp"
+#include "engine/trace/indirect_light.hpp"
+#include "engine/trace/integrator.hpp"
+#include "engine/trace/parallel.hpp"
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace wt {
+
+namespace {
+constexpr int kTile = 16;   // tiles handed to threads
+constexpr int kBlock = 4;   // 4 x 4 pixels per 16-wide coherent packet
+
+// The fixed sub-pixel positions of the reference: a 4 x 4 grid with a fixed jitter. The
+// first pass takes a rook pattern of four, one per quadrant.
+struct SubpixelPattern {
+  std::array<Imath::V2f, 16> pos;
+  std::array<int, 16> order;  // first the four rooks, then the rest
+  SubpixelPattern() {
+    static constexpr float jitter[16][2] = {{.31f, .62f}, {.77f, .14f}, {.52f, .91f}, {.08f, .43f}, {.66f, .28f}, {.19f, .84f},
+                                            {.93f, .57f}, {.40f, .05f}, {.85f, .71f}, {.24f, .36f}, {.58f, .49f}, {.02f, .97f},
+                                            {.47f, .22f}, {.71f, .66f}, {.13f, .11f}, {.89f, .80f}};
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) pos[j * 4 + i] = Imath::V2f((static_cast<float>(i) + jitter[j * 4 + i][0]) / 4.0f, (static_cast<float>(j) + jitter[j * 4 + i][1]) / 4.0f);
+    const int rooks[4] = {1 * 4 + 0, 3 * 4 + 1, 0 * 4 + 2, 2 * 4 + 3};
+    int k = 0;
+    for (int r : rooks) order[k++] = r;
+    for (int c = 0; c < 16; ++c)
+      if (c != rooks[0] && c != rooks[1] && c != rooks[2] && c != rooks[3]) order[k++] = c;
+  }
+};
+const SubpixelPattern& pattern() {
+  static const SubpixelPattern p;
+  return p;
+}
+
+float display(float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); }
+
+struct alignas(64) Packet {
+  RTCRayHit16 rh;
+  int valid[16];
+};
+
+// Fills a packet of up to 16 primary rays from image points; returns how many are valid.
+template <class PointAt>
+int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
+  const auto eye = V3f(static_cast<float>(cam.eye.x), static_cast<float>(cam.eye.y), static_cast<float>(cam.eye.z));
+  int n = 0;
+  for (int k = 0; k < 16; ++k) {
+    double u = 0, v = 0;
+    const bool ok = k < count && point_at(k, u, v);
+    p.valid[k] = ok ? -1 : 0;
+    const Imath::V3d d = cam.ray_direction(u, v);
+    p.rh.ray.org_x[k] = eye.x;
+    p.rh.ray.org_y[k] = eye.y;
+    p.rh.ray.org_z[k] = eye.z;
+    p.rh.ray.dir_x[k] = static_cast<float>(d.x);
+    p.rh.ray.dir_y[k] = static_cast<float>(d.y);
+    p.rh.ray.dir_z[k] = static_cast<float>(d.z);
+    p.rh.ray.tnear[k] = 0.0f;
+    p.rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+    p.rh.ray.mask[k] = 0xFFFFFFFFu;
+    p.rh.ray.flags[k] = 0;
+    p.rh.ray.time[k] = 0.0f;
+    p.rh.ray.id[k] = static_cast<unsigned>(k);
+    p.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    n += ok ? 1 : 0;
+  }
+  return n;
+}
+
+V3f lane_direction(const Packet& p, int k) { return V3f(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]); }
+}  // namespace
+
+Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account) : scene_(scene), options_(options) {
+  const auto start = std::chrono::steady_clock::now();
+  scene.validate();
+  embree_ = std::make_unique<EmbreeScene>(scene, options.threads, account);
+  direct_ = std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
+  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(), *direct_, options.indirect_rays, options.threads);
+  integrator_ = std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_, options.max_depth);
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Tracer::~Tracer() = default;
+
+int Tracer::light_sample_count() const { return direct_->sample_count(); }
+
+TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, false); }
+TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const { return run(frame, &mask, false); }
+TraceStats Tracer::trace_reference(Frame& frame) const { return run(frame, nullptr, true); }
+
+TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, bool reference) const {
+  const Camera& cam = frame.camera;
+  const int w = cam.width, h = cam.height;
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::atomic<std::uint64_t> rays{0}, pixels{0};
+  RTCScene rtc = embree_->handle();
+
+  auto store_gbuffer = [&](const Packet& p, int k, int x, int y) -> bool {
+    const unsigned g = p.rh.hit.geomID[k];
+    frame.traced(x, y) = 1;
+    if (g == RTC_INVALID_GEOMETRY_ID) {
+      frame.color(x, y) = V3f(0, 0, 0);
+      frame.depth(x, y) = std::numeric_limits<float>::infinity();
+      frame.id(x, y) = 0;
+      frame.material(x, y) = 0;
+      frame.normal(x, y) = V3f(0, 0, 0);
+      return false;
+    }
+    // The ray direction has camera-space z = 1, so the hit distance is the depth.
+    frame.depth(x, y) = p.rh.ray.tfar[k];
+    frame.id(x, y) = g + 1;
+    frame.material(x, y) = static_cast<std::uint8_t>(scene_.materials[scene_.objects[g].material].kind);
+    return true;
+  };
+  auto shade_lane = [&](const Packet& p, int k) -> V3f {
+    const unsigned g = p.rh.hit.geomID[k];
+    if (g == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
+    const V3f wi = lane_direction(p, k).normalized();
+    const SurfacePoint s = surface_at(scene_, g, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
+    return integrator_->shade(s, wi, 0, 1.0f);
+  };
+
+  parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Packet p;
+    const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    std::uint64_t tile_rays = 0, tile_pixels = 0;
+    if (!reference) {
+      for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
+        for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
+          const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
+            const int x = bx + k % kBlock, y = by + k / kBlock;
+            u = x + 0.5;
+            v = y + 0.5;
+            return x < w && y < h && (!mask || (*mask)(x, y) != 0);
+          });
+          if (n == 0) continue;
+          rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+          tile_rays += static_cast<std::uint64_t>(n);
+          for (int k = 0; k < 16; ++k) {
+            if (!p.valid[k]) continue;
+            const int x = bx + k % kBlock, y = by + k / kBlock;
+            ++tile_pixels;
+            if (!store_gbuffer(p, k, x, y)) continue;
+            const unsigned g = p.rh.hit.geomID[k];
+            const V3f wi = lane_direction(p, k).normalized();
+            const SurfacePoint s = surface_at(scene_, g, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
+            frame.normal(x, y) = s.shading_normal;
+            frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
+          }
+        }
+    } else {
+      const SubpixelPattern& sp = pattern();
+      const int first = std::clamp(options_.reference_min_samples, 1, 15);
+      const int all = std::clamp(options_.reference_max_samples, first, 16);
+      for (int y = y0; y < std::min(h, y0 + kTile); ++y)
+        for (int x = x0; x < std::min(w, x0 + kTile); ++x) {
+          // Lane 0: the pixel centre (G-buffer only); lanes 1..first: the first samples.
+          fill_packet(p, cam, first + 1, [&](int k, double& u, double& v) {
+            const Imath::V2f o = k == 0 ? Imath::V2f(0.5f, 0.5f) : sp.pos[static_cast<std::size_t>(sp.order[static_cast<std::size_t>(k - 1)])];
+            u = static_cast<double>(x) + static_cast<double>(o.x);
+            v = static_cast<double>(y) + static_cast<double>(o.y);
+            return true;
+          });
+          rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+          tile_rays += static_cast<std::uint64_t>(first + 1);
+          ++tile_pixels;
+          if (store_gbuffer(p, 0, x, y)) {
+            const V3f wi = lane_direction(p, 0).normalized();
+            frame.normal(x, y) = surface_at(scene_, p.rh.hit.geomID[0], p.rh.hit.primID[0], p.rh.hit.u[0], p.rh.hit.v[0], wi).shading_normal;
+          }
+          V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
+          for (int k = 1; k <= first; ++k) {
+            const V3f c = shade_lane(p, k);
+            sum += c;
+            const V3f d(display(c.x), display(c.y), display(c.z));
+            lo = V3f(std::min(lo.x, d.x), std::min(lo.y, d.y), std::min(lo.z, d.z));
+            hi = V3f(std::max(hi.x, d.x), std::max(hi.y, d.y), std::max(hi.z, d.z));
+          }
+          int taken = first;
+          const V3f range = hi - lo;
+          if (all > first && std::max({range.x, range.y, range.z}) > options_.reference_contrast) {
+            const int more = all - first;
+            fill_packet(p, cam, more, [&](int k, double& u, double& v) {
+              const Imath::V2f o = sp.pos[static_cast<std::size_t>(sp.order[static_cast<std::size_t>(first + k)])];
+              u = static_cast<double>(x) + static_cast<double>(o.x);
+              v = static_cast<double>(y) + static_cast<double>(o.y);
+              return true;
+            });
+            rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+            tile_rays += static_cast<std::uint64_t>(more);
+            for (int k = 0; k < more; ++k) sum += shade_lane(p, k);
+            taken = all;
+          }
+          frame.color(x, y) = sum / static_cast<float>(taken);
+        }
+    }
+    rays += tile_rays;
+    pixels += tile_pixels;
+  });
+  return {rays.load(), pixels.load()};
+}
+
+}  // namespace wt

@@ -1,0 +1,63 @@
+#pragma once
+// The ray tracer the method competes with and relies on: whole keyframes, or only the
+// pixels of a mask (holes, re-traced objects), at one sample per pixel; or a whole frame
+// with adaptive supersampling (the reference). Fills colour and the G-buffer.
+#include "engine/frame/frame.hpp"
+#include "engine/scene/scene.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace wt {
+
+class MemoryAccount;
+class EmbreeScene;
+class DirectLight;
+class IndirectLight;
+class Integrator;
+
+struct TraceOptions {
+  int threads = 0;            // 0 = all cores
+  int max_depth = 6;          // mirror / glass recursion
+  int light_samples = 64;     // shadow rays per shading point, over all emitters
+  int indirect_rays = 64;     // per vertex, for the precomputed indirect light; 0 = off
+  int reference_min_samples = 4;   // adaptive supersampling: first pass
+  int reference_max_samples = 16;  // where the first pass disagrees
+  float reference_contrast = 1.0f / 32.0f;  // disagreement on the display scale that refines
+};
+
+struct TraceStats {
+  std::uint64_t primary_rays = 0;
+  std::uint64_t pixels = 0;
+};
+
+class Tracer {
+ public:
+  Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account = nullptr);
+  ~Tracer();
+
+  // One sample per pixel through its centre, every pixel.
+  TraceStats trace(Frame& frame) const;
+  // Only where mask != 0; other pixels are left as they are.
+  TraceStats trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const;
+  // Adaptive supersampling; the G-buffer comes from the pixel centre.
+  TraceStats trace_reference(Frame& frame) const;
+
+  const Scene& scene() const { return scene_; }
+  const EmbreeScene& embree() const { return *embree_; }
+  double setup_seconds() const { return setup_seconds_; }
+  int light_sample_count() const;
+
+ private:
+  TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, bool reference) const;
+
+  const Scene& scene_;
+  TraceOptions options_;
+  std::unique_ptr<EmbreeScene> embree_;
+  std::unique_ptr<DirectLight> direct_;
+  std::unique_ptr<IndirectLight> indirect_;
+  std::unique_ptr<Integrator> integrator_;
+  double setup_seconds_ = 0;
+};
+
+}  // namespace wt

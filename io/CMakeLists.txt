@@ -1,0 +1,10 @@
+wt_library(wt_io
+  obj_reader.cpp
+  path_reader.cpp
+  exr_io.cpp
+  png_io.cpp
+  output_pattern.cpp
+  atomic_file.cpp
+  scene_source.cpp)
+target_link_libraries(wt_io PUBLIC wt_scene OpenEXR::OpenEXR PNG::PNG
+  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)

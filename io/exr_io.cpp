@@ -1,0 +1,150 @@
+#include "io/exr_io.hpp"
+
+#include "engine/scene/error.hpp"
+#include "io/atomic_file.hpp"
+
+#include <ImfChannelList.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfMatrixAttribute.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfVecAttribute.h>
+#include <Imath/half.h>
+
+#include <filesystem>
+#include <vector>
+
+namespace wt {
+
+namespace {
+constexpr const char* kEye = "walkthrough.eye";
+constexpr const char* kRotation = "walkthrough.worldToCameraRotation";
+constexpr const char* kFocal = "walkthrough.focalPixels";
+constexpr const char* kFrame = "walkthrough.frame";
+
+Imf::Slice slice_of(Imf::PixelType type, char* base, std::size_t xstride, int width) {
+  return Imf::Slice(type, base, xstride, xstride * static_cast<std::size_t>(width));
+}
+}  // namespace
+
+void write_exr(const std::string& path, const Frame& frame, const ExrWriteOptions& options) {
+  const int w = frame.width(), h = frame.height();
+  write_atomically(path, [&](const std::string& tmp) {
+    Imf::Header header(w, h);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const Imf::PixelType color_type = options.float_color ? Imf::FLOAT : Imf::HALF;
+    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(color_type));
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    header.channels().insert("id", Imf::Channel(Imf::UINT));
+    for (const auto& [name, plane] : options.extra) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+
+    // The camera: the standard worldToCamera (OpenEXR's convention: a 4x4 row-vector
+    // matrix) and our exact double-precision pose for tools that reproject.
+    const Camera& cam = frame.camera;
+    const Imath::M33d& r = cam.rotation;
+    Imath::M44f world_to_camera;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) world_to_camera[j][i] = static_cast<float>(r[i][j]);
+    const Imath::V3d t(-cam.eye.dot(cam.right()), -cam.eye.dot(cam.down()), -cam.eye.dot(cam.forward()));
+    world_to_camera[3][0] = static_cast<float>(t.x);
+    world_to_camera[3][1] = static_cast<float>(t.y);
+    world_to_camera[3][2] = static_cast<float>(t.z);
+    Imf::addWorldToCamera(header, world_to_camera);
+    header.insert(kEye, Imf::V3dAttribute(cam.eye));
+    header.insert(kRotation, Imf::M33dAttribute(cam.rotation));
+    header.insert(kFocal, Imf::DoubleAttribute(cam.focal));
+    header.insert(kFrame, Imf::IntAttribute(frame.index));
+
+    Imf::FrameBuffer fb;
+    std::vector<half> half_color;
+    std::vector<float> float_color;
+    if (options.float_color) {
+      float_color.resize(3 * frame.color.size());
+      for (std::size_t i = 0; i < frame.color.size(); ++i)
+        for (int c = 0; c < 3; ++c) float_color[3 * i + static_cast<std::size_t>(c)] = frame.color[i][c];
+      for (int c = 0; c < 3; ++c)
+        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", slice_of(Imf::FLOAT, reinterpret_cast<char*>(float_color.data() + c), 3 * sizeof(float), w));
+    } else {
+      half_color.resize(3 * frame.color.size());
+      for (std::size_t i = 0; i < frame.color.size(); ++i)
+        for (int c = 0; c < 3; ++c) half_color[3 * i + static_cast<std::size_t>(c)] = half(frame.color[i][c]);
+      for (int c = 0; c < 3; ++c)
+        fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", slice_of(Imf::HALF, reinterpret_cast<char*>(half_color.data() + c), 3 * sizeof(half), w));
+    }
+    fb.insert("Z", slice_of(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(frame.depth.data())), sizeof(float), w));
+    fb.insert("id", slice_of(Imf::UINT, const_cast<char*>(reinterpret_cast<const char*>(frame.id.data())), sizeof(std::uint32_t), w));
+    for (const auto& [name, plane] : options.extra)
+      fb.insert(name, slice_of(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(plane->data())), sizeof(float), w));
+    Imf::OutputFile file(tmp.c_str(), header, 1);
+    file.setFrameBuffer(fb);
+    file.writePixels(h);
+  });
+}
+
+ExrImage read_exr(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error("'" + path + "': no such file");
+  try {
+    Imf::InputFile file(path.c_str(), 1);
+    const Imf::Header& header = file.header();
+    const Imath::Box2i dw = header.dataWindow();
+    if (dw != header.displayWindow()) throw Error("'" + path + "': data window differs from display window (unsupported)");
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    if (w <= 0 || h <= 0) throw Error("'" + path + "': empty image");
+    const Imf::ChannelList& channels = header.channels();
+    for (const char* c : {"R", "G", "B"})
+      if (!channels.findChannel(c)) throw Error("'" + path + "': no channel " + std::string(c));
+
+    ExrImage img;
+    img.color = Plane<V3f>(w, h);
+    std::vector<float> rgb(3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    Imf::FrameBuffer fb;
+    // Slices are addressed from the data window's origin.
+    const std::ptrdiff_t origin = static_cast<std::ptrdiff_t>(dw.min.x) + static_cast<std::ptrdiff_t>(dw.min.y) * w;
+    auto base = [&](auto* data, std::size_t stride) {
+      return reinterpret_cast<char*>(data) - origin * static_cast<std::ptrdiff_t>(stride);
+    };
+    for (int c = 0; c < 3; ++c)
+      fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", Imf::Slice(Imf::FLOAT, base(rgb.data() + c, 3 * sizeof(float)), 3 * sizeof(float), 3 * sizeof(float) * static_cast<std::size_t>(w)));
+    for (auto it = channels.begin(); it != channels.end(); ++it) {
+      const std::string name = it.name();
+      if (name == "R" || name == "G" || name == "B") continue;
+      if (name == "id" && it.channel().type == Imf::UINT) {
+        img.id.emplace(w, h);
+        fb.insert(name, Imf::Slice(Imf::UINT, base(img.id->data(), sizeof(std::uint32_t)), sizeof(std::uint32_t), sizeof(std::uint32_t) * static_cast<std::size_t>(w)));
+        continue;
+      }
+      Plane<float>& plane = name == "Z" ? img.depth.emplace(w, h) : img.channels.emplace(name, Plane<float>(w, h)).first->second;
+      fb.insert(name, Imf::Slice(Imf::FLOAT, base(plane.data(), sizeof(float)), sizeof(float), sizeof(float) * static_cast<std::size_t>(w)));
+    }
+    file.setFrameBuffer(fb);
+    if (!file.isComplete()) throw Error("'" + path + "': truncated (the file is incomplete)");
+    file.readPixels(dw.min.y, dw.max.y);
+    for (std::size_t i = 0; i < img.color.size(); ++i) img.color[i] = V3f(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+
+    const auto* eye = header.findTypedAttribute<Imf::V3dAttribute>(kEye);
+    const auto* rot = header.findTypedAttribute<Imf::M33dAttribute>(kRotation);
+    const auto* focal = header.findTypedAttribute<Imf::DoubleAttribute>(kFocal);
+    if (eye && rot && focal) {
+      Camera cam;
+      cam.width = w;
+      cam.height = h;
+      cam.eye = eye->value();
+      cam.rotation = rot->value();
+      cam.focal = focal->value();
+      cam.cx = 0.5 * w;
+      cam.cy = 0.5 * h;
+      img.camera = cam;
+    }
+    return img;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error("'" + path + "': not a readable OpenEXR file (" + e.what() + ")");
+  }
+}
+
+}  // namespace wt

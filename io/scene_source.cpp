@@ -1,0 +1,28 @@
+#include "io/scene_source.hpp"
+
+#include "engine/scene/builtin_scenes.hpp"
+#include "io/path_reader.hpp"
+
+namespace wt {
+
+SceneSource load_scene(const std::string& name, const ObjOptions& obj, const std::string& path_file) {
+  SceneSource s;
+  bool has_path = false;
+  if (name == "atrium") {
+    s.scene = make_atrium();
+    s.path = atrium_path();
+    has_path = true;
+  } else if (name == "cornell") {
+    s.scene = make_cornell_box();
+    s.path = cornell_path();
+    has_path = true;
+  } else {
+    s.scene = read_obj(name, obj);
+    add_default_lights(s.scene, V3f(0, 1, 0));
+  }
+  if (!path_file.empty()) s.path = read_path(path_file);
+  else if (!has_path) s.path = default_path(s.scene.bounds(), Imath::V3d(0, 1, 0));
+  return s;
+}
+
+}  // namespace wt

@@ -1,0 +1,19 @@
+#pragma once
+// Resolves --scene: a built-in name (atrium, cornell) or an OBJ file, and the path that
+// goes with it (--path, else the built-in scene's own, else a default inside the bounds).
+#include "engine/scene/camera_path.hpp"
+#include "engine/scene/scene.hpp"
+#include "io/obj_reader.hpp"
+
+#include <string>
+
+namespace wt {
+
+struct SceneSource {
+  Scene scene;
+  CameraPath path;
+};
+
+SceneSource load_scene(const std::string& scene_name, const ObjOptions& obj, const std::string& path_file);
+
+}  // namespace wt

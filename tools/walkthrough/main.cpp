@@ -1,0 +1,27 @@
+// walkthrough: renders camera walkthroughs with ray-traced keyframes and image-based
+// in-betweens (see README.md).
+#include "engine/scene/error.hpp"
+#include "tools/walkthrough/render_command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+  CLI::App app{"walkthrough: perception-guided hybrid rendering of camera walkthroughs"};
+  app.require_subcommand(1);
+  int status = 0;
+  wt::add_render_command(app, &status);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const wt::Error& e) {
+    std::fprintf(stderr, "walkthrough: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "walkthrough: error: %s\n", e.what());
+    return 1;
+  }
+  return status;
+}

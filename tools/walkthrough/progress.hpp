@@ -1,0 +1,31 @@
+#pragma once
+// The progress line on stderr (frame i/N, frames per second, ETA), only on a terminal.
+#include <chrono>
+#include <cstdio>
+#include <unistd.h>
+
+namespace wt {
+
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), enabled_(!quiet && ::isatty(STDERR_FILENO)), start_(clock::now()) {}
+  void update(int done) {
+    if (!enabled_) return;
+    const double s = std::chrono::duration<double>(clock::now() - start_).count();
+    const double fps = s > 0 ? done / s : 0;
+    const double eta = fps > 0 ? (total_ - done) / fps : 0;
+    std::fprintf(stderr, "\rframe %d/%d  %.2f frames/s  ETA %.0f s   ", done, total_, fps, eta);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  int total_;
+  bool enabled_;
+  clock::time_point start_;
+};
+
+}  // namespace wt

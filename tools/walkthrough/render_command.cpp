@@ -1,0 +1,149 @@
+#include "tools/walkthrough/render_command.hpp"
+
+#include "budgets/memory_account.hpp"
+#include "engine/scene/error.hpp"
+#include "engine/trace/embree_scene.hpp"
+#include "engine/trace/tracer.hpp"
+#include "io/atomic_file.hpp"
+#include "io/exr_io.hpp"
+#include "io/output_pattern.hpp"
+#include "io/png_io.hpp"
+#include "io/scene_source.hpp"
+#include "tools/walkthrough/options.hpp"
+#include "tools/walkthrough/progress.hpp"
+#include "tools/walkthrough/signals.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace wt {
+
+namespace {
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+
+int run_render(const RenderSettings& s) {
+  const ImageSize size = parse_size(s.size);
+  const OutputPattern pattern(s.out);
+  if (s.mode != "trace" && s.mode != "reference")
+    throw Error("--mode '" + s.mode + "': this build renders 'trace' and 'reference' (hybrid and fixed need the warp stage)");
+  // Report an unwritable output before any work; create the folder when it is missing.
+  {
+    const auto folder = std::filesystem::path(pattern.path(0)).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::exists(folder)) std::filesystem::create_directories(folder, ec);
+    check_writable_folder(pattern.path(0));
+  }
+  std::unique_ptr<std::ofstream> stats;
+  if (!s.stats_file.empty()) {
+    stats = std::make_unique<std::ofstream>(s.stats_file);
+    if (!*stats) throw Error("--stats '" + s.stats_file + "': cannot open for writing");
+  }
+
+  ObjOptions obj;
+  obj.scale = s.scale;
+  obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
+  const auto load_start = clock_type::now();
+  SceneSource source = load_scene(s.scene, obj, s.path_file);
+  const Walkthrough walk(source.path, s.length, s.repeat);
+  FrameRange range = s.frames.empty() ? FrameRange{0, walk.frame_count() - 1} : parse_frames(s.frames);
+  if (range.last >= walk.frame_count())
+    throw Error("--frames '" + s.frames + "': the walkthrough has frames 0-" + std::to_string(walk.frame_count() - 1));
+  const double load_seconds = seconds_since(load_start);
+
+  MemoryAccount account;
+  TraceOptions topt;
+  topt.threads = s.threads;
+  const Tracer tracer(source.scene, topt, &account);
+  if (!s.quiet)
+    std::fprintf(stderr, "walkthrough: scene '%s', %zu triangles, %zu objects; frames %d-%d of %d at %dx%d, mode %s\n"
+                         "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f MiB), %d light samples\n",
+                 source.scene.name.c_str(), source.scene.triangle_count(), source.scene.objects.size(), range.first,
+                 range.last, walk.frame_count(), size.width, size.height, s.mode.c_str(), load_seconds,
+                 tracer.setup_seconds(), static_cast<double>(tracer.embree().bytes()) / (1 << 20),
+                 static_cast<double>(tracer.embree().build_peak_bytes()) / (1 << 20), tracer.light_sample_count());
+
+  install_stop_signals();
+  const int total = range.last - range.first + 1;
+  Progress progress(total, s.quiet);
+  double trace_seconds = 0;
+  std::uint64_t rays = 0;
+  int done = 0;
+  for (int i = range.first; i <= range.last; ++i) {
+    if (stop_requested()) break;
+    Frame frame(i, walk.camera(i, size.width, size.height));
+    const auto t0 = clock_type::now();
+    const TraceStats ts = s.mode == "reference" ? tracer.trace_reference(frame) : tracer.trace(frame);
+    const double traced = seconds_since(t0);
+    trace_seconds += traced;
+    rays += ts.primary_rays;
+    const auto t1 = clock_type::now();
+    const std::string file = pattern.path(i);
+    if (pattern.format() == ImageFormat::Exr) {
+      ExrWriteOptions eo;
+      eo.float_color = s.float_color;
+      write_exr(file, frame, eo);
+    } else {
+      PngWriteOptions po;
+      po.bits = s.png16 ? 16 : 8;
+      po.exposure = s.exposure;
+      write_png(file, frame.color, po);
+    }
+    if (stats) {
+      nlohmann::json j = {{"frame", i},
+                          {"kind", "key"},
+                          {"traced_share", 1.0},
+                          {"traced_share_holes", 0.0},
+                          {"traced_share_objects", 0.0},
+                          {"primary_rays", ts.primary_rays},
+                          {"seconds", {{"trace", traced}, {"output", seconds_since(t1)}}}};
+      *stats << j.dump() << '\n' << std::flush;
+    }
+    ++done;
+    progress.update(done);
+  }
+  progress.finish();
+  if (!s.quiet) {
+    const double per = done ? trace_seconds / done : 0;
+    std::fprintf(stderr, "walkthrough: %d frames, trace %.3f s/frame, %.2f M primary rays/s; peak accounted %.1f MiB, peak RSS %.1f MiB\n",
+                 done, per, trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
+                 static_cast<double>(account.peak()) / (1 << 20), static_cast<double>(peak_rss_bytes()) / (1 << 20));
+  }
+  if (stop_requested()) {
+    std::fprintf(stderr, "walkthrough: stopped by signal %d after %d whole frames\n", stop_signal(), done);
+    return 128 + stop_signal();
+  }
+  return 0;
+}
+}  // namespace
+
+void add_render_command(CLI::App& app, int* status) {
+  auto settings = std::make_shared<RenderSettings>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a walkthrough to an image sequence");
+  RenderSettings& s = *settings;
+  cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")->capture_default_str();
+  cmd->add_option("--scale", s.scale, "OBJ: scale to metres (the conference room needs 0.003)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--up", s.up, "OBJ: up axis")->capture_default_str()->check(CLI::IsMember({"y", "z"}));
+  cmd->add_option("--path", s.path_file, "camera path (JSON); default: the scene's own, or a walk inside its bounds");
+  cmd->add_option("--length", s.length, "resample the path to N frames")->check(CLI::Range(2, 100000000));
+  cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
+  cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
+  cmd->add_option("--mode", s.mode, "trace (1 sample per pixel) or reference (adaptive supersampling)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "hybrid", "fixed"}));
+  cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
+  cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str();
+  cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");
+  cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
+  cmd->add_option("--exposure", s.exposure, "display exposure for PNG output")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
+  cmd->add_flag("--quiet", s.quiet, "no progress line or summary");
+  cmd->callback([settings, status] { *status = run_render(*settings); });
+}
+
+}  // namespace wt
