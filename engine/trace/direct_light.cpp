@@ -53,24 +53,6 @@ int DirectLight::sample_count() const {
   return static_cast<int>(n);
 }
 
-bool DirectLight::visible(const V3f& from, const V3f& to) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRay ray{};
-  ray.org_x = from.x;
-  ray.org_y = from.y;
-  ray.org_z = from.z;
-  const V3f d = to - from;
-  ray.dir_x = d.x;
-  ray.dir_y = d.y;
-  ray.dir_z = d.z;
-  ray.tnear = 0.0f;
-  ray.tfar = 0.9995f;  // stop short of the light sample's own surface
-  ray.mask = 0xFFFFFFFFu;
-  rtcOccluded1(rtc_, &context, &ray);
-  return ray.tfar >= 0.0f;  // Embree sets tfar to -inf on occlusion
-}
-
 void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Material* glossy, const V3f* wo,
                            V3f* highlight) const {
   irradiance = V3f(0, 0, 0);
@@ -102,22 +84,61 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Ma
     estimate[i] = luminance(e.emission) * e.area * near * std::max(cos_l, 0.05f) / (d2 + e.area);
     total += estimate[i];
   }
+  // Shadow rays leave from one point toward nearby samples: a coherent bundle, traced
+  // 16 at a time.
+  struct alignas(64) Bundle {
+    RTCRay16 rays;
+    int valid[16];
+    V3f dir[16];
+    V3f contribution[16];
+    int count = 0;
+  } bundle;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  auto flush = [&] {
+    if (bundle.count == 0) return;
+    for (int k = bundle.count; k < 16; ++k) bundle.valid[k] = 0;
+    rtcOccluded16(bundle.valid, rtc_, &context, &bundle.rays);
+    for (int k = 0; k < bundle.count; ++k)
+      if (bundle.rays.tfar[k] >= 0.0f) add(bundle.dir[k], bundle.contribution[k]);
+    bundle.count = 0;
+  };
+  auto queue = [&](const V3f& target, const V3f& w, const V3f& contribution) {
+    const int k = bundle.count++;
+    const V3f d = target - origin;
+    bundle.valid[k] = -1;
+    bundle.rays.org_x[k] = origin.x;
+    bundle.rays.org_y[k] = origin.y;
+    bundle.rays.org_z[k] = origin.z;
+    bundle.rays.dir_x[k] = d.x;
+    bundle.rays.dir_y[k] = d.y;
+    bundle.rays.dir_z[k] = d.z;
+    bundle.rays.tnear[k] = 0.0f;
+    bundle.rays.tfar[k] = 0.9995f;  // stop short of the sample's own surface
+    bundle.rays.mask[k] = 0xFFFFFFFFu;
+    bundle.rays.time[k] = 0.0f;
+    bundle.rays.flags[k] = 0;
+    bundle.rays.id[k] = static_cast<unsigned>(k);
+    bundle.dir[k] = w;
+    bundle.contribution[k] = contribution;
+    if (bundle.count == 16) flush();
+  };
   for (std::size_t i = 0; i < emitters_.size(); ++i) {
     const Emitter& e = emitters_[i];
     if (estimate[i] < kCullShare * total) continue;
     const float per_sample = e.area / static_cast<float>(e.samples.size());
     // Keep the 1/d^2 of a sample finite right next to the emitter.
     const float min_d2 = 0.25f * per_sample;
-    for (const V3f& s : e.samples) {
-      V3f d = s - p;
+    for (const V3f& smp : e.samples) {
+      const V3f d = smp - p;
       const float d2 = std::max(d.length2(), min_d2);
       const float dist = std::sqrt(d2);
       const V3f w = d / dist;
       const float cos_p = n.dot(w);
       if (cos_p <= 0.0f) continue;
       const float cos_l = std::abs(e.normal.dot(w));
-      if (!visible(origin, s)) continue;
-      add(w, e.emission * (cos_p * cos_l * per_sample / d2));
+      queue(smp, w, e.emission * (cos_p * cos_l * per_sample / d2));
     }
   }
   for (const PointLight& l : scene_.point_lights) {
@@ -126,9 +147,10 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Ma
     if (!(d2 > 0)) continue;
     const V3f w = d / std::sqrt(d2);
     const float cos_p = n.dot(w);
-    if (cos_p <= 0.0f || !visible(origin, l.position)) continue;
-    add(w, l.intensity * (cos_p / d2));
+    if (cos_p <= 0.0f) continue;
+    queue(l.position, w, l.intensity * (cos_p / d2));
   }
+  flush();
 }
 
 }  // namespace wt

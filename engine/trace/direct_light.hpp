@@ -33,7 +33,6 @@ class DirectLight {
     V3f emission;
     std::vector<V3f> samples;
   };
-  bool visible(const V3f& from, const V3f& to) const;
 
   const Scene& scene_;
   RTCScene rtc_;

@@ -1,0 +1,4 @@
+wt_test(analytic_render_test analytic_render_test.cpp)
+target_link_libraries(analytic_render_test PRIVATE wt_trace)
+wt_test(determinism_test determinism_test.cpp)
+target_link_libraries(determinism_test PRIVATE wt_trace)
