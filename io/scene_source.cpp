@@ -18,7 +18,7 @@ SceneSource load_scene(const std::string& name, const ObjOptions& obj, const std
     has_path = true;
   } else {
     s.scene = read_obj(name, obj);
-    add_default_lights(s.scene, V3f(0, 1, 0));
+    add_default_lights(s.scene);
   }
   if (!path_file.empty()) s.path = read_path(path_file);
   else if (!has_path) s.path = default_path(s.scene.bounds(), Imath::V3d(0, 1, 0));

@@ -63,28 +63,41 @@ void Scene::validate() const {
     if (!finite(l.position) || !finite(l.intensity)) throw Error(where + ": point light is not finite");
 }
 
-void add_default_lights(Scene& scene, V3f up) {
+void add_default_lights(Scene& scene) {
   if (scene.has_emitters() || !scene.point_lights.empty()) return;
   const Imath::Box3f b = scene.bounds();
   const V3f size = b.size();
+  // Two ceiling panels over the quarter points of the longer horizontal axis, facing
+  // down, bright enough for about 4 W/m^2 on the floor: an interior lit from above.
+  const bool along_x = size.x >= size.z;
+  const float long_side = along_x ? size.x : size.z, short_side = along_x ? size.z : size.x;
+  const float half_long = 0.08f * long_side, half_short = 0.12f * short_side;
+  const float y = b.min.y + 0.98f * size.y;
+  const float height = std::max(0.98f * size.y, 1e-3f * long_side);
+  const float area = 4.0f * half_long * half_short;
+  const float radiance = area > 0 ? 4.0f * height * height / (2.0f * area) : 1.0f;
+  Material light;
+  light.name = "default ceiling light";
+  light.kind = MaterialClass::Emissive;
+  light.diffuse = V3f(0.8f, 0.8f, 0.8f);
+  light.emission = V3f(radiance, radiance, radiance);
+  scene.materials.push_back(light);
+  Mesh m;
+  m.name = "default ceiling lights";
+  m.material = static_cast<std::uint32_t>(scene.materials.size() - 1);
   const V3f c = b.center();
-  // Two point lights at 90 % of the height, over the quarter points of the longer
-  // horizontal axis: soft enough for an interior, and the same from every view.
-  const bool z_up = std::abs(up.z) > std::abs(up.y);
-  const float h = z_up ? b.min.z + 0.9f * size.z : b.min.y + 0.9f * size.y;
-  const float extent = z_up ? std::max(size.x, size.y) : std::max(size.x, size.z);
-  const float power = 2.0f * extent * extent;  // ~ irradiance of a few W/m^2 at the floor
-  for (float s : {-0.25f, 0.25f}) {
-    V3f p = c;
-    if (z_up) {
-      p.z = h;
-      (size.x >= size.y ? p.x : p.y) += s * (size.x >= size.y ? size.x : size.y);
-    } else {
-      p.y = h;
-      (size.x >= size.z ? p.x : p.z) += s * (size.x >= size.z ? size.x : size.z);
+  for (const float s : {-0.25f, 0.25f}) {
+    const V3f centre = along_x ? V3f(c.x + s * size.x, y, c.z) : V3f(c.x, y, c.z + s * size.z);
+    const V3f du = along_x ? V3f(half_long, 0, 0) : V3f(0, 0, half_long);
+    const V3f dv = along_x ? V3f(0, 0, half_short) : V3f(half_short, 0, 0);
+    const auto first = static_cast<std::uint32_t>(m.positions.size());
+    for (const V3f& corner : {centre - du - dv, centre + du - dv, centre + du + dv, centre - du + dv}) {
+      m.positions.push_back(corner);
+      m.normals.push_back(V3f(0, -1, 0));
     }
-    scene.point_lights.push_back({p, V3f(power, power, power)});
+    m.indices.insert(m.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
   }
+  scene.objects.push_back(std::move(m));
 }
 
 }  // namespace wt

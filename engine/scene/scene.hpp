@@ -71,8 +71,8 @@ struct Scene {
   void validate() const;
 };
 
-// Appends default area lights under the ceiling of the scene's bounds when it has no
-// emitters and no point lights (the conference room ships none).
-void add_default_lights(Scene& scene, V3f up);
+// Appends two emissive ceiling panels (one object, the last id) when the scene has no
+// emitters and no point lights (the conference room ships none). The world is y-up.
+void add_default_lights(Scene& scene);
 
 }  // namespace wt

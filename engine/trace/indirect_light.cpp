@@ -3,6 +3,7 @@
 #include "engine/trace/parallel.hpp"
 #include "engine/trace/sampling.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <numbers>
 
@@ -42,7 +43,12 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight
   });
 
   // Pass 2: gather the light that diffuse surfaces reflect toward each vertex.
-  const auto n = static_cast<std::uint32_t>(rays_per_vertex);
+  // Large meshes get fewer rays per vertex (their vertices are denser anyway), so that
+  // the set-up stays a few seconds: at most kRayBudget gather rays in all.
+  constexpr std::size_t kRayBudget = 6'000'000;
+  const auto n = static_cast<std::uint32_t>(std::clamp<std::size_t>(kRayBudget / std::max<std::size_t>(1, all.size()), 8,
+                                                                     static_cast<std::size_t>(rays_per_vertex)));
+  rays_per_vertex_ = static_cast<int>(n);
   parallel_for(batches, threads, [&](int b) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -18,11 +18,13 @@ class IndirectLight {
   IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight& direct, int rays_per_vertex, int threads);
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t vertex_count() const { return vertices_; }
+  int rays_per_vertex() const { return rays_per_vertex_; }
 
  private:
   const Scene& scene_;
   std::vector<std::vector<V3f>> per_vertex_;  // [object][vertex]
   std::size_t vertices_ = 0;
+  int rays_per_vertex_ = 0;
 };
 
 }  // namespace wt
