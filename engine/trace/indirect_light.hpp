@@ -1,8 +1,13 @@
 #pragma once
-// View-independent indirect diffuse light, computed once per scene: irradiance at every
-// vertex from one bounce of the direct light (a final gather over a fixed set of
-// cosine-distributed directions), interpolated over triangles at shading time. It is a
+// View-independent indirect diffuse light, computed once per scene: irradiance at a set
+// of surface points from one bounce of the direct light (a final gather over a fixed set
+// of cosine-distributed directions), interpolated over triangles at shading time. It is a
 // function of the surface point alone, so warped pixels stay right.
+//
+// The points are the mesh's vertices, and on triangles larger than a cell (files with
+// walls of two triangles, like the Cornell box) a lattice of points inside the triangle,
+// so that large surfaces still get a smoothly varying indirect light. The geometry that is
+// traced is left as it is (no T-junction cracks).
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/surface.hpp"
 
@@ -14,17 +19,28 @@ namespace wt {
 
 class IndirectLight {
  public:
-  // rays_per_vertex = 0 turns indirect light off.
-  IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight& direct, int rays_per_vertex, int threads);
+  // rays_per_point = 0 turns indirect light off; fewer are used when the scene has many
+  // points (a fixed budget of gather rays).
+  IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight& direct, int rays_per_point, int threads);
   V3f irradiance(const SurfacePoint& s) const;
-  std::size_t vertex_count() const { return vertices_; }
-  int rays_per_vertex() const { return rays_per_vertex_; }
+  std::size_t point_count() const { return points_; }
+  int rays_per_point() const { return rays_per_point_; }
+
+  // Where the values of one object live. Each point holds two values: [2 k] on the side
+  // its vertex normals point to, [2 k + 1] on the other (a wall of a room is lit on the
+  // inside, and normals made from a file's winding do not say which side is in).
+  struct Store {
+    std::vector<std::uint32_t> cells;   // per triangle: lattice cells per edge (1 = vertices only)
+    std::vector<std::uint32_t> offset;  // per triangle: first lattice point (when cells > 1)
+    std::size_t lattice_points = 0;     // points [vertex count, vertex count + lattice_points)
+  };
 
  private:
   const Scene& scene_;
-  std::vector<std::vector<V3f>> per_vertex_;  // [object][vertex]
-  std::size_t vertices_ = 0;
-  int rays_per_vertex_ = 0;
+  std::vector<Store> stores_;
+  std::vector<std::vector<V3f>> values_;  // [object][2 * point + side]
+  std::size_t points_ = 0;
+  int rays_per_point_ = 0;
 };
 
 }  // namespace wt

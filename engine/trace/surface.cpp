@@ -23,7 +23,8 @@ SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t 
   ns = nlen > 0 ? ns / nlen : ng;
   s.entering = ng.dot(ray_direction) < 0.0f;
   if (!s.entering) ng = -ng;
-  if (ns.dot(ng) < 0.0f) ns = -ns;
+  s.back_side = ns.dot(ng) < 0.0f;
+  if (s.back_side) ns = -ns;
   s.geometric_normal = ng;
   s.shading_normal = ns;
   return s;

@@ -12,6 +12,7 @@ struct SurfacePoint {
   V3f geometric_normal;  // unit, on the side the ray came from
   V3f shading_normal;    // unit, interpolated, on the same side as geometric_normal
   bool entering = true;  // the ray hit the side the mesh's winding calls outside
+  bool back_side = false;  // shading_normal is the reverse of the mesh's vertex normals
   std::uint32_t object = 0;  // index into Scene::objects
   std::uint32_t primitive = 0;
   float u = 0, v = 0;        // barycentrics of vertices 1 and 2

@@ -1,0 +1,403 @@
+#include "io/obj_reader.hpp"
+
+#include "engine/scene/error.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+
+namespace wt {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---- What tinyobjloader lets through ---------------------------------------------------
+// It reads "nan" or "abc" as 0 and keeps 1e400 as inf, drops polygons with an index out of
+// range (or passes a triangle's through) with only a warning naming the last line. One
+// pass over the text finds these with their line numbers first.
+
+std::vector<std::string_view> split_ws(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+bool finite_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);  // from_chars takes no '+'
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && end == s.data() + s.size() && std::isfinite(v);
+}
+
+struct IndexCheck {
+  const char* what;      // "vertex" or "normal"
+  long count = 0;        // defined so far
+  long max_forward = 0;  // largest positive index seen (checked against the total at the end)
+  std::size_t max_line = 0;
+};
+
+void check_index(std::string_view s, IndexCheck& c, const std::string& file, std::size_t line) {
+  long idx = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), idx);
+  if (ec != std::errc() || end == s.data()) return;  // malformed: tinyobjloader reports it
+  if (idx < 0 && c.count + idx < 0)
+    throw Error(file + ":" + std::to_string(line) + ": " + c.what + " index " + std::to_string(idx) +
+                " out of range (" + std::to_string(c.count) + " defined before this line)");
+  if (idx > c.max_forward) {
+    c.max_forward = idx;
+    c.max_line = line;
+  }
+}
+
+void check_face(std::string_view corner, IndexCheck& v, IndexCheck& vn, const std::string& file,
+                std::size_t line) {
+  const std::size_t s1 = corner.find('/');
+  check_index(corner.substr(0, s1), v, file, line);
+  if (s1 == std::string_view::npos) return;
+  const std::size_t s2 = corner.find('/', s1 + 1);
+  if (s2 != std::string_view::npos) check_index(corner.substr(s2 + 1), vn, file, line);
+}
+
+void check_total(const IndexCheck& c, const std::string& file) {
+  if (c.max_forward > c.count)
+    throw Error(file + ":" + std::to_string(c.max_line) + ": " + c.what + " index " + std::to_string(c.max_forward) +
+                " out of range (the file has " + std::to_string(c.count) + ")");
+}
+
+void prescan(const std::string& text, const std::string& file) {
+  IndexCheck v{"vertex"}, vn{"normal"};
+  std::size_t line = 0, pos = 0;
+  while (pos < text.size()) {
+    // Lines end at \n, \r\n or a lone \r, as tinyobjloader counts them.
+    std::size_t end = text.find_first_of("\r\n", pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + pos, end - pos);
+    pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
+    ++line;
+    const auto tok = split_ws(l);
+    if (tok.empty()) continue;
+    if (tok[0] == "v" || tok[0] == "vn") {
+      if (tok.size() < 4)
+        throw Error(file + ":" + std::to_string(line) + ": '" + std::string(tok[0]) + "' needs 3 coordinates");
+      for (std::size_t i = 1; i < tok.size(); ++i)
+        if (!finite_number(tok[i]))
+          throw Error(file + ":" + std::to_string(line) + ": coordinate '" + std::string(tok[i]) +
+                      "' is not a finite number");
+      ++(tok[0] == "v" ? v : vn).count;
+    } else if (tok[0] == "f") {
+      for (std::size_t i = 1; i < tok.size(); ++i) check_face(tok[i], v, vn, file, line);
+    }
+  }
+  check_total(v, file);
+  check_total(vn, file);
+}
+
+// ---- MTL --------------------------------------------------------------------------------
+
+// Loads mtllib files beside the OBJ and remembers the ones that are missing: tinyobjloader
+// would only warn and fall back to its default material.
+class MtlLibrary : public tinyobj::MaterialReader {
+ public:
+  explicit MtlLibrary(fs::path dir) : dir_(std::move(dir)) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* names, std::string* warn, std::string* err) override {
+    std::ifstream in(dir_ / name);
+    if (!in) {
+      missing_.push_back((dir_ / name).string());
+      return false;
+    }
+    tinyobj::LoadMtl(names, materials, &in, warn, err);
+    return true;
+  }
+  const std::vector<std::string>& missing() const { return missing_; }
+
+ private:
+  fs::path dir_;
+  std::vector<std::string> missing_;
+};
+
+V3f rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
+float max_of(const V3f& c) { return std::max({c.x, c.y, c.z}); }
+float min_of(const V3f& c) { return std::min({c.x, c.y, c.z}); }
+bool finite(const V3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+V3f clamp01(const V3f& c) {
+  return {std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f), std::clamp(c.z, 0.0f, 1.0f)};
+}
+
+// The classes of obj_reader.hpp, tested in its order.
+Material convert(const tinyobj::material_t& m, const std::string& file) {
+  const V3f kd = rgb(m.diffuse), ks = rgb(m.specular), ke = rgb(m.emission), tf = rgb(m.transmittance);
+  const float ns = float(m.shininess), ni = float(m.ior), d = float(m.dissolve);
+  if (!finite(kd) || !finite(ks) || !finite(ke) || !finite(tf) || !std::isfinite(ns) || !std::isfinite(ni) ||
+      !std::isfinite(d))
+    throw Error(file + ": material '" + m.name + "' has a value that is not finite");
+  // tinyobjloader leaves Tf at 0 when the file has none; an all-black filter means "absent".
+  const bool has_tf = max_of(tf) > 0.0f;
+  Material out;
+  out.name = m.name;
+  // Albedo above 1 would make interreflection gain energy.
+  out.diffuse = clamp01(kd);
+  out.exponent = std::max(ns, 1.0f);
+  if (max_of(ke) > 0.0f) {
+    out.kind = MaterialClass::Emissive;
+    out.emission = V3f(std::max(ke.x, 0.0f), std::max(ke.y, 0.0f), std::max(ke.z, 0.0f));
+  } else if (m.illum == 4 || m.illum == 6 || m.illum == 7 || d < 1.0f || (has_tf && min_of(tf) < 1.0f && ni > 1.0f)) {
+    out.kind = MaterialClass::Glass;
+    out.specular = clamp01(ks);
+    // Ni defaults to 1 in tinyobjloader, which would make a glass that does not refract.
+    out.ior = ni > 1.0f ? ni : 1.5f;
+    // Tf filters the light through; without it, the dissolve's transparency 1 - d does
+    // (opaque d = 1 with an explicit glass illum means clear glass).
+    out.transmission = has_tf ? clamp01(tf) : d < 1.0f ? V3f(std::max(1.0f - d, 0.0f)) : V3f(1.0f);
+  } else if (m.illum == 3 || m.illum == 5) {
+    out.kind = MaterialClass::Mirror;
+    // A mirror authored without Ks gets a silvered reflectance rather than black.
+    out.specular = max_of(ks) > 0.0f ? clamp01(ks) : V3f(0.9f);
+  } else if (max_of(ks) >= 0.3f && ns >= 10.0f) {
+    out.kind = MaterialClass::Glossy;
+    out.specular = clamp01(ks);
+  } else {
+    // A weak lobe's energy goes into the albedo (hue kept, capped below 1 so light still
+    // decays between bounces).
+    V3f sum = kd + V3f(std::max(ks.x, 0.0f), std::max(ks.y, 0.0f), std::max(ks.z, 0.0f));
+    if (max_of(sum) > 0.95f) sum *= 0.95f / max_of(sum);
+    out.diffuse = clamp01(sum);
+  }
+  return out;
+}
+
+// ---- Meshes -----------------------------------------------------------------------------
+
+struct Transform {
+  double scale;
+  bool z_up;
+  // (x, y, z) -> (x, z, -y) is a rotation (determinant +1): windings and normals survive.
+  V3d rotate(const V3d& v) const { return z_up ? V3d(v.x, v.z, -v.y) : v; }
+  V3d point(const V3d& p) const { return rotate(p * scale); }
+};
+
+// A corner is shared by position and file normal, or, for faces without normals, by
+// position and quantised flat normal: coplanar faces share, a crease splits.
+struct VertexKey {
+  int position;
+  int normal;  // -1: flat
+  int qx, qy, qz;
+  bool operator==(const VertexKey&) const = default;
+};
+
+struct VertexKeyHash {
+  std::size_t operator()(const VertexKey& k) const {
+    std::size_t h = std::hash<int>()(k.position);
+    for (int v : {k.normal, k.qx, k.qy, k.qz}) h = h * 1000003u ^ std::hash<int>()(v);
+    return h;
+  }
+};
+
+class MeshBuilder {
+ public:
+  explicit MeshBuilder(std::string name, std::uint32_t material) {
+    mesh_.name = std::move(name);
+    mesh_.material = material;
+  }
+  void corner(const VertexKey& key, const V3d& p, const V3d& n) {
+    const auto [it, added] = index_.try_emplace(key, static_cast<std::uint32_t>(mesh_.positions.size()));
+    if (added) {
+      mesh_.positions.emplace_back(float(p.x), float(p.y), float(p.z));
+      mesh_.normals.emplace_back(float(n.x), float(n.y), float(n.z));
+    }
+    mesh_.indices.push_back(it->second);
+  }
+  Mesh take() { return std::move(mesh_); }
+
+ private:
+  Mesh mesh_;
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index_;
+};
+
+int quantise(double c) { return static_cast<int>(std::lround(c * 4096.0)); }
+
+struct Loaded {
+  const tinyobj::attrib_t& attrib;
+  const Transform& xf;
+  const std::string& file;
+};
+
+V3d attrib3(const std::vector<tinyobj::real_t>& a, int i) {
+  const auto k = static_cast<std::size_t>(i) * 3;
+  return {double(a[k]), double(a[k + 1]), double(a[k + 2])};
+}
+
+// Adds the triangles of `faces` (offsets into the shape's index list); returns the count
+// of degenerate ones dropped.
+std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m, const std::vector<std::size_t>& faces,
+                      const Loaded& in, const std::string& object) {
+  const int nv = static_cast<int>(in.attrib.vertices.size() / 3);
+  const int nn = static_cast<int>(in.attrib.normals.size() / 3);
+  std::size_t dropped = 0;
+  for (std::size_t base : faces) {
+    tinyobj::index_t idx[3];
+    V3d p[3];
+    for (int c = 0; c < 3; ++c) {
+      idx[c] = m.indices[base + c];
+      if (idx[c].vertex_index < 0 || idx[c].vertex_index >= nv || idx[c].normal_index >= nn)
+        throw Error(in.file + ": object '" + object + "': index out of range");
+      p[c] = in.xf.point(attrib3(in.attrib.vertices, idx[c].vertex_index));
+    }
+    const V3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const V3d cross = e1.cross(e2);
+    // Collinear corners (sine of the corner angle at float precision) have no normal.
+    if (!(cross.length() > 1e-7 * e1.length() * e2.length())) {
+      ++dropped;
+      continue;
+    }
+    const V3d flat = cross.normalized();
+    const bool has_normals = idx[0].normal_index >= 0 && idx[1].normal_index >= 0 && idx[2].normal_index >= 0;
+    for (int c = 0; c < 3; ++c) {
+      if (has_normals) {
+        V3d n = in.xf.rotate(attrib3(in.attrib.normals, idx[c].normal_index));
+        n = n.length() > 0 ? n.normalized() : flat;  // a zero vn has no direction to give
+        mb.corner({idx[c].vertex_index, idx[c].normal_index, 0, 0, 0}, p[c], n);
+      } else {
+        mb.corner({idx[c].vertex_index, -1, quantise(flat.x), quantise(flat.y), quantise(flat.z)}, p[c], flat);
+      }
+    }
+  }
+  return dropped;
+}
+
+std::string trimmed(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+std::string one_line(std::string s) {
+  s = trimmed(s);
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+struct ObjData {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+};
+
+ObjData parse(const std::string& path, const std::string& text) {
+  ObjData d;
+  std::string warn, err;
+  MtlLibrary library(fs::path(path).parent_path());
+  std::istringstream in(text);
+  const bool ok = tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &library, true, false);
+  if (!library.missing().empty()) throw Error(path + ": material library '" + library.missing().front() + "' not found");
+  if (!ok || !err.empty()) throw Error(path + ": " + one_line(err.empty() ? "cannot parse" : err));
+  // prescan() finds these first with their lines; this is the net under it (texture
+  // coordinates are not used, so their indices may be wrong).
+  for (const char* bad : {"Vertex indices out of bounds", "Vertex normal indices out of bounds", "invalid vertex index"})
+    if (warn.find(bad) != std::string::npos) throw Error(path + ": " + one_line(warn));
+  // Unknown usemtl names fall back to the default material; say so once per name.
+  std::set<std::string> said;
+  std::istringstream lines(warn);
+  for (std::string w; std::getline(lines, w);)
+    if (w.find("not found in .mtl") != std::string::npos && said.insert(w).second)
+      std::cerr << "warning: " << path << ": " << w << "\n";
+  return d;
+}
+
+// Offsets of a shape's triangles by material (-1: none or unknown), in order of each
+// material's first face: deterministic ids.
+std::vector<std::pair<int, std::vector<std::size_t>>> faces_by_material(const tinyobj::mesh_t& m,
+                                                                       std::size_t material_count) {
+  std::vector<std::pair<int, std::vector<std::size_t>>> groups;
+  std::size_t offset = 0;
+  for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f) {
+    const std::size_t n = m.num_face_vertices[f];
+    if (n == 3) {
+      int id = f < m.material_ids.size() ? m.material_ids[f] : -1;
+      if (id < 0 || static_cast<std::size_t>(id) >= material_count) id = -1;
+      auto it = std::find_if(groups.begin(), groups.end(), [id](const auto& g) { return g.first == id; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {id, {}});
+      it->second.push_back(offset);
+    }
+    offset += n;
+  }
+  return groups;
+}
+
+std::string read_text(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such OBJ file");
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream buf;
+  buf << f.rdbuf();
+  if (!f) throw Error(path + ": cannot read OBJ file");
+  return buf.str();
+}
+
+}  // namespace
+
+Scene read_obj(const std::string& path, const ObjOptions& options) {
+  if (!std::isfinite(options.scale) || !(options.scale > 0))
+    throw Error(path + ": scale must be a finite number > 0, got " + std::to_string(options.scale));
+  const std::string text = read_text(path);
+  prescan(text, path);
+  const ObjData obj = parse(path, text);
+  const auto& mtl = obj.materials;
+
+  Scene scene;
+  scene.name = fs::path(path).stem().string();
+  for (const tinyobj::material_t& m : mtl) scene.materials.push_back(convert(m, path));
+  const auto default_material = static_cast<std::uint32_t>(scene.materials.size());
+  bool default_used = false;
+
+  const Transform xf{options.scale, options.up == UpAxis::Z};
+  const Loaded loaded{obj.attrib, xf, path};
+  std::size_t dropped = 0;
+  for (std::size_t s = 0; s < obj.shapes.size(); ++s) {
+    const tinyobj::mesh_t& m = obj.shapes[s].mesh;
+    const std::string group = obj.shapes[s].name.empty() ? "shape" + std::to_string(s) : trimmed(obj.shapes[s].name);
+    const auto groups = faces_by_material(m, mtl.size());
+    for (const auto& [id, faces] : groups) {
+      const std::uint32_t material = id < 0 ? default_material : static_cast<std::uint32_t>(id);
+      default_used |= id < 0;
+      const std::string name =
+          groups.size() == 1 ? group : group + "/" + (id < 0 ? std::string("default") : mtl[id].name);
+      MeshBuilder mb(name, material);
+      dropped += add_faces(mb, m, faces, loaded, name);
+      Mesh mesh = mb.take();
+      if (!mesh.indices.empty()) scene.objects.push_back(std::move(mesh));
+    }
+  }
+  if (default_used) {
+    Material grey;
+    grey.name = "default";
+    scene.materials.push_back(grey);
+  }
+  if (dropped > 0) std::cerr << "warning: " << path << ": dropped " << dropped << " degenerate triangles\n";
+  if (scene.triangle_count() == 0) throw Error(path + ": no triangles (empty scene)");
+  try {
+    scene.validate();
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  return scene;
+}
+
+}  // namespace wt

@@ -1,0 +1,6 @@
+wt_test(path_reader_test path_reader_test.cpp)
+target_link_libraries(path_reader_test PRIVATE wt_io)
+wt_test(obj_reader_test obj_reader_test.cpp)
+target_link_libraries(obj_reader_test PRIVATE wt_io)
+wt_test(image_io_test image_io_test.cpp)
+target_link_libraries(image_io_test PRIVATE wt_io)

@@ -1,0 +1,2 @@
+wt_test(camera_path_test camera_path_test.cpp)
+target_link_libraries(camera_path_test PRIVATE wt_scene)
