@@ -14,8 +14,12 @@ namespace {
 // Lattice cell edge as a share of the scene's diagonal, and its most cells per edge.
 constexpr float kCellShare = 1.0f / 64.0f;
 constexpr std::uint32_t kMaxCells = 32;
-// At most this many gather rays in all, so that set-up stays a few seconds.
+// At most this many gather rays and shadow rays in all, so that set-up stays a few
+// seconds on scenes of a million points: the light that is gathered is smooth, and needs
+// fewer shadow samples than the direct light of a pixel.
 constexpr std::size_t kRayBudget = 6'000'000;
+constexpr std::size_t kShadowBudget = 16'000'000;
+constexpr int kMaxShadowSamples = 16;
 
 // Index of lattice point (i, j), i along the triangle's second vertex, j along its third,
 // i + j <= n: row j holds n + 1 - j points.
@@ -58,7 +62,7 @@ V3f interpolate(const Mesh& m, const IndirectLight::Store& store, const std::vec
 }
 }  // namespace
 
-IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight& direct, int rays_per_point, int threads)
+IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads)
     : scene_(scene) {
   const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
   stores_.resize(scene.objects.size());
@@ -117,6 +121,9 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight
   };
 
   // Pass 1: direct irradiance at every point, on both sides.
+  const int shadow_samples = static_cast<int>(
+      std::clamp<std::size_t>(kShadowBudget / std::max<std::size_t>(1, items.size()), 4, kMaxShadowSamples));
+  const DirectLight direct(scene, rtc, shadow_samples);
   std::vector<std::vector<V3f>> direct_at(scene.objects.size());
   for (std::size_t o = 0; o < scene.objects.size(); ++o) direct_at[o].assign(values_[o].size(), V3f(0, 0, 0));
   for_items([&](const Item& it) {

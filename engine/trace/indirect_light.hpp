@@ -21,7 +21,7 @@ class IndirectLight {
  public:
   // rays_per_point = 0 turns indirect light off; fewer are used when the scene has many
   // points (a fixed budget of gather rays).
-  IndirectLight(const Scene& scene, RTCScene rtc, const DirectLight& direct, int rays_per_point, int threads);
+  IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads);
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }

@@ -85,7 +85,7 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
   scene.validate();
   embree_ = std::make_unique<EmbreeScene>(scene, options.threads, account);
   direct_ = std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
-  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(), *direct_, options.indirect_rays, options.threads);
+  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(), options.indirect_rays, options.threads);
   integrator_ = std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_, options.max_depth);
   setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
