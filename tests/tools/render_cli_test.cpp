@@ -1,0 +1,143 @@
+// The walkthrough program as users run it: exit status, messages, files on disk.
+#include "io/exr_io.hpp"
+#include "io/png_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace wt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run(const std::string& args) {
+  CommandResult r;
+  const std::string cmd = std::string(WT_BINARY) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int st = p ? ::pclose(p) : -1;
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wt_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string out(const std::string& pattern) const { return (dir_ / pattern).string(); }
+  fs::path dir_;
+};
+
+TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
+  const CommandResult r = run("render --scene cornell --frames 3-4 --size 33x17 --quiet --out " + out("f_%04d.exr"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out("f_0002.exr")));
+  for (const char* name : {"f_0003.exr", "f_0004.exr"}) {
+    const ExrImage img = read_exr(out(name));
+    EXPECT_EQ(img.color.width(), 33);
+    EXPECT_EQ(img.color.height(), 17);
+    ASSERT_TRUE(img.depth && img.id && img.camera);
+    EXPECT_GT((*img.id)(16, 8), 0u);
+  }
+}
+
+TEST_F(RenderCli, Renders16BitPngAndPerFrameStats) {
+  const CommandResult r = run("render --scene cornell --frames 0-1 --size 16x12 --png16 --quiet --stats " + out("s.jsonl") + " --out " + out("####.png"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read_png(out("0001.png")).width(), 16);
+  std::FILE* f = std::fopen(out("s.jsonl").c_str(), "r");
+  ASSERT_TRUE(f);
+  int lines = 0;
+  char line[4096];
+  while (std::fgets(line, sizeof line, f)) {
+    ++lines;
+    EXPECT_NE(std::string(line).find("\"kind\":\"key\""), std::string::npos) << line;
+    EXPECT_NE(std::string(line).find("\"traced_share\":1.0"), std::string::npos) << line;
+  }
+  std::fclose(f);
+  EXPECT_EQ(lines, 2);
+}
+
+struct BadInput {
+  const char* name;
+  const char* args;
+  const char* message;  // part of what stderr must say
+};
+
+class RenderCliRefuses : public RenderCli, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(RenderCliRefuses, WithAMessageAndNonZeroExit) {
+  const std::string given = GetParam().args;
+  const std::string args = "render --quiet " + std::string(given.find("--scene") == std::string::npos ? "--scene cornell " : "") + given;
+  const CommandResult r = run(args + (std::string(GetParam().args).find("--out") == std::string::npos ? " --out " + out("%04d.png") : ""));
+  EXPECT_NE(r.status, 0) << args;
+  EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << args << "\n" << r.output;
+  for (const auto& e : fs::directory_iterator(dir_)) ADD_FAILURE() << "left a file: " << e.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInputs, RenderCliRefuses,
+    ::testing::Values(BadInput{"SizeZero", "--size 0x10", "--size"}, BadInput{"SizeHuge", "--size 100000x100000", "too large"},
+                      BadInput{"SizeOneNumber", "--size 64", "--size"}, BadInput{"SizeNegative", "--size -4x3", "--size"},
+                      BadInput{"FramesOutOfOrder", "--frames 5-2", "out of order"},
+                      BadInput{"FramesPastTheEnd", "--frames 0-500", "0-59"}, BadInput{"FramesNotANumber", "--frames x", "--frames"},
+                      BadInput{"OutputUnwritable", "--out /proc/self/none/%04d.png", "output folder"},
+                      BadInput{"OutputWithoutFrameNumber", "--out frame.png", "frame number"},
+                      BadInput{"OutputUnknownExtension", "--out %04d.jpg", "extension"},
+                      BadInput{"SceneMissing", "--scene /no/such/scene.obj", "/no/such/scene.obj"},
+                      BadInput{"PathMissing", "--path /no/such/path.json", "/no/such/path.json"},
+                      BadInput{"ModeUnknown", "--mode fast", "--mode"}, BadInput{"ThreadsNegative", "--threads -1", "--threads"},
+                      BadInput{"LengthZero", "--length 0", "--length"}, BadInput{"RepeatZero", "--repeat 0", "--repeat"},
+                      BadInput{"UnknownOption", "--no-such-option", "no-such-option"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+
+TEST_F(RenderCli, SigtermFinishesTheFrameInProgressAndLeavesOnlyWholeFiles) {
+  const std::string cmd = std::string(WT_BINARY) + " render --scene cornell --size 160x120 --quiet --out " + out("%04d.exr");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the first whole frame, then ask the run to stop.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(out("0000.exr")) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGTERM);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_NE(name[0], '.') << "a temporary file was left: " << name;
+    EXPECT_NO_THROW(read_exr(e.path().string())) << name;
+    ++frames;
+  }
+  EXPECT_GE(frames, 1);
+  EXPECT_LT(frames, 60) << "the run stopped early";
+}
+
+}  // namespace
+}  // namespace wt
