@@ -5,3 +5,4 @@ add_executable(walkthrough
   walkthrough/signals.cpp)
 target_include_directories(walkthrough PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(walkthrough PRIVATE wt_trace wt_io wt_budgets CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_subdirectory(trace_bench)

@@ -94,11 +94,12 @@ Tracer::~Tracer() = default;
 
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
 
-TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, false); }
-TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const { return run(frame, &mask, false); }
-TraceStats Tracer::trace_reference(Frame& frame) const { return run(frame, nullptr, true); }
+TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }
+TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const { return run(frame, &mask, Pass::Shade); }
+TraceStats Tracer::trace_reference(Frame& frame) const { return run(frame, nullptr, Pass::Reference); }
+TraceStats Tracer::trace_gbuffer(Frame& frame) const { return run(frame, nullptr, Pass::GBuffer); }
 
-TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, bool reference) const {
+TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const {
   const Camera& cam = frame.camera;
   const int w = cam.width, h = cam.height;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
@@ -137,7 +138,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, bool refer
     Packet p;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     std::uint64_t tile_rays = 0, tile_pixels = 0;
-    if (!reference) {
+    if (pass != Pass::Reference) {
       for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
         for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
           const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
@@ -158,7 +159,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, bool refer
             const V3f wi = lane_direction(p, k).normalized();
             const SurfacePoint s = surface_at(scene_, g, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
             frame.normal(x, y) = s.shading_normal;
-            frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
+            if (pass == Pass::Shade) frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
           }
         }
     } else {

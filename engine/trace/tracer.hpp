@@ -42,6 +42,8 @@ class Tracer {
   TraceStats trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const;
   // Adaptive supersampling; the G-buffer comes from the pixel centre.
   TraceStats trace_reference(Frame& frame) const;
+  // Primary rays only: depth, id, material and normal, no shading (colour left as is).
+  TraceStats trace_gbuffer(Frame& frame) const;
 
   const Scene& scene() const { return scene_; }
   const EmbreeScene& embree() const { return *embree_; }
@@ -49,7 +51,8 @@ class Tracer {
   int light_sample_count() const;
 
  private:
-  TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, bool reference) const;
+  enum class Pass { Shade, Reference, GBuffer };
+  TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const;
 
   const Scene& scene_;
   TraceOptions options_;
