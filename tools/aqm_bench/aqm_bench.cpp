@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <exception>
 #include <map>
 #include <string>
@@ -85,8 +86,10 @@ void timing(int runs) {
   const Plane<V3f> test = degraded_frame(ref);
   const Plane<V2f> flow = zoom_flow(w, h);
   std::printf("== cost per 640x480 pair (median of %d runs after one warm-up)\n", runs);
-  std::printf("working set: %.1f MiB\n",
-              static_cast<double>(AnimationQualityMetric::working_set_bytes(w, h)) / (1024.0 * 1024.0));
+  auto mib = [](int width, int height) {
+    return static_cast<double>(AnimationQualityMetric::working_set_bytes(width, height)) / (1024.0 * 1024.0);
+  };
+  std::printf("working set: %.1f MiB at 640x480, %.1f MiB at 1920x1080\n", mib(w, h), mib(1920, 1080));
   struct Case {
     const char* name;
     Tracking tracking;
@@ -100,14 +103,17 @@ void timing(int runs) {
     AnimationQualityMetric metric(w, h, v, c.threads);
     const double setup = ms_since(t0);
     AqmResult r = metric.compare(ref, test, flow);
-    std::vector<double> times;
+    std::vector<double> times, cpu;
     for (int i = 0; i < runs; ++i) {
       const auto t1 = Clock::now();
+      const std::clock_t c1 = std::clock();
       r = metric.compare(ref, test, flow);
+      cpu.push_back(1000.0 * static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC);
       times.push_back(ms_since(t1));
     }
-    std::printf("%-24s %7.1f ms per pair (setup %.0f ms once; share above 1 JND %.3f)\n", c.name, median(times),
-                setup, r.share_above_75);
+    // CPU time too: on a machine shared with other work the wall time alone misleads.
+    std::printf("%-24s %7.1f ms per pair, %6.1f ms CPU (setup %.0f ms once; share above 1 JND %.3f)\n", c.name,
+                median(times), median(cpu), setup, r.share_above_75);
   }
   std::printf("goal: <= 150 ms per pair\n\n");
 }
@@ -169,8 +175,10 @@ void calibration() {
   table("band peaks (goal |error| <= 0.15)", peaks, Tracking::None);
   table("between bands (geometric midpoints)", between, Tracking::Pursuit);
   table("between bands (geometric midpoints)", between, Tracking::None);
-  std::printf("band 1 peaks at %.3f c/p = %.0f cpd, beyond the 0.5 c/p Nyquist limit: not measurable.\n\n",
+  std::printf("band 1 peaks at %.3f c/p = %.0f cpd, beyond the 0.5 c/p Nyquist limit: not measurable.\n",
               band_peak_cycles_per_pixel(1), band_peak_cycles_per_pixel(1) * viewing.ppd);
+  std::printf("Above ~0.25 contrast the non-linearity's distortion product (a lower mean response under the\n"
+              "Gabor) reaches the base band first and caps the threshold (README.md).\n\n");
 }
 
 void human_data(const std::string& path) {
@@ -182,33 +190,39 @@ void human_data(const std::string& path) {
     return;
   }
   std::printf("== human data: %s, %zu thresholds; observers fixate, so tracking none;\n"
-              "   published constants, no fitting\n",
+              "   published constants, no fitting; error = log10(model threshold / human threshold)\n",
               path.c_str(), rows.size());
   struct Sum {
-    double squares = 0;
+    double squares = 0, total = 0;
     int n = 0;
-    void add(double e) { squares += e * e, ++n; }
+    void add(double e) { squares += e * e, total += e, ++n; }
     double rms() const { return n ? std::sqrt(squares / n) : std::nan(""); }
+    double bias() const { return n ? total / n : std::nan(""); }
   };
+  // Where walkthroughs live: up to 12 cpd and 10 Hz (slow camera motion at 30 ppd).
+  auto working_range = [](const HumanThreshold& r) { return r.frequency_cpd <= 12 && r.temporal_hz <= 10; };
   // (a) The model's CSF at the stimulus' own frequency and speed.
   std::map<std::string, Sum> closed;
-  Sum closed_all;
+  Sum closed_all, closed_range;
   for (const HumanThreshold& r : rows) {
     const double model = 1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
     const double e = std::log10(model * r.sensitivity);
     closed[r.dataset].add(e);
     closed_all.add(e);
+    if (working_range(r)) closed_range.add(e);
   }
-  std::printf("(a) 1/CSF(rho, max(v, 0.15)): RMS log10 error %.3f over %d", closed_all.rms(), closed_all.n);
+  std::printf("(a) 1/CSF(rho, max(v, 0.15)): RMS log10 error %.3f over %d (mean %+.3f)", closed_all.rms(), closed_all.n,
+              closed_all.bias());
   for (const auto& [name, s] : closed) std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
-  std::printf("\n");
+  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)\n", closed_range.rms(), closed_range.n,
+              closed_range.bias());
   // (b) The whole metric on the stimulus (Gabor of the row's sigma, background at the
   // row's luminance), at 60 ppd so that up to ~25 cpd lies below Nyquist.
   ViewingConditions v;
   v.ppd = 60;
   v.tracking = Tracking::None;
   std::map<std::string, Sum> full;
-  Sum full_all;
+  Sum full_all, full_range;
   int skipped = 0;
   const auto t0 = Clock::now();
   for (const HumanThreshold& r : rows) {
@@ -229,9 +243,13 @@ void human_data(const std::string& path) {
     const double e = std::log10(m.contrast * r.sensitivity);
     full[r.dataset].add(e);
     full_all.add(e);
+    if (working_range(r)) full_range.add(e);
   }
-  std::printf("(b) the full metric, 60 ppd: RMS log10 error %.3f over %d", full_all.rms(), full_all.n);
+  std::printf("(b) the full metric, 60 ppd: RMS log10 error %.3f over %d (mean %+.3f)", full_all.rms(), full_all.n,
+              full_all.bias());
   for (const auto& [name, s] : full) std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
+  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)", full_range.rms(), full_range.n,
+              full_range.bias());
   std::printf("\n    (%d skipped: above 0.85 Nyquist, larger than 512 px or not detectable; %.0f s)\n", skipped,
               ms_since(t0) / 1000.0);
 }

@@ -1,6 +1,7 @@
 // walkthrough: renders camera walkthroughs with ray-traced keyframes and image-based
 // in-betweens (see README.md).
 #include "engine/scene/error.hpp"
+#include "tools/walkthrough/aqm_command.hpp"
 #include "tools/walkthrough/render_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int status = 0;
   wt::add_render_command(app, &status);
+  wt::add_aqm_command(app, &status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,336 @@
+#include "engine/aqm/animation_quality_metric.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/aqm/amplitude_nonlinearity.hpp"
+#include "engine/aqm/cortex_transform.hpp"
+#include "engine/aqm/display_model.hpp"
+#include "engine/aqm/fft.hpp"
+#include "engine/aqm/global_contrast.hpp"
+#include "engine/aqm/mirror_padding.hpp"
+#include "engine/aqm/spatio_velocity_csf.hpp"
+#include "engine/aqm/threshold_elevation.hpp"
+#include "engine/scene/error.hpp"
+
+namespace wt {
+namespace {
+
+// The 31 channels are split between two lanes by channel parity, whatever the number of
+// threads: each lane sums its own channels in a fixed order and the two sums are added
+// in a fixed order, so 1 and 2 threads give bit-identical maps.
+constexpr int kLanes = 2;
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// Runs task(0) and task(1), on two threads when asked.
+template <class Task>
+void run_lanes(int threads, Task task) {
+  if (threads < 2) {
+    task(0);
+    task(1);
+    return;
+  }
+  std::thread other([&] { task(1); });
+  task(0);
+  other.join();
+}
+
+struct Lane {
+  FftArray<std::complex<float>> bins;
+  std::array<FftArray<float>, 2> channel;  // reference, test
+  std::vector<float> sum;                  // S of this lane's channels, per pixel
+};
+
+}  // namespace
+
+struct AnimationQualityMetric::Impl {
+  int width, height;
+  ViewingConditions viewing;
+  int threads;
+  int padded_width, padded_height;
+  RealFft2d fft;
+  CortexFilterBank bank;
+  std::array<CsfTable, kBaseBand> csf;  // per band 1..5 and the base
+  std::array<ThresholdElevationTable, kBaseBand> elevation;
+  std::array<FftArray<std::complex<float>>, 2> spectrum;  // reference, test
+  std::array<Lane, kLanes> lanes;
+  // Retinal velocity vectors in deg/s per pixel before projection and drift floor:
+  // with smooth pursuit, and without tracking (the image velocity itself).
+  std::vector<V2f> pursuit, untracked;
+
+  Impl(int w, int h, const ViewingConditions& v, int t)
+      : width(w), height(h), viewing(v), threads(t), padded_width(padded_size(w)),
+        padded_height(padded_size(h)), fft(padded_width, padded_height), bank(padded_width, padded_height) {
+    for (int b = 1; b <= kBaseBand; ++b) {
+      csf[b - 1] = CsfTable(band_peak_cycles_per_pixel(b) * v.ppd);
+      elevation[b - 1] = ThresholdElevationTable(masking_slope(b));
+    }
+    for (auto& s : spectrum) s = FftArray<std::complex<float>>(fft.bin_count());
+    for (auto& lane : lanes) {
+      lane.bins = FftArray<std::complex<float>>(fft.bin_count());
+      for (auto& c : lane.channel) c = FftArray<float>(fft.real_count());
+      lane.sum.assign(pixels(), 0.0f);
+    }
+    pursuit.assign(pixels(), V2f(0, 0));
+    untracked.assign(pixels(), V2f(0, 0));
+  }
+
+  std::size_t pixels() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+
+  // Display model, luminance and non-linearity into the padded buffer, mirror margins,
+  // one forward FFT. Returns the sum of R over the image's own pixels.
+  double analyse(const Plane<V3f>& image, float* padded, std::complex<float>* out) const {
+    const int pw = padded_width;
+    const auto exposure = static_cast<float>(viewing.exposure);
+    const auto peak = static_cast<float>(viewing.peak_luminance);
+    double sum = 0;
+    for (int y = 0; y < height; ++y) {
+      float* row = padded + static_cast<std::size_t>(y + kMirrorMargin) * pw + kMirrorMargin;
+      double row_sum = 0;
+      for (int x = 0; x < width; ++x) {
+        row[x] = amplitude_nonlinearity(displayed_luminance(image(x, y), exposure, peak));
+        row_sum += row[x];
+      }
+      sum += row_sum;
+    }
+    for (int py = 0; py < padded_height; ++py) {
+      const int sy = mirror_index(py, height) + kMirrorMargin;
+      float* row = padded + static_cast<std::size_t>(py) * pw;
+      const float* src = padded + static_cast<std::size_t>(sy) * pw;
+      for (int px = 0; px < pw; ++px) {
+        const bool inside = py == sy && px >= kMirrorMargin && px < kMirrorMargin + width;
+        if (!inside) row[px] = src[mirror_index(px, width) + kMirrorMargin];
+      }
+    }
+    fft.forward(padded, out);
+    return sum;
+  }
+
+  void prepare_velocity(const Plane<V2f>* field, V2f uniform) {
+    // px/frame -> deg/s.
+    const auto scale = static_cast<float>(viewing.fps / viewing.ppd);
+    for (std::size_t i = 0; i < pixels(); ++i) {
+      const V2f v = (field ? (*field)[i] : uniform) * scale;
+      untracked[i] = v;
+      const float speed = std::sqrt(v.x * v.x + v.y * v.y);
+      // The eye follows the motion's direction; its retinal residue keeps that direction
+      // (negative when the eye leads). At rest, only the drift floor remains.
+      const auto r = static_cast<float>(pursuit_retinal_speed(speed));
+      pursuit[i] = speed > 0 ? v * (r / speed) : V2f(0, 0);
+    }
+  }
+
+  // One channel's contribution to S at every pixel. Per row, in passes: table lookups
+  // (scalar) apart from the arithmetic between them (which the compiler vectorises).
+  template <Tracking mode, bool oriented>
+  void accumulate(const Lane& lane, int band, V2f n, float scale, float offset, float* sum) const {
+    const CsfTable& table = csf[band - 1];
+    const ThresholdElevationTable& te = elevation[band - 1];
+    const auto drift = static_cast<float>(kDriftVelocity);
+    // Velocity along the channel's frequency vector: motion along the stripes does not
+    // blur them. The base band has no orientation and sees the whole speed.
+    auto speed = [&](const V2f& r) {
+      const float s = oriented ? std::abs(r.x * n.x + r.y * n.y) : std::sqrt(r.x * r.x + r.y * r.y);
+      return s > drift ? s : drift;
+    };
+    constexpr int kChunk = 256;
+    float sensitivity[kChunk], masking[kChunk], difference[kChunk], elevation_[kChunk];
+    const std::size_t pw = static_cast<std::size_t>(padded_width);
+    for (int y = 0; y < height; ++y) {
+      const std::size_t start = (static_cast<std::size_t>(y) + kMirrorMargin) * pw + kMirrorMargin;
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+      for (int x0 = 0; x0 < width; x0 += kChunk) {
+        const int count = std::min(kChunk, width - x0);
+        const std::size_t first = row + static_cast<std::size_t>(x0);
+        const float* ref = lane.channel[0].data() + start + x0;
+        const float* tst = lane.channel[1].data() + start + x0;
+        const V2f* pursued = pursuit.data() + first;
+        const V2f* still = untracked.data() + first;
+        for (int j = 0; j < count; ++j) {
+          if constexpr (mode == Tracking::Pursuit) {
+            sensitivity[j] = table(speed(pursued[j]));
+          } else if constexpr (mode == Tracking::None) {
+            sensitivity[j] = table(speed(still[j]));
+          } else {
+            sensitivity[j] = std::max(table(speed(pursued[j])), table(speed(still[j])));
+          }
+        }
+        for (int j = 0; j < count; ++j) {
+          const float k = scale * sensitivity[j];
+          const float cm = k * (ref[j] - offset), ct = k * (tst[j] - offset);
+          // Te is monotone in |m|, so the smaller elevation of the two images (mutual
+          // masking) is the elevation of the smaller contrast: one lookup, not two. The
+          // table never reads below 1, which is the other half of mutual masking.
+          masking[j] = std::min(std::abs(ct), std::abs(cm));
+          difference[j] = std::abs(ct - cm);
+        }
+        for (int j = 0; j < count; ++j) elevation_[j] = te(masking[j]);
+        float* out = sum + first;
+        for (int j = 0; j < count; ++j) out[j] += psychometric_term(difference[j] / elevation_[j]);
+      }
+    }
+  }
+
+  void process_channel(Lane& lane, int c, const GlobalContrast& contrast) {
+    for (int image = 0; image < 2; ++image) {
+      bank.apply(c, spectrum[image].data(), lane.bins.data());
+      fft.inverse(lane.bins.data(), lane.channel[image].data());
+    }
+    const CortexChannel ch = cortex_channel(c);
+    const bool oriented = ch.orientation > 0;
+    const double theta = oriented ? fan_center_rad(ch.orientation) : 0.0;
+    const V2f n(static_cast<float>(std::cos(theta)), static_cast<float>(std::sin(theta)));
+    // FFTW's inverse is unnormalised: channel values are R x (padded pixel count).
+    const double count = static_cast<double>(fft.real_count());
+    const auto scale = static_cast<float>(contrast.scale / count);
+    // The base band holds the mean itself: its contrast is the departure from the common
+    // mean, or every pixel would carry contrast 1 and mask itself.
+    const auto offset = static_cast<float>(oriented ? 0.0 : contrast.mean_response * count);
+    float* sum = lane.sum.data();
+    switch (viewing.tracking) {
+      case Tracking::Pursuit:
+        oriented ? accumulate<Tracking::Pursuit, true>(lane, ch.band, n, scale, offset, sum)
+                 : accumulate<Tracking::Pursuit, false>(lane, ch.band, n, scale, offset, sum);
+        break;
+      case Tracking::None:
+        oriented ? accumulate<Tracking::None, true>(lane, ch.band, n, scale, offset, sum)
+                 : accumulate<Tracking::None, false>(lane, ch.band, n, scale, offset, sum);
+        break;
+      case Tracking::Conservative:
+        oriented ? accumulate<Tracking::Conservative, true>(lane, ch.band, n, scale, offset, sum)
+                 : accumulate<Tracking::Conservative, false>(lane, ch.band, n, scale, offset, sum);
+        break;
+    }
+  }
+
+  void check_inputs(const Plane<V3f>& reference, const Plane<V3f>& test, const Plane<V2f>* velocity) const {
+    auto check_size = [&](int w, int h, const char* what) {
+      if (w != width || h != height)
+        throw Error(std::string("aqm: the ") + what + " is " + size_text(w, h) + " but the metric was made for " +
+                    size_text(width, height));
+    };
+    check_size(reference.width(), reference.height(), "reference frame");
+    check_size(test.width(), test.height(), "test frame");
+    if (velocity) check_size(velocity->width(), velocity->height(), "velocity field");
+    require_finite(reference, "the reference frame");
+    require_finite(test, "the test frame");
+    if (velocity) require_finite(*velocity, "the velocity field");
+  }
+
+  AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test, const Plane<V2f>* field, V2f uniform) {
+    check_inputs(reference, test, field);
+    if (!field && !(std::isfinite(uniform.x) && std::isfinite(uniform.y)))
+      throw Error("aqm: the velocity is not finite; NaN and Inf are refused");
+    AqmResult result;
+    result.probability = Plane<float>(width, height);
+    result.jnd = Plane<float>(width, height);
+
+    std::array<double, 2> response_sum{};
+    const std::array<const Plane<V3f>*, 2> images{&reference, &test};
+    run_lanes(threads, [&](int i) {
+      response_sum[i] = analyse(*images[i], lanes[i].channel[0].data(), spectrum[i].data());
+      if (i == 0) prepare_velocity(field, uniform);
+    });
+
+    const GlobalContrast contrast = global_contrast(response_sum[0], response_sum[1], pixels());
+    run_lanes(threads, [&](int l) {
+      Lane& lane = lanes[l];
+      std::fill(lane.sum.begin(), lane.sum.end(), 0.0f);
+      for (int c = l; c < kCortexChannels; c += kLanes) process_channel(lane, c, contrast);
+    });
+
+    const float per_jnd = static_cast<float>(1.0 / std::log(4.0));
+    double total = 0, highest = 0;
+    std::size_t above_1 = 0, above_2 = 0;
+    for (std::size_t i = 0; i < pixels(); ++i) {
+      const float s = lanes[0].sum[i] + lanes[1].sum[i];
+      const float p = -std::expm1(-s);
+      result.probability[i] = p;
+      result.jnd[i] = s * per_jnd;
+      total += p;
+      highest = std::max(highest, static_cast<double>(p));
+      above_1 += p >= 0.75f;
+      above_2 += p >= 0.9375f;
+    }
+    const auto n = static_cast<double>(pixels());
+    result.max_probability = highest;
+    result.mean_probability = total / n;
+    result.share_above_75 = static_cast<double>(above_1) / n;
+    result.share_above_9375 = static_cast<double>(above_2) / n;
+    return result;
+  }
+
+  std::size_t table_bytes() const {
+    std::size_t b = 0;
+    for (const auto& t : csf) b += t.bytes();
+    for (const auto& t : elevation) b += t.bytes();
+    return b;
+  }
+};
+
+AnimationQualityMetric::AnimationQualityMetric(int width, int height, const ViewingConditions& viewing, int threads) {
+  if (width < 1 || height < 1) throw Error("aqm: frame size " + size_text(width, height) + " is empty");
+  if (threads < 1 || threads > 2) throw Error("aqm: threads must be 1 or 2, got " + std::to_string(threads));
+  validate(viewing);
+  impl_ = std::make_unique<Impl>(width, height, viewing, threads);
+}
+
+AnimationQualityMetric::~AnimationQualityMetric() = default;
+
+AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference, const Plane<V3f>& test,
+                                          const Plane<V2f>& velocity) {
+  return impl_->compare(reference, test, &velocity, V2f(0, 0));
+}
+
+AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference, const Plane<V3f>& test, V2f velocity) {
+  return impl_->compare(reference, test, nullptr, velocity);
+}
+
+int AnimationQualityMetric::width() const { return impl_->width; }
+int AnimationQualityMetric::height() const { return impl_->height; }
+const ViewingConditions& AnimationQualityMetric::viewing() const { return impl_->viewing; }
+
+namespace {
+
+std::size_t working_set(int width, int height, std::size_t bank_bytes, std::size_t table_bytes) {
+  const std::size_t pw = static_cast<std::size_t>(padded_size(width));
+  const std::size_t ph = static_cast<std::size_t>(padded_size(height));
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t bins = ph * (pw / 2 + 1) * sizeof(std::complex<float>);
+  const std::size_t reals = pw * ph * sizeof(float);
+  const std::size_t spectra = 2 * bins;
+  const std::size_t lanes = kLanes * (bins + 2 * reals + pixels * sizeof(float));
+  const std::size_t velocity = 2 * pixels * sizeof(V2f);
+  const std::size_t result = 2 * pixels * sizeof(float);
+  return spectra + lanes + velocity + result + bank_bytes + table_bytes;
+}
+
+}  // namespace
+
+std::size_t AnimationQualityMetric::working_set_bytes(int width, int height) {
+  if (width < 1 || height < 1) return 0;
+  // The tables' sizes depend only on their constant ranges.
+  const std::size_t tables =
+      kBaseBand * (CsfTable(1.0).bytes() + ThresholdElevationTable(1.0).bytes());
+  return working_set(width, height, CortexFilterBank::bytes_for(padded_size(width), padded_size(height)), tables);
+}
+
+std::size_t AnimationQualityMetric::allocated_bytes() const {
+  const Impl& m = *impl_;
+  std::size_t b = m.bank.bytes() + m.table_bytes();
+  for (const auto& s : m.spectrum) b += s.bytes();
+  for (const auto& lane : m.lanes) {
+    b += lane.bins.bytes() + lane.sum.size() * sizeof(float);
+    for (const auto& c : lane.channel) b += c.bytes();
+  }
+  b += (m.pursuit.size() + m.untracked.size()) * sizeof(V2f);
+  return b + 2 * m.pixels() * sizeof(float);  // the result's two planes
+}
+
+}  // namespace wt

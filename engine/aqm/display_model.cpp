@@ -1,0 +1,31 @@
+#include "engine/aqm/display_model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "engine/scene/error.hpp"
+
+namespace wt {
+namespace {
+
+template <class V, int N>
+void check(const Plane<V>& p, std::string_view what) {
+  for (int y = 0; y < p.height(); ++y)
+    for (int x = 0; x < p.width(); ++x) {
+      const V& v = p(x, y);
+      for (int i = 0; i < N; ++i)
+        if (!std::isfinite(v[i])) {
+          std::ostringstream s;
+          s << "aqm: " << what << " has a non-finite value (" << v[i] << ") at pixel (" << x << ", " << y
+            << "), component " << i << "; NaN and Inf are refused";
+          throw Error(s.str());
+        }
+    }
+}
+
+}  // namespace
+
+void require_finite(const Plane<V3f>& image, std::string_view what) { check<V3f, 3>(image, what); }
+void require_finite(const Plane<V2f>& velocity, std::string_view what) { check<V2f, 2>(velocity, what); }
+
+}  // namespace wt

@@ -1,0 +1,51 @@
+#include "engine/aqm/viewing_conditions.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "engine/scene/error.hpp"
+
+namespace wt {
+
+const char* to_string(Tracking t) {
+  switch (t) {
+    case Tracking::Pursuit: return "pursuit";
+    case Tracking::None: return "none";
+    case Tracking::Conservative: return "conservative";
+  }
+  return "?";
+}
+
+Tracking parse_tracking(std::string_view word) {
+  if (word == "pursuit") return Tracking::Pursuit;
+  if (word == "none") return Tracking::None;
+  if (word == "conservative") return Tracking::Conservative;
+  throw Error("--tracking: '" + std::string(word) + "' is not one of pursuit, none, conservative");
+}
+
+std::string describe(const ViewingConditions& v) {
+  std::ostringstream s;
+  s << "ppd " << v.ppd << ", fps " << v.fps << ", peak " << v.peak_luminance << " cd/m^2, exposure "
+    << v.exposure << ", tracking " << to_string(v.tracking);
+  return s.str();
+}
+
+void validate(const ViewingConditions& v) {
+  auto positive = [](double x, const char* name) {
+    if (!std::isfinite(x) || x <= 0) {
+      std::ostringstream s;
+      s << "aqm: " << name << " must be a finite number > 0, got " << x;
+      throw Error(s.str());
+    }
+  };
+  positive(v.ppd, "--ppd (pixels per degree)");
+  positive(v.fps, "--fps (frames per second)");
+  positive(v.peak_luminance, "--peak (display peak luminance, cd/m^2)");
+  if (!std::isfinite(v.exposure) || v.exposure < 0) {
+    std::ostringstream s;
+    s << "aqm: --exposure must be a finite number >= 0, got " << v.exposure;
+    throw Error(s.str());
+  }
+}
+
+}  // namespace wt

@@ -1,0 +1,73 @@
+// The metric's detection thresholds for drifting Gabors against 1/CSF: after the one
+// calibration (global_contrast.hpp) at the calibration stimulus exactly, within 0.15 log10
+// at the other band peaks and velocities (TARGETS.md). Between bands they are only
+// reported (the bench prints the full table).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/aqm/animation_quality_metric.hpp"
+#include "engine/aqm/gabor_threshold.hpp"
+#include "engine/aqm/spatio_velocity_csf.hpp"
+
+namespace wt {
+namespace {
+
+GaborStimulus gabor(double f, double v) {
+  GaborStimulus s;
+  s.frequency_cpd = f;
+  s.sigma_deg = std::max(1.0, 2.0 / f);
+  s.velocity_deg_s = v;
+  return s;
+}
+
+double log_error(double f, double v, Tracking tracking) {
+  ViewingConditions viewing;
+  viewing.tracking = tracking;
+  const ThresholdMeasurement m = detection_threshold(gabor(f, v), viewing);
+  EXPECT_TRUE(m.detectable) << f << " cpd " << v << " deg/s";
+  return std::log10(m.contrast * csf_for_image_velocity(f, v, tracking));
+}
+
+TEST(Calibration, TheCalibrationStimulusIsDetectedWith75PercentAtOneOverCsf) {
+  ViewingConditions viewing;
+  const GaborStimulus s = gabor(5, 0);
+  const double contrast = 1.0 / csf_for_image_velocity(5, 0, viewing.tracking);
+  const int size = gabor_image_size(s, viewing.ppd);
+  AnimationQualityMetric metric(size, size, viewing);
+  const AqmResult r = metric.compare(uniform_image(s.background, size), gabor_image(s, contrast, viewing.ppd, size),
+                                     V2f(0, 0));
+  EXPECT_NEAR(r.max_probability, 0.75, 0.002);
+}
+
+TEST(Calibration, ThresholdsAtTheBandPeaksFollowOneOverCsf) {
+  // 1.25..10 cpd at 30 ppd; band 1's peak (20 cpd = 0.667 c/p) lies beyond Nyquist.
+  struct Case {
+    double f, v;
+    Tracking tracking;
+  };
+  const Case cases[] = {{1.25, 0, Tracking::Pursuit}, {1.25, 8, Tracking::None},   {1.25, 8, Tracking::Pursuit},
+                        {2.5, 0, Tracking::Pursuit},  {2.5, 4, Tracking::None},    {2.5, 8, Tracking::Pursuit},
+                        {5, 2, Tracking::None},       {5, 4, Tracking::None},      {5, 8, Tracking::Pursuit},
+                        {10, 0, Tracking::Pursuit},   {10, 1, Tracking::None},     {10, 8, Tracking::Pursuit}};
+  for (const Case& c : cases) {
+    const double e = log_error(c.f, c.v, c.tracking);
+    std::printf("  %5.2f cpd %2.0f deg/s %-8s threshold x CSF: %+.3f log10\n", c.f, c.v, to_string(c.tracking), e);
+    EXPECT_LT(std::abs(e), 0.15) << c.f << " cpd " << c.v << " deg/s " << to_string(c.tracking);
+  }
+}
+
+TEST(Calibration, ThresholdsBetweenBandsStayWithinTheExpectedRise) {
+  // A grating between two band peaks splits over both, each read at its own centre
+  // frequency: thresholds rise by up to ~0.3 log10 where the CSF is flat.
+  for (double f : {1.25 * std::sqrt(2.0), 2.5 * std::sqrt(2.0), 5 * std::sqrt(2.0)}) {
+    const double e = log_error(f, 0, Tracking::Pursuit);
+    std::printf("  %5.2f cpd static threshold x CSF: %+.3f log10\n", f, e);
+    EXPECT_GT(e, 0.0);
+    EXPECT_LT(e, 0.35);
+  }
+}
+
+}  // namespace
+}  // namespace wt
