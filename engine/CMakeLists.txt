@@ -1,3 +1,5 @@
 add_subdirectory(scene)
 add_subdirectory(trace)
 add_subdirectory(aqm)
+add_subdirectory(plan)
+add_subdirectory(warp)

@@ -9,6 +9,9 @@
 #include "io/output_pattern.hpp"
 #include "io/png_io.hpp"
 #include "io/scene_source.hpp"
+#include "engine/warp/pixel_flow.hpp"
+#include "tools/walkthrough/flow_planes.hpp"
+#include "tools/walkthrough/frame_source.hpp"
 #include "tools/walkthrough/options.hpp"
 #include "tools/walkthrough/progress.hpp"
 #include "tools/walkthrough/signals.hpp"
@@ -21,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace wt {
 
@@ -31,8 +35,7 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 int run_render(const RenderSettings& s) {
   const ImageSize size = parse_size(s.size);
   const OutputPattern pattern(s.out);
-  if (s.mode != "trace" && s.mode != "reference")
-    throw Error("--mode '" + s.mode + "': this build renders 'trace' and 'reference' (hybrid and fixed need the warp stage)");
+  const RenderMode mode = parse_mode(s.mode);
   // Report an unwritable output before any work; create the folder when it is missing.
   {
     const auto folder = std::filesystem::path(pattern.path(0)).parent_path();
@@ -70,49 +73,81 @@ int run_render(const RenderSettings& s) {
                  static_cast<double>(tracer.embree().build_peak_bytes()) / (1 << 20), tracer.light_sample_count());
 
   install_stop_signals();
+  FrameSource frames(mode, walk, tracer, size.width, size.height, s.key_every);
   const int total = range.last - range.first + 1;
   Progress progress(total, s.quiet);
-  double trace_seconds = 0;
+  double trace_seconds = 0, warp_seconds = 0;
   std::uint64_t rays = 0;
+  std::size_t traced_pixels = 0;
   int done = 0;
-  for (int i = range.first; i <= range.last; ++i) {
-    if (stop_requested()) break;
-    Frame frame(i, walk.camera(i, size.width, size.height));
-    const auto t0 = clock_type::now();
-    const TraceStats ts = s.mode == "reference" ? tracer.trace_reference(frame) : tracer.trace(frame);
-    const double traced = seconds_since(t0);
-    trace_seconds += traced;
-    rays += ts.primary_rays;
+  const bool exr = pattern.format() == ImageFormat::Exr;
+
+  // A frame is written once its neighbours exist: its flow to the previous and the next
+  // frame (EXR) needs their cameras and depths. The neighbours just outside the range are
+  // rendered but not written, so that a range's frames equal those of a whole run.
+  struct Rendered {
+    Frame frame;
+    FrameStats stats;
+  };
+  std::optional<Rendered> prev, cur, next;
+  auto emit = [&](const Rendered& r, const Rendered* before, const Rendered* after) {
     const auto t1 = clock_type::now();
-    const std::string file = pattern.path(i);
-    if (pattern.format() == ImageFormat::Exr) {
+    const std::string file = pattern.path(r.frame.index);
+    if (exr) {
+      const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->frame.camera : nullptr,
+                                        before ? &before->frame.depth : nullptr, after ? &after->frame.camera : nullptr,
+                                        after ? &after->frame.depth : nullptr);
+      FlowPlanes planes(flow);
       ExrWriteOptions eo;
       eo.float_color = s.float_color;
-      write_exr(file, frame, eo);
+      planes.add_to(eo);
+      write_exr(file, r.frame, eo);
     } else {
       PngWriteOptions po;
       po.bits = s.png16 ? 16 : 8;
       po.exposure = s.exposure;
-      write_png(file, frame.color, po);
+      write_png(file, r.frame.color, po);
     }
+    const FrameStats& st = r.stats;
+    trace_seconds += st.trace_seconds;
+    warp_seconds += st.warp_seconds + st.blend_seconds;
+    rays += st.primary_rays;
+    traced_pixels += st.traced;
     if (stats) {
-      nlohmann::json j = {{"frame", i},
-                          {"kind", "key"},
-                          {"traced_share", 1.0},
-                          {"traced_share_holes", 0.0},
+      const double px = static_cast<double>(st.pixels);
+      nlohmann::json j = {{"frame", r.frame.index},
+                          {"kind", st.key ? "key" : "derived"},
+                          {"traced_share", static_cast<double>(st.traced) / px},
+                          {"traced_share_holes", static_cast<double>(st.holes) / px},
                           {"traced_share_objects", 0.0},
-                          {"primary_rays", ts.primary_rays},
-                          {"seconds", {{"trace", traced}, {"output", seconds_since(t1)}}}};
+                          {"primary_rays", st.primary_rays},
+                          {"seconds",
+                           {{"trace", st.trace_seconds}, {"warp", st.warp_seconds}, {"blend", st.blend_seconds}, {"output", seconds_since(t1)}}}};
       *stats << j.dump() << '\n' << std::flush;
     }
     ++done;
     progress.update(done);
+  };
+  const int from = std::max(0, range.first - 1), to = std::min(walk.frame_count() - 1, range.last + 1);
+  for (int i = from; i <= to && !stop_requested(); ++i) {
+    FrameStats st;
+    Frame f = frames.render(i, st);
+    next.emplace(Rendered{std::move(f), st});
+    if (cur && cur->frame.index >= range.first && cur->frame.index <= range.last) emit(*cur, prev ? &*prev : nullptr, &*next);
+    prev = std::move(cur);
+    cur = std::move(next);
+    next.reset();
   }
+  if (!stop_requested() && cur && cur->frame.index <= range.last) emit(*cur, prev ? &*prev : nullptr, nullptr);
   progress.finish();
   if (!s.quiet) {
     const double per = done ? trace_seconds / done : 0;
-    std::fprintf(stderr, "walkthrough: %d frames, trace %.3f s/frame, %.2f M primary rays/s; peak accounted %.1f MiB, peak RSS %.1f MiB\n",
-                 done, per, trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
+    std::fprintf(stderr,
+                 "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, %.1f %% of pixels traced, %.2f M primary rays/s; "
+                 "peak accounted %.1f MiB, peak RSS %.1f MiB\n",
+                 done, per, done ? warp_seconds / done : 0.0,
+                 done ? 100.0 * static_cast<double>(traced_pixels) / (static_cast<double>(done) * size.width * size.height) : 0.0,
+                 trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
                  static_cast<double>(account.peak()) / (1 << 20), static_cast<double>(peak_rss_bytes()) / (1 << 20));
   }
   if (stop_requested()) {
@@ -135,7 +170,8 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
   cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
-  cmd->add_option("--mode", s.mode, "trace (1 sample per pixel) or reference (adaptive supersampling)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "hybrid", "fixed"}));
+  cmd->add_option("--mode", s.mode, "trace (1 sample per pixel), reference (adaptive supersampling), fixed (keyframes every N, warped in-betweens)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "fixed", "hybrid"}));
+  cmd->add_option("--key-every", s.key_every, "keyframe spacing N of --mode fixed: keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
   cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str();
   cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");

@@ -15,6 +15,7 @@ struct RenderSettings {
   std::string frames;
   std::string size = "640x480";
   std::string mode = "trace";
+  int key_every = 25;
   int threads = 0;
   std::string out = "out/%04d.png";
   bool float_color = false;

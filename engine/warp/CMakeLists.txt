@@ -1,0 +1,8 @@
+wt_library(wt_warp
+  warp_equation.cpp
+  warp_order.cpp
+  forward_warp.cpp
+  blend.cpp
+  pixel_flow.cpp
+  derive_frame.cpp)
+target_link_libraries(wt_warp PUBLIC wt_trace)

@@ -1,0 +1,26 @@
+#pragma once
+// Compositing two warped keyframes (PLAN.md, "Blending two warps"): where both see the
+// same surface (the depth test of depth_test.hpp at the pixel centre) their colours are
+// averaged, weighted by each sample's confidence and by its keyframe's closeness in
+// time; otherwise the nearer surface wins. Where neither has a sample, a hole.
+#include "engine/frame/frame.hpp"
+#include "engine/warp/depth_test.hpp"
+#include "engine/warp/forward_warp.hpp"
+
+#include <cstdint>
+
+namespace wt {
+
+struct BlendOptions {
+  DepthTolerance tolerance;
+  int threads = 2;
+};
+
+// time: where the frame lies between keyframe a (0) and keyframe b (1). Writes color,
+// depth, id, material and normal of `out` (sized like the warps; traced is left alone)
+// and returns the hole mask: 1 where neither warp covers the pixel (there `out` holds
+// black, +inf depth, id 0).
+Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time, Frame& out,
+                          const BlendOptions& options = {});
+
+}  // namespace wt

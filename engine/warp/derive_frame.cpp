@@ -1,0 +1,58 @@
+#include "engine/warp/derive_frame.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace wt {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, Frame& frame, const DeriveOptions& options,
+                  const Plane<std::uint8_t>* also_trace, DeriveStats* stats, DeriveWorkspace* workspace) {
+  const Camera& camera = frame.camera;
+  if (frame.color.width() != camera.width || frame.color.height() != camera.height || frame.traced.width() != camera.width ||
+      frame.traced.height() != camera.height)
+    throw std::invalid_argument("derive_frame: the frame's planes differ from its camera's size");
+  if (also_trace && (also_trace->width() != camera.width || also_trace->height() != camera.height))
+    throw std::invalid_argument("derive_frame: the extra trace mask differs from the frame's size");
+  DeriveStats local_stats;
+  DeriveStats& st = stats ? *stats : local_stats;
+  st = DeriveStats{};
+  DeriveWorkspace local_workspace;
+  DeriveWorkspace& ws = workspace ? *workspace : local_workspace;
+
+  auto start = std::chrono::steady_clock::now();
+  warp(key_a, camera, ws.from_a, options.warp, &ws.warp);
+  warp(key_b, camera, ws.from_b, options.warp, &ws.warp);
+  st.warp_seconds = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  const int span = key_b.index - key_a.index;
+  const double time = span != 0 ? static_cast<double>(frame.index - key_a.index) / span : 0.5;
+  Plane<std::uint8_t> mask = blend(ws.from_a, ws.from_b, time, frame, options.blend);
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    st.holes += mask[i];
+    if (also_trace && (*also_trace)[i]) mask[i] = 1;
+    st.traced += mask[i];
+  }
+  frame.traced.fill(0);
+  st.blend_seconds = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  if (st.traced > 0) tracer.trace_masked(frame, mask);
+  st.trace_seconds = seconds_since(start);
+}
+
+Frame derive_frame(int index, const Camera& camera, const Frame& key_a, const Frame& key_b, const Tracer& tracer,
+                   const DeriveOptions& options, const Plane<std::uint8_t>* also_trace, DeriveStats* stats,
+                   DeriveWorkspace* workspace) {
+  Frame frame(index, camera);
+  derive_frame(key_a, key_b, tracer, frame, options, also_trace, stats, workspace);
+  return frame;
+}
+
+}  // namespace wt

@@ -1,0 +1,49 @@
+#pragma once
+// An in-between frame from its two keyframes (PLAN.md, step 7, and "Compositing"): warp
+// both keyframes into the frame's camera, blend them, and ray trace only the holes (and
+// any pixels the caller asks for) with the tracer's masked entry point. Always from the
+// fully traced keyframes, never from a derived frame.
+#include "engine/frame/frame.hpp"
+#include "engine/trace/tracer.hpp"
+#include "engine/warp/blend.hpp"
+#include "engine/warp/forward_warp.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace wt {
+
+struct DeriveOptions {
+  WarpOptions warp;
+  BlendOptions blend;
+};
+
+struct DeriveStats {
+  std::size_t holes = 0;   // pixels neither keyframe supplied
+  std::size_t traced = 0;  // pixels ray traced (holes and the extra mask)
+  double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
+};
+
+// The two warps and their scratch, kept between calls (a stream of derived frames then
+// allocates nothing but the hole mask).
+struct DeriveWorkspace {
+  WarpWorkspace warp;
+  WarpedImage from_a, from_b;
+};
+
+// Fills `frame` (its index and camera set, its planes of the camera's size, as Frame's
+// constructor makes them) from keyframes key_a and key_b; their indices give the time
+// weights (equal indices weigh both alike). `also_trace` (may be null, else the frame's
+// size) adds pixels to ray trace, e.g. re-traced objects. Afterwards frame.traced is 1
+// exactly where pixels were ray traced; colour and G-buffer come from the trace there
+// and from the blend elsewhere.
+void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, Frame& frame,
+                  const DeriveOptions& options = {}, const Plane<std::uint8_t>* also_trace = nullptr,
+                  DeriveStats* stats = nullptr, DeriveWorkspace* workspace = nullptr);
+
+// The same into a new frame `index` with `camera`.
+Frame derive_frame(int index, const Camera& camera, const Frame& key_a, const Frame& key_b, const Tracer& tracer,
+                   const DeriveOptions& options = {}, const Plane<std::uint8_t>* also_trace = nullptr,
+                   DeriveStats* stats = nullptr, DeriveWorkspace* workspace = nullptr);
+
+}  // namespace wt

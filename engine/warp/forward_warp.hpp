@@ -1,0 +1,75 @@
+#pragma once
+// The forward 3D warp of a ray-traced keyframe into another camera (PLAN.md, "Warping"):
+// every source pixel is carried by the warp equation, visited in the occlusion-compatible
+// order, and splatted over its footprint: the pixel centres inside the image of the
+// source pixel under the warp's local Jacobian (along the sample's own surface, whose
+// slope comes from neighbours on that surface), clamped to max_splat pixels a side.
+// Where splats overlap, a depth test at the pixel centre keeps the nearer surface, and on
+// one surface the sample nearest the centre; its colour is then interpolated at the exact
+// source point that lands on the centre. Beyond the clamp the rest of a footprint holds
+// back farther surfaces without colour, so that a strongly magnified surface leaves holes
+// for the tracer rather than gaps that show what lies behind it. Samples behind the
+// destination, outside its view, or on a surface seen from its other side are dropped.
+#include "engine/frame/frame.hpp"
+#include "engine/frame/plane.hpp"
+#include "engine/scene/camera.hpp"
+#include "engine/warp/depth_test.hpp"
+#include "engine/warp/warp_order.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace wt {
+
+enum class SplatSize : std::uint8_t {
+  Adaptive = 0,  // the footprint from the warp's Jacobian on the sample's surface, 1..max_splat a side
+  Fixed = 1,     // fixed_splat x fixed_splat pixels
+};
+
+struct WarpOptions {
+  WarpOrder order = WarpOrder::OcclusionCompatible;
+  SplatSize splat = SplatSize::Adaptive;
+  int max_splat = 3;    // Adaptive: footprint side clamped to 1..max_splat (PLAN.md)
+  int fixed_splat = 1;  // Fixed
+  // Off: later writes win everywhere (the order alone resolves occlusion; for tests).
+  bool depth_test = true;
+  DepthTolerance tolerance;
+  // On: colour is interpolated (bilinearly, on the sample's surface only) at the source
+  // point that lands exactly on the pixel centre, instead of the nearest sample's value.
+  bool resample = true;
+  int threads = 2;  // results are bit-identical for any count
+};
+
+// A keyframe seen from another camera. Where covered == 0 no sample landed (a hole).
+struct WarpedImage {
+  Camera camera;                  // the destination
+  Plane<V3f> color;
+  Plane<float> depth;             // destination camera z at the pixel centre; +inf: background or hole
+  Plane<float> depth_slope;       // |dz/du| + |dz/dv| of the sample's surface (depth per pixel)
+  Plane<std::uint32_t> id;
+  Plane<std::uint8_t> material;   // from the keyframe
+  Plane<V3f> normal;              // world-space shading normal, from the keyframe
+  Plane<float> confidence;        // 1 / footprint area, area >= 1 (0 where not covered)
+  Plane<std::uint8_t> covered;
+  std::size_t covered_count = 0;
+};
+
+// Scratch memory of the warp (about 80 bytes per pixel), kept between calls so
+// that a stream of warps allocates nothing.
+class WarpWorkspace {
+ public:
+  WarpWorkspace();
+  ~WarpWorkspace();
+  WarpWorkspace(const WarpWorkspace&) = delete;
+  WarpWorkspace& operator=(const WarpWorkspace&) = delete;
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers;
+};
+
+// key needs color, depth, id, material and normal planes of key.camera's size.
+WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options = {});
+// The same into `out`, whose planes are reused when they have the target's size.
+void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOptions& options = {},
+          WarpWorkspace* workspace = nullptr);
+
+}  // namespace wt

@@ -1,0 +1,2 @@
+wt_test(key_spacing_test key_spacing_test.cpp)
+target_link_libraries(key_spacing_test PRIVATE wt_plan)

@@ -1,0 +1,173 @@
+// Derived in-between frames of diffuse scenes against a ray trace of the same camera:
+// keyframes 8 frames apart, the frame in the middle (the farthest from both). PSNR on
+// the pixels that were not holes and lie at least 2 pixels from a depth or id edge must
+// reach 40 dB (the all-pixel figure is printed too); holes may cover at most 1.5 times
+// the truly disoccluded pixels (whose surface neither keyframe sees) plus 0.1 % of the
+// frame; the traced mask is exactly the holes.
+#include "engine/scene/builtin_scenes.hpp"
+#include "engine/warp/derive_frame.hpp"
+#include "tests/warp/image_checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace wt {
+namespace {
+
+// The atrium made view-independent: glossy, mirror and glass become diffuse, and the
+// floor tiles (which alias at one sample per pixel) become plain.
+Scene diffuse_atrium() {
+  Scene s = make_atrium();
+  for (Material& m : s.materials) {
+    if (is_view_dependent(m.kind)) {
+      m.kind = MaterialClass::Diffuse;
+      m.specular = V3f(0, 0, 0);
+      if (m.diffuse.x + m.diffuse.y + m.diffuse.z < 0.3f) m.diffuse = V3f(0.5f, 0.5f, 0.5f);
+    }
+    m.pattern = Pattern::None;
+  }
+  return s;
+}
+
+// Whether the surface a pixel of `frame` shows is seen by `key`: its point projects inside
+// the key's image, in front, onto the same object, with a depth inside the range of the
+// key's four nearest samples there (so a slanted surface needs no fixed tolerance).
+bool seen_by(const Frame& key, const Frame& frame, int x, int y) {
+  const std::uint32_t id = frame.id(x, y);
+  double z = 0;
+  V2d s;
+  if (id) {
+    s = key.camera.project(frame.camera.unproject(x + 0.5, y + 0.5, frame.depth(x, y)), &z);
+  } else {
+    s = key.camera.project(key.camera.eye + frame.camera.ray_direction(x + 0.5, y + 0.5), &z);
+  }
+  if (!(z > 0 && s.x >= 0 && s.y >= 0 && s.x < key.width() && s.y < key.height())) return false;
+  const int x0 = static_cast<int>(std::floor(s.x - 0.5)), y0 = static_cast<int>(std::floor(s.y - 0.5));
+  double lo = 1e300, hi = -1e300;
+  bool any = false;
+  for (int yy = std::max(0, y0); yy <= std::min(key.height() - 1, y0 + 1); ++yy)
+    for (int xx = std::max(0, x0); xx <= std::min(key.width() - 1, x0 + 1); ++xx) {
+      if (key.id(xx, yy) != id) continue;
+      if (!id) return true;
+      lo = std::min(lo, double(key.depth(xx, yy)));
+      hi = std::max(hi, double(key.depth(xx, yy)));
+      any = true;
+    }
+  return any && z >= lo * 0.99 && z <= hi * 1.01;
+}
+
+class DerivedFrame : public ::testing::Test {
+ protected:
+  void check(const Scene& scene, const CameraPath& path, int a, int w, int h, const char* name) {
+    TraceOptions topt;
+    topt.threads = 2;
+    const Tracer tracer(scene, topt);
+    const int b = a + 8, m = a + 4;
+    Frame key_a(a, path.pose(a).camera(w, h)), key_b(b, path.pose(b).camera(w, h)), truth(m, path.pose(m).camera(w, h));
+    tracer.trace(key_a);
+    tracer.trace(key_b);
+    tracer.trace(truth);
+    DeriveStats stats;
+    const Frame derived = derive_frame(m, truth.camera, key_a, key_b, tracer, {}, nullptr, &stats);
+
+    const std::size_t n = derived.color.size();
+    std::size_t traced = 0, disoccluded = 0, wrong_id = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        traced += derived.traced(x, y);
+        if (!seen_by(key_a, truth, x, y) && !seen_by(key_b, truth, x, y)) ++disoccluded;
+      }
+    EXPECT_EQ(traced, stats.holes);
+    const Plane<std::uint8_t> edge = testing::near_edges(truth.depth, truth.id, 1);
+    Plane<std::uint8_t> use(w, h, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      use[i] = !derived.traced[i] && !edge[i];
+      if (use[i] && derived.id[i] != truth.id[i]) ++wrong_id;
+    }
+    const testing::Psnr masked = testing::display_psnr(derived.color, truth.color, &use);
+    const testing::Psnr all = testing::display_psnr(derived.color, truth.color);
+    const double total = static_cast<double>(n);
+    auto percent = [&](std::size_t k) { return 100.0 * static_cast<double>(k) / total; };
+    std::printf("  %s frames %d-%d-%d at %dx%d: PSNR %.2f dB on %zu warped pixels away from edges (%.1f %%), "
+                "%.2f dB on all pixels; holes %zu (%.3f %%), truly disoccluded %zu (%.3f %%); wrong ids %zu\n",
+                name, a, m, b, w, h, masked.db, masked.pixels, percent(masked.pixels), all.db, stats.holes,
+                percent(stats.holes), disoccluded, percent(disoccluded), wrong_id);
+    EXPECT_GE(masked.db, 40.0);
+    EXPECT_GT(masked.pixels, n / 2) << "most of the frame must be measured";
+    EXPECT_LE(static_cast<double>(stats.holes), 1.5 * static_cast<double>(disoccluded) + 0.001 * total);
+    // The G-buffer comes along: depth finite or +inf, never NaN; ids where the colour is.
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_FALSE(std::isnan(derived.depth[i]));
+      ASSERT_TRUE(std::isfinite(derived.color[i].x));
+    }
+  }
+};
+
+TEST_F(DerivedFrame, CornellBoxIsAccurateAndHolesAreDisocclusions) {
+  const Scene scene = make_cornell_box();
+  check(scene, cornell_path(), 20, 320, 240, "cornell");
+}
+
+TEST_F(DerivedFrame, DiffuseAtriumIsAccurateAndHolesAreDisocclusions) {
+  const Scene scene = diffuse_atrium();
+  check(scene, atrium_path(), 100, 320, 240, "atrium");
+}
+
+TEST_F(DerivedFrame, DiffuseAtriumWalkingForward) {
+  const Scene scene = diffuse_atrium();
+  check(scene, atrium_path(), 20, 320, 240, "atrium");
+}
+
+TEST(DeriveFrame, ExtraPixelsAreTracedAndThreadsChangeNothing) {
+  const Scene scene = make_cornell_box();
+  TraceOptions topt;
+  topt.light_samples = 4;
+  topt.indirect_rays = 0;
+  const Tracer tracer(scene, topt);
+  const CameraPath path = cornell_path();
+  const int w = 96, h = 72;
+  Frame a(10, path.pose(10).camera(w, h)), b(18, path.pose(18).camera(w, h));
+  tracer.trace(a);
+  tracer.trace(b);
+  const Camera cam = path.pose(13).camera(w, h);
+  Plane<std::uint8_t> extra(w, h, 0);
+  for (int y = 20; y < 30; ++y)
+    for (int x = 40; x < 60; ++x) extra(x, y) = 1;
+  DeriveOptions one, two;
+  one.warp.threads = one.blend.threads = 1;
+  two.warp.threads = two.blend.threads = 2;
+  DeriveStats stats;
+  DeriveWorkspace ws;
+  const Frame f1 = derive_frame(13, cam, a, b, tracer, one, &extra, &stats);
+  const Frame f2 = derive_frame(13, cam, a, b, tracer, two, &extra, nullptr, &ws);
+  EXPECT_EQ(std::memcmp(f1.color.data(), f2.color.data(), f1.color.bytes()), 0);
+  EXPECT_EQ(std::memcmp(f1.depth.data(), f2.depth.data(), f1.depth.bytes()), 0);
+  EXPECT_EQ(std::memcmp(f1.id.data(), f2.id.data(), f1.id.bytes()), 0);
+  EXPECT_EQ(std::memcmp(f1.traced.data(), f2.traced.data(), f1.traced.bytes()), 0);
+  // The extra pixels are traced: they equal a full trace of the frame there.
+  Frame full(13, cam);
+  tracer.trace(full);
+  std::size_t traced = 0;
+  for (std::size_t i = 0; i < f1.traced.size(); ++i) {
+    traced += f1.traced[i];
+    if (extra[i]) {
+      ASSERT_EQ(f1.traced[i], 1);
+      ASSERT_EQ(f1.color[i], full.color[i]);
+      ASSERT_EQ(f1.depth[i], full.depth[i]);
+    }
+  }
+  EXPECT_EQ(traced, stats.traced);
+  EXPECT_GE(stats.traced, 200u);
+  EXPECT_LE(stats.holes, stats.traced);
+  // Reusing a workspace gives the same frame again.
+  const Frame f3 = derive_frame(13, cam, a, b, tracer, two, &extra, nullptr, &ws);
+  EXPECT_EQ(std::memcmp(f3.color.data(), f2.color.data(), f3.color.bytes()), 0);
+}
+
+}  // namespace
+}  // namespace wt
