@@ -35,7 +35,11 @@ void write_exr(const std::string& path, const Frame& frame, const ExrWriteOption
   const int w = frame.width(), h = frame.height();
   write_atomically(path, [&](const std::string& tmp) {
     Imf::Header header(w, h);
+    // ZIP at a low level: a frame with 13 channels writes several times faster than at
+    // the default level for files a few per cent larger (output must keep up with
+    // derived frames that take tens of milliseconds).
     header.compression() = Imf::ZIP_COMPRESSION;
+    header.zipCompressionLevel() = 1;
     const Imf::PixelType color_type = options.float_color ? Imf::FLOAT : Imf::HALF;
     for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(color_type));
     header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
@@ -79,7 +83,7 @@ void write_exr(const std::string& path, const Frame& frame, const ExrWriteOption
     fb.insert("id", slice_of(Imf::UINT, const_cast<char*>(reinterpret_cast<const char*>(frame.id.data())), sizeof(std::uint32_t), w));
     for (const auto& [name, plane] : options.extra)
       fb.insert(name, slice_of(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(plane->data())), sizeof(float), w));
-    Imf::OutputFile file(tmp.c_str(), header, 1);
+    Imf::OutputFile file(tmp.c_str(), header, 2);
     file.setFrameBuffer(fb);
     file.writePixels(h);
   });

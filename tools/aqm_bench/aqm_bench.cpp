@@ -80,12 +80,11 @@ Plane<V2f> zoom_flow(int w, int h) {
   return v;
 }
 
-void timing(int runs) {
-  const int w = 640, h = 480;
+void timing(int runs, int w, int h, bool all_cases) {
   const Plane<V3f> ref = textured_frame(w, h);
   const Plane<V3f> test = degraded_frame(ref);
   const Plane<V2f> flow = zoom_flow(w, h);
-  std::printf("== cost per 640x480 pair (median of %d runs after one warm-up)\n", runs);
+  std::printf("== cost per %dx%d pair (median of %d runs after one warm-up)\n", w, h, runs);
   auto mib = [](int width, int height) {
     return static_cast<double>(AnimationQualityMetric::working_set_bytes(width, height)) / (1024.0 * 1024.0);
   };
@@ -97,6 +96,7 @@ void timing(int runs) {
   };
   for (const Case c : {Case{"pursuit, 2 threads", Tracking::Pursuit, 2}, Case{"pursuit, 1 thread", Tracking::Pursuit, 1},
                        Case{"conservative, 2 threads", Tracking::Conservative, 2}}) {
+    if (!all_cases && c.threads != 2) continue;
     ViewingConditions v;
     v.tracking = c.tracking;
     const auto t0 = Clock::now();
@@ -115,7 +115,7 @@ void timing(int runs) {
     std::printf("%-24s %7.1f ms per pair, %6.1f ms CPU (setup %.0f ms once; share above 1 JND %.3f)\n", c.name,
                 median(times), median(cpu), setup, r.share_above_75);
   }
-  std::printf("goal: <= 150 ms per pair\n\n");
+  std::printf("goal: <= %s per pair\n\n", w * h > 640 * 480 ? "1.2 s (1080p)" : "150 ms (640x480)");
 }
 
 GaborStimulus stimulus(double f, double v) {
@@ -274,7 +274,8 @@ int main(int argc, char** argv) {
   }
   try {
     std::printf("viewing conditions (defaults): %s\n\n", describe(ViewingConditions{}).c_str());
-    timing(runs);
+    timing(runs, 640, 480, true);
+    timing(std::max(1, runs / 3), 1920, 1080, false);
     if (quick) return 0;
     calibration();
     human_data(data);

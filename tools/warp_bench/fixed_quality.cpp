@@ -3,6 +3,11 @@
 // display-referred PSNR over all pixels and over the pixels that were warped (not traced),
 // and the share of pixels that were holes.
 //   fixed_quality [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--key-every N] [--frames A-B]
+//                 [--diffuse 1]
+// --diffuse 1 makes every material diffuse and the floor plain, as the warp's accuracy
+// tests do: what remains is the error of the warp itself, not of reflections that do not
+// move with the surfaces, nor of a 1-sample pattern's aliasing, which any resampling
+// turns into a different pattern (the filter stage's job).
 #include "engine/frame/display.hpp"
 #include "engine/plan/key_spacing.hpp"
 #include "engine/trace/tracer.hpp"
@@ -49,6 +54,7 @@ int main(int argc, char** argv) {
   std::string scene_name = "atrium";
   double scale = 1;
   int width = 640, height = 480, key_every = 25, first = 0, last = -1;
+  bool diffuse = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--scene") scene_name = v;
@@ -56,6 +62,7 @@ int main(int argc, char** argv) {
     else if (k == "--size") std::sscanf(v.c_str(), "%dx%d", &width, &height);
     else if (k == "--key-every") key_every = std::atoi(v.c_str());
     else if (k == "--frames") std::sscanf(v.c_str(), "%d-%d", &first, &last);
+    else if (k == "--diffuse") diffuse = v == "1";
     else {
       std::fprintf(stderr, "fixed_quality: unknown option %s\n", k.c_str());
       return 2;
@@ -64,7 +71,15 @@ int main(int argc, char** argv) {
   try {
     ObjOptions obj;
     obj.scale = scale;
-    const SceneSource src = load_scene(scene_name, obj, "");
+    SceneSource src = load_scene(scene_name, obj, "");
+    if (diffuse)
+      for (Material& m : src.scene.materials) {
+        if (is_view_dependent(m.kind)) {
+          m.kind = MaterialClass::Diffuse;
+          m.diffuse = V3f(0.5f, 0.5f, 0.5f);
+        }
+        m.pattern = Pattern::None;
+      }
     const Walkthrough walk(src.path, 0, 1);
     if (last < 0 || last >= walk.frame_count()) last = walk.frame_count() - 1;
     const Tracer tracer(src.scene, TraceOptions{});
@@ -77,8 +92,8 @@ int main(int argc, char** argv) {
       tracer.trace(k);
       return keys.emplace(f, std::move(k)).first->second;
     };
-    std::printf("scene %s, %dx%d, --key-every %d, frames %d-%d\nframe  psnr_all_db  psnr_warped_db  hole_share\n",
-                src.scene.name.c_str(), width, height, key_every, first, last);
+    std::printf("scene %s%s, %dx%d, --key-every %d, frames %d-%d\nframe  psnr_all_db  psnr_warped_db  hole_share\n",
+                src.scene.name.c_str(), diffuse ? " (all diffuse, plain floor)" : "", width, height, key_every, first, last);
     std::vector<double> all_db, warped_db, holes;
     for (int f = first; f <= last; ++f) {
       if (spacing.is_keyframe(f)) continue;
