@@ -78,6 +78,33 @@ TEST_F(RenderCli, Renders16BitPngAndPerFrameStats) {
   EXPECT_EQ(lines, 2);
 }
 
+TEST_F(RenderCli, ARangeGivesTheSameFramesAndFlowAsTheWholeRun) {
+  for (const char* mode : {"trace", "fixed"}) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "whole");
+    fs::create_directories(dir_ / "part");
+    const std::string common = std::string(" --scene cornell --size 40x30 --quiet --key-every 4 --mode ") + mode;
+    ASSERT_EQ(run("render --frames 0-9" + common + " --out " + out("whole/%04d.exr")).status, 0);
+    ASSERT_EQ(run("render --frames 5-6" + common + " --out " + out("part/%04d.exr")).status, 0);
+    for (const char* name : {"0005.exr", "0006.exr"}) {
+      const ExrImage a = read_exr(out(std::string("whole/") + name)), b = read_exr(out(std::string("part/") + name));
+      ASSERT_EQ(a.channels.size(), 6u) << "forward/backward u, v, valid";
+      for (const auto& [channel, plane] : a.channels)
+        for (std::size_t i = 0; i < plane.size(); ++i) ASSERT_EQ(plane[i], b.channels.at(channel)[i]) << mode << " " << name << " " << channel;
+      for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << mode << " " << name;
+    }
+    // The flow is valid somewhere (the camera moves within the box) and only where it may be.
+    const ExrImage first = read_exr(out("whole/0000.exr"));
+    float backward_valid = 0, forward_valid = 0;
+    for (std::size_t i = 0; i < first.color.size(); ++i) {
+      backward_valid += first.channels.at("backward.valid")[i];
+      forward_valid += first.channels.at("forward.valid")[i];
+    }
+    EXPECT_EQ(backward_valid, 0.0f) << "frame 0 has no previous frame";
+    EXPECT_GT(forward_valid, 0.5f * static_cast<float>(first.color.size()));
+  }
+}
+
 struct BadInput {
   const char* name;
   const char* args;

@@ -23,8 +23,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <deque>
 #include <memory>
-#include <optional>
 
 namespace wt {
 
@@ -89,14 +89,22 @@ int run_render(const RenderSettings& s) {
     Frame frame;
     FrameStats stats;
   };
-  std::optional<Rendered> prev, cur, next;
-  auto emit = [&](const Rendered& r, const Rendered* before, const Rendered* after) {
+  constexpr int kHalo = 1;
+  std::deque<Rendered> window;  // consecutive frames, at most 2 kHalo + 1
+  auto neighbour = [&](int index) -> const Frame* {
+    for (const Rendered& r : window)
+      if (r.frame.index == index) return &r.frame;
+    return nullptr;
+  };
+  auto emit = [&](const Rendered& r) {
     const auto t1 = clock_type::now();
     const std::string file = pattern.path(r.frame.index);
+    const Frame* before = neighbour(r.frame.index - 1);
+    const Frame* after = neighbour(r.frame.index + 1);
     if (exr) {
-      const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->frame.camera : nullptr,
-                                        before ? &before->frame.depth : nullptr, after ? &after->frame.camera : nullptr,
-                                        after ? &after->frame.depth : nullptr);
+      const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->camera : nullptr,
+                                        before ? &before->depth : nullptr, after ? &after->camera : nullptr,
+                                        after ? &after->depth : nullptr);
       FlowPlanes planes(flow);
       ExrWriteOptions eo;
       eo.float_color = s.float_color;
@@ -128,17 +136,26 @@ int run_render(const RenderSettings& s) {
     ++done;
     progress.update(done);
   };
-  const int from = std::max(0, range.first - 1), to = std::min(walk.frame_count() - 1, range.last + 1);
+  const int from = std::max(0, range.first - kHalo), to = std::min(walk.frame_count() - 1, range.last + kHalo);
+  int next_to_emit = range.first;
   for (int i = from; i <= to && !stop_requested(); ++i) {
     FrameStats st;
     Frame f = frames.render(i, st);
-    next.emplace(Rendered{std::move(f), st});
-    if (cur && cur->frame.index >= range.first && cur->frame.index <= range.last) emit(*cur, prev ? &*prev : nullptr, &*next);
-    prev = std::move(cur);
-    cur = std::move(next);
-    next.reset();
+    window.push_back(Rendered{std::move(f), st});
+    // Frame i - kHalo now has all its neighbours (or the walkthrough's end).
+    while (next_to_emit <= range.last && next_to_emit <= i - kHalo) {
+      for (const Rendered& r : window)
+        if (r.frame.index == next_to_emit) emit(r);
+      ++next_to_emit;
+    }
+    while (!window.empty() && window.front().frame.index < next_to_emit - kHalo) window.pop_front();
   }
-  if (!stop_requested() && cur && cur->frame.index <= range.last) emit(*cur, prev ? &*prev : nullptr, nullptr);
+  // The walkthrough's last frames have no successors to wait for.
+  while (!stop_requested() && next_to_emit <= range.last && to == walk.frame_count() - 1) {
+    for (const Rendered& r : window)
+      if (r.frame.index == next_to_emit) emit(r);
+    ++next_to_emit;
+  }
   progress.finish();
   if (!s.quiet) {
     const double per = done ? trace_seconds / done : 0;
