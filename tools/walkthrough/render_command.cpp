@@ -82,6 +82,16 @@ int run_render(const RenderSettings& s) {
   int done = 0;
   const bool exr = pattern.format() == ImageFormat::Exr;
 
+  // --resume: frames whose files exist are complete (files appear only by rename). Work
+  // restarts at the first missing one, with the halo of neighbours it needs; complete
+  // files after it are left as they are.
+  std::vector<bool> complete(static_cast<std::size_t>(total), false);
+  int first_missing = range.first;
+  if (s.resume) {
+    for (int i = range.first; i <= range.last; ++i) complete[static_cast<std::size_t>(i - range.first)] = std::filesystem::exists(pattern.path(i));
+    while (first_missing <= range.last && complete[static_cast<std::size_t>(first_missing - range.first)]) ++first_missing;
+    if (!s.quiet) std::fprintf(stderr, "walkthrough: --resume: frames %d-%d are complete, rendering from frame %d\n", range.first, first_missing - 1, first_missing);
+  }
   // A frame is written once its neighbours exist: its flow to the previous and the next
   // frame (EXR) needs their cameras and depths. The neighbours just outside the range are
   // rendered but not written, so that a range's frames equal those of a whole run.
@@ -97,6 +107,10 @@ int run_render(const RenderSettings& s) {
     return nullptr;
   };
   auto emit = [&](const Rendered& r) {
+    if (complete[static_cast<std::size_t>(r.frame.index - range.first)]) {
+      ++done;
+      return;
+    }
     const auto t1 = clock_type::now();
     const std::string file = pattern.path(r.frame.index);
     const Frame* before = neighbour(r.frame.index - 1);
@@ -136,8 +150,8 @@ int run_render(const RenderSettings& s) {
     ++done;
     progress.update(done);
   };
-  const int from = std::max(0, range.first - kHalo), to = std::min(walk.frame_count() - 1, range.last + kHalo);
-  int next_to_emit = range.first;
+  const int from = std::max(0, first_missing - kHalo), to = std::min(walk.frame_count() - 1, range.last + kHalo);
+  int next_to_emit = first_missing;
   for (int i = from; i <= to && !stop_requested(); ++i) {
     FrameStats st;
     Frame f = frames.render(i, st);
@@ -195,6 +209,7 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
   cmd->add_option("--exposure", s.exposure, "display exposure for PNG output")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
+  cmd->add_flag("--resume", s.resume, "keep the frames whose files exist; render the rest (and the neighbours they need)");
   cmd->add_flag("--quiet", s.quiet, "no progress line or summary");
   cmd->callback([settings, status] { *status = run_render(*settings); });
 }

@@ -22,6 +22,7 @@ struct RenderSettings {
   bool png16 = false;
   float exposure = 1.0f;
   std::string stats_file;
+  bool resume = false;
   bool quiet = false;
 };
 
