@@ -9,6 +9,7 @@
 #include "io/output_pattern.hpp"
 #include "io/png_io.hpp"
 #include "io/scene_source.hpp"
+#include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/warp/pixel_flow.hpp"
 #include "tools/walkthrough/flow_planes.hpp"
 #include "tools/walkthrough/frame_source.hpp"
@@ -99,8 +100,18 @@ int run_render(const RenderSettings& s) {
     Frame frame;
     FrameStats stats;
   };
-  constexpr int kHalo = 1;
-  std::deque<Rendered> window;  // consecutive frames, at most 2 kHalo + 1
+  // The filter needs 4 frames on each side (its 9 temporal taps); the flow alone needs 1.
+  const bool filtering = !s.no_filter && mode != RenderMode::Reference;
+  FilterOptions filter_options;
+  filter_options.sigma_space = s.sigma_space;
+  filter_options.sigma_time = s.sigma_time;
+  filter_options.threads = s.threads > 0 ? s.threads : 2;
+  validate(filter_options);
+  const int halo = filtering ? filter_options.temporal_taps / 2 : 1;
+  std::deque<Rendered> window;  // consecutive frames, at most 2 halo + 1
+  FilterWorkspace filter_workspace;
+  Plane<V3f> filtered;
+  double filter_seconds = 0;
   auto neighbour = [&](int index) -> const Frame* {
     for (const Rendered& r : window)
       if (r.frame.index == index) return &r.frame;
@@ -115,6 +126,18 @@ int run_render(const RenderSettings& s) {
     const std::string file = pattern.path(r.frame.index);
     const Frame* before = neighbour(r.frame.index - 1);
     const Frame* after = neighbour(r.frame.index + 1);
+    // The written colour: filtered along the flow, or as rendered.
+    const Plane<V3f>* color = &r.frame.color;
+    double filtered_in = 0;
+    if (filtering) {
+      const auto tf = clock_type::now();
+      std::vector<const Frame*> taps;
+      for (int k = -halo; k <= halo; ++k) taps.push_back(neighbour(r.frame.index + k));
+      filter_frame(taps, halo, filter_options, filtered, &filter_workspace);
+      color = &filtered;
+      filtered_in = seconds_since(tf);
+      filter_seconds += filtered_in;
+    }
     if (exr) {
       const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->camera : nullptr,
                                         before ? &before->depth : nullptr, after ? &after->camera : nullptr,
@@ -123,12 +146,18 @@ int run_render(const RenderSettings& s) {
       ExrWriteOptions eo;
       eo.float_color = s.float_color;
       planes.add_to(eo);
-      write_exr(file, r.frame, eo);
+      if (filtering) {
+        Frame out = r.frame;  // the G-buffer as rendered, the colour as filtered
+        out.color = *color;
+        write_exr(file, out, eo);
+      } else {
+        write_exr(file, r.frame, eo);
+      }
     } else {
       PngWriteOptions po;
       po.bits = s.png16 ? 16 : 8;
       po.exposure = s.exposure;
-      write_png(file, r.frame.color, po);
+      write_png(file, *color, po);
     }
     const FrameStats& st = r.stats;
     trace_seconds += st.trace_seconds;
@@ -144,25 +173,29 @@ int run_render(const RenderSettings& s) {
                           {"traced_share_objects", 0.0},
                           {"primary_rays", st.primary_rays},
                           {"seconds",
-                           {{"trace", st.trace_seconds}, {"warp", st.warp_seconds}, {"blend", st.blend_seconds}, {"output", seconds_since(t1)}}}};
+                           {{"trace", st.trace_seconds},
+                            {"warp", st.warp_seconds},
+                            {"blend", st.blend_seconds},
+                            {"filter", filtered_in},
+                            {"output", seconds_since(t1)}}}};
       *stats << j.dump() << '\n' << std::flush;
     }
     ++done;
     progress.update(done);
   };
-  const int from = std::max(0, first_missing - kHalo), to = std::min(walk.frame_count() - 1, range.last + kHalo);
+  const int from = std::max(0, first_missing - halo), to = std::min(walk.frame_count() - 1, range.last + halo);
   int next_to_emit = first_missing;
   for (int i = from; i <= to && !stop_requested(); ++i) {
     FrameStats st;
     Frame f = frames.render(i, st);
     window.push_back(Rendered{std::move(f), st});
-    // Frame i - kHalo now has all its neighbours (or the walkthrough's end).
-    while (next_to_emit <= range.last && next_to_emit <= i - kHalo) {
+    // Frame i - halo now has all its neighbours (or the walkthrough's end).
+    while (next_to_emit <= range.last && next_to_emit <= i - halo) {
       for (const Rendered& r : window)
         if (r.frame.index == next_to_emit) emit(r);
       ++next_to_emit;
     }
-    while (!window.empty() && window.front().frame.index < next_to_emit - kHalo) window.pop_front();
+    while (!window.empty() && window.front().frame.index < next_to_emit - halo) window.pop_front();
   }
   // The walkthrough's last frames have no successors to wait for.
   while (!stop_requested() && next_to_emit <= range.last && to == walk.frame_count() - 1) {
@@ -174,9 +207,9 @@ int run_render(const RenderSettings& s) {
   if (!s.quiet) {
     const double per = done ? trace_seconds / done : 0;
     std::fprintf(stderr,
-                 "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, %.1f %% of pixels traced, %.2f M primary rays/s; "
-                 "peak accounted %.1f MiB, peak RSS %.1f MiB\n",
-                 done, per, done ? warp_seconds / done : 0.0,
+                 "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, filter %.3f s/frame, %.1f %% of pixels traced, "
+                 "%.2f M primary rays/s; peak accounted %.1f MiB, peak RSS %.1f MiB\n",
+                 done, per, done ? warp_seconds / done : 0.0, done ? filter_seconds / done : 0.0,
                  done ? 100.0 * static_cast<double>(traced_pixels) / (static_cast<double>(done) * size.width * size.height) : 0.0,
                  trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
                  static_cast<double>(account.peak()) / (1 << 20), static_cast<double>(peak_rss_bytes()) / (1 << 20));
@@ -205,6 +238,9 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--key-every", s.key_every, "keyframe spacing N of --mode fixed: keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
   cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str();
+  cmd->add_flag("--no-filter", s.no_filter, "no motion-compensated antialiasing (it is never applied in reference mode)");
+  cmd->add_option("--filter-sigma-space", s.sigma_space, "filter: Gaussian width in pixels (5 taps)")->capture_default_str()->check(CLI::Range(0.05, 10.0));
+  cmd->add_option("--filter-sigma-time", s.sigma_time, "filter: Gaussian width in frames (9 taps along the flow)")->capture_default_str()->check(CLI::Range(0.05, 100.0));
   cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");
   cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
   cmd->add_option("--exposure", s.exposure, "display exposure for PNG output")->capture_default_str()->check(CLI::PositiveNumber);

@@ -23,6 +23,9 @@ struct RenderSettings {
   float exposure = 1.0f;
   std::string stats_file;
   bool resume = false;
+  bool no_filter = false;
+  float sigma_space = 0.65f;
+  float sigma_time = 2.0f;
   bool quiet = false;
 };
 

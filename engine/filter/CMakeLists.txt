@@ -1,0 +1,2 @@
+wt_library(wt_filter motion_compensated_filter.cpp filter_quality.cpp)
+target_link_libraries(wt_filter PUBLIC wt_warp)
