@@ -11,9 +11,19 @@
 #include <limits>
 #include <string>
 
+#if defined(__SSE2__) && !defined(WT_FILTER_NO_SIMD)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#define WT_FILTER_SSE2 1
+#else
+#define WT_FILTER_SSE2 0
+#endif
+
 namespace wt {
 
 namespace {
+
+static_assert(sizeof(V3f) == 3 * sizeof(float), "the spatial pass reads colour planes as floats");
 
 constexpr int kMaxRadius = 4;     // 9 taps
 constexpr double kMinQz = 1e-6;   // as in the warp: q.z = z2 / z1 must be positive
@@ -30,22 +40,6 @@ std::array<float, kMaxRadius + 1> gaussian(int radius, float sigma) {
     w[static_cast<std::size_t>(k)] = static_cast<float>(std::exp(-0.5 * x * x));
   }
   return w;
-}
-
-// The smaller in magnitude of the two one-sided depth differences at a pixel along one
-// axis, among neighbours that are not background: the surface's own slope, not the jump
-// at a silhouette next door.
-float slope(const Plane<float>& depth, int x, int y, int dx, int dy) {
-  const float own = depth(x, y);
-  float best = kInf;
-  const int xs[2] = {x - dx, x + dx}, ys[2] = {y - dy, y + dy};
-  for (int s = 0; s < 2; ++s) {
-    if (xs[s] < 0 || ys[s] < 0 || xs[s] >= depth.width() || ys[s] >= depth.height()) continue;
-    const float d = depth(xs[s], ys[s]);
-    if (is_background(d)) continue;
-    best = std::min(best, std::abs(d - own));
-  }
-  return best < kInf ? best : 0.0f;
 }
 
 struct Surface {
@@ -97,6 +91,403 @@ int temporal_radius(const FilterOptions& o, std::uint8_t material) {
   if (m == MaterialClass::Mirror || m == MaterialClass::Glass) taps = std::min(taps, o.specular_temporal_taps);
   if (m == MaterialClass::Glossy) taps = std::min(taps, o.glossy_temporal_taps);
   return taps / 2;
+}
+
+// The centre frame's planes as the temporal pass reads them.
+struct CentreView {
+  const V3f* color;
+  const float* depth;
+  const std::uint32_t* id;
+  const std::uint8_t* material;
+  int width, height;
+};
+
+using Sides = std::array<std::array<Neighbour, kMaxRadius>, 2>;  // [0]: before, [1]: after
+using Weights = std::array<float, kMaxRadius + 1>;
+
+// The smaller in magnitude of the two one-sided depth differences at a pixel along one
+// axis, among neighbours that are not background: the surface's own slope, not the jump
+// at a silhouette next door. Along x on the centre's depth row; along y from the rows
+// above and below (null outside the image).
+inline float slope_x(const float* row, int x, int w) {
+  const float own = row[x];
+  float best = kInf;
+  if (x - 1 >= 0) {
+    const float d = row[x - 1];
+    if (!is_background(d)) best = std::min(best, std::abs(d - own));
+  }
+  if (x + 1 < w) {
+    const float d = row[x + 1];
+    if (!is_background(d)) best = std::min(best, std::abs(d - own));
+  }
+  return best < kInf ? best : 0.0f;
+}
+
+inline float slope_y(const float* up, const float* row, const float* down, int x) {
+  const float own = row[x];
+  float best = kInf;
+  if (up) {
+    const float d = up[x];
+    if (!is_background(d)) best = std::min(best, std::abs(d - own));
+  }
+  if (down) {
+    const float d = down[x];
+    if (!is_background(d)) best = std::min(best, std::abs(d - own));
+  }
+  return best < kInf ? best : 0.0f;
+}
+
+#if WT_FILTER_SSE2
+constexpr std::size_t kPrefetchAhead = 16;  // texels (8 to 64 measure the same)
+inline __m128 load3(const V3f& v) { return _mm_setr_ps(v.x, v.y, v.z, 0.0f); }
+#endif
+
+// One neighbour frame for one row of the centre frame: H's first and last columns, its
+// second column times the row's v (the sum keeps the warp equation's order of operations,
+// so the projection is bit for bit `WarpEquation::apply`).
+struct RowWarp {
+  const V3f* color;
+  const float* depth;
+  const std::uint32_t* id;
+  int width, height;
+  std::size_t size;  // width * height
+  double h0[3], hv[3], h2[3], e[3];
+};
+
+// The projections of a run of pixels of one row into one neighbour, computed ahead of the
+// taps (a loop the compiler vectorises): the warp equation in double as
+// `WarpEquation::apply`, whether the point lands in front of the camera and inside the
+// image, and the bilinear footprint there.
+constexpr int kChunk = 64;
+struct Projection {
+  alignas(16) int x0[kChunk];
+  alignas(16) int y0[kChunk];
+  alignas(16) float fx[kChunk];
+  alignas(16) float fy[kChunk];
+  alignas(16) float ratio[kChunk];  // q.z = z2 / z1
+  alignas(16) int ok[kChunk];       // nonzero: in front of the camera and inside the image
+};
+
+// u1 and delta hold an even count of entries >= n (the SSE2 version does two at a time).
+void project(const RowWarp& f, const double* u1, const double* delta, int n, Projection& p) {
+  const double fw = f.width, fh = f.height;
+#if WT_FILTER_SSE2
+  const __m128d h00 = _mm_set1_pd(f.h0[0]), h01 = _mm_set1_pd(f.h0[1]), h02 = _mm_set1_pd(f.h0[2]);
+  const __m128d hv0 = _mm_set1_pd(f.hv[0]), hv1 = _mm_set1_pd(f.hv[1]), hv2 = _mm_set1_pd(f.hv[2]);
+  const __m128d h20 = _mm_set1_pd(f.h2[0]), h21 = _mm_set1_pd(f.h2[1]), h22 = _mm_set1_pd(f.h2[2]);
+  const __m128d e0 = _mm_set1_pd(f.e[0]), e1 = _mm_set1_pd(f.e[1]), e2 = _mm_set1_pd(f.e[2]);
+  const __m128d zero = _mm_setzero_pd(), half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
+  const __m128d lo = _mm_set1_pd(-0.5), hi = _mm_set1_pd(1.0e9), min_qz = _mm_set1_pd(kMinQz);
+  const __m128d wd = _mm_set1_pd(fw), hd = _mm_set1_pd(fh);
+  for (int i = 0; i < n; i += 2) {
+    const __m128d u = _mm_load_pd(u1 + i), d = _mm_load_pd(delta + i);
+    const __m128d q0 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h00, u), hv0), h20), _mm_mul_pd(d, e0));
+    const __m128d q1 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h01, u), hv1), h21), _mm_mul_pd(d, e1));
+    const __m128d q2 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h02, u), hv2), h22), _mm_mul_pd(d, e2));
+    const __m128d iz = _mm_div_pd(one, q2);
+    const __m128d u2 = _mm_mul_pd(q0, iz), v2 = _mm_mul_pd(q1, iz);
+    const __m128d ok = _mm_and_pd(_mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(q2, min_qz), _mm_cmpge_pd(u2, zero)),
+                                             _mm_and_pd(_mm_cmplt_pd(u2, wd), _mm_cmpge_pd(v2, zero))),
+                                  _mm_cmplt_pd(v2, hd));
+    // max(x, lo) gives lo for NaN (see the scalar version).
+    const __m128d sx = _mm_min_pd(_mm_max_pd(_mm_sub_pd(u2, half), lo), hi);
+    const __m128d sy = _mm_min_pd(_mm_max_pd(_mm_sub_pd(v2, half), lo), hi);
+    const __m128i m1 = _mm_set1_epi32(1);
+    const __m128i x0 = _mm_sub_epi32(_mm_cvttpd_epi32(_mm_add_pd(sx, one)), m1);
+    const __m128i y0 = _mm_sub_epi32(_mm_cvttpd_epi32(_mm_add_pd(sy, one)), m1);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.x0 + i), x0);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.y0 + i), y0);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.fx + i),
+                     _mm_castps_si128(_mm_cvtpd_ps(_mm_sub_pd(sx, _mm_cvtepi32_pd(x0)))));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.fy + i),
+                     _mm_castps_si128(_mm_cvtpd_ps(_mm_sub_pd(sy, _mm_cvtepi32_pd(y0)))));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.ratio + i), _mm_castps_si128(_mm_cvtpd_ps(q2)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.ok + i),
+                     _mm_shuffle_epi32(_mm_castpd_si128(ok), _MM_SHUFFLE(2, 0, 2, 0)));
+  }
+#else
+  for (int i = 0; i < n; ++i) {
+    const double q0 = f.h0[0] * u1[i] + f.hv[0] + f.h2[0] + delta[i] * f.e[0];
+    const double q1 = f.h0[1] * u1[i] + f.hv[1] + f.h2[1] + delta[i] * f.e[1];
+    const double q2 = f.h0[2] * u1[i] + f.hv[2] + f.h2[2] + delta[i] * f.e[2];
+    const double iz = 1.0 / q2;
+    const double u2 = q0 * iz, v2 = q1 * iz;
+    const bool ok = (q2 > kMinQz) & (u2 >= 0) & (u2 < fw) & (v2 >= 0) & (v2 < fh);
+    // Clamped so that the conversions below stay defined where !ok (NaN goes to -0.5); a
+    // point that is ok lies in [-0.5, size - 0.5) and keeps its value.
+    const double sx = std::min(1.0e9, std::max(-0.5, u2 - 0.5)), sy = std::min(1.0e9, std::max(-0.5, v2 - 0.5));
+    const int x0 = static_cast<int>(sx + 1.0) - 1, y0 = static_cast<int>(sy + 1.0) - 1;  // floor: sx, sy >= -0.5
+    p.x0[i] = x0;
+    p.y0[i] = y0;
+    p.fx[i] = static_cast<float>(sx - x0);
+    p.fy[i] = static_cast<float>(sy - y0);
+    p.ratio[i] = static_cast<float>(q2);
+    p.ok[i] = ok ? 1 : 0;
+  }
+#endif
+}
+
+// The temporal taps of row y of the motion-compensated variant.
+void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, const std::array<int, 256>& radius_of,
+                              const Weights& time_w, float tolerance, V3f* out) {
+  const int w = c.width, h = c.height;
+  const std::size_t stride = static_cast<std::size_t>(w);
+  const std::size_t row0 = static_cast<std::size_t>(y) * stride;
+  const V3f* const ccol = c.color + row0;
+  const float* const cdep = c.depth + row0;
+  const std::uint32_t* const cid = c.id + row0;
+  const std::uint8_t* const cmat = c.material + row0;
+  const float* const dup = y > 0 ? cdep - stride : nullptr;
+  const float* const ddown = y + 1 < h ? cdep + stride : nullptr;
+  const double v1 = y + 0.5;
+
+  // Per side the neighbours that exist, nearest first, up to the first missing one.
+  std::array<std::array<RowWarp, kMaxRadius>, 2> rw{};
+  std::array<int, 2> present{};
+  for (int side = 0; side < 2; ++side) {
+    int n = 0;
+    for (int k = 0; k < kMaxRadius; ++k) {
+      const Neighbour& f = sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)];
+      if (!f.color) break;
+      RowWarp& r = rw[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)];
+      r.color = f.color;
+      r.depth = f.depth;
+      r.id = f.id;
+      r.width = f.width;
+      r.height = f.height;
+      r.size = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height);
+      for (int i = 0; i < 3; ++i) {
+        r.h0[i] = f.eq.h[i][0];
+        r.hv[i] = f.eq.h[i][1] * v1;
+        r.h2[i] = f.eq.h[i][2];
+        r.e[i] = f.eq.e[i];
+      }
+      ++n;
+    }
+    present[static_cast<std::size_t>(side)] = n;
+  }
+
+  std::array<std::array<Projection, kMaxRadius>, 2> proj;
+  for (int x_begin = 0; x_begin < w; x_begin += kChunk) {
+    const int n = std::min(kChunk, w - x_begin);
+    int chunk_r = 0;
+    alignas(16) double u1s[kChunk], deltas[kChunk];
+    for (int i = 0; i < n; ++i) {
+      const int x = x_begin + i;
+      chunk_r = std::max(chunk_r, radius_of[cmat[x]]);
+      u1s[i] = x + 0.5;
+      deltas[i] = disparity(cdep[x]);
+    }
+    if (n % 2) {  // the projection's padding (never read)
+      u1s[n] = x_begin + n + 0.5;
+      deltas[n] = 0.0;
+    }
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < std::min(chunk_r, present[static_cast<std::size_t>(side)]); ++k)
+        project(rw[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)], u1s, deltas, n,
+                proj[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)]);
+    for (int i = 0; i < n; ++i) {
+      const int x = x_begin + i;
+      const V3f own = ccol[x];
+      const int r = radius_of[cmat[x]];
+      if (r == 0) {
+        out[x] = own;
+        continue;
+      }
+      const float z1 = cdep[x];
+      const bool background = is_background(z1);
+      const float slack = background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
+      const std::uint32_t id = cid[x];
+      float wsum = time_w[0];
+#if WT_FILTER_SSE2
+      __m128 acc = _mm_mul_ps(load3(own), _mm_set1_ps(time_w[0]));
+#else
+      V3f acc = own * time_w[0];
+#endif
+      for (int side = 0; side < 2; ++side) {
+        const int kmax = std::min(r, present[static_cast<std::size_t>(side)]);
+        const RowWarp* const frames = rw[static_cast<std::size_t>(side)].data();
+        for (int k = 1; k <= kmax; ++k) {
+          const RowWarp& f = frames[k - 1];
+          const Projection& p = proj[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
+          if (!p.ok[i]) break;  // behind the camera or outside the image
+          const int fw = f.width, fh = f.height;
+          // The point's depth there is q.z z1; the texels sit up to a pixel away from it,
+          // so the surface's slope widens the test (scaled like the depth).
+          const float ratio = p.ratio[i];
+          const float z2 = background ? kInf : ratio * z1;
+          const float tol = tolerance * z2 + slack * ratio;
+          const int x0 = p.x0[i], y0 = p.y0[i];
+          const float fx = p.fx[i], fy = p.fy[i];
+#if WT_FILTER_SSE2
+          // The same tests and sums, four texels (and three colour channels) a vector.
+          const __m128 bw =
+              _mm_mul_ps(_mm_setr_ps(1.0f - fx, fx, 1.0f - fx, fx), _mm_setr_ps(1.0f - fy, 1.0f - fy, fy, fy));
+          __m128 wk;
+          const V3f* texel[4];
+          bool wide;  // the colours can be read 4 floats at a time (not the plane's last texel)
+          const std::size_t j0 = static_cast<std::size_t>(std::max(y0, 0)) * static_cast<std::size_t>(fw) +
+                                 static_cast<std::size_t>(std::max(x0, 0));
+          if (x0 >= 0 && y0 >= 0 && x0 + 1 < fw && y0 + 1 < fh) {
+            const std::size_t j2 = j0 + static_cast<std::size_t>(fw);
+            const __m128 d =
+                _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.depth + j0)),
+                                                    _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.depth + j2))));
+            const __m128 inf = _mm_set1_ps(kInf);
+            __m128 same;
+            if (background) {
+              same = _mm_cmpnlt_ps(d, inf);  // !(d < inf): background
+            } else {
+              const __m128i ids = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.id + j0)),
+                                                     _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.id + j2)));
+              const __m128 id_eq = _mm_castsi128_ps(_mm_cmpeq_epi32(ids, _mm_set1_epi32(static_cast<int>(id))));
+              const __m128 dist =
+                  _mm_and_ps(_mm_sub_ps(d, _mm_set1_ps(z2)), _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff)));
+              same = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(d, inf), id_eq), _mm_cmple_ps(dist, _mm_set1_ps(tol)));
+            }
+            wk = _mm_and_ps(same, bw);
+            // The row below is the one this row of the centre frame reads first: fetch it
+            // ahead of the trajectory (the hardware prefetcher loses track of 24 streams).
+            const std::size_t ahead = std::min(j2 + kPrefetchAhead, f.size - 1);
+            _mm_prefetch(reinterpret_cast<const char*>(f.depth + ahead), _MM_HINT_T0);
+            _mm_prefetch(reinterpret_cast<const char*>(f.id + ahead), _MM_HINT_T0);
+            _mm_prefetch(reinterpret_cast<const char*>(f.color + ahead), _MM_HINT_T0);
+            texel[0] = f.color + j0;
+            texel[1] = texel[0] + 1;
+            texel[2] = f.color + j2;
+            texel[3] = texel[2] + 1;
+            wide = j2 + 2 < f.size;
+          } else {
+            alignas(16) float bws[4], wks[4];
+            _mm_store_ps(bws, bw);
+            for (int t = 0; t < 4; ++t) {
+              const int tx = x0 + (t & 1), ty = y0 + (t >> 1);
+              const bool inside = tx >= 0 && ty >= 0 && tx < fw && ty < fh;
+              const int cx = std::clamp(tx, 0, fw - 1), cy = std::clamp(ty, 0, fh - 1);
+              const std::size_t j =
+                  static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(cx);
+              const float d = f.depth[j];
+              const bool bg = is_background(d);
+              const bool same = background ? bg : (!bg && f.id[j] == id && std::abs(d - z2) <= tol);
+              wks[t] = inside && same ? bws[t] : 0.0f;
+              texel[t] = f.color + j;
+            }
+            wk = _mm_load_ps(wks);
+            wide = false;
+          }
+          // ((0 + w0) + w1) + w2) + w3, as the scalar sum.
+          __m128 ws = _mm_add_ss(_mm_setzero_ps(), wk);
+          ws = _mm_add_ss(ws, _mm_shuffle_ps(wk, wk, 1));
+          ws = _mm_add_ss(ws, _mm_movehl_ps(wk, wk));
+          ws = _mm_add_ss(ws, _mm_shuffle_ps(wk, wk, 3));
+          const float tap_w = _mm_cvtss_f32(ws);
+          if (tap_w <= 0.0f) break;  // the trajectory is broken: another surface
+          __m128 tap = _mm_setzero_ps();
+          if (wide) {
+            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[0]->x), _mm_shuffle_ps(wk, wk, 0x00)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[1]->x), _mm_shuffle_ps(wk, wk, 0x55)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[2]->x), _mm_shuffle_ps(wk, wk, 0xaa)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[3]->x), _mm_shuffle_ps(wk, wk, 0xff)));
+          } else {
+            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[0]), _mm_shuffle_ps(wk, wk, 0x00)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[1]), _mm_shuffle_ps(wk, wk, 0x55)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[2]), _mm_shuffle_ps(wk, wk, 0xaa)));
+            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[3]), _mm_shuffle_ps(wk, wk, 0xff)));
+          }
+          const float tw = time_w[static_cast<std::size_t>(k)];
+          acc = _mm_add_ps(acc, _mm_mul_ps(tap, _mm_set1_ps(tw)));
+          wsum += tap_w * tw;
+#else
+          const float bw[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
+          // The four texels without branches on their outcome (they mispredict at edges):
+          // a texel outside the image is read clamped and weighted 0.
+          std::size_t j[4];
+          float wk[4];
+          if (x0 >= 0 && y0 >= 0 && x0 + 1 < fw && y0 + 1 < fh) {
+            j[0] = static_cast<std::size_t>(y0) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(x0);
+            j[1] = j[0] + 1;
+            j[2] = j[0] + static_cast<std::size_t>(fw);
+            j[3] = j[2] + 1;
+            for (int t = 0; t < 4; ++t) {
+              const float d = f.depth[j[t]];
+              const bool bg = is_background(d);
+              const bool same = background ? bg : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
+              wk[t] = same ? bw[t] : 0.0f;
+            }
+          } else {
+            for (int t = 0; t < 4; ++t) {
+              const int tx = x0 + (t & 1), ty = y0 + (t >> 1);
+              const bool inside = tx >= 0 && ty >= 0 && tx < fw && ty < fh;
+              const int cx = std::clamp(tx, 0, fw - 1), cy = std::clamp(ty, 0, fh - 1);
+              j[t] = static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(cx);
+              const float d = f.depth[j[t]];
+              const bool bg = is_background(d);
+              const bool same = background ? bg : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
+              wk[t] = inside && same ? bw[t] : 0.0f;
+            }
+          }
+          float tap_w = 0.0f;
+          V3f tap(0.0f, 0.0f, 0.0f);
+          for (int t = 0; t < 4; ++t) {
+            tap += f.color[j[t]] * wk[t];
+            tap_w += wk[t];
+          }
+          if (tap_w <= 0.0f) break;  // the trajectory is broken: another surface
+          const float tw = time_w[static_cast<std::size_t>(k)];
+          acc += tap * tw;
+          wsum += tap_w * tw;
+#endif
+        }
+      }
+#if WT_FILTER_SSE2
+      alignas(16) float result[4];
+      _mm_store_ps(result, _mm_div_ps(acc, _mm_set1_ps(wsum)));
+      out[x] = V3f(result[0], result[1], result[2]);
+#else
+      out[x] = acc / wsum;
+#endif
+    }
+  }
+}
+
+// The temporal taps of row y of the time-axis variant: the same pixel of each frame, the
+// same surface test.
+void temporal_row_time_axis(const CentreView& c, int y, const Sides& sides, const std::array<int, 256>& radius_of,
+                            const Weights& time_w, float tolerance, V3f* out) {
+  const int w = c.width, h = c.height;
+  const std::size_t stride = static_cast<std::size_t>(w);
+  const std::size_t row0 = static_cast<std::size_t>(y) * stride;
+  const float* const cdep = c.depth + row0;
+  const float* const dup = y > 0 ? cdep - stride : nullptr;
+  const float* const ddown = y + 1 < h ? cdep + stride : nullptr;
+  for (int x = 0; x < w; ++x) {
+    const V3f own = c.color[row0 + static_cast<std::size_t>(x)];
+    const int r = radius_of[c.material[row0 + static_cast<std::size_t>(x)]];
+    if (r == 0) {
+      out[x] = own;
+      continue;
+    }
+    const float z1 = cdep[x];
+    const bool background = is_background(z1);
+    const float slack = background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
+    const Surface s{background, c.id[row0 + static_cast<std::size_t>(x)], z1, tolerance * z1 + slack};
+    float wsum = time_w[0];
+    V3f acc = own * time_w[0];
+    for (int side = 0; side < 2; ++side) {
+      for (int k = 1; k <= r; ++k) {
+        const Neighbour& f = sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
+        if (!f.color) break;
+        if (x >= f.width || y >= f.height) break;
+        const std::size_t j =
+            static_cast<std::size_t>(y) * static_cast<std::size_t>(f.width) + static_cast<std::size_t>(x);
+        if (!same_surface(s, f, j)) break;
+        const float tw = time_w[static_cast<std::size_t>(k)];
+        acc += f.color[j] * tw;
+        wsum += tw;
+      }
+    }
+    out[x] = acc / wsum;
+  }
 }
 
 }  // namespace
@@ -164,117 +555,94 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
   Plane<V3f>& temporal = ws.temporal;
   Plane<V3f>& horizontal = ws.horizontal;
 
-  // Temporal pass, along each pixel's trajectory.
+  // Temporal pass, along each pixel's trajectory. The arithmetic of every tap (projection,
+  // tests, weights, the order of the sums) is the straightforward one, written on raw row
+  // pointers with the per-row and per-frame invariants hoisted.
+  std::array<int, 256> radius_of{};
+  for (int m = 0; m < 256; ++m)
+    radius_of[static_cast<std::size_t>(m)] = std::min(radius, temporal_radius(options, static_cast<std::uint8_t>(m)));
+  std::array<std::array<Neighbour, kMaxRadius>, 2> sides{before, after};
+  const CentreView cv{c.color.data(), c.depth.data(), c.id.data(), c.material.data(), w, h};
+  V3f* const temporal_data = temporal.data();
+  const float tolerance = options.depth_tolerance;
   parallel_for(h, options.threads, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      const V3f own = c.color[i];
-      const int r = std::min(radius, temporal_radius(options, c.material[i]));
-      if (r == 0) {
-        temporal[i] = own;
-        continue;
-      }
-      const float z1 = c.depth[i];
-      const bool background = is_background(z1);
-      const float slack = background ? 0.0f : slope(c.depth, x, y, 1, 0) + slope(c.depth, x, y, 0, 1);
-      const double delta = disparity(z1);
-      const double u1 = x + 0.5, v1 = y + 0.5;
-      float wsum = time_w[0];
-      V3f acc = own * time_w[0];
-      for (int side = 0; side < 2; ++side) {
-        const auto& frames = side == 0 ? before : after;
-        for (int k = 1; k <= r; ++k) {
-          const auto slot = static_cast<std::size_t>(k - 1);
-          const Neighbour& f = frames[slot];
-          if (!f.color) break;
-          const int fw = f.width, fh = f.height;
-          const float tw = time_w[static_cast<std::size_t>(k)];
-          if (!compensate) {
-            // Without motion compensation: the same pixel, the same surface test.
-            if (x >= fw || y >= fh) break;
-            const Surface s{background, c.id[i], z1, options.depth_tolerance * z1 + slack};
-            const std::size_t j = static_cast<std::size_t>(y) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(x);
-            if (!same_surface(s, f, j)) break;
-            acc += f.color[j] * tw;
-            wsum += tw;
-            continue;
-          }
-          double q[3];
-          f.eq.apply(u1, v1, delta, q);
-          if (!(q[2] > kMinQz)) break;  // behind the camera
-          const double iz = 1.0 / q[2];
-          const double u2 = q[0] * iz, v2 = q[1] * iz;
-          if (!(u2 >= 0 && u2 < fw && v2 >= 0 && v2 < fh)) break;  // left the image
-          // The point's depth there is q.z z1; the texels sit up to a pixel away from it,
-          // so the surface's slope widens the test (scaled like the depth).
-          const float ratio = static_cast<float>(q[2]);
-          const float z2 = background ? kInf : ratio * z1;
-          const Surface s{background, c.id[i], z2, options.depth_tolerance * z2 + slack * ratio};
-          const double sx = u2 - 0.5, sy = v2 - 0.5;
-          const int x0 = static_cast<int>(sx + 1.0) - 1, y0 = static_cast<int>(sy + 1.0) - 1;  // floor: sx, sy >= -0.5
-          const float fx = static_cast<float>(sx - x0), fy = static_cast<float>(sy - y0);
-          float tap_w = 0.0f;
-          V3f tap(0.0f, 0.0f, 0.0f);
-          // The four texels without branches on their outcome (they mispredict at edges):
-          // a texel outside the image is read clamped and weighted 0.
-          for (int t = 0; t < 4; ++t) {
-            const int tx = x0 + (t & 1), ty = y0 + (t >> 1);
-            const bool inside = tx >= 0 && ty >= 0 && tx < fw && ty < fh;
-            const int cx = std::clamp(tx, 0, fw - 1), cy = std::clamp(ty, 0, fh - 1);
-            const std::size_t j = static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(cx);
-            const float d = f.depth[j];
-            const bool bg = is_background(d);
-            const bool same = s.background ? bg : (!bg && f.id[j] == s.id && std::abs(d - s.depth) <= s.tolerance);
-            const float bw = ((t & 1) ? fx : 1.0f - fx) * ((t >> 1) ? fy : 1.0f - fy);
-            const float wk = inside && same ? bw : 0.0f;
-            tap += f.color[j] * wk;
-            tap_w += wk;
-          }
-          if (tap_w <= 0.0f) break;  // the trajectory is broken: another surface
-          acc += tap * tw;
-          wsum += tap_w * tw;
-        }
-      }
-      temporal[i] = acc / wsum;
-    }
+    V3f* const row_out = temporal_data + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    if (compensate)
+      temporal_row_compensated(cv, y, sides, radius_of, time_w, tolerance, row_out);
+    else
+      temporal_row_time_axis(cv, y, sides, radius_of, time_w, tolerance, row_out);
   });
 
   // Spatial pass: rows, then columns, renormalised where the support leaves the image.
+  // Each channel's sum runs in the order of the taps (centre, then -1, +1, -2, +2, ...);
+  // the loops run over the planes' floats (3 a pixel) so that they vectorise.
+  const float* const tsrc = reinterpret_cast<const float*>(temporal.data());
+  float* const hdst = reinterpret_cast<float*>(horizontal.data());
+  const std::size_t row_floats = 3 * static_cast<std::size_t>(w);
   parallel_for(h, options.threads, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      V3f acc = temporal(x, y) * space_w[0];
+    const float* row = tsrc + static_cast<std::size_t>(y) * row_floats;
+    float* dst = hdst + static_cast<std::size_t>(y) * row_floats;
+    const auto border = [&](int x) {
+      const std::size_t i = 3 * static_cast<std::size_t>(x);
+      float acc[3] = {row[i] * space_w[0], row[i + 1] * space_w[0], row[i + 2] * space_w[0]};
       float wsum = space_w[0];
       for (int k = 1; k <= sr; ++k) {
         const float sw = space_w[static_cast<std::size_t>(k)];
+        const std::size_t o = 3 * static_cast<std::size_t>(k);
         if (x - k >= 0) {
-          acc += temporal(x - k, y) * sw;
+          for (std::size_t ch = 0; ch < 3; ++ch) acc[ch] += row[i - o + ch] * sw;
           wsum += sw;
         }
         if (x + k < w) {
-          acc += temporal(x + k, y) * sw;
+          for (std::size_t ch = 0; ch < 3; ++ch) acc[ch] += row[i + o + ch] * sw;
           wsum += sw;
         }
       }
-      horizontal(x, y) = acc / wsum;
+      for (std::size_t ch = 0; ch < 3; ++ch) dst[i + ch] = acc[ch] / wsum;
+    };
+    if (w <= 2 * sr) {
+      for (int x = 0; x < w; ++x) border(x);
+      return;
     }
+    for (int x = 0; x < sr; ++x) border(x);
+    for (int x = w - sr; x < w; ++x) border(x);
+    // The interior: the whole support inside, the same sum of weights everywhere.
+    float interior_sum = space_w[0];
+    for (int k = 1; k <= sr; ++k) {
+      interior_sum += space_w[static_cast<std::size_t>(k)];
+      interior_sum += space_w[static_cast<std::size_t>(k)];
+    }
+    const std::size_t lo = 3 * static_cast<std::size_t>(sr), hi = 3 * static_cast<std::size_t>(w - sr);
+    for (std::size_t i = lo; i < hi; ++i) dst[i] = row[i] * space_w[0];
+    for (int k = 1; k <= sr; ++k) {
+      const float sw = space_w[static_cast<std::size_t>(k)];
+      const std::size_t o = 3 * static_cast<std::size_t>(k);
+      for (std::size_t i = lo; i < hi; ++i) dst[i] += row[i - o] * sw;
+      for (std::size_t i = lo; i < hi; ++i) dst[i] += row[i + o] * sw;
+    }
+    for (std::size_t i = lo; i < hi; ++i) dst[i] /= interior_sum;
   });
+  const float* const hsrc = reinterpret_cast<const float*>(horizontal.data());
+  float* const odst = reinterpret_cast<float*>(out.data());
   parallel_for(h, options.threads, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      V3f acc = horizontal(x, y) * space_w[0];
-      float wsum = space_w[0];
-      for (int k = 1; k <= sr; ++k) {
-        const float sw = space_w[static_cast<std::size_t>(k)];
-        if (y - k >= 0) {
-          acc += horizontal(x, y - k) * sw;
-          wsum += sw;
-        }
-        if (y + k < h) {
-          acc += horizontal(x, y + k) * sw;
-          wsum += sw;
-        }
+    const float* row = hsrc + static_cast<std::size_t>(y) * row_floats;
+    float* dst = odst + static_cast<std::size_t>(y) * row_floats;
+    for (std::size_t i = 0; i < row_floats; ++i) dst[i] = row[i] * space_w[0];
+    float wsum = space_w[0];
+    for (int k = 1; k <= sr; ++k) {
+      const float sw = space_w[static_cast<std::size_t>(k)];
+      if (y - k >= 0) {
+        const float* up = hsrc + static_cast<std::size_t>(y - k) * row_floats;
+        for (std::size_t i = 0; i < row_floats; ++i) dst[i] += up[i] * sw;
+        wsum += sw;
       }
-      out(x, y) = acc / wsum;
+      if (y + k < h) {
+        const float* down = hsrc + static_cast<std::size_t>(y + k) * row_floats;
+        for (std::size_t i = 0; i < row_floats; ++i) dst[i] += down[i] * sw;
+        wsum += sw;
+      }
     }
+    for (std::size_t i = 0; i < row_floats; ++i) dst[i] /= wsum;
   });
 }
 

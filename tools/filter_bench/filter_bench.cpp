@@ -5,6 +5,7 @@
 // frame's own velocities) and the flicker of surface points followed along the flow, for
 // the unfiltered frames, the filter and its two ablations. --sweep adds rows for other
 // Gaussian widths (how the defaults were chosen, engine/filter/README.md).
+// Filter times are medians of wall time, with the process's CPU time (both threads) beside.
 //   filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] [--sweep] [--time-only]
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/filter/filter_quality.hpp"
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <string>
 #include <vector>
@@ -107,26 +109,30 @@ int main(int argc, char** argv) {
     one.threads = 1;
     FilterWorkspace ws;
     Plane<V3f> out;
-    auto time_filter = [&](const FilterOptions& o) {
+    // Wall time per run; the process's CPU time (all threads) per run goes to `cpu`.
+    auto time_filter = [&](const FilterOptions& o, std::vector<double>* cpu = nullptr) {
       const std::vector<const Frame*> w = window(first);
       filter_frame(w, 4, o, out, &ws);
       std::vector<double> t;
       for (int r = 0; r < runs; ++r) {
         const auto t0 = Clock::now();
+        const std::clock_t c0 = std::clock();
         filter_frame(w, 4, o, out, &ws);
         t.push_back(ms_since(t0));
+        if (cpu) cpu->push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
       }
       return t;
     };
-    const std::vector<double> filter_t = time_filter(defaults), filter_1 = time_filter(one);
+    std::vector<double> cpu_t, cpu_1;
+    const std::vector<double> filter_t = time_filter(defaults, &cpu_t), filter_1 = time_filter(one, &cpu_1);
     FilterOptions spatial_only = defaults;
     spatial_only.variant = Variant::SpatialOnly;
     const std::vector<double> spatial_t = time_filter(spatial_only);
     std::printf("per frame, medians:\n");
-    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs)\n", "motion-compensated filter", median(filter_t),
-                *std::min_element(filter_t.begin(), filter_t.end()), runs);
-    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs)\n", "motion-compensated filter, 1 thread", median(filter_1),
-                *std::min_element(filter_1.begin(), filter_1.end()), runs);
+    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n", "motion-compensated filter", median(filter_t),
+                *std::min_element(filter_t.begin(), filter_t.end()), runs, median(cpu_t));
+    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n", "motion-compensated filter, 1 thread",
+                median(filter_1), *std::min_element(filter_1.begin(), filter_1.end()), runs, median(cpu_1));
     std::printf("  %-38s %9.2f ms\n", "of which the spatial pass (spatial only)", median(spatial_t));
     std::printf("  %-38s %9.2f ms  (%zu frames)\n", "trace a keyframe (1 sample per pixel)", median(trace_ms),
                 trace_ms.size());
