@@ -88,7 +88,7 @@ void timing(int runs, int w, int h, bool all_cases) {
   auto mib = [](int width, int height) {
     return static_cast<double>(AnimationQualityMetric::working_set_bytes(width, height)) / (1024.0 * 1024.0);
   };
-  std::printf("working set: %.1f MiB at 640x480, %.1f MiB at 1920x1080\n", mib(w, h), mib(1920, 1080));
+  std::printf("working set: %.1f MiB at %dx%d\n", mib(w, h), w, h);
   struct Case {
     const char* name;
     Tracking tracking;
