@@ -125,6 +125,35 @@ TEST_F(RenderCli, ResumeAfterSigtermGivesTheFramesOfAnUninterruptedRun) {
   }
 }
 
+TEST_F(RenderCli, ResumeAfterARealSigtermWithTheFilterOnEqualsAnUninterruptedRun) {
+  const std::string common = " --scene cornell --mode fixed --key-every 10 --size 120x90 --threads 1 --quiet --frames 0-39";
+  fs::create_directories(dir_ / "whole");
+  fs::create_directories(dir_ / "cut");
+  ASSERT_EQ(run("render" + common + " --out " + out("whole/%04d.exr")).status, 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(WT_BINARY) + " render" + common + " --out " + out("cut/%04d.exr");
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(dir_ / "cut" / "0003.exr") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGTERM);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  ASSERT_EQ(WEXITSTATUS(st), 128 + SIGTERM) << "the run ended before the signal: make it longer";
+  ASSERT_FALSE(fs::exists(dir_ / "cut" / "0039.exr"));
+  ASSERT_EQ(run("render --resume" + common + " --out " + out("cut/%04d.exr")).status, 0);
+  for (int f = 0; f < 40; ++f) {
+    const std::string name = std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
+    const ExrImage a = read_exr(out("whole/" + name)), b = read_exr(out("cut/" + name));
+    for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << name;
+  }
+}
+
 struct BadInput {
   const char* name;
   const char* args;
