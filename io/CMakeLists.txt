@@ -5,6 +5,8 @@ wt_library(wt_io
   png_io.cpp
   output_pattern.cpp
   atomic_file.cpp
-  scene_source.cpp)
+  scene_source.cpp
+  video_stream.cpp
+  encoder_process.cpp)
 target_link_libraries(wt_io PUBLIC wt_scene OpenEXR::OpenEXR PNG::PNG
   PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "engine/warp/derive_frame.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -34,8 +35,13 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, 
   const int span = key_b.index - key_a.index;
   const double time = span != 0 ? static_cast<double>(frame.index - key_a.index) / span : 0.5;
   Plane<std::uint8_t> mask = blend(ws.from_a, ws.from_b, time, frame, options.blend);
+  const auto& retrace = options.retrace_objects;
   for (std::size_t i = 0; i < mask.size(); ++i) {
     st.holes += mask[i];
+    if (!mask[i] && !retrace.empty() && std::binary_search(retrace.begin(), retrace.end(), frame.id[i])) {
+      mask[i] = 1;
+      ++st.objects;
+    }
     if (also_trace && (*also_trace)[i]) mask[i] = 1;
     st.traced += mask[i];
   }

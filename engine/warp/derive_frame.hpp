@@ -10,16 +10,21 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace wt {
 
 struct DeriveOptions {
   WarpOptions warp;
   BlendOptions blend;
+  // Objects (ids, sorted) whose pixels are ray traced wherever the blend shows them: the
+  // view-dependent objects the metric selected for the segment (PLAN.md, step 4).
+  std::vector<std::uint32_t> retrace_objects;
 };
 
 struct DeriveStats {
   std::size_t holes = 0;   // pixels neither keyframe supplied
+  std::size_t objects = 0; // pixels of re-traced objects (not holes)
   std::size_t traced = 0;  // pixels ray traced (holes and the extra mask)
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };

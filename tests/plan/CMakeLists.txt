@@ -1,2 +1,4 @@
 wt_test(key_spacing_test key_spacing_test.cpp)
 target_link_libraries(key_spacing_test PRIVATE wt_plan)
+wt_test(segment_plan_test segment_plan_test.cpp)
+target_link_libraries(segment_plan_test PRIVATE wt_plan wt_trace)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
@@ -62,7 +63,7 @@ TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
 }
 
 TEST_F(RenderCli, Renders16BitPngAndPerFrameStats) {
-  const CommandResult r = run("render --scene cornell --frames 0-1 --size 16x12 --png16 --quiet --stats " + out("s.jsonl") + " --out " + out("####.png"));
+  const CommandResult r = run("render --scene cornell --mode trace --frames 0-1 --size 16x12 --png16 --quiet --stats " + out("s.jsonl") + " --out " + out("####.png"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(read_png(out("0001.png")).width(), 16);
   std::FILE* f = std::fopen(out("s.jsonl").c_str(), "r");
@@ -154,6 +155,80 @@ TEST_F(RenderCli, ResumeAfterARealSigtermWithTheFilterOnEqualsAnUninterruptedRun
   }
 }
 
+TEST_F(RenderCli, HybridWritesItsDecisionsAndDerivesFrames) {
+  const CommandResult r = run("render --scene cornell --mode hybrid --frames 0-12 --size 48x36 --quiet --split-share 1 --stats " +
+                              out("s.jsonl") + " --out " + out("%04d.png"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::FILE* f = std::fopen(out("s.jsonl").c_str(), "r");
+  ASSERT_TRUE(f);
+  char line[1 << 16];
+  int derived = 0, frames = 0;
+  bool decisions = false;
+  while (std::fgets(line, sizeof line, f)) {
+    const std::string l = line;
+    ++frames;
+    decisions |= l.find("\"decisions\"") != std::string::npos && l.find("\"share_above_1jnd\"") != std::string::npos;
+    if (l.find("\"kind\":\"derived\"") != std::string::npos) {
+      ++derived;
+      EXPECT_NE(l.find("\"segment\""), std::string::npos) << l;
+      EXPECT_EQ(l.find("\"traced_share\":1.0"), std::string::npos) << "a derived frame traces only holes: " << l;
+    }
+  }
+  std::fclose(f);
+  EXPECT_EQ(frames, 13);
+  EXPECT_TRUE(decisions);
+  EXPECT_EQ(derived, 12) << "--split-share 1 never splits: only frame 0 and 25 are keyframes";
+}
+
+// ffmpeg is the real client of the stream (installed by tools/setup.sh).
+bool have_ffmpeg() { return std::system("command -v ffprobe > /dev/null 2>&1") == 0; }
+
+TEST_F(RenderCli, PipesY4mThatFfprobeReadsAndEncodesAnMp4) {
+  if (!have_ffmpeg()) {
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "ffprobe is missing";
+    GTEST_SKIP() << "ffprobe is not installed";
+  }
+  const std::string common = " --scene cornell --mode fixed --frames 0-11 --size 64x48 --quiet";
+  CommandResult r;
+  {
+    const std::string cmd = std::string(WT_BINARY) + " render" + common +
+                            " --pipe y4m | ffprobe -v error -count_frames -show_entries stream=width,height,pix_fmt,nb_read_frames -of compact - 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (p && std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+    ASSERT_EQ(::pclose(p), 0) << r.output;
+  }
+  EXPECT_NE(r.output.find("width=64|height=48|pix_fmt=yuv444p|nb_read_frames=12"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir_)) << "--pipe alone writes no image files";
+  ASSERT_EQ(run("render" + common + " --encode " + out("walk.mp4")).status, 0);
+  const CommandResult probe = [&] {
+    CommandResult c;
+    FILE* p = ::popen(("ffprobe -v error -count_frames -show_entries stream=nb_read_frames -of compact " + out("walk.mp4") + " 2>&1").c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (p && std::fgets(buf.data(), buf.size(), p)) c.output += buf.data();
+    c.status = ::pclose(p);
+    return c;
+  }();
+  EXPECT_NE(probe.output.find("nb_read_frames=12"), std::string::npos) << probe.output;
+}
+
+TEST_F(RenderCli, AClosedPipeIsAClearErrorAndNonZeroExit) {
+  const std::string cmd = std::string(WT_BINARY) + " render --scene cornell --mode trace --size 64x48 --quiet --pipe rgb24 2>" +
+                          out("err.txt") + " | head -c 100 > /dev/null; echo ${PIPESTATUS[0]}";
+  FILE* p = ::popen(("bash -c '" + cmd + "'").c_str(), "r");
+  std::array<char, 256> buf{};
+  std::string status;
+  while (p && std::fgets(buf.data(), buf.size(), p)) status += buf.data();
+  ::pclose(p);
+  EXPECT_EQ(std::stoi(status), 1);
+  std::FILE* e = std::fopen(out("err.txt").c_str(), "r");
+  ASSERT_TRUE(e);
+  std::string err;
+  while (std::fgets(buf.data(), buf.size(), e)) err += buf.data();
+  std::fclose(e);
+  EXPECT_NE(err.find("closed the pipe"), std::string::npos) << err;
+}
+
 struct BadInput {
   const char* name;
   const char* args;
@@ -184,7 +259,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"PathMissing", "--path /no/such/path.json", "/no/such/path.json"},
                       BadInput{"ModeUnknown", "--mode fast", "--mode"}, BadInput{"ThreadsNegative", "--threads -1", "--threads"},
                       BadInput{"LengthZero", "--length 0", "--length"}, BadInput{"RepeatZero", "--repeat 0", "--repeat"},
-                      BadInput{"UnknownOption", "--no-such-option", "no-such-option"}),
+                      BadInput{"UnknownOption", "--no-such-option", "no-such-option"},
+                      BadInput{"SplitShareAboveOne", "--split-share 1.5", "--split-share"},
+                      BadInput{"TrackingUnknown", "--tracking sometimes", "--tracking"},
+                      BadInput{"PpdZero", "--ppd 0", "--ppd"}, BadInput{"KeyEveryZero", "--key-every 0", "--key-every"}),
     [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
 
 TEST_F(RenderCli, SigtermFinishesTheFrameInProgressAndLeavesOnlyWholeFiles) {

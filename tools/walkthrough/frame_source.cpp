@@ -2,6 +2,7 @@
 
 #include "engine/scene/error.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace wt {
@@ -16,11 +17,67 @@ RenderMode parse_mode(const std::string& word) {
   if (word == "trace") return RenderMode::Trace;
   if (word == "reference") return RenderMode::Reference;
   if (word == "fixed") return RenderMode::Fixed;
-  throw Error("--mode '" + word + "': this build renders trace, reference and fixed (hybrid needs the metric's planner)");
+  if (word == "hybrid") return RenderMode::Hybrid;
+  throw Error("--mode '" + word + "': expected hybrid, fixed, trace or reference");
 }
 
-FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width, int height, int key_every)
-    : mode_(mode), walk_(walk), tracer_(tracer), width_(width), height_(height), spacing_(walk.frame_count(), key_every) {}
+FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width, int height, int key_every,
+                         const PlanOptions& plan, const ViewingConditions& viewing)
+    : mode_(mode),
+      walk_(walk),
+      tracer_(tracer),
+      width_(width),
+      height_(height),
+      spacing_(walk.frame_count(), key_every),
+      plan_options_(plan),
+      viewing_(viewing) {}
+
+Frame FrameSource::render_hybrid(int frame, FrameStats& stats) {
+  const Segment initial = spacing_.segment_of(frame);
+  if (initial.a != planned_.a || initial.b != planned_.b) {
+    for (auto it = keys_.begin(); it != keys_.end();) it = it->first < initial.a ? keys_.erase(it) : std::next(it);
+    if (!metric_) metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_);
+    plan_ = plan_segment(
+        initial, [&](int f) -> const Frame& { return keyframe(f, stats); }, [&](int f) { return walk_.camera(f, width_, height_); },
+        walk_.frame_count(), *metric_, plan_options_);
+    planned_ = initial;
+    stats.decisions = plan_->analyses;
+    for (const SegmentAnalysis& a : plan_->analyses) {
+      stats.aqm_seconds += a.aqm_seconds;
+      stats.warp_seconds += a.warp_seconds;
+    }
+  }
+  if (std::binary_search(plan_->keyframes.begin(), plan_->keyframes.end(), frame)) {
+    const Frame& key = keyframe(frame, stats);
+    stats.traced = stats.pixels;
+    return key;
+  }
+  const SegmentAnalysis& leaf = plan_->leaf_of(frame);
+  stats.key = false;
+  stats.segment = leaf;
+  // Keyframes of the segments already passed are no longer needed.
+  for (auto it = keys_.begin(); it != keys_.end();) it = it->first < leaf.segment.a ? keys_.erase(it) : std::next(it);
+  const Frame& a = keyframe(leaf.segment.a, stats);
+  if (leaf.camera_at_rest) {
+    Frame f = a;  // the camera rests: the keyframe is the frame
+    f.index = frame;
+    f.traced.fill(0);
+    stats.reused = true;
+    return f;
+  }
+  const Frame& b = keyframe(leaf.segment.b, stats);
+  DeriveOptions options;
+  options.retrace_objects = leaf.retrace_objects;
+  DeriveStats ds;
+  Frame f = derive_frame(frame, walk_.camera(frame, width_, height_), a, b, tracer_, options, nullptr, &ds);
+  stats.traced = ds.traced;
+  stats.holes = ds.holes;
+  stats.objects = ds.objects;
+  stats.warp_seconds += ds.warp_seconds;
+  stats.blend_seconds = ds.blend_seconds;
+  stats.trace_seconds += ds.trace_seconds;
+  return f;
+}
 
 const Frame& FrameSource::keyframe(int frame, FrameStats& stats) {
   auto it = keys_.find(frame);
@@ -35,6 +92,7 @@ const Frame& FrameSource::keyframe(int frame, FrameStats& stats) {
 Frame FrameSource::render(int frame, FrameStats& stats) {
   stats = FrameStats{};
   stats.pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  if (mode_ == RenderMode::Hybrid) return render_hybrid(frame, stats);
   if (mode_ != RenderMode::Fixed) {
     Frame f(frame, walk_.camera(frame, width_, height_));
     const auto t0 = std::chrono::steady_clock::now();

@@ -8,7 +8,9 @@
 #include "io/exr_io.hpp"
 #include "io/output_pattern.hpp"
 #include "io/png_io.hpp"
+#include "io/video_stream.hpp"
 #include "io/scene_source.hpp"
+#include "engine/aqm/viewing_conditions.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/warp/pixel_flow.hpp"
 #include "tools/walkthrough/flow_planes.hpp"
@@ -25,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <deque>
+#include <unistd.h>
 #include <memory>
 
 namespace wt {
@@ -37,8 +40,12 @@ int run_render(const RenderSettings& s) {
   const ImageSize size = parse_size(s.size);
   const OutputPattern pattern(s.out);
   const RenderMode mode = parse_mode(s.mode);
+  // With --pipe or --encode, image files are written only when --out is given too.
+  const bool write_images = s.out_given || (s.pipe.empty() && s.encode.empty());
+  if (!s.pipe.empty() && !s.encode.empty()) throw Error("give --pipe or --encode, not both");
+  if (!s.encode.empty()) check_writable_folder(s.encode);
   // Report an unwritable output before any work; create the folder when it is missing.
-  {
+  if (write_images) {
     const auto folder = std::filesystem::path(pattern.path(0)).parent_path();
     std::error_code ec;
     if (!folder.empty() && !std::filesystem::exists(folder)) std::filesystem::create_directories(folder, ec);
@@ -73,8 +80,36 @@ int run_render(const RenderSettings& s) {
                  tracer.setup_seconds(), static_cast<double>(tracer.embree().bytes()) / (1 << 20),
                  static_cast<double>(tracer.embree().build_peak_bytes()) / (1 << 20), tracer.light_sample_count());
 
+  // The video stream, a stage after the filter like the image files.
+  std::unique_ptr<VideoSink> video;
+  const double playback_fps = s.fps > 0 ? s.fps : walk.path().fps();
+  if (s.pipe == "y4m") {
+    std::fflush(stdout);
+    video = std::make_unique<Y4mWriter>(STDOUT_FILENO, size.width, size.height, playback_fps, s.exposure,
+                                        s.y4m420 ? Chroma::C420 : Chroma::C444);
+  } else if (s.pipe == "rgb24" || s.pipe == "rgb48le") {
+    std::fflush(stdout);
+    video = std::make_unique<RawVideoWriter>(STDOUT_FILENO, size.width, size.height, s.exposure,
+                                             s.pipe == "rgb24" ? RawVideoWriter::Format::Rgb24 : RawVideoWriter::Format::Rgb48le);
+  } else if (!s.encode.empty()) {
+    video = std::make_unique<EncoderProcess>(s.encode, size.width, size.height, playback_fps, s.exposure);
+  }
+
   install_stop_signals();
-  FrameSource frames(mode, walk, tracer, size.width, size.height, s.key_every);
+  PlanOptions plan;
+  plan.key_every = s.key_every;
+  plan.split_share = s.split_share;
+  plan.object_share = s.object_share;
+  plan.min_group = s.min_group;
+  ViewingConditions viewing;
+  viewing.ppd = s.ppd;
+  viewing.fps = s.fps > 0 ? s.fps : walk.path().fps();  // the path's rate unless --fps says otherwise
+  viewing.peak_luminance = s.peak;
+  viewing.exposure = s.exposure;
+  viewing.tracking = parse_tracking(s.tracking);
+  validate(viewing);
+  if (mode == RenderMode::Hybrid && !s.quiet) std::fprintf(stderr, "  metric: %s\n", describe(viewing).c_str());
+  FrameSource frames(mode, walk, tracer, size.width, size.height, s.key_every, plan, viewing);
   const int total = range.last - range.first + 1;
   Progress progress(total, s.quiet);
   double trace_seconds = 0, warp_seconds = 0;
@@ -138,7 +173,8 @@ int run_render(const RenderSettings& s) {
       filtered_in = seconds_since(tf);
       filter_seconds += filtered_in;
     }
-    if (exr) {
+    if (video) video->write_frame(*color);
+    if (write_images && exr) {
       const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->camera : nullptr,
                                         before ? &before->depth : nullptr, after ? &after->camera : nullptr,
                                         after ? &after->depth : nullptr);
@@ -153,7 +189,7 @@ int run_render(const RenderSettings& s) {
       } else {
         write_exr(file, r.frame, eo);
       }
-    } else {
+    } else if (write_images) {
       PngWriteOptions po;
       po.bits = s.png16 ? 16 : 8;
       po.exposure = s.exposure;
@@ -166,18 +202,38 @@ int run_render(const RenderSettings& s) {
     traced_pixels += st.traced;
     if (stats) {
       const double px = static_cast<double>(st.pixels);
+      auto analysis_json = [](const SegmentAnalysis& a) {
+        return nlohmann::json{{"a", a.segment.a},
+                              {"b", a.segment.b},
+                              {"middle", a.segment.middle()},
+                              {"split", a.split},
+                              {"camera_at_rest", a.camera_at_rest},
+                              {"specular_analysis", a.specular_analysis},
+                              {"share_above_1jnd", a.share_above_1jnd},
+                              {"share_above_1jnd_unmasked", a.share_above_1jnd_all},
+                              {"max_probability", a.max_probability},
+                              {"hole_share", a.hole_share},
+                              {"retrace_objects", a.retrace_objects}};
+      };
       nlohmann::json j = {{"frame", r.frame.index},
                           {"kind", st.key ? "key" : "derived"},
                           {"traced_share", static_cast<double>(st.traced) / px},
                           {"traced_share_holes", static_cast<double>(st.holes) / px},
-                          {"traced_share_objects", 0.0},
+                          {"traced_share_objects", static_cast<double>(st.objects) / px},
+                          {"reused_keyframe", st.reused},
                           {"primary_rays", st.primary_rays},
                           {"seconds",
                            {{"trace", st.trace_seconds},
                             {"warp", st.warp_seconds},
                             {"blend", st.blend_seconds},
                             {"filter", filtered_in},
+                            {"aqm", st.aqm_seconds},
                             {"output", seconds_since(t1)}}}};
+      if (st.segment) j["segment"] = analysis_json(*st.segment);
+      if (!st.decisions.empty()) {
+        j["decisions"] = nlohmann::json::array();
+        for (const SegmentAnalysis& a : st.decisions) j["decisions"].push_back(analysis_json(a));
+      }
       *stats << j.dump() << '\n' << std::flush;
     }
     ++done;
@@ -203,6 +259,7 @@ int run_render(const RenderSettings& s) {
       if (r.frame.index == next_to_emit) emit(r);
     ++next_to_emit;
   }
+  if (video && !stop_requested()) video->finish();
   progress.finish();
   if (!s.quiet) {
     const double per = done ? trace_seconds / done : 0;
@@ -234,16 +291,26 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
   cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
-  cmd->add_option("--mode", s.mode, "trace (1 sample per pixel), reference (adaptive supersampling), fixed (keyframes every N, warped in-betweens)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "fixed", "hybrid"}));
-  cmd->add_option("--key-every", s.key_every, "keyframe spacing N of --mode fixed: keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--mode", s.mode, "hybrid (AQM-guided keyframes and re-tracing), fixed (keyframes every N, warped in-betweens), trace (1 sample per pixel), reference (adaptive supersampling)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "fixed", "hybrid"}));
+  cmd->add_option("--key-every", s.key_every, "initial keyframe spacing N (fixed and hybrid): keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--split-share", s.split_share, "hybrid: split a segment when more of its unmasked pixels are above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--object-share", s.object_share, "hybrid: re-trace a view-dependent object with more of its pixels above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--min-group", s.min_group, "hybrid: ... or an 8-connected group of this many pixels above 2 JND")->capture_default_str()->check(CLI::Range(1, 100000000));
+  cmd->add_option("--ppd", s.ppd, "metric: pixels per degree")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", s.fps, "metric and playback: frames per second (default: the path's, 30 for the built-in paths)")->check(CLI::PositiveNumber);
+  cmd->add_option("--peak", s.peak, "metric: display peak luminance in cd/m^2")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--tracking", s.tracking, "metric: eye tracking, pursuit, none or conservative")->capture_default_str()->check(CLI::IsMember({"pursuit", "none", "conservative"}));
   cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
-  cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str();
+  cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str()->each([&s](const std::string&) { s.out_given = true; });
+  cmd->add_option("--pipe", s.pipe, "stream the frames to stdout: y4m (4:4:4 8-bit full range), rgb24 or rgb48le")->check(CLI::IsMember({"y4m", "rgb24", "rgb48le"}));
+  cmd->add_flag("--y4m-420", s.y4m420, "y4m as 4:2:0 (even sizes only)");
+  cmd->add_option("--encode", s.encode, "encode with ffmpeg into FILE (e.g. out.mp4; H.264)");
   cmd->add_flag("--no-filter", s.no_filter, "no motion-compensated antialiasing (it is never applied in reference mode)");
   cmd->add_option("--filter-sigma-space", s.sigma_space, "filter: Gaussian width in pixels (5 taps)")->capture_default_str()->check(CLI::Range(0.05, 10.0));
   cmd->add_option("--filter-sigma-time", s.sigma_time, "filter: Gaussian width in frames (9 taps along the flow)")->capture_default_str()->check(CLI::Range(0.05, 100.0));
   cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");
   cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
-  cmd->add_option("--exposure", s.exposure, "display exposure for PNG output")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--exposure", s.exposure, "display exposure (PNG output and the metric)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
   cmd->add_flag("--resume", s.resume, "keep the frames whose files exist; render the rest (and the neighbours they need)");
   cmd->add_flag("--quiet", s.quiet, "no progress line or summary");

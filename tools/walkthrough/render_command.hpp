@@ -14,10 +14,21 @@ struct RenderSettings {
   int repeat = 1;
   std::string frames;
   std::string size = "640x480";
-  std::string mode = "trace";
+  std::string mode = "hybrid";
   int key_every = 25;
+  double split_share = 0.10;
+  double object_share = 0.25;
+  int min_group = 16;
+  double ppd = 30;
+  double fps = 0;  // 0: the path's
+  double peak = 100;
+  std::string tracking = "pursuit";
   int threads = 0;
   std::string out = "out/%04d.png";
+  bool out_given = false;
+  std::string pipe;
+  bool y4m420 = false;
+  std::string encode;
   bool float_color = false;
   bool png16 = false;
   float exposure = 1.0f;

@@ -1,0 +1,144 @@
+#include "engine/plan/segment_analysis.hpp"
+
+#include "engine/warp/forward_warp.hpp"
+#include "engine/warp/pixel_flow.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+namespace wt {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+bool same_camera(const Camera& a, const Camera& b) { return a.eye == b.eye && a.rotation == b.rotation && a.focal == b.focal; }
+
+// Marks every pixel within `radius` (a square) of a set pixel.
+Plane<std::uint8_t> dilate(const Plane<std::uint8_t>& mask, int radius) {
+  const int w = mask.width(), h = mask.height();
+  Plane<std::uint8_t> rows(w, h), out(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (mask(x, y))
+        for (int dx = std::max(0, x - radius); dx <= std::min(w - 1, x + radius); ++dx) rows(dx, y) = 1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (rows(x, y))
+        for (int dy = std::max(0, y - radius); dy <= std::min(h - 1, y + radius); ++dy) out(x, dy) = 1;
+  return out;
+}
+}  // namespace
+
+std::vector<std::uint32_t> select_objects(const Plane<float>& p, const Plane<std::uint32_t>& id, const Plane<std::uint8_t>& material,
+                                          const Plane<std::uint8_t>& ignore, const PlanOptions& options) {
+  const int w = p.width(), h = p.height();
+  struct Count {
+    std::size_t pixels = 0, above_1jnd = 0, largest_group = 0;
+  };
+  std::map<std::uint32_t, Count> objects;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (ignore[i] || id[i] == 0 || !is_view_dependent(static_cast<MaterialClass>(material[i]))) continue;
+    Count& c = objects[id[i]];
+    ++c.pixels;
+    if (p[i] >= 0.75f) ++c.above_1jnd;
+  }
+  // 8-connected groups of an object's pixels above 2 JND.
+  Plane<std::uint8_t> seen(w, h);
+  std::vector<int> stack;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t obj = id(x, y);
+      if (seen(x, y) || ignore(x, y) || p(x, y) < 0.9375f || !objects.count(obj)) continue;
+      std::size_t size = 0;
+      stack.assign(1, y * w + x);
+      seen(x, y) = 1;
+      while (!stack.empty()) {
+        const int k = stack.back();
+        stack.pop_back();
+        ++size;
+        const int cx = k % w, cy = k / w;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = cx + dx, ny = cy + dy;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h || seen(nx, ny)) continue;
+            if (id(nx, ny) != obj || ignore(nx, ny) || p(nx, ny) < 0.9375f) continue;
+            seen(nx, ny) = 1;
+            stack.push_back(ny * w + nx);
+          }
+      }
+      Count& c = objects[obj];
+      c.largest_group = std::max(c.largest_group, size);
+    }
+  std::vector<std::uint32_t> selected;
+  for (const auto& [obj, c] : objects)
+    if (c.largest_group >= static_cast<std::size_t>(options.min_group) ||
+        static_cast<double>(c.above_1jnd) > options.object_share * static_cast<double>(c.pixels))
+      selected.push_back(obj);
+  return selected;  // std::map iterates in id order: sorted
+}
+
+SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, const Frame& key_b, const Camera& camera_m,
+                                const Camera* camera_before, const Camera* camera_after, AnimationQualityMetric& metric,
+                                const PlanOptions& options) {
+  SegmentAnalysis r;
+  r.segment = segment;
+  if (same_camera(key_a.camera, camera_m) && same_camera(key_b.camera, camera_m)) {
+    r.camera_at_rest = true;  // nothing moves: every frame is the keyframe
+    return r;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  const WarpedImage wa = warp(key_a, camera_m), wb = warp(key_b, camera_m);
+  // Frame m is never traced: its planes come from the warps (the nearer surface where both
+  // cover a pixel). A pixel one warp covers is copied into the other (not a difference);
+  // a pixel neither covers is a hole, equal in both and masked.
+  const int w = camera_m.width, h = camera_m.height;
+  Plane<V3f> image_a(w, h), image_b(w, h);
+  Plane<float> depth(w, h, std::numeric_limits<float>::infinity());
+  Plane<std::uint32_t> id(w, h);
+  Plane<std::uint8_t> material(w, h), holes(w, h);
+  std::size_t hole_count = 0;
+  for (std::size_t i = 0; i < image_a.size(); ++i) {
+    const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
+    if (!ca && !cb) {
+      holes[i] = 1;
+      ++hole_count;
+      continue;
+    }
+    const bool take_a = ca && (!cb || wa.depth[i] <= wb.depth[i]);
+    const WarpedImage& near = take_a ? wa : wb;
+    image_a[i] = ca ? wa.color[i] : wb.color[i];
+    image_b[i] = cb ? wb.color[i] : wa.color[i];
+    depth[i] = near.depth[i];
+    id[i] = near.id[i];
+    material[i] = near.material[i];
+  }
+  r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
+  // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
+  // occlusion test, those frames do not exist yet).
+  FrameFlow flow = frame_flow(camera_m, depth, camera_before, nullptr, camera_after, nullptr);
+  const Plane<V2f> velocity = image_velocity(flow);
+  r.warp_seconds = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const AqmResult aqm = metric.compare(image_a, image_b, velocity);
+  r.aqm_seconds = seconds_since(t0);
+  r.max_probability = aqm.max_probability;
+  r.share_above_1jnd_all = aqm.share_above_75;
+
+  Plane<std::uint8_t> ignore = dilate(holes, options.hole_margin);
+  for (std::size_t i = 0; i < material.size() && !r.specular_analysis; ++i)
+    r.specular_analysis = id[i] != 0 && is_view_dependent(static_cast<MaterialClass>(material[i]));
+  if (r.specular_analysis) {
+    r.retrace_objects = select_objects(aqm.probability, id, material, ignore, options);
+    for (std::size_t i = 0; i < ignore.size(); ++i)
+      if (std::binary_search(r.retrace_objects.begin(), r.retrace_objects.end(), id[i])) ignore[i] = 1;
+  }
+  r.share_above_1jnd = share_above(aqm.probability, 0.75, &ignore);
+  r.split = segment.splittable() && r.share_above_1jnd > options.split_share;
+  return r;
+}
+
+}  // namespace wt

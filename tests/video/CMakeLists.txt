@@ -1,0 +1,2 @@
+wt_test(video_stream_test video_stream_test.cpp)
+target_link_libraries(video_stream_test PRIVATE wt_io)
