@@ -229,6 +229,19 @@ TEST_F(RenderCli, AClosedPipeIsAClearErrorAndNonZeroExit) {
   EXPECT_NE(err.find("closed the pipe"), std::string::npos) << err;
 }
 
+TEST_F(RenderCli, InfoSaysWhatARunWillSkip) {
+  CommandResult r = run("info --scene cornell");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("962 triangles"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("skipped: no view-dependent material"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("MiB in all"), std::string::npos) << r.output;
+  r = run("info --scene atrium --size 320x240");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("specular analysis and re-tracing: yes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("200 frames"), std::string::npos) << r.output;
+  EXPECT_NE(run("info --scene /no/such.obj").status, 0);
+}
+
 struct BadInput {
   const char* name;
   const char* args;

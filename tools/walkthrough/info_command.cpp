@@ -1,0 +1,97 @@
+#include "tools/walkthrough/info_command.hpp"
+
+#include "budgets/memory_account.hpp"
+#include "engine/aqm/animation_quality_metric.hpp"
+#include "engine/filter/motion_compensated_filter.hpp"
+#include "engine/plan/key_spacing.hpp"
+#include "engine/trace/embree_scene.hpp"
+#include "io/scene_source.hpp"
+#include "tools/walkthrough/options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace wt {
+
+namespace {
+struct InfoSettings {
+  std::string scene = "atrium", up = "y", path_file, size = "640x480";
+  double scale = 1;
+  int length = 0, repeat = 1, key_every = 25;
+};
+
+double mib(double bytes) { return bytes / (1024.0 * 1024.0); }
+
+int run_info(const InfoSettings& s) {
+  const ImageSize size = parse_size(s.size);
+  ObjOptions obj;
+  obj.scale = s.scale;
+  obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
+  const SceneSource src = load_scene(s.scene, obj, s.path_file);
+  const Walkthrough walk(src.path, s.length, s.repeat);
+  const Scene& scene = src.scene;
+
+  std::size_t by_class[5] = {};
+  for (const Mesh& m : scene.objects) by_class[static_cast<int>(scene.materials[m.material].kind)] += m.triangle_count();
+  const Imath::Box3f b = scene.bounds();
+  std::printf("scene '%s': %zu triangles in %zu objects, bounds %.2f x %.2f x %.2f m\n", scene.name.c_str(), scene.triangle_count(),
+              scene.objects.size(), b.size().x, b.size().y, b.size().z);
+  std::printf("  triangles by class: diffuse %zu, glossy %zu, mirror %zu, glass %zu, emissive %zu; %zu point lights\n", by_class[0],
+              by_class[1], by_class[2], by_class[3], by_class[4], scene.point_lights.size());
+
+  // The path: length and the frames where the camera rests.
+  double length = 0;
+  int resting = 0;
+  for (int f = 1; f < walk.frame_count(); ++f) {
+    const Camera a = walk.camera(f - 1, size.width, size.height), c = walk.camera(f, size.width, size.height);
+    length += (c.eye - a.eye).length();
+    resting += (a.eye == c.eye && a.rotation == c.rotation) ? 1 : 0;
+  }
+  std::printf("walkthrough: %d frames at %.3g fps (%.1f s), camera travels %.1f m, at rest for %d frame steps\n", walk.frame_count(),
+              walk.path().fps(), walk.frame_count() / walk.path().fps(), length, resting);
+
+  const KeySpacing spacing(walk.frame_count(), s.key_every);
+  const bool view_dependent = scene.has_view_dependent_materials();
+  std::printf("hybrid: %zu initial keyframes (every %d frames and the last); the metric runs once per segment, more where it splits\n",
+              spacing.keyframes().size(), s.key_every);
+  std::printf("  specular analysis and re-tracing: %s\n",
+              view_dependent ? "yes (the scene has glossy, mirror or glass objects; skipped per segment when none is in view)"
+                             : "skipped: no view-dependent material in the scene");
+  std::printf("  secondary rays beyond shadows: %s\n", view_dependent ? "for mirror and glass pixels" : "none");
+  if (resting > 0) std::printf("  segments where the camera rests reuse their keyframe: no warp, no metric\n");
+
+  // Memory: the BVH as Embree counts it, and the planes a run holds.
+  MemoryAccount account;
+  const EmbreeScene bvh(scene, 0, &account);
+  const double pixels = static_cast<double>(size.width) * size.height;
+  const double frame_bytes = pixels * (sizeof(V3f) * 2 + sizeof(float) + sizeof(std::uint32_t) + 2);
+  const int levels = static_cast<int>(std::ceil(std::log2(std::max(2, s.key_every))));
+  const int frames_held = 9 + levels + 2;  // the filter's window, the recursion's pending keyframes, two in flight
+  const double aqm = static_cast<double>(AnimationQualityMetric::working_set_bytes(size.width, size.height));
+  const double filter = static_cast<double>(filter_working_set_bytes(size.width, size.height));
+  std::printf("memory at %dx%d (estimate): frames %.1f MiB (%d frames of %.1f MiB), BVH %.1f MiB (build peak %.1f), AQM %.1f MiB, "
+              "filter %.1f MiB; about %.0f MiB in all, plus the scene's lighting set-up\n",
+              size.width, size.height, mib(frames_held * frame_bytes), frames_held, mib(frame_bytes), mib(static_cast<double>(bvh.bytes())),
+              mib(static_cast<double>(bvh.build_peak_bytes())), mib(aqm), mib(filter),
+              mib(frames_held * frame_bytes + static_cast<double>(bvh.build_peak_bytes()) + aqm + filter));
+  return 0;
+}
+}  // namespace
+
+void add_info_command(CLI::App& app, int* status) {
+  auto settings = std::make_shared<InfoSettings>();
+  InfoSettings& s = *settings;
+  CLI::App* cmd = app.add_subcommand("info", "What a render will do and skip, and the memory it needs");
+  cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")->capture_default_str();
+  cmd->add_option("--scale", s.scale, "OBJ: scale to metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--up", s.up, "OBJ: up axis")->capture_default_str()->check(CLI::IsMember({"y", "z"}));
+  cmd->add_option("--path", s.path_file, "camera path (JSON)");
+  cmd->add_option("--length", s.length, "resample the path to N frames")->check(CLI::Range(2, 100000000));
+  cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
+  cmd->add_option("--key-every", s.key_every, "initial keyframe spacing")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->callback([settings, status] { *status = run_info(*settings); });
+}
+
+}  // namespace wt
