@@ -115,6 +115,7 @@ int run_render(const RenderSettings& s) {
   double trace_seconds = 0, warp_seconds = 0;
   std::uint64_t rays = 0;
   std::size_t traced_pixels = 0;
+  int keyframes_written = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0, at_rest = 0;
   int done = 0;
   const bool exr = pattern.format() == ImageFormat::Exr;
 
@@ -200,6 +201,14 @@ int run_render(const RenderSettings& s) {
     warp_seconds += st.warp_seconds + st.blend_seconds;
     rays += st.primary_rays;
     traced_pixels += st.traced;
+    keyframes_written += st.key ? 1 : 0;
+    reused += st.reused ? 1 : 0;
+    for (const SegmentAnalysis& a : st.decisions) {
+      ++analyses;
+      splits += a.split ? 1 : 0;
+      specular_skipped += (!a.specular_analysis && !a.camera_at_rest) ? 1 : 0;
+      at_rest += a.camera_at_rest ? 1 : 0;
+    }
     if (stats) {
       const double px = static_cast<double>(st.pixels);
       auto analysis_json = [](const SegmentAnalysis& a) {
@@ -261,6 +270,11 @@ int run_render(const RenderSettings& s) {
   }
   if (video && !stop_requested()) video->finish();
   progress.finish();
+  if (!s.quiet && mode == RenderMode::Hybrid)
+    std::fprintf(stderr,
+                 "walkthrough: hybrid: %d keyframes and %d derived frames written; %d segment analyses, %d split; "
+                 "specular analysis skipped in %d (no view-dependent pixel in view); camera at rest in %d (%d frames reused)\n",
+                 keyframes_written, done - keyframes_written, analyses, splits, specular_skipped, at_rest, reused);
   if (!s.quiet) {
     const double per = done ? trace_seconds / done : 0;
     std::fprintf(stderr,
