@@ -2,6 +2,7 @@
 
 #include "engine/trace/parallel.hpp"
 #include "engine/trace/sampling.hpp"
+#include "engine/trace/single_ray.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -136,27 +137,13 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
       std::clamp<std::size_t>(kRayBudget / std::max<std::size_t>(1, items.size()), 8, static_cast<std::size_t>(rays_per_point)));
   rays_per_point_ = static_cast<int>(n);
   for_items([&](const Item& it) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     const PointRef& p = points[it.object][it.entry];
     const V3f nrm = it.back ? -p.normal : p.normal;
     const V3f origin = offset_origin(p.position, nrm);
     V3f sum(0, 0, 0);
     for (std::uint32_t k = 0; k < n; ++k) {
       const V3f d = cosine_hemisphere(hammersley(k, n), nrm);
-      RTCRayHit rh{};
-      rh.ray.org_x = origin.x;
-      rh.ray.org_y = origin.y;
-      rh.ray.org_z = origin.z;
-      rh.ray.dir_x = d.x;
-      rh.ray.dir_y = d.y;
-      rh.ray.dir_z = d.z;
-      rh.ray.tnear = 0.0f;
-      rh.ray.tfar = std::numeric_limits<float>::infinity();
-      rh.ray.mask = 0xFFFFFFFFu;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(rtc, &context, &rh);
+      const RTCRayHit rh = intersect_incoherent(rtc, origin, d);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       const Mesh& hm = scene.objects[rh.hit.geomID];
       const Material& mat = scene.materials[hm.material];

@@ -1,5 +1,7 @@
 #include "engine/trace/integrator.hpp"
 
+#include "engine/trace/single_ray.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -28,21 +30,7 @@ Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& dire
     : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth) {}
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  RTCRayHit rh{};
-  rh.ray.org_x = origin.x;
-  rh.ray.org_y = origin.y;
-  rh.ray.org_z = origin.z;
-  rh.ray.dir_x = wi.x;
-  rh.ray.dir_y = wi.y;
-  rh.ray.dir_z = wi.z;
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(rtc_, &context, &rh);
+  const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
   return shade(surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi), wi, depth, weight);
 }
