@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/temp_dir.hpp"
+
 #include <Imath/half.h>
 
 #include <cmath>
@@ -20,15 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ImageIo : public ::testing::Test {
+class ImageIo : public wt::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wt_image_io_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
   static Frame test_frame(int w, int h) {
     Frame f(7, Camera::look_at({1, 2, 3}, {0, 1, 0}, {0, 1, 0}, 45, w, h));
     for (int y = 0; y < h; ++y)
@@ -41,7 +36,6 @@ class ImageIo : public ::testing::Test {
       }
     return f;
   }
-  fs::path dir_;
 };
 
 TEST_F(ImageIo, ExrRoundTripKeepsDepthIdExtraChannelsAndCamera) {

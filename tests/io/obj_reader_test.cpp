@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/temp_dir.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,21 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ObjReader : public ::testing::Test {
+class ObjReader : public wt::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("wt-obj-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   Scene load(const std::string& obj, const ObjOptions& options = {}) { return read_obj(write("model.obj", obj), options); }
   // The message of read_obj's wt::Error, checked to name the OBJ file.
   std::string error_for(const std::string& obj, const ObjOptions& options = {}) {
@@ -45,7 +34,6 @@ class ObjReader : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
 };
 
 const Mesh* find(const Scene& s, const std::string& name) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/temp_dir.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -14,21 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 using Imath::V3d;
 
-class PathReader : public ::testing::Test {
+class PathReader : public wt::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("wt-path-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   // The message of read_path's wt::Error for `text`, checked to name the file.
   std::string error_for(const std::string& text) {
     const std::string file = write("bad-path.json", text);
@@ -43,7 +32,6 @@ class PathReader : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
 };
 
 const char* const kTwoKeys = R"({"fps": 24, "keys": [
