@@ -5,6 +5,7 @@ add_executable(walkthrough
   walkthrough/aqm_command.cpp
   walkthrough/frame_source.cpp
   walkthrough/info_command.cpp
+  walkthrough/bench_command.cpp walkthrough/bench_child.cpp walkthrough/bench_stats.cpp walkthrough/bench_quality.cpp walkthrough/bench_report.cpp
   walkthrough/signals.cpp)
 target_include_directories(walkthrough PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(walkthrough PRIVATE wt_trace wt_warp wt_filter wt_plan wt_aqm wt_io wt_budgets CLI11::CLI11 nlohmann_json::nlohmann_json)

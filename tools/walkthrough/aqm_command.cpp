@@ -2,10 +2,10 @@
 
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/frame/display.hpp"
-#include "engine/frame/image_velocity.hpp"
 #include "engine/scene/error.hpp"
 #include "io/exr_io.hpp"
 #include "io/png_io.hpp"
+#include "tools/walkthrough/exr_velocity.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -44,16 +44,7 @@ Plane<V3f> read_image(const std::string& path) {
 Plane<V2f> read_flow_velocity(const std::string& path, int w, int h) {
   const ExrImage img = read_exr(path);
   if (img.color.width() != w || img.color.height() != h) throw Error("--flow '" + path + "': its size differs from the images'");
-  auto channel = [&](const char* name) -> const Plane<float>& {
-    const auto it = img.channels.find(name);
-    if (it == img.channels.end()) throw Error("--flow '" + path + "': no channel " + std::string(name));
-    return it->second;
-  };
-  Plane<V2f> v = image_velocity(channel("forward.u"), channel("forward.v"), channel("forward.valid"), channel("backward.u"),
-                                channel("backward.v"), channel("backward.valid"));
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i].x) || !std::isfinite(v[i].y)) throw Error("--flow '" + path + "': non-finite flow at pixel " + std::to_string(i));
-  return v;
+  return exr_velocity(img, "--flow '" + path + "'");
 }
 
 V2f parse_velocity(const std::string& text) {

@@ -2,6 +2,7 @@
 // in-betweens (see README.md).
 #include "engine/scene/error.hpp"
 #include "tools/walkthrough/aqm_command.hpp"
+#include "tools/walkthrough/bench_command.hpp"
 #include "tools/walkthrough/info_command.hpp"
 #include "tools/walkthrough/render_command.hpp"
 
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   wt::add_render_command(app, &status);
   wt::add_aqm_command(app, &status);
   wt::add_info_command(app, &status);
+  wt::add_bench_command(app, &status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

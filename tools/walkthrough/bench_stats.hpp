@@ -1,0 +1,22 @@
+#pragma once
+// What a mode's `render --stats` lines say about it: the share of pixels traced and the
+// time of each stage, for `walkthrough bench`.
+#include <string>
+
+namespace wt {
+
+struct StageFigures {
+  int frames = 0, keyframes = 0;
+  double traced_share = 0;  // mean over the frames
+  // Mean seconds per frame of each stage as the stats report it (key "seconds").
+  double trace = 0, warp = 0, blend = 0, filter = 0, aqm = 0, output = 0;
+  double trace_per_keyframe = 0;       // trace seconds of the key frames / their number
+  double trace_per_derived = 0;        // holes and re-traced objects in derived frames
+};
+
+// Reads path (one JSON object per line and frame). Throws wt::Error naming the file and
+// line when a line is not such an object or lacks frame, kind, traced_share or seconds,
+// and when the file does not have expected_frames lines.
+StageFigures read_stage_figures(const std::string& path, int expected_frames);
+
+}  // namespace wt
