@@ -1,6 +1,7 @@
 #include "tools/walkthrough/render_command.hpp"
 
 #include "budgets/memory_account.hpp"
+#include "engine/plan/chunk_range.hpp"
 #include "engine/scene/error.hpp"
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/tracer.hpp"
@@ -64,6 +65,10 @@ int run_render(const RenderSettings& s) {
   SceneSource source = load_scene(s.scene, obj, s.path_file);
   const Walkthrough walk(source.path, s.length, s.repeat);
   FrameRange range = s.frames.empty() ? FrameRange{0, walk.frame_count() - 1} : parse_frames(s.frames);
+  if (!s.chunk.empty()) {
+    const ChunkRange c = chunk_range(KeySpacing(walk.frame_count(), s.key_every), parse_chunk(s.chunk));
+    range = {c.first, c.last};
+  }
   if (range.last >= walk.frame_count())
     throw Error("--frames '" + s.frames + "': the walkthrough has frames 0-" + std::to_string(walk.frame_count() - 1));
   const double load_seconds = seconds_since(load_start);
@@ -250,9 +255,13 @@ int run_render(const RenderSettings& s) {
   };
   const int from = std::max(0, first_missing - halo), to = std::min(walk.frame_count() - 1, range.last + halo);
   int next_to_emit = first_missing;
+  int rendered = 0;  // written or not: with the halo outside the range (the cost of a chunk)
+  std::uint64_t all_rays = 0;
   for (int i = from; i <= to && !stop_requested(); ++i) {
     FrameStats st;
     Frame f = frames.render(i, st);
+    ++rendered;
+    all_rays += st.primary_rays;
     window.push_back(Rendered{std::move(f), st});
     // Frame i - halo now has all its neighbours (or the walkthrough's end).
     while (next_to_emit <= range.last && next_to_emit <= i - halo) {
@@ -285,6 +294,9 @@ int run_render(const RenderSettings& s) {
                  trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
                  static_cast<double>(account.peak()) / (1 << 20), static_cast<double>(peak_rss_bytes()) / (1 << 20));
   }
+  if (!s.quiet)
+    std::fprintf(stderr, "walkthrough: range %d-%d: %d frames rendered for %d of the range, %llu primary rays in whole-frame traces (keyframes, trace and reference frames)\n", range.first,
+                 range.last, rendered, done, static_cast<unsigned long long>(all_rays));
   if (stop_requested()) {
     std::fprintf(stderr, "walkthrough: stopped by signal %d after %d whole frames\n", stop_signal(), done);
     return 128 + stop_signal();
@@ -303,7 +315,8 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--path", s.path_file, "camera path (JSON); default: the scene's own, or a walk inside its bounds");
   cmd->add_option("--length", s.length, "resample the path to N frames")->check(CLI::Range(2, 100000000));
   cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
+  CLI::Option* frames_option = cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
+  cmd->add_option("--chunk", s.chunk, "render farms: the i-th of N ranges of whole keyframe segments, 1-based, e.g. 2/3")->excludes(frames_option);
   cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
   cmd->add_option("--mode", s.mode, "hybrid (AQM-guided keyframes and re-tracing), fixed (keyframes every N, warped in-betweens), trace (1 sample per pixel), reference (adaptive supersampling)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "fixed", "hybrid"}));
   cmd->add_option("--key-every", s.key_every, "initial keyframe spacing N (fixed and hybrid): keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));

@@ -13,6 +13,7 @@ struct RenderSettings {
   int length = 0;
   int repeat = 1;
   std::string frames;
+  std::string chunk;  // "i/N", 1-based; excludes frames
   std::string size = "640x480";
   std::string mode = "hybrid";
   int key_every = 25;
