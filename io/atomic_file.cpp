@@ -36,6 +36,8 @@ void check_writable_folder(const std::string& path) {
   fs::path folder = fs::path(path).parent_path();
   if (folder.empty()) folder = ".";
   std::error_code ec;
+  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec))
+    throw Error("output folder '" + folder.string() + "' is not a folder");
   if (!fs::is_directory(folder, ec)) throw Error("output folder '" + folder.string() + "' does not exist");
   const std::string probe = temporary_name((folder / "probe").string());
   std::FILE* f = std::fopen(probe.c_str(), "wb");

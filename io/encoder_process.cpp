@@ -182,7 +182,9 @@ void EncoderProcess::finish() {
     fail("encoding " + path_ + " failed: " + e.what(), wait_for_child());
   }
   const int status = wait_for_child();
-  if (status != 0)
+  // ffmpeg runs at -loglevel error and exits 0 even when it could not write the file's
+  // end (a full disk): anything in its log is a failure.
+  if (status != 0 || !log_tail().empty())
     fail("encoding " + path_ + " failed after " + std::to_string(y4m_->frames_written()) + " frames", status);
   std::error_code ec;
   fs::rename(tmp_path_, path_, ec);

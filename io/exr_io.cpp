@@ -15,6 +15,7 @@
 #include <ImfVecAttribute.h>
 #include <Imath/half.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -75,7 +76,8 @@ void write_exr(const std::string& path, const Frame& frame, const ExrWriteOption
     } else {
       half_color.resize(3 * frame.color.size());
       for (std::size_t i = 0; i < frame.color.size(); ++i)
-        for (int c = 0; c < 3; ++c) half_color[3 * i + static_cast<std::size_t>(c)] = half(frame.color[i][c]);
+        for (int c = 0; c < 3; ++c)  // above 65504 a half is inf: an emitter of 1e6 stays finite (--float keeps it)
+          half_color[3 * i + static_cast<std::size_t>(c)] = half(std::min(frame.color[i][c], static_cast<float>(HALF_MAX)));
       for (int c = 0; c < 3; ++c)
         fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", slice_of(Imf::HALF, reinterpret_cast<char*>(half_color.data() + c), 3 * sizeof(half), w));
     }
@@ -96,8 +98,13 @@ ExrImage read_exr(const std::string& path) {
     const Imf::Header& header = file.header();
     const Imath::Box2i dw = header.dataWindow();
     if (dw != header.displayWindow()) throw Error("'" + path + "': data window differs from display window (unsupported)");
-    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    if (w <= 0 || h <= 0) throw Error("'" + path + "': empty image");
+    // Widths in 64 bits: a corrupt header's window can span the whole int range.
+    const long long w64 = static_cast<long long>(dw.max.x) - dw.min.x + 1, h64 = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    if (w64 <= 0 || h64 <= 0) throw Error("'" + path + "': empty image");
+    if (w64 > 16384 || h64 > 16384 || w64 * h64 > (1ll << 28))
+      throw Error("'" + path + "': image too large (" + std::to_string(w64) + "x" + std::to_string(h64) +
+                  "; at most 16384 on a side and 2^28 pixels)");
+    const int w = static_cast<int>(w64), h = static_cast<int>(h64);
     const Imf::ChannelList& channels = header.channels();
     for (const char* c : {"R", "G", "B"})
       if (!channels.findChannel(c)) throw Error("'" + path + "': no channel " + std::string(c));

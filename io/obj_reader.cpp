@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -44,6 +45,45 @@ bool finite_number(std::string_view s) {
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   return ec == std::errc() && end == s.data() + s.size() && std::isfinite(v);
+}
+
+// tinyobjloader stores floats: 1e39 is a finite double but becomes inf.
+bool float_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && end == s.data() + s.size() && std::abs(v) <= std::numeric_limits<float>::max();
+}
+
+std::string at(const std::string& file, std::size_t line) { return file + ":" + std::to_string(line) + ": "; }
+
+// A NUL byte never occurs in an OBJ or MTL text; say "binary" rather than whatever the
+// parser makes of the bytes.
+void refuse_binary(const std::string& text, const std::string& file, const char* kind) {
+  const std::size_t nul = text.find('\0');
+  if (nul == std::string::npos) return;
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  throw Error(at(file, static_cast<std::size_t>(line)) + "binary data (a NUL byte at offset " + std::to_string(nul) +
+              "): not a text " + kind + " file");
+}
+
+// Calls f(line_number, tokens) for every non-empty line; lines end at \n, \r\n or a lone
+// \r, as tinyobjloader counts them.
+template <class F>
+void for_each_line(const std::string& text, F f) {
+  std::size_t line = 0, pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find_first_of("\r\n", pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + pos, end - pos);
+    pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
+    ++line;
+    auto tok = split_ws(l);
+    // A comment runs to the end of the line ("Ka 0.1 0.1 0.4 # Blue").
+    const auto comment = std::find_if(tok.begin(), tok.end(), [](std::string_view t) { return t.front() == '#'; });
+    tok.erase(comment, tok.end());
+    if (!tok.empty()) f(line, tok);
+  }
 }
 
 struct IndexCheck {
@@ -82,31 +122,61 @@ void check_total(const IndexCheck& c, const std::string& file) {
 }
 
 void prescan(const std::string& text, const std::string& file) {
+  refuse_binary(text, file, "OBJ");
   IndexCheck v{"vertex"}, vn{"normal"};
-  std::size_t line = 0, pos = 0;
-  while (pos < text.size()) {
-    // Lines end at \n, \r\n or a lone \r, as tinyobjloader counts them.
-    std::size_t end = text.find_first_of("\r\n", pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string_view l(text.data() + pos, end - pos);
-    pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
-    ++line;
-    const auto tok = split_ws(l);
-    if (tok.empty()) continue;
+  for_each_line(text, [&](std::size_t line, const std::vector<std::string_view>& tok) {
     if (tok[0] == "v" || tok[0] == "vn") {
-      if (tok.size() < 4)
-        throw Error(file + ":" + std::to_string(line) + ": '" + std::string(tok[0]) + "' needs 3 coordinates");
-      for (std::size_t i = 1; i < tok.size(); ++i)
+      if (tok.size() < 4) throw Error(at(file, line) + "'" + std::string(tok[0]) + "' needs 3 coordinates");
+      for (std::size_t i = 1; i < tok.size(); ++i) {
         if (!finite_number(tok[i]))
-          throw Error(file + ":" + std::to_string(line) + ": coordinate '" + std::string(tok[i]) +
-                      "' is not a finite number");
+          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) + "' is not a finite number");
+        if (!float_number(tok[i]))
+          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) + "' is out of the range of a float");
+      }
       ++(tok[0] == "v" ? v : vn).count;
     } else if (tok[0] == "f") {
+      // tinyobjloader drops a face of one or two corners without a word (a cut-off line).
+      if (tok.size() < 4) throw Error(at(file, line) + "a face needs at least 3 corners, got " + std::to_string(tok.size() - 1));
       for (std::size_t i = 1; i < tok.size(); ++i) check_face(tok[i], v, vn, file, line);
     }
-  }
+  });
   check_total(v, file);
   check_total(vn, file);
+}
+
+// What the renderer reads from an MTL must be numbers: tinyobjloader reads "abc" as 0 and
+// keeps 1e400 as inf. Texture maps are not rendered; say so rather than ignore them.
+void prescan_mtl(const std::string& text, const std::string& file) {
+  refuse_binary(text, file, "MTL");
+  std::size_t maps = 0;
+  std::string first_map;
+  for_each_line(text, [&](std::size_t line, const std::vector<std::string_view>& tok) {
+    const std::string key(tok[0]);
+    std::size_t first = 1;
+    std::size_t min = 0, max = 0;
+    if (key == "Ka" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Tf") {
+      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz")) return;  // not read
+      min = max = 3;  // "Kd r" would be read as (r, 0, 0), not as a grey
+    } else if (key == "Ns" || key == "Ni" || key == "d" || key == "Tr" || key == "illum") {
+      if (key == "d" && tok.size() > 1 && tok[1] == "-halo") first = 2;
+      min = max = 1;
+    } else if (key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" || key == "decal" || key == "refl") {
+      if (maps++ == 0) first_map = at(file, line) + key + " '" + std::string(tok.back()) + "'";
+      return;
+    } else {
+      return;
+    }
+    const std::size_t n = tok.size() - first;
+    if (n < min || n > max)
+      throw Error(at(file, line) + "'" + key + "' needs " + (max == 3 ? "3 numbers (r g b)" : "1 number") + ", got " +
+                  std::to_string(n));
+    for (std::size_t i = first; i < tok.size(); ++i)
+      if (!finite_number(tok[i]) || !float_number(tok[i]))
+        throw Error(at(file, line) + "'" + key + "' value '" + std::string(tok[i]) + "' is not a finite number");
+  });
+  if (maps > 0)
+    std::cerr << "warning: " << first_map << (maps > 1 ? " and " + std::to_string(maps - 1) + " more texture maps" : std::string())
+              << ": texture maps are not rendered (materials use their Kd, Ks and Ke colours)\n";
 }
 
 // ---- MTL --------------------------------------------------------------------------------
@@ -118,19 +188,33 @@ class MtlLibrary : public tinyobj::MaterialReader {
   explicit MtlLibrary(fs::path dir) : dir_(std::move(dir)) {}
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* names, std::string* warn, std::string* err) override {
-    std::ifstream in(dir_ / name);
-    if (!in) {
-      missing_.push_back((dir_ / name).string());
+    const std::string path = (dir_ / name).string();
+    std::error_code ec;
+    std::ifstream in(path, std::ios::binary);
+    if (!fs::is_regular_file(path, ec) || !in) {
+      missing_.push_back(path);
       return false;
     }
-    tinyobj::LoadMtl(names, materials, &in, warn, err);
+    std::ostringstream text;
+    text << in.rdbuf();
+    // An exception would have to cross tinyobjloader; it is kept and thrown after it.
+    try {
+      prescan_mtl(text.str(), path);
+    } catch (const Error& e) {
+      if (refused_.empty()) refused_ = e.what();
+      return false;
+    }
+    std::istringstream parsed(text.str());
+    tinyobj::LoadMtl(names, materials, &parsed, warn, err);
     return true;
   }
   const std::vector<std::string>& missing() const { return missing_; }
+  const std::string& refused() const { return refused_; }
 
  private:
   fs::path dir_;
   std::vector<std::string> missing_;
+  std::string refused_;
 };
 
 V3f rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
@@ -259,6 +343,10 @@ std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m, const std::vect
       if (idx[c].vertex_index < 0 || idx[c].vertex_index >= nv || idx[c].normal_index >= nn)
         throw Error(in.file + ": object '" + object + "': index out of range");
       p[c] = in.xf.point(attrib3(in.attrib.vertices, idx[c].vertex_index));
+      for (const double coord : {p[c].x, p[c].y, p[c].z})
+        if (!(std::abs(coord) <= std::numeric_limits<float>::max()))
+          throw Error(in.file + ": object '" + object + "': vertex " + std::to_string(idx[c].vertex_index + 1) +
+                      " times --scale " + std::to_string(in.xf.scale) + " is out of the range of a float");
     }
     const V3d e1 = p[1] - p[0], e2 = p[2] - p[0];
     const V3d cross = e1.cross(e2);
@@ -306,6 +394,7 @@ ObjData parse(const std::string& path, const std::string& text) {
   MtlLibrary library(fs::path(path).parent_path());
   std::istringstream in(text);
   const bool ok = tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &library, true, false);
+  if (!library.refused().empty()) throw Error(library.refused());
   if (!library.missing().empty()) throw Error(path + ": material library '" + library.missing().front() + "' not found");
   if (!ok || !err.empty()) throw Error(path + ": " + one_line(err.empty() ? "cannot parse" : err));
   // prescan() finds these first with their lines; this is the net under it (texture
@@ -343,6 +432,7 @@ std::vector<std::pair<int, std::vector<std::size_t>>> faces_by_material(const ti
 
 std::string read_text(const std::string& path) {
   std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an OBJ file");
   if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such OBJ file");
   std::ifstream f(path, std::ios::binary);
   std::ostringstream buf;

@@ -16,12 +16,12 @@ OutputPattern::OutputPattern(std::string pattern) : pattern_(std::move(pattern))
   std::smatch m;
   const auto printf_count = std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), printf_field), std::sregex_iterator());
   const auto hash_count = std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), hash_field), std::sregex_iterator());
-  if (printf_count + hash_count == 0) throw Error(where + ": the pattern needs a frame number, e.g. %04d or ####");
-  if (printf_count + hash_count > 1) throw Error(where + ": the pattern has more than one frame number");
+  if (printf_count + hash_count == 0) throw UsageError(where + ": the pattern needs a frame number, e.g. %04d or ####");
+  if (printf_count + hash_count > 1) throw UsageError(where + ": the pattern has more than one frame number");
   if (printf_count == 1) {
     std::regex_search(pattern_, m, printf_field);
     digits_ = m[2].length() ? std::stoi(m[2].str()) : 0;
-    if (digits_ > 12) throw Error(where + ": at most 12 digits");
+    if (digits_ > 12) throw UsageError(where + ": at most 12 digits");
   } else {
     std::regex_search(pattern_, m, hash_field);
     digits_ = static_cast<int>(m.length(0));
@@ -30,12 +30,12 @@ OutputPattern::OutputPattern(std::string pattern) : pattern_(std::move(pattern))
   suffix_ = m.suffix().str();
   if (pattern_.find('%', static_cast<std::size_t>(m.position(0)) + static_cast<std::size_t>(m.length(0))) != std::string::npos ||
       prefix_.find('%') != std::string::npos)
-    throw Error(where + ": only one %d field is allowed");
+    throw UsageError(where + ": only one %d field is allowed");
   std::string ext = suffix_.substr(std::min(suffix_.size(), suffix_.rfind('.') == std::string::npos ? suffix_.size() : suffix_.rfind('.')));
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".exr") format_ = ImageFormat::Exr;
   else if (ext == ".png") format_ = ImageFormat::Png;
-  else throw Error(where + ": the extension must be .exr or .png");
+  else throw UsageError(where + ": the extension must be .exr or .png");
 }
 
 std::string OutputPattern::path(int frame) const {

@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -21,13 +22,20 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
+// The largest image read, as for --size: 16384 on a side and 2^28 pixels.
+constexpr png_uint_32 kMaxSide = 16384;
+constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
+
 // libpng reports errors through longjmp; the message is kept here for the exception.
 struct PngError {
   char message[256] = "";
+  bool writing = false;
 };
 void on_error(png_structp png, png_const_charp msg) {
   auto* e = static_cast<PngError*>(png_get_error_ptr(png));
-  std::snprintf(e->message, sizeof(e->message), "%s", msg);
+  // libpng's "Write Error" hides why fwrite failed (a full disk, EFBIG); errno still says.
+  if (e->writing && errno != 0) std::snprintf(e->message, sizeof(e->message), "%s", std::strerror(errno));
+  else std::snprintf(e->message, sizeof(e->message), "%s", msg);
   png_longjmp(png, 1);
 }
 void on_warning(png_structp, png_const_charp) {}
@@ -63,6 +71,15 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, int& w, int& h,
   }
   png_init_io(png, f);
   png_read_info(png, info);
+  // A header may claim up to a million on a side (libpng's limit); refuse what no frame
+  // is before allocating for it.
+  const png_uint_32 iw = png_get_image_width(png, info), ih = png_get_image_height(png, info);
+  if (iw > kMaxSide || ih > kMaxSide || static_cast<std::uint64_t>(iw) * ih > kMaxPixels) {
+    std::snprintf(err.message, sizeof(err.message), "image too large (%ux%u; at most 16384 on a side and 2^28 pixels)",
+                  static_cast<unsigned>(iw), static_cast<unsigned>(ih));
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
   png_set_expand(png);          // palette, low-bit grey, tRNS -> 8-bit channels
   png_set_gray_to_rgb(png);
   png_set_strip_alpha(png);
@@ -106,6 +123,8 @@ void write_png(const std::string& path, const Plane<V3f>& rgb, const PngWriteOpt
     File f(std::fopen(tmp.c_str(), "wb"));
     if (!f) throw Error(std::strerror(errno));
     PngError err;
+    err.writing = true;
+    errno = 0;
     if (!write_rows(f.get(), w, h, options.bits, data.data(), row, err)) throw Error(err.message[0] ? err.message : "libpng failed");
     if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw Error(std::strerror(errno));
   });
@@ -120,8 +139,11 @@ Plane<V3f> read_png(const std::string& path) {
   std::vector<unsigned char> pixels;
   int w = 0, h = 0, bits = 8;
   PngError err;
-  if (!read_rows(f.get(), pixels, w, h, bits, err))
-    throw Error("'" + path + "': unreadable PNG (" + std::string(err.message[0] ? err.message : "libpng failed") + ")");
+  if (!read_rows(f.get(), pixels, w, h, bits, err)) {
+    // libpng says "Read Error" when the file ends early.
+    const std::string why = std::feof(f.get()) ? "truncated: the file ends early" : err.message[0] ? err.message : "libpng failed";
+    throw Error("'" + path + "': unreadable PNG (" + why + ")");
+  }
   Plane<V3f> out(w, h);
   const float scale = bits == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
   for (std::size_t i = 0; i < out.size(); ++i)

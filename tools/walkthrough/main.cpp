@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const wt::UsageError& e) {
+    std::fprintf(stderr, "walkthrough: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
   } catch (const wt::Error& e) {
     std::fprintf(stderr, "walkthrough: error: %s\n", e.what());
     return 1;

@@ -7,7 +7,7 @@
 namespace wt {
 
 static long long parse_count(const std::string& digits, const std::string& what) {
-  if (digits.size() > 9) throw Error(what + ": number too large");
+  if (digits.size() > 9) throw UsageError(what + ": number too large");
   return std::stoll(digits);
 }
 
@@ -15,10 +15,10 @@ ImageSize parse_size(const std::string& text) {
   static const std::regex re(R"(\s*(\d+)\s*[xX]\s*(\d+)\s*)");
   std::smatch m;
   const std::string what = "--size '" + text + "'";
-  if (!std::regex_match(text, m, re)) throw Error(what + ": expected WxH with positive integers, e.g. 640x480");
+  if (!std::regex_match(text, m, re)) throw UsageError(what + ": expected WxH with positive integers, e.g. 640x480");
   const long long w = parse_count(m[1].str(), what), h = parse_count(m[2].str(), what);
-  if (w <= 0 || h <= 0) throw Error(what + ": width and height must be at least 1");
-  if (w > 16384 || h > 16384 || w * h > (1ll << 28)) throw Error(what + ": too large (at most 16384 on a side and 2^28 pixels)");
+  if (w <= 0 || h <= 0) throw UsageError(what + ": width and height must be at least 1");
+  if (w > 16384 || h > 16384 || w * h > (1ll << 28)) throw UsageError(what + ": too large (at most 16384 on a side and 2^28 pixels)");
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
@@ -28,14 +28,14 @@ FrameRange parse_frames(const std::string& text) {
   const std::string what = "--frames '" + text + "'";
   if (std::regex_match(text, m, range)) {
     FrameRange r{static_cast<int>(parse_count(m[1].str(), what)), static_cast<int>(parse_count(m[2].str(), what))};
-    if (r.last < r.first) throw Error(what + ": the range is out of order (B < A)");
+    if (r.last < r.first) throw UsageError(what + ": the range is out of order (B < A)");
     return r;
   }
   if (std::regex_match(text, m, single)) {
     const int f = static_cast<int>(parse_count(m[1].str(), what));
     return {f, f};
   }
-  throw Error(what + ": expected A-B, 0-based and inclusive, e.g. 0-99");
+  throw UsageError(what + ": expected A-B, 0-based and inclusive, e.g. 0-99");
 }
 
 }  // namespace wt
