@@ -1,6 +1,5 @@
 #include "tools/walkthrough/bench_command.hpp"
 
-#include "budgets/memory_account.hpp"
 #include "engine/aqm/viewing_conditions.hpp"
 #include "engine/scene/error.hpp"
 #include "io/atomic_file.hpp"

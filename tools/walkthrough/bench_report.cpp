@@ -171,6 +171,10 @@ void write_bench_markdown(const std::string& path, const BenchReport& r, const s
 }
 
 std::string draw_bench_plot(const std::string& gp_path, const std::string& png_path, const BenchReport& r) {
+  // Shares are 0..100 %: room for the markers, never past 100 %.
+  double max_share = 0;
+  for (const BenchRow& row : r.rows) max_share = std::max(max_share, 100 * row.error.share_above_1jnd);
+  const double x_max = std::min(102.0, std::max(10.0, 1.1 * max_share));
   std::ostringstream o;
   o << "# time against error, from walkthrough bench (run: gnuplot " << std::filesystem::path(gp_path).filename().string()
     << ")\n"
@@ -181,7 +185,7 @@ std::string draw_bench_plot(const std::string& gp_path, const std::string& png_p
                               std::to_string(r.width) + "x" + std::to_string(r.height)) << " noenhanced\n"
     << "set xlabel 'error: mean share of pixels above 1 JND (AQM, smooth pursuit) [%]'\n"
     << "set ylabel 'time: wall clock per frame [s] (log scale)'\n"
-    << "set logscale y\nset grid\nset key outside right top noenhanced box\nset xrange [-2:*]\n"
+    << "set logscale y\nset grid\nset key outside right top noenhanced box\nset xrange [-2:" << general(x_max) << "]\n"
     << "set offsets 0, graph 0.05, graph 0.15, graph 0.15\n"
     << "set arrow from 5, graph 0 to 5, graph 1 nohead dashtype 2 lc rgb 'gray40'\n"
     << "set label 'goal: 5 %' at 5, graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
