@@ -47,3 +47,13 @@ if(WT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets for the readers (tools/fuzz); not part of the default build. Needs
+# clang and libclang-rt-14-dev: CC=clang CXX=clang++ cmake -DWT_FUZZ=ON -B build-fuzz
+option(WT_FUZZ "Build the libFuzzer targets in tools/fuzz (clang only)" OFF)
+if(WT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WT_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_subdirectory(tools/fuzz)
+endif()

@@ -61,7 +61,10 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
   return true;
 }
 
-bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, int& w, int& h, int& bits, PngError& err) {
+// `rows` belongs to the caller: a vector local to this function would leak when libpng
+// longjmps out of it (found by tools/fuzz/fuzz_png).
+bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, std::vector<png_bytep>& rows, int& w, int& h, int& bits,
+               PngError& err) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -91,7 +94,7 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, int& w, int& h,
   if (bits == 16) png_set_swap(png);
   const std::size_t row = png_get_rowbytes(png, info);
   pixels.assign(row * static_cast<std::size_t>(h), 0);
-  std::vector<png_bytep> rows(static_cast<std::size_t>(h));
+  rows.assign(static_cast<std::size_t>(h), nullptr);
   for (int y = 0; y < h; ++y) rows[static_cast<std::size_t>(y)] = pixels.data() + static_cast<std::size_t>(y) * row;
   png_read_image(png, rows.data());
   png_read_end(png, nullptr);
@@ -137,9 +140,10 @@ Plane<V3f> read_png(const std::string& path) {
   if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0) throw Error("'" + path + "': not a PNG file");
   std::rewind(f.get());
   std::vector<unsigned char> pixels;
+  std::vector<png_bytep> rows;
   int w = 0, h = 0, bits = 8;
   PngError err;
-  if (!read_rows(f.get(), pixels, w, h, bits, err)) {
+  if (!read_rows(f.get(), pixels, rows, w, h, bits, err)) {
     // libpng says "Read Error" when the file ends early.
     const std::string why = std::feof(f.get()) ? "truncated: the file ends early" : err.message[0] ? err.message : "libpng failed";
     throw Error("'" + path + "': unreadable PNG (" + why + ")");

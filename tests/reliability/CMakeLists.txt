@@ -1,6 +1,6 @@
 # Bad inputs and numerical stress through the walkthrough program, and the fuzzers'
 # corpora and regressions through the readers (see README "Reliability").
-foreach(suite bad_input_test)
+foreach(suite bad_input_test stress_test)
   wt_test(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE wt_io)
   target_compile_definitions(${suite} PRIVATE WT_BINARY="$<TARGET_FILE:walkthrough>")
