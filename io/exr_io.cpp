@@ -64,18 +64,20 @@ void write_exr(const std::string& path, const Frame& frame, const ExrWriteOption
     header.insert(kFrame, Imf::IntAttribute(frame.index));
 
     Imf::FrameBuffer fb;
+    const Plane<V3f>& color = options.color ? *options.color : frame.color;
+    if (color.width() != w || color.height() != h) throw Error("EXR '" + path + "': the colour plane differs from the frame's size");
     std::vector<half> half_color;
     std::vector<float> float_color;
     if (options.float_color) {
-      float_color.resize(3 * frame.color.size());
-      for (std::size_t i = 0; i < frame.color.size(); ++i)
-        for (int c = 0; c < 3; ++c) float_color[3 * i + static_cast<std::size_t>(c)] = frame.color[i][c];
+      float_color.resize(3 * color.size());
+      for (std::size_t i = 0; i < color.size(); ++i)
+        for (int c = 0; c < 3; ++c) float_color[3 * i + static_cast<std::size_t>(c)] = color[i][c];
       for (int c = 0; c < 3; ++c)
         fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", slice_of(Imf::FLOAT, reinterpret_cast<char*>(float_color.data() + c), 3 * sizeof(float), w));
     } else {
-      half_color.resize(3 * frame.color.size());
-      for (std::size_t i = 0; i < frame.color.size(); ++i)
-        for (int c = 0; c < 3; ++c) half_color[3 * i + static_cast<std::size_t>(c)] = half(frame.color[i][c]);
+      half_color.resize(3 * color.size());
+      for (std::size_t i = 0; i < color.size(); ++i)
+        for (int c = 0; c < 3; ++c) half_color[3 * i + static_cast<std::size_t>(c)] = half(color[i][c]);
       for (int c = 0; c < 3; ++c)
         fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B", slice_of(Imf::HALF, reinterpret_cast<char*>(half_color.data() + c), 3 * sizeof(half), w));
     }

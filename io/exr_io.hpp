@@ -13,6 +13,7 @@ namespace wt {
 struct ExrWriteOptions {
   bool float_color = false;
   std::map<std::string, const Plane<float>*> extra;  // e.g. "forward.u"
+  const Plane<V3f>* color = nullptr;  // written instead of the frame's colour (e.g. filtered)
 };
 
 // Written under a temporary name and renamed; throws wt::Error naming the file.

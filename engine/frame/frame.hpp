@@ -4,6 +4,7 @@
 #include "engine/scene/camera.hpp"
 #include "engine/scene/scene.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -32,5 +33,11 @@ struct Frame {
   int width() const { return camera.width; }
   int height() const { return camera.height; }
 };
+
+// The bytes of one width x height frame's planes.
+inline std::size_t frame_bytes(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t));
+}
 
 }  // namespace wt

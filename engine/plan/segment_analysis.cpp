@@ -80,6 +80,14 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p, const Plane<std
   return selected;  // std::map iterates in id order: sorted
 }
 
+std::size_t analysis_working_set_bytes(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
+         n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t)) +
+         n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
+         2 * n * sizeof(float);  // the probability map and the dilated masks
+}
+
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, const Frame& key_b, const Camera& camera_m,
                                 const Camera* camera_before, const Camera* camera_after, AnimationQualityMetric& metric,
                                 const PlanOptions& options) {

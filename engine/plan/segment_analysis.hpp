@@ -41,6 +41,10 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, cons
                                 const Camera* camera_before, const Camera* camera_after, AnimationQualityMetric& metric,
                                 const PlanOptions& options);
 
+// What analyse_segment holds besides the keyframes and the metric's own working set: two
+// warps (one scratch at a time) and the middle frame's planes.
+std::size_t analysis_working_set_bytes(int width, int height);
+
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item
 // buffer: an 8-connected group of at least min_group of the object's pixels with
 // P >= 0.9375 (2 JND), or more than object_share of its pixels with P >= 0.75 (1 JND).

@@ -23,6 +23,14 @@ std::size_t Scene::triangle_count() const {
   return n;
 }
 
+std::size_t Scene::bytes() const {
+  std::size_t b = materials.capacity() * sizeof(Material) + objects.capacity() * sizeof(Mesh) +
+                  point_lights.capacity() * sizeof(PointLight);
+  for (const Mesh& m : objects)
+    b += (m.positions.capacity() + m.normals.capacity()) * sizeof(V3f) + m.indices.capacity() * sizeof(std::uint32_t);
+  return b;
+}
+
 Imath::Box3f Scene::bounds() const {
   Imath::Box3f box;
   for (const Mesh& m : objects)

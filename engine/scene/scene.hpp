@@ -58,6 +58,8 @@ struct PointLight {
 
 struct Scene {
   std::string name;
+  // The bytes the meshes and materials hold.
+  std::size_t bytes() const;
   std::vector<Material> materials;
   std::vector<Mesh> objects;
   std::vector<PointLight> point_lights;

@@ -25,6 +25,11 @@ class DirectLight {
     return e;
   }
   int sample_count() const;
+  std::size_t bytes() const {
+    std::size_t b = emitters_.capacity() * sizeof(Emitter);
+    for (const Emitter& e : emitters_) b += e.samples.capacity() * sizeof(V3f);
+    return b;
+  }
 
  private:
   struct Emitter {

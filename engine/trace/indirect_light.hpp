@@ -25,6 +25,13 @@ class IndirectLight {
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }
+  // The bytes of the stored values and lattices.
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    for (const Store& s : stores_) b += (s.cells.capacity() + s.offset.capacity()) * sizeof(std::uint32_t);
+    for (const auto& v : values_) b += v.capacity() * sizeof(V3f);
+    return b;
+  }
 
   // Where the values of one object live. Each point holds two values: [2 k] on the side
   // its vertex normals point to, [2 k + 1] on the other (a wall of a room is lit on the

@@ -92,6 +92,10 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
 
 Tracer::~Tracer() = default;
 
+std::size_t Tracer::lighting_bytes() const {
+  return (direct_ ? direct_->bytes() : 0) + (indirect_ ? indirect_->bytes() : 0);
+}
+
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
 
 TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }

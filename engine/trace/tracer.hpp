@@ -49,6 +49,9 @@ class Tracer {
   const EmbreeScene& embree() const { return *embree_; }
   double setup_seconds() const { return setup_seconds_; }
   int light_sample_count() const;
+  // The bytes of the light samples and the indirect light store (the BVH is counted
+  // through Embree's memory monitor).
+  std::size_t lighting_bytes() const;
 
  private:
   enum class Pass { Shade, Reference, GBuffer };

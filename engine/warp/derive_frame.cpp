@@ -53,6 +53,11 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, 
   st.trace_seconds = seconds_since(start);
 }
 
+std::size_t derive_working_set_bytes(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) + 2 * n * sizeof(std::uint8_t);
+}
+
 Frame derive_frame(int index, const Camera& camera, const Frame& key_a, const Frame& key_b, const Tracer& tracer,
                    const DeriveOptions& options, const Plane<std::uint8_t>* also_trace, DeriveStats* stats,
                    DeriveWorkspace* workspace) {

@@ -36,6 +36,10 @@ struct DeriveWorkspace {
   WarpedImage from_a, from_b;
 };
 
+// What deriving a width x height frame holds besides the frame and its keyframes: the
+// workspace (two warps and the warp's scratch) and the blend's mask.
+std::size_t derive_working_set_bytes(int width, int height);
+
 // Fills `frame` (its index and camera set, its planes of the camera's size, as Frame's
 // constructor makes them) from keyframes key_a and key_b; their indices give the time
 // weights (equal indices weigh both alike). `also_trace` (may be null, else the frame's

@@ -83,6 +83,17 @@ struct WarpWorkspace::Buffers {
 };
 
 WarpWorkspace::WarpWorkspace() : buffers(std::make_unique<Buffers>()) {}
+
+std::size_t WarpWorkspace::bytes_for(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) + sizeof(std::uint8_t) + sizeof(Candidate)) +
+         2 * static_cast<std::size_t>(height) * sizeof(std::int32_t);
+}
+
+std::size_t warped_image_bytes(int width, int height) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (sizeof(V3f) + 3 * sizeof(float) + sizeof(std::uint32_t) + sizeof(std::uint8_t) + sizeof(V3f) + sizeof(std::uint8_t));
+}
 WarpWorkspace::~WarpWorkspace() = default;
 
 namespace {

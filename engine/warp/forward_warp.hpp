@@ -64,7 +64,11 @@ class WarpWorkspace {
   WarpWorkspace& operator=(const WarpWorkspace&) = delete;
   struct Buffers;
   std::unique_ptr<Buffers> buffers;
+  // What a warp of a width x height keyframe into a width x height target holds.
+  static std::size_t bytes_for(int width, int height);
 };
+// A warped image's planes at width x height.
+std::size_t warped_image_bytes(int width, int height);
 
 // key needs color, depth, id, material and normal planes of key.camera's size.
 WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options = {});

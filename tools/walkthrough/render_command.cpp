@@ -14,7 +14,11 @@
 #include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/warp/pixel_flow.hpp"
 #include "tools/walkthrough/flow_planes.hpp"
-#include "tools/walkthrough/frame_source.hpp"
+#include "engine/stream/frame_stream.hpp"
+#include "tools/walkthrough/run_memory.hpp"
+#include "budgets/byte_size.hpp"
+#include "budgets/frame_pool.hpp"
+#include "budgets/memory_plan.hpp"
 #include "tools/walkthrough/options.hpp"
 #include "tools/walkthrough/progress.hpp"
 #include "tools/walkthrough/signals.hpp"
@@ -26,7 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <deque>
+#include <algorithm>
 #include <unistd.h>
 #include <memory>
 
@@ -36,10 +40,50 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
 
+// The per-frame statistics line of --stats (INTERFACE.md).
+nlohmann::json stats_json(const Frame& frame, const FrameStats& st, const OutputJob& job, double output_seconds) {
+  const double px = static_cast<double>(st.pixels);
+  auto analysis_json = [](const SegmentAnalysis& a) {
+    return nlohmann::json{{"a", a.segment.a},
+                          {"b", a.segment.b},
+                          {"middle", a.segment.middle()},
+                          {"split", a.split},
+                          {"camera_at_rest", a.camera_at_rest},
+                          {"specular_analysis", a.specular_analysis},
+                          {"share_above_1jnd", a.share_above_1jnd},
+                          {"share_above_1jnd_unmasked", a.share_above_1jnd_all},
+                          {"max_probability", a.max_probability},
+                          {"hole_share", a.hole_share},
+                          {"retrace_objects", a.retrace_objects}};
+  };
+  nlohmann::json j = {{"frame", frame.index},
+                      {"kind", st.key ? "key" : "derived"},
+                      {"traced_share", static_cast<double>(st.traced) / px},
+                      {"traced_share_holes", static_cast<double>(st.holes) / px},
+                      {"traced_share_objects", static_cast<double>(st.objects) / px},
+                      {"reused_keyframe", st.reused},
+                      {"primary_rays", st.primary_rays},
+                      {"seconds",
+                       {{"trace", st.trace_seconds},
+                        {"warp", st.warp_seconds},
+                        {"blend", st.blend_seconds},
+                        {"flow", job.flow_seconds},
+                        {"filter", job.filter_seconds},
+                        {"aqm", st.aqm_seconds},
+                        {"output", output_seconds}}}};
+  if (st.segment) j["segment"] = analysis_json(*st.segment);
+  if (!st.decisions.empty()) {
+    j["decisions"] = nlohmann::json::array();
+    for (const SegmentAnalysis& a : st.decisions) j["decisions"].push_back(analysis_json(a));
+  }
+  return j;
+}
+
 int run_render(const RenderSettings& s) {
   const ImageSize size = parse_size(s.size);
   const OutputPattern pattern(s.out);
   const RenderMode mode = parse_mode(s.mode);
+  const std::int64_t budget = parse_byte_size(s.memory, "--memory");
   // With --pipe or --encode, image files are written only when --out is given too.
   const bool write_images = s.out_given || (s.pipe.empty() && s.encode.empty());
   if (!s.pipe.empty() && !s.encode.empty()) throw Error("give --pipe or --encode, not both");
@@ -68,17 +112,57 @@ int run_render(const RenderSettings& s) {
     throw Error("--frames '" + s.frames + "': the walkthrough has frames 0-" + std::to_string(walk.frame_count() - 1));
   const double load_seconds = seconds_since(load_start);
 
-  MemoryAccount account;
+  // The filter needs 4 frames on each side (its 9 temporal taps); the flow alone needs 1.
+  const bool filtering = !s.no_filter && mode != RenderMode::Reference;
+  FilterOptions filter_options;
+  filter_options.sigma_space = s.sigma_space;
+  filter_options.sigma_time = s.sigma_time;
+  filter_options.threads = s.threads > 0 ? s.threads : 2;
+  validate(filter_options);
+  const int halo = filtering ? filter_options.temporal_taps / 2 : 1;
+  const bool exr = pattern.format() == ImageFormat::Exr;
+
+  // The memory plan, first without the tracer's lighting (refused before the BVH is
+  // built), then with it (refused before the first frame).
+  RenderShapeInputs shape;
+  shape.mode = mode;
+  shape.width = size.width;
+  shape.height = size.height;
+  shape.filtering = filtering;
+  shape.halo = halo;
+  shape.key_every = s.key_every;
+  shape.exr = write_images && exr;
+  shape.png = write_images && !exr;
+  shape.video = !s.pipe.empty() || !s.encode.empty();
+  shape.scene = &source.scene;
+  require_budget(plan_memory(render_shape(shape)), budget);
+  MemoryAccount account(budget - kProgramBaselineBytes);
+  const AccountedBytes scene_bytes(&account, static_cast<std::int64_t>(source.scene.bytes()), "the scene");
   TraceOptions topt;
   topt.threads = s.threads;
-  const Tracer tracer(source.scene, topt, &account);
+  std::unique_ptr<Tracer> tracer_holder;
+  try {
+    tracer_holder = std::make_unique<Tracer>(source.scene, topt, &account);
+  } catch (const Error& e) {
+    if (account.peak() + (std::int64_t{1} << 20) >= account.cap())
+      throw Error("--memory " + format_bytes(budget) + ": the BVH does not fit (" + e.what() + ")");
+    throw;
+  }
+  const Tracer& tracer = *tracer_holder;
+  shape.lighting_bytes = static_cast<std::int64_t>(tracer.lighting_bytes());
+  const MemoryPlan plan = plan_memory(render_shape(shape));
+  require_budget(plan, budget);
+  const AccountedBytes lighting_bytes(&account, shape.lighting_bytes, "the light samples and indirect light");
   if (!s.quiet)
     std::fprintf(stderr, "walkthrough: scene '%s', %zu triangles, %zu objects; frames %d-%d of %d at %dx%d, mode %s\n"
-                         "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f MiB), %d light samples\n",
+                         "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f MiB), %d light samples\n"
+                         "  memory: budget %s, plan %s (frame pool %d, window %d, keyframes %d)\n",
                  source.scene.name.c_str(), source.scene.triangle_count(), source.scene.objects.size(), range.first,
                  range.last, walk.frame_count(), size.width, size.height, s.mode.c_str(), load_seconds,
                  tracer.setup_seconds(), static_cast<double>(tracer.embree().bytes()) / (1 << 20),
-                 static_cast<double>(tracer.embree().build_peak_bytes()) / (1 << 20), tracer.light_sample_count());
+                 static_cast<double>(tracer.embree().build_peak_bytes()) / (1 << 20), tracer.light_sample_count(),
+                 format_bytes(budget).c_str(), format_bytes(plan.total()).c_str(), plan.pool_frames, plan.window_frames,
+                 plan.keyframes_held);
 
   // The video stream, a stage after the filter like the image files.
   std::unique_ptr<VideoSink> video;
@@ -96,11 +180,11 @@ int run_render(const RenderSettings& s) {
   }
 
   install_stop_signals();
-  PlanOptions plan;
-  plan.key_every = s.key_every;
-  plan.split_share = s.split_share;
-  plan.object_share = s.object_share;
-  plan.min_group = s.min_group;
+  PlanOptions plan_options;
+  plan_options.key_every = s.key_every;
+  plan_options.split_share = s.split_share;
+  plan_options.object_share = s.object_share;
+  plan_options.min_group = s.min_group;
   ViewingConditions viewing;
   viewing.ppd = s.ppd;
   viewing.fps = s.fps > 0 ? s.fps : walk.path().fps();  // the path's rate unless --fps says otherwise
@@ -109,15 +193,8 @@ int run_render(const RenderSettings& s) {
   viewing.tracking = parse_tracking(s.tracking);
   validate(viewing);
   if (mode == RenderMode::Hybrid && !s.quiet) std::fprintf(stderr, "  metric: %s\n", describe(viewing).c_str());
-  FrameSource frames(mode, walk, tracer, size.width, size.height, s.key_every, plan, viewing);
+  FrameSource frames(mode, walk, tracer, size.width, size.height, s.key_every, plan_options, viewing, &account);
   const int total = range.last - range.first + 1;
-  Progress progress(total, s.quiet);
-  double trace_seconds = 0, warp_seconds = 0;
-  std::uint64_t rays = 0;
-  std::size_t traced_pixels = 0;
-  int keyframes_written = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0, at_rest = 0;
-  int done = 0;
-  const bool exr = pattern.format() == ImageFormat::Exr;
 
   // --resume: frames whose files exist are complete (files appear only by rename). Work
   // restarts at the first missing one, with the halo of neighbours it needs; complete
@@ -129,76 +206,57 @@ int run_render(const RenderSettings& s) {
     while (first_missing <= range.last && complete[static_cast<std::size_t>(first_missing - range.first)]) ++first_missing;
     if (!s.quiet) std::fprintf(stderr, "walkthrough: --resume: frames %d-%d are complete, rendering from frame %d\n", range.first, first_missing - 1, first_missing);
   }
-  // A frame is written once its neighbours exist: its flow to the previous and the next
-  // frame (EXR) needs their cameras and depths. The neighbours just outside the range are
-  // rendered but not written, so that a range's frames equal those of a whole run.
-  struct Rendered {
-    Frame frame;
-    FrameStats stats;
-  };
-  // The filter needs 4 frames on each side (its 9 temporal taps); the flow alone needs 1.
-  const bool filtering = !s.no_filter && mode != RenderMode::Reference;
-  FilterOptions filter_options;
-  filter_options.sigma_space = s.sigma_space;
-  filter_options.sigma_time = s.sigma_time;
-  filter_options.threads = s.threads > 0 ? s.threads : 2;
-  validate(filter_options);
-  const int halo = filtering ? filter_options.temporal_taps / 2 : 1;
-  std::deque<Rendered> window;  // consecutive frames, at most 2 halo + 1
-  FilterWorkspace filter_workspace;
-  Plane<V3f> filtered;
-  double filter_seconds = 0;
-  auto neighbour = [&](int index) -> const Frame* {
-    for (const Rendered& r : window)
-      if (r.frame.index == index) return &r.frame;
-    return nullptr;
-  };
-  auto emit = [&](const Rendered& r) {
-    if (complete[static_cast<std::size_t>(r.frame.index - range.first)]) {
-      ++done;
-      return;
-    }
+
+  // A frame is written once its neighbours exist: its flow (EXR) and the filter need them.
+  // The neighbours just outside the range are rendered but not written, so that a range's
+  // frames equal those of a whole run.
+  StreamConfig config;
+  config.render_first = std::max(0, first_missing - halo);
+  config.render_last = std::min(walk.frame_count() - 1, range.last + halo);
+  config.emit_first = first_missing;
+  config.emit_last = range.last;
+  config.halo = halo;
+  config.filter = filtering;
+  config.filter_options = filter_options;
+  config.flow = write_images && exr;
+  config.pool_frames = plan.pool_frames;
+  config.output_jobs = plan.output_jobs;
+  config.skip = [&](int i) { return complete[static_cast<std::size_t>(i - range.first)]; };
+  config.stop = [] { return stop_requested(); };
+  // The writers' buffers, reserved once: they are reused frame after frame.
+  const AccountedBytes writer(&account, writer_bytes(size.width, size.height, shape.exr, shape.png, shape.video), "the writers' buffers");
+
+  Progress progress(total, s.quiet);
+  double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0;
+  std::uint64_t rays = 0;
+  std::size_t traced_pixels = 0;
+  int keyframes_written = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0, at_rest = 0;
+  int done = total - static_cast<int>(std::count(complete.begin(), complete.end(), false)) ;
+  const int already = done;
+
+  const auto render = [&](int i, StreamFrame& slot) { frames.render(i, slot.frame, slot.stats); };
+  const auto write = [&](const OutputJob& job) {
     const auto t1 = clock_type::now();
-    const std::string file = pattern.path(r.frame.index);
-    const Frame* before = neighbour(r.frame.index - 1);
-    const Frame* after = neighbour(r.frame.index + 1);
-    // The written colour: filtered along the flow, or as rendered.
-    const Plane<V3f>* color = &r.frame.color;
-    double filtered_in = 0;
-    if (filtering) {
-      const auto tf = clock_type::now();
-      std::vector<const Frame*> taps;
-      for (int k = -halo; k <= halo; ++k) taps.push_back(neighbour(r.frame.index + k));
-      filter_frame(taps, halo, filter_options, filtered, &filter_workspace);
-      color = &filtered;
-      filtered_in = seconds_since(tf);
-      filter_seconds += filtered_in;
-    }
-    if (video) video->write_frame(*color);
+    const Frame& f = job.frame->frame;
+    const FrameStats& st = job.frame->stats;
+    const std::string file = pattern.path(f.index);
+    if (video) video->write_frame(job.color());
     if (write_images && exr) {
-      const FrameFlow flow = frame_flow(r.frame.camera, r.frame.depth, before ? &before->camera : nullptr,
-                                        before ? &before->depth : nullptr, after ? &after->camera : nullptr,
-                                        after ? &after->depth : nullptr);
-      FlowPlanes planes(flow);
+      FlowPlanes planes(job.buffer->flow);
       ExrWriteOptions eo;
       eo.float_color = s.float_color;
+      eo.color = &job.color();
       planes.add_to(eo);
-      if (filtering) {
-        Frame out = r.frame;  // the G-buffer as rendered, the colour as filtered
-        out.color = *color;
-        write_exr(file, out, eo);
-      } else {
-        write_exr(file, r.frame, eo);
-      }
+      write_exr(file, f, eo);
     } else if (write_images) {
       PngWriteOptions po;
       po.bits = s.png16 ? 16 : 8;
       po.exposure = s.exposure;
-      write_png(file, *color, po);
+      write_png(file, job.color(), po);
     }
-    const FrameStats& st = r.stats;
     trace_seconds += st.trace_seconds;
     warp_seconds += st.warp_seconds + st.blend_seconds;
+    filter_seconds += job.filter_seconds;
     rays += st.primary_rays;
     traced_pixels += st.traced;
     keyframes_written += st.key ? 1 : 0;
@@ -209,84 +267,37 @@ int run_render(const RenderSettings& s) {
       specular_skipped += (!a.specular_analysis && !a.camera_at_rest) ? 1 : 0;
       at_rest += a.camera_at_rest ? 1 : 0;
     }
-    if (stats) {
-      const double px = static_cast<double>(st.pixels);
-      auto analysis_json = [](const SegmentAnalysis& a) {
-        return nlohmann::json{{"a", a.segment.a},
-                              {"b", a.segment.b},
-                              {"middle", a.segment.middle()},
-                              {"split", a.split},
-                              {"camera_at_rest", a.camera_at_rest},
-                              {"specular_analysis", a.specular_analysis},
-                              {"share_above_1jnd", a.share_above_1jnd},
-                              {"share_above_1jnd_unmasked", a.share_above_1jnd_all},
-                              {"max_probability", a.max_probability},
-                              {"hole_share", a.hole_share},
-                              {"retrace_objects", a.retrace_objects}};
-      };
-      nlohmann::json j = {{"frame", r.frame.index},
-                          {"kind", st.key ? "key" : "derived"},
-                          {"traced_share", static_cast<double>(st.traced) / px},
-                          {"traced_share_holes", static_cast<double>(st.holes) / px},
-                          {"traced_share_objects", static_cast<double>(st.objects) / px},
-                          {"reused_keyframe", st.reused},
-                          {"primary_rays", st.primary_rays},
-                          {"seconds",
-                           {{"trace", st.trace_seconds},
-                            {"warp", st.warp_seconds},
-                            {"blend", st.blend_seconds},
-                            {"filter", filtered_in},
-                            {"aqm", st.aqm_seconds},
-                            {"output", seconds_since(t1)}}}};
-      if (st.segment) j["segment"] = analysis_json(*st.segment);
-      if (!st.decisions.empty()) {
-        j["decisions"] = nlohmann::json::array();
-        for (const SegmentAnalysis& a : st.decisions) j["decisions"].push_back(analysis_json(a));
-      }
-      *stats << j.dump() << '\n' << std::flush;
-    }
+    if (stats) *stats << stats_json(f, st, job, seconds_since(t1)).dump() << '\n' << std::flush;
     ++done;
-    progress.update(done);
+    progress.update(done, account.current() + kProgramBaselineBytes, budget);
   };
-  const int from = std::max(0, first_missing - halo), to = std::min(walk.frame_count() - 1, range.last + halo);
-  int next_to_emit = first_missing;
-  for (int i = from; i <= to && !stop_requested(); ++i) {
-    FrameStats st;
-    Frame f = frames.render(i, st);
-    window.push_back(Rendered{std::move(f), st});
-    // Frame i - halo now has all its neighbours (or the walkthrough's end).
-    while (next_to_emit <= range.last && next_to_emit <= i - halo) {
-      for (const Rendered& r : window)
-        if (r.frame.index == next_to_emit) emit(r);
-      ++next_to_emit;
-    }
-    while (!window.empty() && window.front().frame.index < next_to_emit - halo) window.pop_front();
-  }
-  // The walkthrough's last frames have no successors to wait for.
-  while (!stop_requested() && next_to_emit <= range.last && to == walk.frame_count() - 1) {
-    for (const Rendered& r : window)
-      if (r.frame.index == next_to_emit) emit(r);
-    ++next_to_emit;
-  }
-  if (video && !stop_requested()) video->finish();
+  FrameStream stream(config, size.width, size.height, account);
+  const StreamReport report = stream.run(render, write);
+  const int written = done - already;
+  if (video && !report.stopped) video->finish();
   progress.finish();
   if (!s.quiet && mode == RenderMode::Hybrid)
     std::fprintf(stderr,
                  "walkthrough: hybrid: %d keyframes and %d derived frames written; %d segment analyses, %d split; "
                  "specular analysis skipped in %d (no view-dependent pixel in view); camera at rest in %d (%d frames reused)\n",
-                 keyframes_written, done - keyframes_written, analyses, splits, specular_skipped, at_rest, reused);
+                 keyframes_written, written - keyframes_written, analyses, splits, specular_skipped, at_rest, reused);
   if (!s.quiet) {
-    const double per = done ? trace_seconds / done : 0;
     std::fprintf(stderr,
                  "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, filter %.3f s/frame, %.1f %% of pixels traced, "
-                 "%.2f M primary rays/s; peak accounted %.1f MiB, peak RSS %.1f MiB\n",
-                 done, per, done ? warp_seconds / done : 0.0, done ? filter_seconds / done : 0.0,
-                 done ? 100.0 * static_cast<double>(traced_pixels) / (static_cast<double>(done) * size.width * size.height) : 0.0,
-                 trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0,
-                 static_cast<double>(account.peak()) / (1 << 20), static_cast<double>(peak_rss_bytes()) / (1 << 20));
+                 "%.2f M primary rays/s\n"
+                 "  stages busy (s): source %.2f (keyframe trace %.2f on its own thread), filter+flow %.2f, output %.2f; "
+                 "source waited %.2f for a free frame; wall %.2f\n"
+                 "  memory: peak accounted %s + program %s of the budget %s; peak RSS %s\n",
+                 written, written ? trace_seconds / written : 0.0, written ? warp_seconds / written : 0.0,
+                 written ? filter_seconds / written : 0.0,
+                 written ? 100.0 * static_cast<double>(traced_pixels) / (static_cast<double>(written) * size.width * size.height) : 0.0,
+                 trace_seconds > 0 ? static_cast<double>(rays) / trace_seconds * 1e-6 : 0.0, report.source_busy,
+                 frames.keyframe_busy_seconds(), report.filter_busy, report.output_busy, report.source_waited, report.wall,
+                 format_bytes(account.peak()).c_str(), format_bytes(kProgramBaselineBytes).c_str(), format_bytes(budget).c_str(),
+                 format_bytes(peak_rss_bytes()).c_str());
   }
-  if (stop_requested()) {
-    std::fprintf(stderr, "walkthrough: stopped by signal %d after %d whole frames\n", stop_signal(), done);
+  if (report.stopped) {
+    std::fprintf(stderr, "walkthrough: stopped by signal %d after %d whole frames\n", stop_signal(), written);
     return 128 + stop_signal();
   }
   return 0;
@@ -314,6 +325,7 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--fps", s.fps, "metric and playback: frames per second (default: the path's, 30 for the built-in paths)")->check(CLI::PositiveNumber);
   cmd->add_option("--peak", s.peak, "metric: display peak luminance in cd/m^2")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--tracking", s.tracking, "metric: eye tracking, pursuit, none or conservative")->capture_default_str()->check(CLI::IsMember({"pursuit", "none", "conservative"}));
+  cmd->add_option("--memory", s.memory, "memory budget (e.g. 256M, 2G): the run is planned to fit, and refused before any work when it cannot")->capture_default_str();
   cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
   cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")->capture_default_str()->each([&s](const std::string&) { s.out_given = true; });
   cmd->add_option("--pipe", s.pipe, "stream the frames to stdout: y4m (4:4:4 8-bit full range), rgb24 or rgb48le")->check(CLI::IsMember({"y4m", "rgb24", "rgb48le"}));

@@ -24,6 +24,7 @@ struct RenderSettings {
   double peak = 100;
   std::string tracking = "pursuit";
   int threads = 0;
+  std::string memory = "1G";
   std::string out = "out/%04d.png";
   bool out_given = false;
   std::string pipe;

@@ -1,0 +1,171 @@
+#include "engine/stream/frame_source.hpp"
+
+#include "engine/scene/error.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+namespace wt {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// `out` as Frame(index, camera) makes it, reusing its planes when they have the size.
+void reset_frame(Frame& out, int index, const Camera& camera) {
+  if (out.width() != camera.width || out.height() != camera.height || out.color.size() == 0) {
+    out = Frame(index, camera);
+    return;
+  }
+  out.index = index;
+  out.camera = camera;
+  out.color.fill(V3f(0, 0, 0));
+  out.depth.fill(std::numeric_limits<float>::infinity());
+  out.id.fill(0u);
+  out.material.fill(0);
+  out.normal.fill(V3f(0, 0, 0));
+  out.traced.fill(0);
+}
+}  // namespace
+
+RenderMode parse_mode(const std::string& word) {
+  if (word == "trace") return RenderMode::Trace;
+  if (word == "reference") return RenderMode::Reference;
+  if (word == "fixed") return RenderMode::Fixed;
+  if (word == "hybrid") return RenderMode::Hybrid;
+  throw Error("--mode '" + word + "': expected hybrid, fixed, trace or reference");
+}
+
+const char* mode_name(RenderMode mode) {
+  switch (mode) {
+    case RenderMode::Trace: return "trace";
+    case RenderMode::Reference: return "reference";
+    case RenderMode::Fixed: return "fixed";
+    case RenderMode::Hybrid: return "hybrid";
+  }
+  return "?";
+}
+
+FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width, int height, int key_every,
+                         const PlanOptions& plan, const ViewingConditions& viewing, MemoryAccount* account)
+    : mode_(mode),
+      walk_(walk),
+      tracer_(tracer),
+      width_(width),
+      height_(height),
+      spacing_(walk.frame_count(), key_every),
+      plan_options_(plan),
+      viewing_(viewing),
+      account_(account) {
+  if (mode_ == RenderMode::Fixed || mode_ == RenderMode::Hybrid) {
+    keys_ = std::make_unique<KeyframeStage>(walk_, tracer_, width_, height_, account_);
+    workspace_bytes_ = AccountedBytes(account_, static_cast<std::int64_t>(derive_working_set_bytes(width_, height_)), "the derive workspace");
+  }
+}
+
+FrameSource::~FrameSource() = default;
+
+void FrameSource::prefetch_after(const Segment& seg) {
+  if (seg.b + 1 >= walk_.frame_count()) return;
+  keys_->request(spacing_.segment_of(seg.b).b);
+}
+
+void FrameSource::emit_keyframe(int frame, Frame& out, FrameStats& stats) {
+  const TracedKeyframe& key = keys_->get(frame);
+  out = key.frame;  // copy-assigning planes of one size reuses the slot's buffers
+  stats.key = true;
+  stats.traced = stats.pixels;
+  stats.trace_seconds += key.trace_seconds;
+  stats.primary_rays += key.primary_rays;
+}
+
+void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& seg, Frame& out, FrameStats& stats) {
+  stats.key = false;
+  const Frame& a = keys_->get(seg.a).frame;
+  if (leaf && leaf->camera_at_rest) {
+    out = a;  // the camera rests: the keyframe is the frame
+    out.index = frame;
+    out.traced.fill(0);
+    stats.reused = true;
+    return;
+  }
+  const Frame& b = keys_->get(seg.b).frame;
+  DeriveOptions options;
+  if (leaf) options.retrace_objects = leaf->retrace_objects;
+  DeriveStats ds;
+  reset_frame(out, frame, walk_.camera(frame, width_, height_));
+  derive_frame(a, b, tracer_, out, options, nullptr, &ds, &workspace_);
+  stats.traced = ds.traced;
+  stats.holes = ds.holes;
+  stats.objects = ds.objects;
+  stats.warp_seconds += ds.warp_seconds;
+  stats.blend_seconds = ds.blend_seconds;
+  stats.trace_seconds += ds.trace_seconds;
+}
+
+void FrameSource::render_fixed(int frame, Frame& out, FrameStats& stats) {
+  const Segment seg = spacing_.segment_of(frame);
+  keys_->request(seg.a);
+  keys_->request(seg.b);
+  prefetch_after(seg);
+  keys_->drop_before(seg.a);
+  if (spacing_.is_keyframe(frame)) return emit_keyframe(frame, out, stats);
+  derive(frame, nullptr, seg, out, stats);
+}
+
+void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
+  const Segment initial = spacing_.segment_of(frame);
+  if (!recursion_ || recursion_->initial().a != initial.a || recursion_->initial().b != initial.b) {
+    keys_->request(initial.a);
+    keys_->request(initial.b);
+    prefetch_after(initial);
+    if (!metric_ && initial.b - initial.a >= 2) {
+      metric_bytes_ = AccountedBytes(account_,
+                                     static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(width_, height_) +
+                                                               analysis_working_set_bytes(width_, height_)),
+                                     "the metric and the segment analysis");
+      metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_);
+    }
+    recursion_ = std::make_unique<SegmentRecursion>(
+        initial, [this](int f) -> const Frame& { return keys_->get(f).frame; },
+        [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(), metric_.get(), plan_options_);
+    leaf_.reset();
+  }
+  // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the next.
+  while (!leaf_ || frame >= leaf_->segment.b) {
+    const std::size_t before = stats.decisions.size();
+    std::optional<SegmentAnalysis> next = recursion_->next_leaf(&stats.decisions);
+    for (std::size_t i = before; i < stats.decisions.size(); ++i) {
+      stats.aqm_seconds += stats.decisions[i].aqm_seconds;
+      stats.warp_seconds += stats.decisions[i].warp_seconds;
+    }
+    if (!next) break;
+    leaf_ = std::move(next);
+    keys_->drop_before(leaf_->segment.a);
+  }
+  if (frame == leaf_->segment.a || frame == leaf_->segment.b) return emit_keyframe(frame, out, stats);
+  stats.segment = *leaf_;
+  derive(frame, &*leaf_, leaf_->segment, out, stats);
+}
+
+void FrameSource::render(int frame, Frame& out, FrameStats& stats) {
+  stats = FrameStats{};
+  stats.pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  if (mode_ == RenderMode::Hybrid) return render_hybrid(frame, out, stats);
+  if (mode_ == RenderMode::Fixed) return render_fixed(frame, out, stats);
+  reset_frame(out, frame, walk_.camera(frame, width_, height_));
+  const auto t0 = std::chrono::steady_clock::now();
+  stats.primary_rays = (mode_ == RenderMode::Reference ? tracer_.trace_reference(out) : tracer_.trace(out)).primary_rays;
+  stats.trace_seconds = seconds_since(t0);
+  stats.traced = stats.pixels;
+}
+
+Frame FrameSource::render(int frame, FrameStats& stats) {
+  Frame f;
+  render(frame, f, stats);
+  return f;
+}
+
+}  // namespace wt

@@ -1,0 +1,61 @@
+#include "engine/stream/keyframe_stage.hpp"
+
+#include "engine/scene/error.hpp"
+
+#include <chrono>
+
+namespace wt {
+
+KeyframeStage::KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width, int height, MemoryAccount* account)
+    : walk_(walk), tracer_(tracer), width_(width), height_(height), account_(account), thread_([this] { run(); }) {}
+
+KeyframeStage::~KeyframeStage() {
+  quit_ = true;
+  thread_.join();
+}
+
+void KeyframeStage::run() {
+  const auto quit = [this] { return quit_.load(); };
+  while (auto frame = requests_.pop(quit)) {
+    Result r;
+    r.frame = *frame;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      auto key = std::make_unique<TracedKeyframe>();
+      key->bytes = AccountedBytes(account_, static_cast<std::int64_t>(frame_bytes(width_, height_)), "a keyframe");
+      key->frame = Frame(*frame, walk_.camera(*frame, width_, height_));
+      key->primary_rays = tracer_.trace(key->frame).primary_rays;
+      key->trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.key = std::move(key);
+    } catch (...) {
+      r.error = std::current_exception();
+    }
+    busy_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
+    results_.push(std::move(r));
+  }
+}
+
+void KeyframeStage::request(int frame) {
+  if (held_.count(frame) || !requested_.insert(frame).second) return;
+  requests_.push(frame);
+}
+
+const TracedKeyframe& KeyframeStage::get(int frame) {
+  if (auto it = held_.find(frame); it != held_.end()) return *it->second;
+  request(frame);
+  const auto never = [] { return false; };
+  for (;;) {
+    std::optional<Result> r = results_.pop(never);
+    requested_.erase(r->frame);
+    if (r->error) std::rethrow_exception(r->error);
+    auto& slot = held_[r->frame];
+    slot = std::move(r->key);
+    if (r->frame == frame) return *slot;
+  }
+}
+
+void KeyframeStage::drop_before(int frame) {
+  for (auto it = held_.begin(); it != held_.end();) it = it->first < frame ? held_.erase(it) : std::next(it);
+}
+
+}  // namespace wt

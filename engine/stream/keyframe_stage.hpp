@@ -1,0 +1,67 @@
+#pragma once
+// The keyframe trace stage: a thread that ray traces the keyframes the source asks for, so
+// that the trace of the next keyframe overlaps the warps, the metric and the filter of the
+// current segment. Requests and results travel on stage queues; the source keeps the
+// traced keyframes it still needs and drops them as its segments pass. Each held keyframe
+// is accounted in the run's MemoryAccount.
+#include "budgets/frame_pool.hpp"
+#include "engine/scene/camera_path.hpp"
+#include "engine/stream/stage_queue.hpp"
+#include "engine/trace/tracer.hpp"
+
+#include <atomic>
+#include <exception>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+namespace wt {
+
+struct TracedKeyframe {
+  Frame frame;
+  AccountedBytes bytes;
+  double trace_seconds = 0;
+  std::uint64_t primary_rays = 0;
+};
+
+class KeyframeStage {
+ public:
+  // width x height frames of `walk` traced by `tracer`; account may be null.
+  KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width, int height, MemoryAccount* account);
+  ~KeyframeStage();
+  KeyframeStage(const KeyframeStage&) = delete;
+  KeyframeStage& operator=(const KeyframeStage&) = delete;
+
+  // Asks for keyframe f (once; later requests of a held or requested frame do nothing).
+  void request(int frame);
+  // Keyframe f, waiting for its trace (requesting it first when needed). Rethrows what the
+  // trace threw.
+  const TracedKeyframe& get(int frame);
+  // Frees the held keyframes before `frame`.
+  void drop_before(int frame);
+  int held() const { return static_cast<int>(held_.size()); }
+  double busy_seconds() const { return static_cast<double>(busy_ns_.load()) * 1e-9; }
+
+ private:
+  struct Result {
+    int frame = -1;
+    std::unique_ptr<TracedKeyframe> key;
+    std::exception_ptr error;
+  };
+  void run();
+
+  const Walkthrough& walk_;
+  const Tracer& tracer_;
+  int width_, height_;
+  MemoryAccount* account_;
+  StageQueue<int> requests_;
+  StageQueue<Result> results_;
+  std::set<int> requested_;
+  std::map<int, std::unique_ptr<TracedKeyframe>> held_;
+  std::atomic<bool> quit_{false};
+  std::atomic<long long> busy_ns_{0};
+  std::thread thread_;
+};
+
+}  // namespace wt

@@ -1,0 +1,6 @@
+wt_test(memory_plan_test memory_plan_test.cpp)
+target_link_libraries(memory_plan_test PRIVATE wt_budgets)
+wt_test(frame_stream_test frame_pool_test.cpp frame_stream_test.cpp)
+target_link_libraries(frame_stream_test PRIVATE wt_stream)
+wt_test(segment_recursion_test segment_recursion_test.cpp)
+target_link_libraries(segment_recursion_test PRIVATE wt_stream)

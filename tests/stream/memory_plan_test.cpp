@@ -1,0 +1,71 @@
+// The memory plan: byte sizes as people write them, the recursion's keyframe depth, and
+// the refusal of a budget below the minimum.
+#include "budgets/byte_size.hpp"
+#include "budgets/memory_plan.hpp"
+#include "engine/scene/error.hpp"
+
+#include <gtest/gtest.h>
+
+namespace wt {
+namespace {
+
+TEST(ByteSize, ParsesBinaryUnitsAndPlainBytes) {
+  EXPECT_EQ(parse_byte_size("256M", "--memory"), 256 << 20);
+  EXPECT_EQ(parse_byte_size("256MiB", "--memory"), 256 << 20);
+  EXPECT_EQ(parse_byte_size("1.5G", "--memory"), std::int64_t{3} << 29);
+  EXPECT_EQ(parse_byte_size("800k", "--memory"), 800 << 10);
+  EXPECT_EQ(parse_byte_size("123456789", "--memory"), 123456789);
+}
+
+TEST(ByteSize, RefusesWhatIsNotASize) {
+  for (const char* bad : {"", "M", "-1M", "0", "12X", "1e300G", "nan", "inf", "1MM", "256 M"}) {
+    try {
+      parse_byte_size(bad, "--memory");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--memory"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(MemoryPlan, KeyframesPendingFollowTheRecursionDepth) {
+  // 25 -> 13 -> 7 -> 4 -> 2: four levels of splits, plus the current segment's two ends.
+  EXPECT_EQ(keyframes_pending(25), 6);
+  EXPECT_EQ(keyframes_pending(2), 2);
+  EXPECT_EQ(keyframes_pending(3), 3);
+  EXPECT_EQ(keyframes_pending(1), 2);
+  EXPECT_EQ(keyframes_pending(1000), 2 + 9);
+}
+
+TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
+  RunShape s;
+  s.frame_bytes = 1000;
+  s.halo = 4;
+  const MemoryPlan p = plan_memory(s);
+  EXPECT_EQ(p.window_frames, 9);
+  EXPECT_EQ(p.pool_frames, 11);
+  EXPECT_EQ(p.keyframes_held, 0);
+  EXPECT_EQ(p.total(), kProgramBaselineBytes + 11 * 1000);
+  s.keyframes = s.recursion = true;
+  s.key_every = 25;
+  EXPECT_EQ(plan_memory(s).keyframes_held, 7);  // six pending, one traced ahead
+}
+
+TEST(MemoryPlan, BudgetBelowTheMinimumIsRefusedNamingIt) {
+  RunShape s;
+  s.frame_bytes = 1 << 20;
+  s.halo = 1;
+  s.filter_bytes = 12345;
+  const MemoryPlan p = plan_memory(s);
+  EXPECT_NO_THROW(require_budget(p, p.total()));
+  try {
+    require_budget(p, p.total() - 1);
+    ADD_FAILURE() << "a budget one byte short was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(p.total()) + " bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("frame pool"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace wt

@@ -1,0 +1,110 @@
+// The depth-first segment recursion: leaves in frame order, the same plan as a whole
+// recursion, and never more keyframes held than budgets/ plans for.
+#include "budgets/memory_plan.hpp"
+#include "engine/plan/segment_plan.hpp"
+#include "engine/plan/segment_recursion.hpp"
+#include "engine/scene/builtin_scenes.hpp"
+#include "engine/stream/frame_source.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace wt {
+namespace {
+
+constexpr int kW = 48, kH = 36;
+
+class SegmentRecursionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = make_cornell_box();
+    TraceOptions t;
+    t.threads = 2;
+    t.indirect_rays = 8;
+    tracer_ = std::make_unique<Tracer>(scene_, t);
+    walk_ = std::make_unique<Walkthrough>(cornell_path(), 0, 1);
+    metric_ = std::make_unique<AnimationQualityMetric>(kW, kH);
+  }
+  const Frame& key(int f) {
+    auto it = keys_.find(f);
+    if (it != keys_.end()) return it->second;
+    Frame k(f, walk_->camera(f, kW, kH));
+    tracer_->trace(k);
+    return keys_.emplace(f, std::move(k)).first->second;
+  }
+  Scene scene_;
+  std::unique_ptr<Tracer> tracer_;
+  std::unique_ptr<Walkthrough> walk_;
+  std::unique_ptr<AnimationQualityMetric> metric_;
+  std::map<int, Frame> keys_;
+};
+
+TEST_F(SegmentRecursionTest, LeavesComeInFrameOrderWithBoundedPendingKeyframes) {
+  PlanOptions o;
+  o.split_share = -1;  // split wherever a segment can be split: the deepest recursion
+  const Segment initial{0, 25};
+  SegmentRecursion r(
+      initial, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
+      walk_->frame_count(), metric_.get(), o);
+  int next_a = 0, leaves = 0;
+  std::size_t most_pending = 0;
+  std::vector<SegmentAnalysis> analyses;
+  while (auto leaf = r.next_leaf(&analyses)) {
+    EXPECT_EQ(leaf->segment.a, next_a);  // contiguous, in order
+    EXPECT_LE(leaf->segment.b - leaf->segment.a, 2);
+    next_a = leaf->segment.b;
+    ++leaves;
+    // Held now: this leaf's ends and the pending segments' ends.
+    std::vector<int> held = r.pending_keyframes();
+    held.push_back(leaf->segment.a);
+    held.push_back(leaf->segment.b);
+    std::sort(held.begin(), held.end());
+    held.erase(std::unique(held.begin(), held.end()), held.end());
+    most_pending = std::max(most_pending, held.size());
+  }
+  EXPECT_EQ(next_a, 25);
+  // 25 = 12 + 13, 12 = 6 + 6, 13 = 6 + 7, 6 = 3 + 3, 7 = 3 + 4, 3 = 1 + 2, 4 = 2 + 2:
+  // 16 leaves (9 of length 2, 7 of length 1); 15 splits and the 9 length-2 segments
+  // are analysed (their middle frame is derived), those of length 1 are not.
+  EXPECT_EQ(leaves, 16);
+  EXPECT_EQ(analyses.size(), 24u);
+  EXPECT_LE(static_cast<int>(most_pending), keyframes_pending(25));
+  EXPECT_GE(static_cast<int>(most_pending), keyframes_pending(25) - 1);  // the bound is tight
+
+  // The whole-segment plan is the same recursion.
+  const SegmentPlan plan = plan_segment(
+      initial, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
+      walk_->frame_count(), *metric_, o);
+  EXPECT_EQ(plan.leaves.size(), 16u);
+  EXPECT_EQ(plan.keyframes.size(), 17u);
+  EXPECT_EQ(plan.analyses.size(), analyses.size());
+}
+
+TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
+  PlanOptions o;
+  o.split_share = -1;
+  MemoryAccount account;
+  FrameSource source(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o, ViewingConditions{}, &account);
+  Frame out;
+  FrameStats st;
+  int keys = 0;
+  for (int f = 0; f < walk_->frame_count(); ++f) {
+    source.render(f, out, st);
+    keys += st.key ? 1 : 0;
+    EXPECT_EQ(out.index, f);
+  }
+  EXPECT_GT(keys, walk_->frame_count() / 2);  // split everywhere: every other frame is a keyframe
+  RunShape shape;
+  shape.keyframes = shape.recursion = true;
+  const std::int64_t frame = static_cast<std::int64_t>(frame_bytes(kW, kH));
+  const std::int64_t fixed = static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
+                                                       AnimationQualityMetric::working_set_bytes(kW, kH) +
+                                                       analysis_working_set_bytes(kW, kH));
+  const int held = plan_memory(shape).keyframes_held;
+  EXPECT_LE(account.peak(), fixed + held * frame);
+  EXPECT_GT(account.peak(), fixed + 2 * frame);
+}
+
+}  // namespace
+}  // namespace wt
