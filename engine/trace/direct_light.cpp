@@ -47,6 +47,15 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget) : 
   }
 }
 
+std::size_t DirectLight::bytes_upper_bound(const Scene& scene, int sample_budget) {
+  std::size_t emitters = 0;
+  for (const Mesh& m : scene.objects)
+    if (scene.materials[m.material].kind == MaterialClass::Emissive) emitters += m.triangle_count();
+  // Each emitter gets at least one of the budget's samples; vectors grow to twice their size.
+  return emitters * (2 * sizeof(Emitter) + 6 * sizeof(V3f)) +
+         2 * (static_cast<std::size_t>(std::max(sample_budget, 0)) + emitters) * sizeof(V3f);
+}
+
 int DirectLight::sample_count() const {
   std::size_t n = scene_.point_lights.size();
   for (const Emitter& e : emitters_) n += e.samples.size();

@@ -25,6 +25,8 @@ class DirectLight {
     return e;
   }
   int sample_count() const;
+  // An upper bound of bytes() for `scene`, known before the build.
+  static std::size_t bytes_upper_bound(const Scene& scene, int sample_budget);
   std::size_t bytes() const {
     std::size_t b = emitters_.capacity() * sizeof(Emitter);
     for (const Emitter& e : emitters_) b += e.samples.capacity() * sizeof(V3f);

@@ -63,6 +63,32 @@ V3f interpolate(const Mesh& m, const IndirectLight::Store& store, const std::vec
 }
 }  // namespace
 
+// Lattice cells per edge of a triangle whose longest edge is `longest`.
+std::uint32_t lattice_cells(float longest, float cell) {
+  return static_cast<std::uint32_t>(std::clamp(std::ceil(longest / cell), 1.0f, static_cast<float>(kMaxCells)));
+}
+
+std::size_t IndirectLight::setup_bytes(const Scene& scene) {
+  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
+  std::size_t points = 0, triangles = 0, largest = 0;
+  for (const Mesh& m : scene.objects) {
+    std::size_t object_points = m.positions.size();
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const std::uint32_t* idx = &m.indices[3 * t];
+      const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]], &p2 = m.positions[idx[2]];
+      const std::uint32_t n = lattice_cells(std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()}), cell);
+      if (n > 1) object_points += lattice_index(n, 0, n) + 1;
+    }
+    points += object_points;
+    triangles += m.triangle_count();
+    largest = std::max(largest, object_points);
+  }
+  // Per point: two values kept; while building, a PointRef (vectors grow to twice their
+  // size at worst) and two work items.
+  return points * (2 * sizeof(V3f) + 2 * sizeof(PointRef) + 2 * 12) + triangles * 2 * sizeof(std::uint32_t) +
+         largest * sizeof(PointRef);
+}
+
 IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads)
     : scene_(scene) {
   const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
@@ -80,7 +106,7 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
       const std::uint32_t* idx = &m.indices[3 * t];
       const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]], &p2 = m.positions[idx[2]];
       const float longest = std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()});
-      const auto n = static_cast<std::uint32_t>(std::clamp(std::ceil(longest / cell), 1.0f, static_cast<float>(kMaxCells)));
+      const std::uint32_t n = lattice_cells(longest, cell);
       st.cells[t] = n;
       if (n <= 1) continue;
       st.offset[t] = static_cast<std::uint32_t>(st.lattice_points);

@@ -25,6 +25,9 @@ class IndirectLight {
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }
+  // What building the store for `scene` holds at its peak (the values, the lattices and
+  // the gather's work list), from the geometry alone: known before the build.
+  static std::size_t setup_bytes(const Scene& scene);
   // The bytes of the stored values and lattices.
   std::size_t bytes() const {
     std::size_t b = 0;

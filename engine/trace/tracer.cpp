@@ -92,6 +92,11 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
 
 Tracer::~Tracer() = default;
 
+std::size_t Tracer::lighting_bytes_upper_bound(const Scene& scene, const TraceOptions& options) {
+  return DirectLight::bytes_upper_bound(scene, options.light_samples) +
+         (options.indirect_rays > 0 ? IndirectLight::setup_bytes(scene) : 0);
+}
+
 std::size_t Tracer::lighting_bytes() const {
   return (direct_ ? direct_->bytes() : 0) + (indirect_ ? indirect_->bytes() : 0);
 }

@@ -52,6 +52,8 @@ class Tracer {
   // The bytes of the light samples and the indirect light store (the BVH is counted
   // through Embree's memory monitor).
   std::size_t lighting_bytes() const;
+  // What the lighting set-up may hold at its peak for `scene`, known before the build.
+  static std::size_t lighting_bytes_upper_bound(const Scene& scene, const TraceOptions& options);
 
  private:
   enum class Pass { Shade, Reference, GBuffer };

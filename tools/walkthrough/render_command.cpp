@@ -135,24 +135,15 @@ int run_render(const RenderSettings& s) {
   shape.png = write_images && !exr;
   shape.video = !s.pipe.empty() || !s.encode.empty();
   shape.scene = &source.scene;
-  require_budget(plan_memory(render_shape(shape)), budget);
-  MemoryAccount account(budget - kProgramBaselineBytes);
-  const AccountedBytes scene_bytes(&account, static_cast<std::int64_t>(source.scene.bytes()), "the scene");
   TraceOptions topt;
   topt.threads = s.threads;
-  std::unique_ptr<Tracer> tracer_holder;
-  try {
-    tracer_holder = std::make_unique<Tracer>(source.scene, topt, &account);
-  } catch (const Error& e) {
-    if (account.peak() + (std::int64_t{1} << 20) >= account.cap())
-      throw Error("--memory " + format_bytes(budget) + ": the BVH does not fit (" + e.what() + ")");
-    throw;
-  }
-  const Tracer& tracer = *tracer_holder;
-  shape.lighting_bytes = static_cast<std::int64_t>(tracer.lighting_bytes());
+  shape.lighting_bytes = static_cast<std::int64_t>(Tracer::lighting_bytes_upper_bound(source.scene, topt));
   const MemoryPlan plan = plan_memory(render_shape(shape));
-  require_budget(plan, budget);
+  require_budget(plan, budget);  // before any work: nothing is built or traced yet
+  MemoryAccount account(budget - kProgramBaselineBytes);
+  const AccountedBytes scene_bytes(&account, static_cast<std::int64_t>(source.scene.bytes()), "the scene");
   const AccountedBytes lighting_bytes(&account, shape.lighting_bytes, "the light samples and indirect light");
+  const Tracer tracer(source.scene, topt, &account);  // the BVH is counted by Embree's memory monitor
   if (!s.quiet)
     std::fprintf(stderr, "walkthrough: scene '%s', %zu triangles, %zu objects; frames %d-%d of %d at %dx%d, mode %s\n"
                          "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f MiB), %d light samples\n"
