@@ -2,6 +2,7 @@
 // in-betweens (see README.md).
 #include "engine/scene/error.hpp"
 #include "tools/walkthrough/aqm_command.hpp"
+#include "tools/walkthrough/bench_command.hpp"
 #include "tools/walkthrough/info_command.hpp"
 #include "tools/walkthrough/render_command.hpp"
 
@@ -16,10 +17,14 @@ int main(int argc, char** argv) {
   wt::add_render_command(app, &status);
   wt::add_aqm_command(app, &status);
   wt::add_info_command(app, &status);
+  wt::add_bench_command(app, &status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const wt::UsageError& e) {
+    std::fprintf(stderr, "walkthrough: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
   } catch (const wt::Error& e) {
     std::fprintf(stderr, "walkthrough: error: %s\n", e.what());
     return 1;
