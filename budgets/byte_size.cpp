@@ -10,7 +10,7 @@ namespace wt {
 
 std::int64_t parse_byte_size(const std::string& text, const std::string& what) {
   const auto refuse = [&] {
-    return Error(what + " '" + text + "': expected a size in bytes such as 256M, 1.5G or 800K");
+    return UsageError(what + " '" + text + "': expected a size in bytes such as 256M, 1.5G or 800K");
   };
   std::size_t used = 0;
   double value = 0;

@@ -4,6 +4,7 @@
 // child may get a file-size limit (RLIMIT_FSIZE with SIGXFSZ ignored: a full disk as the
 // writes see it, EFBIG), extra environment, and a stdout that is closed after some bytes
 // (a reader that went away).
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -23,6 +24,7 @@ struct ProcessOptions {
   long long file_size_limit = -1;                           // bytes; < 0: none
   std::vector<std::pair<std::string, std::string>> env;     // set in the child
   long long close_stdout_after = -1;                        // bytes read before closing; < 0: read all
+  bool discard_stdout = false;                              // stdout to /dev/null (a long video stream)
 };
 
 struct ProcessResult {
@@ -30,6 +32,7 @@ struct ProcessResult {
   int signal = 0;          // the signal that ended it, 0 when it exited
   bool timed_out = false;  // killed at the deadline
   double seconds = 0;
+  long long peak_rss_bytes = 0;  // the child's, from wait4 (ru_maxrss)
   std::string out, err;
   bool exited(int code) const { return !timed_out && signal == 0 && status == code; }
   std::string describe() const {
@@ -46,6 +49,11 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
   const pid_t pid = ::fork();
   if (pid < 0) return r;
   if (pid == 0) {
+    if (options.discard_stdout) {
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      ::dup2(null_fd, out_pipe[1]);
+      ::close(null_fd);
+    }
     ::dup2(out_pipe[1], 1);
     ::dup2(err_pipe[1], 2);
     for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
@@ -98,7 +106,9 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
   for (const pollfd& p : fds)
     if (p.fd >= 0) ::close(p.fd);
   int st = 0;
-  ::waitpid(pid, &st, 0);
+  rusage usage{};
+  ::wait4(pid, &st, 0, &usage);
+  r.peak_rss_bytes = static_cast<long long>(usage.ru_maxrss) * 1024;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
   if (WIFSIGNALED(st)) r.signal = WTERMSIG(st);

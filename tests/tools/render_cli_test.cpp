@@ -234,7 +234,15 @@ TEST_F(RenderCli, InfoSaysWhatARunWillSkip) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("962 triangles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("skipped: no view-dependent material"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("MiB in all"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("MiB  in all"), std::string::npos) << r.output;
+  // The plan info prints is the one render enforces.
+  const std::size_t at = r.output.find("hybrid ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::string mib = r.output.substr(at + 7, r.output.find(" MiB minimum", at) - at - 7);
+  const CommandResult refused = run("render --scene cornell --memory 1M --out " + out("%04d.png"));
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_NE(refused.output.find("(" + mib.substr(mib.find_first_not_of(' ')) + " MiB)"), std::string::npos)
+      << "info says " << mib << "; render says " << refused.output;
   r = run("info --scene atrium --size 320x240");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("specular analysis and re-tracing: yes"), std::string::npos) << r.output;

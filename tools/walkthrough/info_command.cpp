@@ -1,10 +1,12 @@
 #include "tools/walkthrough/info_command.hpp"
 
-#include "budgets/memory_account.hpp"
+#include "budgets/byte_size.hpp"
+#include "budgets/memory_plan.hpp"
+#include "engine/trace/tracer.hpp"
+#include "tools/walkthrough/run_memory.hpp"
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/plan/key_spacing.hpp"
-#include "engine/trace/embree_scene.hpp"
 #include "io/scene_source.hpp"
 #include "tools/walkthrough/options.hpp"
 
@@ -19,9 +21,9 @@ struct InfoSettings {
   std::string scene = "atrium", up = "y", path_file, size = "640x480";
   double scale = 1;
   int length = 0, repeat = 1, key_every = 25;
+  std::string memory = kDefaultMemory;
 };
 
-double mib(double bytes) { return bytes / (1024.0 * 1024.0); }
 
 int run_info(const InfoSettings& s) {
   const ImageSize size = parse_size(s.size);
@@ -61,20 +63,24 @@ int run_info(const InfoSettings& s) {
   std::printf("  secondary rays beyond shadows: %s\n", view_dependent ? "for mirror and glass pixels" : "none");
   if (resting > 0) std::printf("  segments where the camera rests reuse their keyframe: no warp, no metric\n");
 
-  // Memory: the BVH as Embree counts it, and the planes a run holds.
-  MemoryAccount account;
-  const EmbreeScene bvh(scene, 0, &account);
-  const double pixels = static_cast<double>(size.width) * size.height;
-  const double frame_bytes = pixels * (sizeof(V3f) * 2 + sizeof(float) + sizeof(std::uint32_t) + 2);
-  const int levels = static_cast<int>(std::ceil(std::log2(std::max(2, s.key_every))));
-  const int frames_held = 9 + levels + 2;  // the filter's window, the recursion's pending keyframes, two in flight
-  const double aqm = static_cast<double>(AnimationQualityMetric::working_set_bytes(size.width, size.height));
-  const double filter = static_cast<double>(filter_working_set_bytes(size.width, size.height));
-  std::printf("memory at %dx%d (estimate): frames %.1f MiB (%d frames of %.1f MiB), BVH %.1f MiB (build peak %.1f), AQM %.1f MiB, "
-              "filter %.1f MiB; about %.0f MiB in all, plus the scene's lighting set-up\n",
-              size.width, size.height, mib(frames_held * frame_bytes), frames_held, mib(frame_bytes), mib(static_cast<double>(bvh.bytes())),
-              mib(static_cast<double>(bvh.build_peak_bytes())), mib(aqm), mib(filter),
-              mib(frames_held * frame_bytes + static_cast<double>(bvh.build_peak_bytes()) + aqm + filter));
+  // Memory: the plan `render` enforces, for each mode, with PNG output and the filter on.
+  std::printf("memory at %dx%d (the plan render --memory checks before any work; PNG output, filter on):\n", size.width, size.height);
+  for (RenderMode mode : {RenderMode::Hybrid, RenderMode::Fixed, RenderMode::Trace, RenderMode::Reference}) {
+    RenderShapeInputs in;
+    in.mode = mode;
+    in.width = size.width;
+    in.height = size.height;
+    in.filtering = mode != RenderMode::Reference;
+    in.halo = in.filtering ? 4 : 1;
+    in.key_every = s.key_every;
+    in.png = true;
+    in.scene = &scene;
+    in.lighting_bytes = static_cast<std::int64_t>(Tracer::lighting_bytes_upper_bound(scene, TraceOptions{}));
+    const MemoryPlan plan = plan_memory(render_shape(in));
+    std::printf("  %-9s %s minimum%s\n", mode_name(mode), format_bytes(plan.total()).c_str(),
+                plan.total() > parse_byte_size(s.memory, "--memory") ? " (above --memory: refused)" : "");
+    if (mode == RenderMode::Hybrid) std::printf("%s\n", plan.describe().c_str());
+  }
   return 0;
 }
 }  // namespace
@@ -91,6 +97,7 @@ void add_info_command(CLI::App& app, int* status) {
   cmd->add_option("--repeat", s.repeat, "play the path K times, forth and back")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
   cmd->add_option("--key-every", s.key_every, "initial keyframe spacing")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--memory", s.memory, "the budget to check the plans against")->capture_default_str();
   cmd->callback([settings, status] { *status = run_info(*settings); });
 }
 

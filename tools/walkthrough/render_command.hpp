@@ -1,4 +1,6 @@
 #pragma once
+#include "tools/walkthrough/run_memory.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -25,7 +27,7 @@ struct RenderSettings {
   double peak = 100;
   std::string tracking = "pursuit";
   int threads = 0;
-  std::string memory = "1G";
+  std::string memory = kDefaultMemory;
   std::string out = "out/%04d.png";
   bool out_given = false;
   std::string pipe;

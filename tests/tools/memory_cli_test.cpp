@@ -1,0 +1,102 @@
+// The memory budget as users meet it: a budget below a run's minimum is refused before any
+// work with the minimum in the message, a run at exactly that minimum succeeds, and a long
+// walkthrough stays inside its budget without growing.
+#include "tests/run_process.hpp"
+#include "tests/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+namespace wt {
+namespace {
+
+using wt::testing::ProcessOptions;
+using wt::testing::ProcessResult;
+using wt::testing::run_process;
+
+class MemoryCli : public wt::testing::TempDirTest {
+ protected:
+  ProcessResult render(std::vector<std::string> args, ProcessOptions o = {}) {
+    args.insert(args.begin(), {WT_BINARY, "render"});
+    return run_process(args, o);
+  }
+  int frames_written() const {
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) n += e.path().extension() == ".png" ? 1 : 0;
+    return n;
+  }
+};
+
+long long minimum_in(const std::string& message) {
+  std::smatch m;
+  if (!std::regex_search(message, m, std::regex("below the minimum of this run, ([0-9]+) bytes"))) return -1;
+  return std::stoll(m[1]);
+}
+
+TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRuns) {
+  for (const char* mode : {"hybrid", "trace"}) {
+    const std::vector<std::string> args = {"--scene", "cornell", "--size", "64x48", "--frames", "0-11", "--mode", mode,
+                                           "--out", file("%04d.png")};
+    std::vector<std::string> small = args;
+    small.insert(small.end(), {"--memory", "20M"});
+    const ProcessResult refused = render(small);
+    ASSERT_TRUE(refused.exited(1)) << refused.describe();
+    const long long minimum = minimum_in(refused.err);
+    ASSERT_GT(minimum, 20 << 20) << refused.err;
+    EXPECT_NE(refused.err.find("--memory"), std::string::npos);
+    EXPECT_EQ(frames_written(), 0);  // refused before any work
+    EXPECT_LT(refused.seconds, 10.0);
+
+    std::vector<std::string> one_short = args;
+    one_short.insert(one_short.end(), {"--memory", std::to_string(minimum - 1)});
+    const ProcessResult short_run = render(one_short);
+    EXPECT_TRUE(short_run.exited(1)) << short_run.describe();
+    EXPECT_EQ(minimum_in(short_run.err), minimum);
+
+    std::vector<std::string> exact = args;
+    exact.insert(exact.end(), {"--memory", std::to_string(minimum)});
+    const ProcessResult ran = render(exact);
+    ASSERT_TRUE(ran.exited(0)) << mode << ": " << ran.describe();
+    EXPECT_EQ(frames_written(), 12);
+    EXPECT_LT(ran.peak_rss_bytes, minimum) << mode;
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+}
+
+TEST_F(MemoryCli, NonsenseBudgetsAreRefusedNamingTheOption) {
+  for (const char* bad : {"0", "-5M", "lots", "12Q"}) {
+    const ProcessResult r = render({"--scene", "cornell", "--size", "32x24", "--memory", bad, "--out", file("%04d.png")});
+    EXPECT_TRUE(r.exited(2)) << bad << ": " << r.describe();  // a usage error
+    EXPECT_NE(r.err.find("--memory"), std::string::npos) << r.err;
+  }
+}
+
+// 10,000 frames at 320x240 (the camera keeps its speed: --repeat) inside a 256 MiB budget;
+// peak RSS grows from a 500-frame run by less than one frame's planes.
+TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
+  const long long budget = 256ll << 20;
+  const std::vector<std::string> common = {"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200",
+                                           "--memory", "256M", "--pipe", "rgb24", "--quiet", "--threads", "2"};
+  ProcessOptions o;
+  o.discard_stdout = true;
+  o.timeout_seconds = 1200;
+  std::vector<std::string> short_run = common, long_run = common;
+  short_run.insert(short_run.end(), {"--frames", "0-499"});
+  long_run.insert(long_run.end(), {"--frames", "0-9999"});
+  const ProcessResult a = render(short_run, o);
+  ASSERT_TRUE(a.exited(0)) << a.describe();
+  const ProcessResult b = render(long_run, o);
+  ASSERT_TRUE(b.exited(0)) << b.describe();
+  const long long frame_planes = 320ll * 240 * (2 * 12 + 4 + 4 + 2);
+  std::printf("peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB, one frame %.2f MiB\n",
+              static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
+              b.seconds, static_cast<double>(budget) / (1 << 20), static_cast<double>(frame_planes) / (1 << 20));
+  EXPECT_LT(b.peak_rss_bytes, budget);
+  EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, frame_planes);
+}
+
+}  // namespace
+}  // namespace wt
