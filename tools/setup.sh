@@ -8,6 +8,7 @@ packages=(cmake g++ make pkg-config
   libembree-dev libopenexr-dev libpng-dev libconcurrentqueue-dev libreaderwriterqueue-dev
   libgtest-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libfftw3-dev
   ffmpeg gnuplot-nox)
+# Not installed here: fuzzing (tools/fuzz/run-fuzzers.sh) also needs clang libclang-rt-14-dev.
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
