@@ -29,10 +29,14 @@ float fresnel_dielectric(float cos_i, float eta) {
 Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth)
     : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth) {}
 
-V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight) const {
+V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight, const RayCone& cone) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
-  return shade(surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi), wi, depth, weight);
+  SurfacePoint s = surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
+  s.cone_width = cone.width + rh.ray.tfar * cone.spread;  // wi is unit: tfar is metres
+  s.cone_spread = cone.spread;
+  if (s.material->pattern != Pattern::None) s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
+  return shade(s, wi, depth, weight);
 }
 
 V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const {
@@ -43,7 +47,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   if (m.kind == MaterialClass::Emissive) return m.emission;
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
-  const V3f albedo = albedo_at(m, s.position);
+  const V3f albedo = albedo_at(m, s.position, s.footprint);
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
@@ -52,19 +56,20 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     result += highlight;
   }
   if (depth >= max_depth_) return result;
+  const RayCone cone{s.cone_width, s.cone_spread};
 
   if (m.kind == MaterialClass::Mirror) {
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
     if (w >= kMinWeight) {
       const V3f r = reflect(wi, n);
-      result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r, depth + 1, w);
+      result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r, depth + 1, w, cone);
     }
   } else if (m.kind == MaterialClass::Glass) {
     const float eta = s.entering ? 1.0f / m.ior : m.ior;
     const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
     const float f = fresnel_dielectric(cos_i, eta);
     if (weight * f >= kMinWeight) {
-      result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n), depth + 1, weight * f) * f;
+      result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n), depth + 1, weight * f, cone) * f;
     }
     const float t = 1.0f - f;
     if (t > 0.0f && weight * t >= kMinWeight) {
@@ -73,7 +78,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
       const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
-      result += filter * radiance(offset_origin(s.position, -s.geometric_normal), refracted, depth + 1, weight * t) * t;
+      result += filter * radiance(offset_origin(s.position, -s.geometric_normal), refracted, depth + 1, weight * t, cone) * t;
     }
   }
   return result;

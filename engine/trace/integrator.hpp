@@ -10,13 +10,23 @@
 
 namespace wt {
 
+// The footprint a secondary ray carries: its width across the ray at the origin (metres)
+// and how much that grows per metre of path. A mirror keeps the primary ray's spread;
+// the curvature of glass is not followed (its footprint is under-, never over-estimated).
+struct RayCone {
+  float width = 0;
+  float spread = 0;
+};
+
 class Integrator {
  public:
   Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth);
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
+  // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
-  // Radiance arriving at origin from direction wi (unit).
-  V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight) const;
+  // Radiance arriving at origin from direction wi (unit), the hit's pattern filtered over
+  // the cone's footprint there (a zero cone: point samples).
+  V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight, const RayCone& cone = {}) const;
 
  private:
   const Scene& scene_;

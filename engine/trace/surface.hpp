@@ -7,6 +7,14 @@
 
 namespace wt {
 
+// The parallelogram a sample covers on the hit's tangent plane: centred on the hit, with
+// edges dpdx and dpdy (the moves of the hit from one sample position to the next; zero:
+// a point sample).
+struct Footprint {
+  V3f dpdx{0, 0, 0};
+  V3f dpdy{0, 0, 0};
+};
+
 struct SurfacePoint {
   V3f position;
   V3f geometric_normal;  // unit, on the side the ray came from
@@ -17,15 +25,40 @@ struct SurfacePoint {
   std::uint32_t primitive = 0;
   float u = 0, v = 0;        // barycentrics of vertices 1 and 2
   const Material* material = nullptr;
+  // The sample's footprint, for the pattern's prefilter. cone_width / cone_spread: the ray
+  // cone across the ray at this point (metres) and its growth per metre of path, for the
+  // secondary rays spawned here.
+  Footprint footprint;
+  float cone_width = 0, cone_spread = 0;
 };
 
 SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t primitive, float u, float v,
                         const V3f& ray_direction);
 
-// Albedo at a world point, with the material's procedural pattern.
-V3f albedo_at(const Material& m, const V3f& p);
+// Albedo at a world point, with the material's procedural pattern box-filtered over the
+// footprint (none: the pattern's value at p).
+V3f albedo_at(const Material& m, const V3f& p, const Footprint& footprint = {});
 // The pattern's mean: what the indirect light sees (it needs no detail finer than a vertex).
 V3f mean_albedo(const Material& m);
+
+// The mean over [x - w/2, x + w/2] of the square wave that is +1 on [2kh, (2k+1)h) and -1
+// on [(2k+1)h, (2k+2)h): the 1D factor of the tiles, in closed form (w = 0: its value at x).
+double box_filtered_square_wave(double x, double h, double w);
+// The same with the residual of a box wider than two periods faded out (the mean, 0, is
+// reached at four periods); NaN or infinite widths give 0.
+double filtered_square_wave(double x, double h, double w);
+
+// The footprint of a primary sample: the hit's tangent plane (unit normal n) cut by the
+// rays through the neighbouring sample positions, to first order. wi: unit ray direction,
+// t: hit distance along the camera-z-scaled ray (the depth), ex / ey: the world-space
+// change of that ray's direction from one sample position to the next in x and y.
+Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex, const V3f& ey);
+// The footprint of a ray cone of `width` across the unit direction wi on the plane with
+// unit normal n: a square across the ray, projected along wi.
+Footprint cone_footprint(const V3f& wi, const V3f& n, float width);
+// Per world axis, the root of the squared components of the edges: the width of the box
+// with the variance of the parallelogram's projection on that axis.
+V3f box_widths(const Footprint& f);
 
 inline float luminance(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 

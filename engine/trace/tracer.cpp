@@ -78,6 +78,28 @@ int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
 }
 
 V3f lane_direction(const Packet& p, int k) { return V3f(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]); }
+
+// A lane's hit with its footprint: `spacing` is the distance in pixels between the
+// frame's sample positions (1 at one sample per pixel, 1 / sqrt(n) for n samples in a pixel).
+SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p, int k, float spacing) {
+  const V3f d = lane_direction(p, k);
+  const float length = d.length();
+  const V3f wi = d / length;
+  SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
+  const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
+  const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
+  if (s.material->pattern != Pattern::None) {
+    const Imath::V3d r = cam.right(), dn = cam.down();
+    const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
+    const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z));
+    s.footprint = pixel_footprint(wi, s.geometric_normal, t, ex * step, ey * step);
+  }
+  // The cone of secondary rays: as wide across the ray as a sample spacing at this depth,
+  // spreading by the angle between neighbouring primary rays.
+  s.cone_width = t * step;
+  s.cone_spread = step / length;
+  return s;
+}
 }  // namespace
 
 Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account) : scene_(scene), options_(options) {
@@ -132,12 +154,10 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
     frame.material(x, y) = static_cast<std::uint8_t>(scene_.materials[scene_.objects[g].material].kind);
     return true;
   };
-  auto shade_lane = [&](const Packet& p, int k) -> V3f {
-    const unsigned g = p.rh.hit.geomID[k];
-    if (g == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
+  auto shade_lane = [&](const Packet& p, int k, float spacing) -> V3f {
+    if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
     const V3f wi = lane_direction(p, k).normalized();
-    const SurfacePoint s = surface_at(scene_, g, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
-    return integrator_->shade(s, wi, 0, 1.0f);
+    return integrator_->shade(primary_hit(scene_, cam, p, k, spacing), wi, 0, 1.0f);
   };
 
   parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
@@ -164,9 +184,8 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             const int x = bx + k % kBlock, y = by + k / kBlock;
             ++tile_pixels;
             if (!store_gbuffer(p, k, x, y)) continue;
-            const unsigned g = p.rh.hit.geomID[k];
             const V3f wi = lane_direction(p, k).normalized();
-            const SurfacePoint s = surface_at(scene_, g, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
+            const SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f);
             frame.normal(x, y) = s.shading_normal;
             if (pass == Pass::Shade) frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
           }
@@ -175,6 +194,10 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
       const SubpixelPattern& sp = pattern();
       const int first = std::clamp(options_.reference_min_samples, 1, 15);
       const int all = std::clamp(options_.reference_max_samples, first, 16);
+      // Each sample's share of the pixel sets its footprint (the first samples keep theirs
+      // when the pixel is refined: the average then blurs a little more than the full set).
+      const float first_spacing = 1.0f / std::sqrt(static_cast<float>(first));
+      const float all_spacing = 1.0f / std::sqrt(static_cast<float>(all));
       for (int y = y0; y < std::min(h, y0 + kTile); ++y)
         for (int x = x0; x < std::min(w, x0 + kTile); ++x) {
           // Lane 0: the pixel centre (G-buffer only); lanes 1..first: the first samples.
@@ -193,7 +216,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
           }
           V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
           for (int k = 1; k <= first; ++k) {
-            const V3f c = shade_lane(p, k);
+            const V3f c = shade_lane(p, k, first_spacing);
             sum += c;
             const V3f d(display(c.x), display(c.y), display(c.z));
             lo = V3f(std::min(lo.x, d.x), std::min(lo.y, d.y), std::min(lo.z, d.z));
@@ -211,7 +234,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             });
             rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
             tile_rays += static_cast<std::uint64_t>(more);
-            for (int k = 0; k < more; ++k) sum += shade_lane(p, k);
+            for (int k = 0; k < more; ++k) sum += shade_lane(p, k, all_spacing);
             taken = all;
           }
           frame.color(x, y) = sum / static_cast<float>(taken);

@@ -1,0 +1,228 @@
+// The tile pattern's prefilter: the closed form against brute-force integration, the
+// footprints from ray differentials and ray cones, and what it does to rendered images
+// (a far grazing floor near the pattern's mean at one sample per pixel; a near floor at
+// full contrast).
+#include "engine/scene/builder.hpp"
+#include "engine/trace/surface.hpp"
+#include "engine/trace/tracer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace wt {
+namespace {
+
+constexpr double kHalf = 0.03;  // half a period: the atrium's tiles
+
+// The wave the tiles are made of, point-wise, from the cell parity.
+double square_wave(double x, double h) { return (static_cast<long long>(std::floor(x / h)) & 1) ? -1.0 : 1.0; }
+
+// Midpoint rule with n samples over [x - w/2, x + w/2].
+double brute_force_mean(double x, double h, double w, int n) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += square_wave(x - 0.5 * w + (i + 0.5) * w / n, h);
+  return sum / n;
+}
+
+Material tiles() {
+  Material m;
+  m.name = "tiles";
+  m.diffuse = V3f(0.8f, 0.75f, 0.7f);
+  m.pattern = Pattern::Tiles;
+  m.pattern_period = static_cast<float>(2 * kHalf);
+  m.pattern_color = V3f(0.1f, 0.1f, 0.1f);
+  return m;
+}
+
+TEST(TextureFilter, ClosedFormMatchesBruteForceIntegrationOverRandomBoxes) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), width(0.0, 10.0 * kHalf);
+  for (int i = 0; i < 200; ++i) {
+    const double x = pos(rng), w = i < 10 ? 1e-3 * kHalf * (i + 1) : width(rng);
+    // At most 11 edges in the box, each off by at most half a sample: 11 / (2n) < 2e-5.
+    EXPECT_NEAR(box_filtered_square_wave(x, kHalf, w), brute_force_mean(x, kHalf, w, 400000), 1e-4) << "x " << x << " w " << w;
+  }
+  // Whole periods average to exactly nothing; a zero width is the point value.
+  EXPECT_NEAR(box_filtered_square_wave(0.0123, kHalf, 4 * kHalf), 0.0, 1e-12);
+  EXPECT_EQ(box_filtered_square_wave(0.01, kHalf, 0.0), 1.0);
+  EXPECT_EQ(box_filtered_square_wave(0.04, kHalf, 0.0), -1.0);
+  EXPECT_EQ(box_filtered_square_wave(-0.01, kHalf, 0.0), -1.0);
+  EXPECT_EQ(box_filtered_square_wave(0.0, kHalf, 0.0), 1.0);
+}
+
+TEST(TextureFilter, FadeKeepsTheBoxUpToTwoPeriodsAndReachesTheMeanAtFour) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), width(0.0, 4.0 * kHalf);
+  for (int i = 0; i < 100; ++i) {
+    const double x = pos(rng), w = width(rng);
+    EXPECT_EQ(filtered_square_wave(x, kHalf, w), box_filtered_square_wave(x, kHalf, w));
+  }
+  for (int i = 0; i < 100; ++i) {
+    const double x = pos(rng), w = 4 * kHalf + (i + 0.5) * (4 * kHalf / 100);
+    const double f = filtered_square_wave(x, kHalf, w);
+    EXPECT_LE(std::abs(f), std::abs(box_filtered_square_wave(x, kHalf, w)) + 1e-15);
+    EXPECT_LE(std::abs(f), kHalf / w + 1e-12);  // the box's residual bound, h / w
+  }
+  // Continuous where the fade ends; nothing beyond.
+  EXPECT_NEAR(filtered_square_wave(0.017, kHalf, 8 * kHalf - 1e-9), 0.0, 1e-9);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, 8 * kHalf), 0.0);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, 1e30), 0.0);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::quiet_NaN()), 0.0);
+}
+
+TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
+  // A box on the floor (y = 0, no width in y): the mean of the point-sampled albedo on a
+  // 2000 x 2000 grid, whose error is at most half a row per edge (<= 10 edges: 2.5e-3).
+  const Material m = tiles();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> pos(-2.0f, 2.0f), width(0.2f * static_cast<float>(kHalf), 4.0f * static_cast<float>(kHalf));
+  const int n = 2000;
+  for (int b = 0; b < 4; ++b) {
+    const V3f c(pos(rng), 0.0f, pos(rng));
+    const float wx = width(rng), wz = width(rng);
+    double sum = 0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const V3f p(c.x - 0.5f * wx + (static_cast<float>(i) + 0.5f) * wx / n, 0.0f, c.z - 0.5f * wz + (static_cast<float>(j) + 0.5f) * wz / n);
+        sum += albedo_at(m, p).x;
+      }
+    EXPECT_NEAR(albedo_at(m, c, Footprint{V3f(wx, 0, 0), V3f(0, 0, wz)}).x, sum / (double(n) * n), 2.5e-3) << "box " << b;
+  }
+  // No footprint: the point pattern, both colours.
+  EXPECT_EQ(albedo_at(m, V3f(0.01f, 0, 0.01f), Footprint{}), m.diffuse);
+  EXPECT_EQ(albedo_at(m, V3f(0.04f, 0, 0.01f), Footprint{}), m.pattern_color);
+}
+
+TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
+  const Material m = tiles();
+  const V3f mean = mean_albedo(m);
+  const V3f p(0.4f, 0.0f, -1.3f), n(0, 1, 0);
+  const V3f ex(0.01f, 0, 0), ey(0, -0.006f, 0.008f);
+  // A zero footprint is the point value.
+  const Footprint none = pixel_footprint(V3f(0, -1, 0), n, 0.0f, ex, ey);
+  EXPECT_EQ(none.dpdx, V3f(0, 0, 0));
+  EXPECT_EQ(none.dpdy, V3f(0, 0, 0));
+  EXPECT_EQ(albedo_at(m, p, none), albedo_at(m, p));
+  // A huge footprint is the mean colour; so are infinite and NaN widths.
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const Footprint& fp : {Footprint{V3f(1e30f, 0, 0), V3f(0, 0, 1e30f)}, Footprint{V3f(inf, inf, inf), V3f(0, 0, 0)},
+                              Footprint{V3f(std::nanf(""), 0, 0), V3f(0, 0, 0)}}) {
+    const V3f a = albedo_at(m, p, fp);
+    EXPECT_NEAR(a.x, mean.x, 1e-6f);
+    EXPECT_NEAR(a.z, mean.z, 1e-6f);
+  }
+  // Rays along the plane, exactly and nearly: finite widths, finite albedo.
+  for (const V3f& wi : {V3f(1, 0, 0), V3f(0.6f, -1e-12f, 0.8f), V3f(0.6f, -1e-5f, 0.8f).normalized()}) {
+    for (const Footprint& fp : {pixel_footprint(wi, n, 25.0f, ex, ey), cone_footprint(wi, n, 0.05f)}) {
+      const V3f w = box_widths(fp);
+      EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) << w;
+      const V3f c = albedo_at(m, p, fp);
+      EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+    }
+  }
+  // On an axis-aligned plane the width along the normal is exactly zero: the floor at
+  // y = 0 lies on a cell boundary in y, and any width there would grey it out.
+  const V3f wi = V3f(0.3f, -0.5f, 0.7f).normalized();
+  EXPECT_EQ(box_widths(pixel_footprint(wi, n, 7.0f, ex, ey)).y, 0.0f);
+  EXPECT_EQ(box_widths(cone_footprint(wi, n, 0.02f)).y, 0.0f);
+  EXPECT_EQ(box_widths(cone_footprint(V3f(0, -1, 0), n, 0.02f)).y, 0.0f);
+}
+
+TEST(TextureFilter, ConeFootprintStretchesByTheIncidenceAngle) {
+  const V3f n(0, 1, 0);
+  const float s = std::sqrt(3.0f) / 2;  // 60 degrees from the normal
+  const V3f fp = box_widths(cone_footprint(V3f(s, -0.5f, 0), n, 0.1f));
+  EXPECT_NEAR(fp.x, 0.2f, 1e-6f);  // width / cos
+  EXPECT_NEAR(fp.z, 0.1f, 1e-6f);
+  EXPECT_EQ(fp.y, 0.0f);
+  // A primary differential of a ray along the normal is the offset itself.
+  const Footprint d = pixel_footprint(V3f(0, -1, 0), n, 2.0f, V3f(0.01f, 0, 0), V3f(0, 0, 0.02f));
+  EXPECT_NEAR((d.dpdx - V3f(0.02f, 0, 0)).length(), 0.0f, 1e-7f);
+  EXPECT_NEAR((d.dpdy - V3f(0, 0, 0.04f)).length(), 0.0f, 1e-7f);
+}
+
+// A tiled floor and, for the same view, a white one: their ratio is the albedo the
+// sample saw (no indirect light, so colour = albedo * E / pi on both).
+struct FloorPair {
+  Frame tiled, white;
+  float albedo(int x, int y) const { return tiled.color(x, y).x / white.color(x, y).x; }
+};
+
+FloorPair render_floor(const Camera& cam) {
+  auto make = [](const Material& m) {
+    SceneBuilder b("floor");
+    add_quad(b.add_object("floor", b.add_material(m)), V3f(-200, 0, 200), V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
+    b.scene().point_lights.push_back({V3f(3, 40, -5), V3f(4e4f, 4e4f, 4e4f)});
+    return b.finish();
+  };
+  Material white;
+  white.diffuse = V3f(1, 1, 1);
+  TraceOptions options;
+  options.indirect_rays = 0;
+  options.threads = 2;
+  FloorPair out{Frame(0, cam), Frame(0, cam)};
+  const Scene tiled_scene = make(tiles()), white_scene = make(white);
+  Tracer(tiled_scene, options).trace(out.tiled);
+  Tracer(white_scene, options).trace(out.white);
+  return out;
+}
+
+TEST(TextureFilter, FarGrazingFloorAtOneSamplePerPixelStaysNearThePatternMean) {
+  // 1.5 m above the floor, looking 4 degrees down, turned 30 degrees off the tile axes.
+  const double yaw = 30.0 * 3.14159265358979 / 180.0;
+  const Imath::V3d eye(0.2, 1.5, 0.1), dir(std::sin(yaw), -0.07, -std::cos(yaw));
+  const Camera cam = Camera::look_at(eye, eye + dir, {0, 1, 0}, 50, 160, 120);
+  const FloorPair f = render_floor(cam);
+  const Material m = tiles();
+  const double mean = mean_albedo(m).x, half = 0.5 * (m.diffuse.x - m.pattern_color.x);
+  // Far pixels: beyond 4 m a pixel spans half a period across the view and two along it
+  // (beyond 12 m, 1.5 and 12). Their deviation from the mean, in units of half the
+  // contrast (point samples: exactly 1 everywhere; with the footprints: 3e-3 at 3-7.5 m,
+  // 6e-5 at 5-12.5 m, the mean beyond; without them the tracer gives 1 here too).
+  double filtered = 0, point = 0;
+  int count = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const float depth = f.tiled.depth(x, y);
+      if (!(depth > 4.0f) || depth > 150.0f) continue;
+      const double dev = (f.albedo(x, y) - mean) / half;
+      filtered += dev * dev;
+      const Imath::V3d p = cam.unproject(x + 0.5, y + 0.5, depth);
+      const double pdev = (albedo_at(m, V3f(static_cast<float>(p.x), 0.0f, static_cast<float>(p.z))).x - mean) / half;
+      point += pdev * pdev;
+      ++count;
+    }
+  ASSERT_GT(count, 5000);
+  filtered /= count;
+  point /= count;
+  EXPECT_LT(filtered, 0.05) << "relative variance of the far floor around the pattern's mean";
+  EXPECT_GT(point, 0.99) << "the bound must be one point samples fail";
+}
+
+TEST(TextureFilter, NearFloorKeepsTheTilesAtFullContrast) {
+  // 30 cm above the floor, looking straight down: a pixel covers 3.4 mm, a tile 3 cm.
+  const Camera cam = Camera::look_at({0.013, 0.3, -0.021}, {0.013, 0.0, -0.021}, {0, 0, -1}, 40, 64, 64);
+  const FloorPair f = render_floor(cam);
+  const Material m = tiles();
+  int light = 0, dark = 0, between = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const float a = f.albedo(x, y);
+      if (std::abs(a - m.diffuse.x) < 1e-3f) ++light;
+      else if (std::abs(a - m.pattern_color.x) < 1e-3f) ++dark;
+      else ++between;  // pixels whose footprint straddles an edge
+    }
+  const int all = cam.width * cam.height;
+  EXPECT_GT(light, all / 4);
+  EXPECT_GT(dark, all / 4);
+  // A box of one pixel straddles an edge in 11 % of the rows and of the columns, so about
+  // 21 % of the pixels mix the colours; twice that footprint would mix 40 %.
+  EXPECT_LT(between, all * 3 / 10);
+}
+
+}  // namespace
+}  // namespace wt
