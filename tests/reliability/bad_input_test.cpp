@@ -274,11 +274,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<ArgsCase>& p) { return std::string(p.param.name); });
 
 // NaN passes CLI11's PositiveNumber and Range checks (every comparison with NaN is false):
-// these values are accepted today or refused late with status 1. They need validators in
-// tools/walkthrough/render_command.cpp that refuse non-finite values (reported, issue 9);
-// enable then.
+// render's floating options carry a finite-number validator as well.
 INSTANTIATE_TEST_SUITE_P(
-    DISABLED_NonFiniteValues, BadArgs,
+    NonFiniteValues, BadArgs,
     ::testing::Values(ArgsCase{"ScaleNan", "--scene {d}/cube.obj --scale nan", 2, {"--scale"}},
                       ArgsCase{"SplitShareNan", "--split-share nan", 2, {"--split-share"}},
                       ArgsCase{"ObjectShareNan", "--object-share nan", 2, {"--object-share"}},
@@ -386,9 +384,8 @@ TEST_F(BadInput, AReaderThatClosesStdoutBeforeTheFirstFrameIsNamed) {
   expect_refused(run("render --quiet --scene cornell --mode trace --size 64x48 --pipe y4m", o), 1, {"closed the pipe after 0 frames"});
 }
 
-// --stats writes through an ofstream whose failures are not checked: the run succeeds with
-// a stats file cut short. Needs a check in render_command.cpp (reported, issue 9).
-TEST_F(BadInput, DISABLED_AStatsFileOnAFullDiskFailsNamingIt) {
+// A stats line that cannot be written ends the run with an error naming the file.
+TEST_F(BadInput, AStatsFileOnAFullDiskFailsNamingIt) {
   expect_refused(run("render --quiet --scene cornell --mode trace --frames 0-3 --size 16x12 --pipe rgb24 --stats /dev/full"), 1,
                  {"--stats", "/dev/full"});
 }

@@ -2,6 +2,7 @@
 
 #include "engine/scene/error.hpp"
 
+#include <cmath>
 #include <regex>
 
 namespace wt {
@@ -36,6 +37,21 @@ FrameRange parse_frames(const std::string& text) {
     return {f, f};
   }
   throw UsageError(what + ": expected A-B, 0-based and inclusive, e.g. 0-99");
+}
+
+// CLI11's range checks let NaN through (every comparison with it is false).
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(v)) return std::string();
+        } catch (const std::exception&) {
+        }
+        return std::string("expected a finite number, got '") + text + "'";
+      },
+      "FINITE");
 }
 
 }  // namespace wt

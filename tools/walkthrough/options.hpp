@@ -1,5 +1,7 @@
 #pragma once
 // Parsing of the option values that CLI11 cannot check by itself.
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace wt {
@@ -17,5 +19,8 @@ struct FrameRange {
 ImageSize parse_size(const std::string& text);
 // "A-B" (0-based, inclusive) or "A"; refuses negative numbers and B < A.
 FrameRange parse_frames(const std::string& text);
+
+// A CLI11 check that refuses NaN and infinities (its range checks let NaN through).
+CLI::Validator finite_number();
 
 }  // namespace wt

@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -269,7 +270,10 @@ int run_render(const RenderSettings& s) {
       specular_skipped += (!a.specular_analysis && !a.camera_at_rest) ? 1 : 0;
       at_rest += a.camera_at_rest ? 1 : 0;
     }
-    if (stats) *stats << stats_json(f, st, job, seconds_since(t1)).dump() << '\n' << std::flush;
+    if (stats) {
+      *stats << stats_json(f, st, job, seconds_since(t1)).dump() << '\n' << std::flush;
+      if (!*stats) throw Error("--stats '" + s.stats_file + "': cannot write (the disk is full or the file went away)");
+    }
     ++done;
     progress.update(done, account.current() + kProgramBaselineBytes, budget);
   };
@@ -314,7 +318,7 @@ void add_render_command(CLI::App& app, int* status) {
   CLI::App* cmd = app.add_subcommand("render", "Render a walkthrough to an image sequence");
   RenderSettings& s = *settings;
   cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")->capture_default_str();
-  cmd->add_option("--scale", s.scale, "OBJ: scale to metres (the conference room needs 0.003)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--scale", s.scale, "OBJ: scale to metres (the conference room needs 0.003)")->capture_default_str()->check(CLI::PositiveNumber)->check(finite_number());
   cmd->add_option("--up", s.up, "OBJ: up axis")->capture_default_str()->check(CLI::IsMember({"y", "z"}));
   cmd->add_option("--path", s.path_file, "camera path (JSON); default: the scene's own, or a walk inside its bounds");
   cmd->add_option("--length", s.length, "resample the path to N frames")->check(CLI::Range(2, 100000000));
@@ -324,12 +328,12 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--size", s.size, "image size WxH")->capture_default_str();
   cmd->add_option("--mode", s.mode, "hybrid (AQM-guided keyframes and re-tracing), fixed (keyframes every N, warped in-betweens), trace (1 sample per pixel), reference (adaptive supersampling)")->capture_default_str()->check(CLI::IsMember({"trace", "reference", "fixed", "hybrid"}));
   cmd->add_option("--key-every", s.key_every, "initial keyframe spacing N (fixed and hybrid): keyframes at 0, N, 2N, ... and the last frame")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--split-share", s.split_share, "hybrid: split a segment when more of its unmasked pixels are above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--object-share", s.object_share, "hybrid: re-trace a view-dependent object with more of its pixels above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--split-share", s.split_share, "hybrid: split a segment when more of its unmasked pixels are above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0))->check(finite_number());
+  cmd->add_option("--object-share", s.object_share, "hybrid: re-trace a view-dependent object with more of its pixels above 1 JND")->capture_default_str()->check(CLI::Range(0.0, 1.0))->check(finite_number());
   cmd->add_option("--min-group", s.min_group, "hybrid: ... or an 8-connected group of this many pixels above 2 JND")->capture_default_str()->check(CLI::Range(1, 100000000));
-  cmd->add_option("--ppd", s.ppd, "metric: pixels per degree")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--fps", s.fps, "metric and playback: frames per second (default: the path's, 30 for the built-in paths)")->check(CLI::PositiveNumber);
-  cmd->add_option("--peak", s.peak, "metric: display peak luminance in cd/m^2")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--ppd", s.ppd, "metric: pixels per degree")->capture_default_str()->check(CLI::PositiveNumber)->check(finite_number());
+  cmd->add_option("--fps", s.fps, "metric and playback: frames per second (default: the path's, 30 for the built-in paths)")->check(CLI::PositiveNumber)->check(finite_number());
+  cmd->add_option("--peak", s.peak, "metric: display peak luminance in cd/m^2")->capture_default_str()->check(CLI::PositiveNumber)->check(finite_number());
   cmd->add_option("--tracking", s.tracking, "metric: eye tracking, pursuit, none or conservative")->capture_default_str()->check(CLI::IsMember({"pursuit", "none", "conservative"}));
   cmd->add_option("--memory", s.memory, "memory budget (e.g. 256M, 2G): the run is planned to fit, and refused before any work when it cannot")->capture_default_str();
   cmd->add_option("--threads", s.threads, "threads (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
@@ -338,11 +342,11 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_flag("--y4m-420", s.y4m420, "y4m as 4:2:0 (even sizes only)");
   cmd->add_option("--encode", s.encode, "encode with ffmpeg into FILE (e.g. out.mp4; H.264)");
   cmd->add_flag("--no-filter", s.no_filter, "no motion-compensated antialiasing (it is never applied in reference mode)");
-  cmd->add_option("--filter-sigma-space", s.sigma_space, "filter: Gaussian width in pixels (5 taps)")->capture_default_str()->check(CLI::Range(0.05, 10.0));
-  cmd->add_option("--filter-sigma-time", s.sigma_time, "filter: Gaussian width in frames (9 taps along the flow)")->capture_default_str()->check(CLI::Range(0.05, 100.0));
+  cmd->add_option("--filter-sigma-space", s.sigma_space, "filter: Gaussian width in pixels (5 taps)")->capture_default_str()->check(CLI::Range(0.05, 10.0))->check(finite_number());
+  cmd->add_option("--filter-sigma-time", s.sigma_time, "filter: Gaussian width in frames (9 taps along the flow)")->capture_default_str()->check(CLI::Range(0.05, 100.0))->check(finite_number());
   cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");
   cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
-  cmd->add_option("--exposure", s.exposure, "display exposure (PNG output and the metric)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--exposure", s.exposure, "display exposure (PNG output and the metric)")->capture_default_str()->check(CLI::PositiveNumber)->check(finite_number());
   cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
   cmd->add_flag("--resume", s.resume, "keep the frames whose files exist; render the rest (and the neighbours they need)");
   cmd->add_flag("--quiet", s.quiet, "no progress line or summary");
