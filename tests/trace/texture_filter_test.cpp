@@ -2,13 +2,16 @@
 // footprints from ray differentials and ray cones, and what it does to rendered images
 // (a far grazing floor near the pattern's mean at one sample per pixel; a near floor at
 // full contrast).
+#include "engine/filter/filter_quality.hpp"
 #include "engine/scene/builder.hpp"
+#include "engine/scene/builtin_scenes.hpp"
 #include "engine/trace/surface.hpp"
 #include "engine/trace/tracer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -203,6 +206,60 @@ TEST(TextureFilter, FarGrazingFloorAtOneSamplePerPixelStaysNearThePatternMean) {
   EXPECT_GT(point, 0.99) << "the bound must be one point samples fail";
 }
 
+TEST(TextureFilter, TilesSeenInAMirrorAreFilteredByTheRayCone) {
+  // A horizontal mirror at y = 0 under a tiled ceiling at y = 3 (a cell boundary in y, so
+  // the y factor is constant there), seen at a grazing angle: the reflected rays meet the
+  // ceiling far away, where the cone spans many tiles. Tiled against white ceiling: the
+  // mirror (no diffuse part) passes 0.9 of the ceiling's radiance in both. Without the
+  // cone (point-sampled secondary rays) the variance below is 1.
+  auto make = [](const Material& ceiling) {
+    SceneBuilder b("mirror");
+    Material mirror;
+    mirror.kind = MaterialClass::Mirror;
+    mirror.diffuse = V3f(0, 0, 0);
+    mirror.specular = V3f(0.9f, 0.9f, 0.9f);
+    add_quad(b.add_object("mirror", b.add_material(mirror)), V3f(-200, 0, 200), V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
+    add_quad(b.add_object("ceiling", b.add_material(ceiling)), V3f(-200, 3, -200), V3f(200, 3, -200), V3f(200, 3, 200), V3f(-200, 3, 200), 4, 4);
+    b.scene().point_lights.push_back({V3f(1, 1.5f, -4), V3f(50, 50, 50)});
+    return b.finish();
+  };
+  Material white;
+  white.diffuse = V3f(1, 1, 1);
+  TraceOptions options;
+  options.indirect_rays = 0;
+  options.threads = 2;
+  const double yaw = 20.0 * 3.14159265358979 / 180.0;
+  const Imath::V3d eye(0.1, 0.5, 0.2), dir(std::sin(yaw), -0.12, -std::cos(yaw));
+  const Camera cam = Camera::look_at(eye, eye + dir, {0, 1, 0}, 40, 160, 120);
+  Frame tiled(0, cam), plain(0, cam);
+  const Scene tiled_scene = make(tiles()), white_scene = make(white);
+  Tracer(tiled_scene, options).trace(tiled);
+  Tracer(white_scene, options).trace(plain);
+  const Material m = tiles();
+  const double mean = mean_albedo(m).x, half = 0.5 * (m.diffuse.x - m.pattern_color.x);
+  double filtered = 0, point = 0;
+  int count = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      if (tiled.id(x, y) != 1 || !(plain.color(x, y).x > 0)) continue;
+      // The path to the ceiling: to the mirror, then up 3 m along the reflection.
+      const Imath::V3d d = cam.ray_direction(x + 0.5, y + 0.5).normalized();
+      const Imath::V3d hit = cam.unproject(x + 0.5, y + 0.5, tiled.depth(x, y));
+      const double up = 3.0 / -d.y;
+      if ((hit - eye).length() + up < 8.0) continue;
+      const Imath::V3d q = hit + Imath::V3d(d.x, -d.y, d.z) * up;
+      const double dev = (tiled.color(x, y).x / plain.color(x, y).x - mean) / half;
+      const double pdev = (albedo_at(m, V3f(static_cast<float>(q.x), 3.0f, static_cast<float>(q.z))).x - mean) / half;
+      filtered += dev * dev;
+      point += pdev * pdev;
+      ++count;
+    }
+  ASSERT_GT(count, 2000);
+  std::printf("  %d mirror pixels: relative variance %.2g (point samples %.2g)\n", count, filtered / count, point / count);
+  EXPECT_LT(filtered / count, 0.05);
+  EXPECT_GT(point / count, 0.99);
+}
+
 TEST(TextureFilter, NearFloorKeepsTheTilesAtFullContrast) {
   // 30 cm above the floor, looking straight down: a pixel covers 3.4 mm, a tile 3 cm.
   const Camera cam = Camera::look_at({0.013, 0.3, -0.021}, {0.013, 0.0, -0.021}, {0, 0, -1}, 40, 64, 64);
@@ -222,6 +279,36 @@ TEST(TextureFilter, NearFloorKeepsTheTilesAtFullContrast) {
   // A box of one pixel straddles an edge in 11 % of the rows and of the columns, so about
   // 21 % of the pixels mix the colours; twice that footprint would mix 40 %.
   EXPECT_LT(between, all * 3 / 10);
+}
+
+}  // namespace
+}  // namespace wt
+
+namespace wt {
+namespace {
+
+TEST(TextureFilter, OneSamplePerPixelAgreesWithTheReferenceOnTheAtriumFloor) {
+  // Both prefilter every sample over its own footprint, so on the floor (object 1) one
+  // sample per pixel is near the supersampled reference (34.5 and 35.7 dB). Point-sampled,
+  // the floor was 14 dB from it (frames 0-9 at 320x240), 21 dB after the spatio-temporal
+  // filter; with the primary footprints switched off, 13.4 dB here.
+  const Scene scene = make_atrium();
+  TraceOptions options;
+  options.threads = 2;
+  const Tracer tracer(scene, options);
+  for (int frame : {0, 100}) {
+    const Camera cam = atrium_path().pose(frame).camera(160, 120);
+    Frame one(frame, cam), ref(frame, cam);
+    tracer.trace(one);
+    tracer.trace_reference(ref);
+    Plane<std::uint8_t> floor(cam.width, cam.height, 0);
+    std::size_t pixels = 0;
+    for (std::size_t i = 0; i < floor.size(); ++i) pixels += floor[i] = ref.id[i] == 1 && one.id[i] == 1;
+    ASSERT_GT(pixels, floor.size() / 5);
+    const double psnr = display_psnr(ref.color, one.color, &floor);
+    std::printf("  frame %d: floor PSNR %.2f dB against the reference\n", frame, psnr);
+    EXPECT_GT(psnr, 30.0);
+  }
 }
 
 }  // namespace
