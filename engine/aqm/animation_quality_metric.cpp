@@ -43,9 +43,52 @@ void run_lanes(int threads, Task task) {
 
 struct Lane {
   FftArray<std::complex<float>> bins;
-  std::array<FftArray<float>, 2> channel;  // reference, test
-  std::vector<float> sum;                  // S of this lane's channels, per pixel
+  std::array<FftArray<float>, 2> channel;   // reference, test
+  std::array<FftArray<float>, 2> envelope;  // their local amplitude (phase uncertainty)
+  std::vector<float> scratch;               // one column pass of the box filter
+  std::vector<float> sum;                   // S of this lane's channels, per pixel
 };
+
+// Phase uncertainty (Daly): an oriented channel's value swings through zero twice per
+// period of its carrier even on a strong texture, and a mask read at the zero crossings
+// would mask nothing. The mask is the channel's local amplitude instead: the mean of
+// |value - offset| over a box about one carrier period wide, times pi/2 (the amplitude of
+// a sinusoid whose mean absolute value that is). Separable running sums over the padded
+// plane (its mirror margins serve the borders).
+// The base band has no carrier: its local mean |value - offset| is its contrast (gain 1).
+void local_amplitude(const float* in, float offset, int w, int h, int radius, bool carrier, float* out,
+                     std::vector<float>& column) {
+  const auto n = static_cast<float>(2 * radius + 1);
+  const float gain = (carrier ? std::numbers::pi_v<float> / 2.0f : 1.0f) / (n * n);
+  const auto at = [](int i, int size) { return std::clamp(i, 0, size - 1); };
+  // Rows: out holds the row sums of |v - offset|.
+  for (int y = 0; y < h; ++y) {
+    const float* row = in + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    float* dst = out + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    float acc = 0;
+    for (int k = -radius; k <= radius; ++k) acc += std::abs(row[at(k, w)] - offset);
+    for (int x = 0; x < w; ++x) {
+      dst[x] = acc;
+      acc += std::abs(row[at(x + radius + 1, w)] - offset) - std::abs(row[at(x - radius, w)] - offset);
+    }
+  }
+  // Columns, in place through one column of scratch.
+  column.resize(static_cast<std::size_t>(h));
+  for (int x = 0; x < w; ++x) {
+    for (int y = 0; y < h; ++y) column[static_cast<std::size_t>(y)] = out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x];
+    float acc = 0;
+    for (int k = -radius; k <= radius; ++k) acc += column[static_cast<std::size_t>(at(k, h))];
+    for (int y = 0; y < h; ++y) {
+      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x] = acc * gain;
+      acc += column[static_cast<std::size_t>(at(y + radius + 1, h))] - column[static_cast<std::size_t>(at(y - radius, h))];
+    }
+  }
+}
+
+// Half the carrier period of a band, in pixels: the box is 2 radius + 1 wide.
+int phase_radius(int band) {
+  return std::max(1, static_cast<int>(std::lround(0.5 / band_peak_cycles_per_pixel(band))));
+}
 
 }  // namespace
 
@@ -75,6 +118,7 @@ struct AnimationQualityMetric::Impl {
     for (auto& lane : lanes) {
       lane.bins = FftArray<std::complex<float>>(fft.bin_count());
       for (auto& c : lane.channel) c = FftArray<float>(fft.real_count());
+      for (auto& e : lane.envelope) e = FftArray<float>(fft.real_count());
       lane.sum.assign(pixels(), 0.0f);
     }
     pursuit.assign(pixels(), V2f(0, 0));
@@ -150,6 +194,8 @@ struct AnimationQualityMetric::Impl {
         const std::size_t first = row + static_cast<std::size_t>(x0);
         const float* ref = lane.channel[0].data() + start + x0;
         const float* tst = lane.channel[1].data() + start + x0;
+        const float* ref_amplitude = lane.envelope[0].data() + start + x0;
+        const float* tst_amplitude = lane.envelope[1].data() + start + x0;
         const V2f* pursued = pursuit.data() + first;
         const V2f* still = untracked.data() + first;
         for (int j = 0; j < count; ++j) {
@@ -165,9 +211,10 @@ struct AnimationQualityMetric::Impl {
           const float k = scale * sensitivity[j];
           const float cm = k * (ref[j] - offset), ct = k * (tst[j] - offset);
           // Te is monotone in |m|, so the smaller elevation of the two images (mutual
-          // masking) is the elevation of the smaller contrast: one lookup, not two. The
-          // table never reads below 1, which is the other half of mutual masking.
-          masking[j] = std::min(std::abs(ct), std::abs(cm));
+          // masking) is the elevation of the smaller mask: one lookup, not two. The table
+          // never reads below 1, which is the other half of mutual masking. The masks are
+          // the channels' local amplitudes (phase uncertainty).
+          masking[j] = k * std::min(tst_amplitude[j], ref_amplitude[j]);
           difference[j] = std::abs(ct - cm);
         }
         for (int j = 0; j < count; ++j) elevation_[j] = te(masking[j]);
@@ -192,6 +239,9 @@ struct AnimationQualityMetric::Impl {
     // The base band holds the mean itself: its contrast is the departure from the common
     // mean, or every pixel would carry contrast 1 and mask itself.
     const auto offset = static_cast<float>(oriented ? 0.0 : contrast.mean_response * count);
+    for (int image = 0; image < 2; ++image)
+      local_amplitude(lane.channel[image].data(), offset, padded_width, padded_height, phase_radius(ch.band), oriented,
+                      lane.envelope[image].data(), lane.scratch);
     float* sum = lane.sum.data();
     switch (viewing.tracking) {
       case Tracking::Pursuit:
@@ -305,7 +355,7 @@ std::size_t working_set(int width, int height, std::size_t bank_bytes, std::size
   const std::size_t bins = ph * (pw / 2 + 1) * sizeof(std::complex<float>);
   const std::size_t reals = pw * ph * sizeof(float);
   const std::size_t spectra = 2 * bins;
-  const std::size_t lanes = kLanes * (bins + 2 * reals + pixels * sizeof(float));
+  const std::size_t lanes = kLanes * (bins + 4 * reals + ph * sizeof(float) + pixels * sizeof(float));
   const std::size_t velocity = 2 * pixels * sizeof(V2f);
   const std::size_t result = 2 * pixels * sizeof(float);
   return spectra + lanes + velocity + result + bank_bytes + table_bytes;
@@ -328,6 +378,8 @@ std::size_t AnimationQualityMetric::allocated_bytes() const {
   for (const auto& lane : m.lanes) {
     b += lane.bins.bytes() + lane.sum.size() * sizeof(float);
     for (const auto& c : lane.channel) b += c.bytes();
+    for (const auto& e : lane.envelope) b += e.bytes();
+    b += static_cast<std::size_t>(m.padded_height) * sizeof(float);  // the scratch column
   }
   b += (m.pursuit.size() + m.untracked.size()) * sizeof(V2f);
   return b + 2 * m.pixels() * sizeof(float);  // the result's two planes

@@ -26,8 +26,9 @@ float fresnel_dielectric(float cos_i, float eta) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
-Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth)
-    : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth) {}
+Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth,
+                       bool prefilter)
+    : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth), prefilter_(prefilter) {}
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight, const RayCone& cone) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
@@ -35,7 +36,7 @@ V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weig
   SurfacePoint s = surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
   s.cone_width = cone.width + rh.ray.tfar * cone.spread;  // wi is unit: tfar is metres
   s.cone_spread = cone.spread;
-  if (s.material->pattern != Pattern::None) s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
+  if (prefilter_ && s.material->pattern != Pattern::None) s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
   return shade(s, wi, depth, weight);
 }
 

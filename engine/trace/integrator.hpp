@@ -20,7 +20,9 @@ struct RayCone {
 
 class Integrator {
  public:
-  Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth);
+  // prefilter: patterns over the ray cone's footprint (TraceOptions::prefilter_textures).
+  Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth,
+             bool prefilter = true);
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
@@ -34,6 +36,7 @@ class Integrator {
   const DirectLight& direct_;
   const IndirectLight& indirect_;
   int max_depth_;
+  bool prefilter_ = true;
 };
 
 // Fresnel reflectance of a dielectric interface for unpolarised light; cos_i >= 0,

@@ -81,14 +81,14 @@ V3f lane_direction(const Packet& p, int k) { return V3f(p.rh.ray.dir_x[k], p.rh.
 
 // A lane's hit with its footprint: `spacing` is the distance in pixels between the
 // frame's sample positions (1 at one sample per pixel, 1 / sqrt(n) for n samples in a pixel).
-SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p, int k, float spacing) {
+SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p, int k, float spacing, bool prefilter) {
   const V3f d = lane_direction(p, k);
   const float length = d.length();
   const V3f wi = d / length;
   SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
   const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  if (s.material->pattern != Pattern::None) {
+  if (prefilter && s.material->pattern != Pattern::None) {
     const Imath::V3d r = cam.right(), dn = cam.down();
     const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
     const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z));
@@ -108,7 +108,7 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
   embree_ = std::make_unique<EmbreeScene>(scene, options.threads, account);
   direct_ = std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
   indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(), options.indirect_rays, options.threads);
-  integrator_ = std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_, options.max_depth);
+  integrator_ = std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_, options.max_depth, options.prefilter_textures);
   setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -157,7 +157,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
   auto shade_lane = [&](const Packet& p, int k, float spacing) -> V3f {
     if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
     const V3f wi = lane_direction(p, k).normalized();
-    return integrator_->shade(primary_hit(scene_, cam, p, k, spacing), wi, 0, 1.0f);
+    return integrator_->shade(primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures), wi, 0, 1.0f);
   };
 
   parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
@@ -185,7 +185,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             ++tile_pixels;
             if (!store_gbuffer(p, k, x, y)) continue;
             const V3f wi = lane_direction(p, k).normalized();
-            const SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f);
+            const SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
             frame.normal(x, y) = s.shading_normal;
             if (pass == Pass::Shade) frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
           }

@@ -24,6 +24,9 @@ struct TraceOptions {
   int reference_min_samples = 4;   // adaptive supersampling: first pass
   int reference_max_samples = 16;  // where the first pass disagrees
   float reference_contrast = 1.0f / 32.0f;  // disagreement on the display scale that refines
+  // Procedural patterns averaged over each sample's footprint (ray differentials, ray
+  // cones); false: point-sampled, as a renderer without texture filtering (they alias).
+  bool prefilter_textures = true;
 };
 
 struct TraceStats {

@@ -178,9 +178,12 @@ TEST(AnimationQualityMetric, JndMapReadsTheProbabilityMap) {
   EXPECT_DOUBLE_EQ(r.share_above_9375, share_above(r.probability, 0.9375));
 }
 
-// Pair differing in fine detail (a 10 cpd grating at 30 ppd, band 2) on a textured frame.
+// Pair differing in fine detail (a 10 cpd grating at 30 ppd, band 2) on a plain field, so
+// that what changes with velocity is the contrast sensitivity alone: on a textured frame
+// the texture's own band content masks the grating, and where masking dominates (slope 1
+// in bands 1-3) the sensitivity cancels out of the ratio of difference to threshold.
 struct FineDetailPair {
-  Plane<V3f> reference = textured(128, 96);
+  Plane<V3f> reference = grey(128, 96, 0.4f);
   Plane<V3f> test = with_grating(reference, 1.0 / 3.0, 0.08);
 };
 

@@ -1,5 +1,8 @@
-// The filter on the atrium's finely tiled floor (object 1), which aliases at one sample
-// per pixel: filtered 1-sample frames against the adaptive-supersampled reference, beside
+// The filter on the atrium's finely tiled floor (object 1) where it aliases at one sample
+// per pixel: point-sampled, as a renderer without texture filtering gives it (the tracer
+// prefilters its patterns by default, and then the floor no longer aliases and there is
+// little for the filter to do there; its work is on geometric edges). Filtered 1-sample
+// frames against the adaptive-supersampled reference (point-sampled too), beside
 // the two ablations (spatial only; along the time axis without motion compensation), and
 // the flicker of floor points followed along the flow. Reduced size to stay fast.
 #include "engine/aqm/animation_quality_metric.hpp"
@@ -31,6 +34,7 @@ TEST(AtriumFloor, FilteredFramesAreCloserToTheReferenceAndFlickerLess) {
   const CameraPath path = atrium_path();
   TraceOptions topt;
   topt.threads = 2;
+  topt.prefilter_textures = false;
   const Tracer tracer(scene, topt);
   // Frames kCentre - 4 .. kCentre + 5: the windows of kCentre and kCentre + 1.
   std::vector<Frame> frames;

@@ -70,24 +70,34 @@ TEST_F(AtriumTrace, MaskedTraceTouchesOnlyTheMaskAndMatchesTheFullTrace) {
 }
 
 TEST_F(AtriumTrace, ReferenceSupersamplesWhereOneSampleAliases) {
-  // The tiled floor: the reference averages many samples there, so it differs from the
-  // single centre sample, while a flat wall region agrees closely.
+  // Silhouettes (a pixel whose neighbour shows another object): the reference averages
+  // many samples there, so it differs from the single centre sample, while inside the
+  // prefiltered tiled floor the two agree closely.
   const Tracer tracer(*scene_, TraceOptions{});
   Frame one(0, camera(0)), ref(0, camera(0));
   tracer.trace(one);
   const TraceStats stats = tracer.trace_reference(ref);
   EXPECT_GT(stats.primary_rays, 5ull * 80 * 60) << "more than the first pass of 4 + centre per pixel";
   EXPECT_LT(stats.primary_rays, 17ull * 80 * 60);
-  double floor_diff = 0;
-  int floor_pixels = 0;
-  for (int y = 0; y < 60; ++y)
-    for (int x = 0; x < 80; ++x)
-      if (ref.id(x, y) == 1) {  // the floor is the first object
-        floor_diff += std::abs(ref.color(x, y).x - one.color(x, y).x);
+  double edge_diff = 0, floor_diff = 0;
+  int edge_pixels = 0, floor_pixels = 0;
+  for (int y = 1; y < 59; ++y)
+    for (int x = 1; x < 79; ++x) {
+      const std::uint32_t id = one.id(x, y);
+      const bool edge = one.id(x - 1, y) != id || one.id(x + 1, y) != id || one.id(x, y - 1) != id || one.id(x, y + 1) != id;
+      const double d = std::abs(ref.color(x, y).x - one.color(x, y).x);
+      if (edge) {
+        edge_diff += d;
+        ++edge_pixels;
+      } else if (id == 1) {  // the floor is the first object
+        floor_diff += d;
         ++floor_pixels;
       }
+    }
+  ASSERT_GT(edge_pixels, 100);
   ASSERT_GT(floor_pixels, 100);
-  EXPECT_GT(floor_diff / floor_pixels, 0.02);
+  EXPECT_GT(edge_diff / edge_pixels, 0.02);
+  EXPECT_GT(edge_diff / edge_pixels, 3 * floor_diff / floor_pixels);
 }
 
 TEST_F(AtriumTrace, SceneHasWhatTheMethodNeeds) {
