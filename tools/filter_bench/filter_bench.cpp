@@ -149,13 +149,13 @@ int main(int argc, char** argv) {
     configs.push_back(axis);
     std::vector<std::string> names;
     if (sweep) {
-      for (float ss : {0.5f, 0.65f, 0.8f, 1.0f})
+      for (float ss : {0.3f, 0.4f, 0.5f, 0.65f, 0.8f, 1.0f})
         for (float st : {1.0f, 2.0f, 3.0f}) {
           if (ss == defaults.sigma_space && st == defaults.sigma_time) continue;
           names.push_back("mc sigma " + std::to_string(ss).substr(0, 4) + " px, " + std::to_string(st).substr(0, 3) + " fr");
         }
       std::size_t k = 0;
-      for (float ss : {0.5f, 0.65f, 0.8f, 1.0f})
+      for (float ss : {0.3f, 0.4f, 0.5f, 0.65f, 0.8f, 1.0f})
         for (float st : {1.0f, 2.0f, 3.0f}) {
           if (ss == defaults.sigma_space && st == defaults.sigma_time) continue;
           Config c{names[k++].c_str(), defaults};
