@@ -29,6 +29,15 @@ class MemoryCli : public wt::testing::TempDirTest {
   }
 };
 
+// Under AddressSanitizer the child's RSS holds the shadow memory and the quarantine of
+// freed blocks: what the budget counts is still checked (the run at the minimum succeeds,
+// the account is capped), the RSS bound only in plain builds.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kRssIsTheProgramsOwn = false;
+#else
+constexpr bool kRssIsTheProgramsOwn = true;
+#endif
+
 long long minimum_in(const std::string& message) {
   std::smatch m;
   if (!std::regex_search(message, m, std::regex("below the minimum of this run, ([0-9]+) bytes"))) return -1;
@@ -60,7 +69,7 @@ TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRu
     const ProcessResult ran = render(exact);
     ASSERT_TRUE(ran.exited(0)) << mode << ": " << ran.describe();
     EXPECT_EQ(frames_written(), 12);
-    EXPECT_LT(ran.peak_rss_bytes, minimum) << mode;
+    if (kRssIsTheProgramsOwn) EXPECT_LT(ran.peak_rss_bytes, minimum) << mode;
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
