@@ -69,7 +69,9 @@ TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRu
     const ProcessResult ran = render(exact);
     ASSERT_TRUE(ran.exited(0)) << mode << ": " << ran.describe();
     EXPECT_EQ(frames_written(), 12);
-    if (kRssIsTheProgramsOwn) EXPECT_LT(ran.peak_rss_bytes, minimum) << mode;
+    if (kRssIsTheProgramsOwn) {
+      EXPECT_LT(ran.peak_rss_bytes, minimum) << mode;
+    }
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
