@@ -201,7 +201,14 @@ int run_render(const RenderSettings& s) {
   if (s.resume) {
     for (int i = range.first; i <= range.last; ++i) complete[static_cast<std::size_t>(i - range.first)] = std::filesystem::exists(pattern.path(i));
     while (first_missing <= range.last && complete[static_cast<std::size_t>(first_missing - range.first)]) ++first_missing;
-    if (!s.quiet) std::fprintf(stderr, "walkthrough: --resume: frames %d-%d are complete, rendering from frame %d\n", range.first, first_missing - 1, first_missing);
+    const int kept = static_cast<int>(std::count(complete.begin(), complete.end(), true));
+    if (!s.quiet && first_missing > range.last)
+      std::fprintf(stderr, "walkthrough: --resume: all %d frames of %d-%d are complete\n", total, range.first, range.last);
+    else if (!s.quiet && first_missing == range.first)
+      std::fprintf(stderr, "walkthrough: --resume: frame %d is missing, rendering from it (%d later frames kept)\n", first_missing, kept);
+    else if (!s.quiet)
+      std::fprintf(stderr, "walkthrough: --resume: frames %d-%d are complete, rendering from frame %d (%d frames kept in all)\n",
+                   range.first, first_missing - 1, first_missing, kept);
   }
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need them.
