@@ -162,10 +162,4 @@ void FrameSource::render(int frame, Frame& out, FrameStats& stats) {
   stats.traced = stats.pixels;
 }
 
-Frame FrameSource::render(int frame, FrameStats& stats) {
-  Frame f;
-  render(frame, f, stats);
-  return f;
-}
-
 }  // namespace wt

@@ -42,7 +42,6 @@ class FrameSource {
   ~FrameSource();
   // Frames must come in increasing order (a new run of frames may start anywhere).
   void render(int frame, Frame& out, FrameStats& stats);
-  Frame render(int frame, FrameStats& stats);
   // Seconds the keyframe stage spent tracing (on its own thread).
   double keyframe_busy_seconds() const { return keys_ ? keys_->busy_seconds() : 0.0; }
 

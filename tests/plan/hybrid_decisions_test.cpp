@@ -8,6 +8,7 @@
 #include "engine/scene/camera_path.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/derive_frame.hpp"
+#include "tests/keyframe_cache.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
 #include <gtest/gtest.h>
@@ -93,17 +94,11 @@ class HybridDecisions : public ::testing::Test {
         {0, 24}, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
         walk_->frame_count(), metric, o);
   }
-  const Frame& key(int f) {
-    auto it = keys_.find(f);
-    if (it != keys_.end()) return it->second;
-    Frame k(f, walk_->camera(f, kW, kH));
-    tracer_->trace(k);
-    return keys_.emplace(f, std::move(k)).first->second;
-  }
+  const Frame& key(int f) { return keys_.get(f, walk_->camera(f, kW, kH), *tracer_); }
   static Room* room_;
   static Tracer* tracer_;
   std::unique_ptr<Walkthrough> walk_;
-  std::map<int, Frame> keys_;
+  wt::testing::KeyframeCache keys_;
 };
 Room* HybridDecisions::room_ = nullptr;
 Tracer* HybridDecisions::tracer_ = nullptr;

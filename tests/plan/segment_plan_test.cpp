@@ -3,6 +3,7 @@
 #include "engine/plan/segment_plan.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/trace/tracer.hpp"
+#include "tests/keyframe_cache.hpp"
 
 #include <gtest/gtest.h>
 
@@ -74,15 +75,7 @@ class CornellPlan : public ::testing::Test {
     walk_ = std::make_unique<Walkthrough>(cornell_path(), 0, 1);
     metric_ = std::make_unique<AnimationQualityMetric>(64, 48);
   }
-  const Frame& key(int f) {
-    auto it = keys_.find(f);
-    if (it == keys_.end()) {
-      Frame k(f, camera(f));
-      tracer_->trace(k);
-      it = keys_.emplace(f, std::move(k)).first;
-    }
-    return it->second;
-  }
+  const Frame& key(int f) { return keys_.get(f, camera(f), *tracer_); }
   Camera camera(int f) const { return walk_->camera(f, 64, 48); }
   SegmentPlan plan(const Segment& s, const PlanOptions& o) {
     return plan_segment(
@@ -92,7 +85,7 @@ class CornellPlan : public ::testing::Test {
   std::unique_ptr<Tracer> tracer_;
   std::unique_ptr<Walkthrough> walk_;
   std::unique_ptr<AnimationQualityMetric> metric_;
-  std::map<int, Frame> keys_;
+  wt::testing::KeyframeCache keys_;
 };
 
 TEST_F(CornellPlan, SplitShareDecidesTheRecursion) {

@@ -5,6 +5,7 @@
 #include "engine/plan/segment_recursion.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/frame_source.hpp"
+#include "tests/keyframe_cache.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,18 +27,12 @@ class SegmentRecursionTest : public ::testing::Test {
     walk_ = std::make_unique<Walkthrough>(cornell_path(), 0, 1);
     metric_ = std::make_unique<AnimationQualityMetric>(kW, kH);
   }
-  const Frame& key(int f) {
-    auto it = keys_.find(f);
-    if (it != keys_.end()) return it->second;
-    Frame k(f, walk_->camera(f, kW, kH));
-    tracer_->trace(k);
-    return keys_.emplace(f, std::move(k)).first->second;
-  }
+  const Frame& key(int f) { return keys_.get(f, walk_->camera(f, kW, kH), *tracer_); }
   Scene scene_;
   std::unique_ptr<Tracer> tracer_;
   std::unique_ptr<Walkthrough> walk_;
   std::unique_ptr<AnimationQualityMetric> metric_;
-  std::map<int, Frame> keys_;
+  wt::testing::KeyframeCache keys_;
 };
 
 TEST_F(SegmentRecursionTest, LeavesComeInFrameOrderWithBoundedPendingKeyframes) {
