@@ -98,7 +98,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, cons
     return r;
   }
   auto t0 = std::chrono::steady_clock::now();
-  const WarpedImage wa = warp(key_a, camera_m), wb = warp(key_b, camera_m);
+  const WarpedImage wa = warp(key_a, camera_m, options.warp), wb = warp(key_b, camera_m, options.warp);
   // Frame m is never traced: its planes come from the warps (the nearer surface where both
   // cover a pixel). A pixel one warp covers is copied into the other (not a difference);
   // a pixel neither covers is a hole, equal in both and masked.

@@ -6,6 +6,7 @@
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/frame/frame.hpp"
 #include "engine/plan/key_spacing.hpp"
+#include "engine/warp/forward_warp.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -20,6 +21,9 @@ struct PlanOptions {
   // Holes are masked with a margin: the metric's band filters spread a hole's edge over
   // several pixels, and what a hole shows is traced anyway.
   int hole_margin = 4;
+  // How the two keyframes are warped into the middle frame: as the derived frames will
+  // be (retexturing_warp of the run's tracer).
+  WarpOptions warp;
 };
 
 struct SegmentAnalysis {

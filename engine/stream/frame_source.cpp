@@ -59,6 +59,7 @@ FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer&
       plan_options_(plan),
       viewing_(viewing),
       account_(account) {
+  plan_options_.warp = retexturing_warp(tracer_, plan_options_.warp);  // the analysis warps as derive does
   if (mode_ == RenderMode::Fixed || mode_ == RenderMode::Hybrid) {
     keys_ = std::make_unique<KeyframeStage>(walk_, tracer_, width_, height_, account_);
     workspace_bytes_ = AccountedBytes(account_, static_cast<std::int64_t>(derive_working_set_bytes(width_, height_)), "the derive workspace");

@@ -136,6 +136,29 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
   return m.diffuse * a + m.pattern_color * (1.0f - a);
 }
 
+V3f pattern_point(const Material& m, const V3f& p, const V3f& facing_normal) {
+  return m.pattern == Pattern::None ? p : p - facing_normal * (1e-3f * m.pattern_period);
+}
+
+V3f primary_albedo(const Material& m, const Camera& camera, double u, double v, float depth, const V3f& n, bool prefilter) {
+  if (m.pattern == Pattern::None) return m.diffuse;
+  // As the tracer's primary hit: the direction has camera z = 1, so the depth is its t.
+  const Imath::V3d d = camera.ray_direction(u, v);
+  const V3f dir(static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z));
+  const V3f wi = dir / dir.length();
+  const V3f facing = n.dot(wi) < 0.0f ? n : -n;
+  const V3f p = pattern_point(m,
+                              V3f(static_cast<float>(camera.eye.x + d.x * depth), static_cast<float>(camera.eye.y + d.y * depth),
+                                  static_cast<float>(camera.eye.z + d.z * depth)),
+                              facing);
+  if (!prefilter) return albedo_at(m, p);
+  const float step = static_cast<float>(1.0 / camera.focal);
+  const Imath::V3d r = camera.right(), dn = camera.down();
+  const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
+  const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z));
+  return albedo_at(m, p, pixel_footprint(wi, facing, depth, ex * step, ey * step));
+}
+
 V3f mean_albedo(const Material& m) {
   if (m.pattern == Pattern::Tiles) return (m.diffuse + m.pattern_color) * 0.5f;
   return m.diffuse;

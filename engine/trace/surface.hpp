@@ -1,5 +1,6 @@
 #pragma once
 // What shading needs to know about a ray's hit point.
+#include "engine/scene/camera.hpp"
 #include "engine/scene/scene.hpp"
 
 #include <algorithm>
@@ -38,6 +39,11 @@ SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t 
 // Albedo at a world point, with the material's procedural pattern box-filtered over the
 // footprint (none: the pattern's value at p).
 V3f albedo_at(const Material& m, const V3f& p, const Footprint& footprint = {});
+// Where a surface point reads its pattern: a hair (a thousandth of the period) inside the
+// surface, behind `facing_normal` (toward the ray's side). A 3D pattern has cell walls on
+// planes such as the floor's; there the point's rounding would pick either cell, and a
+// point recomputed from a depth (the warp's) must pick the cell the tracer picked.
+V3f pattern_point(const Material& m, const V3f& p, const V3f& facing_normal);
 // The pattern's mean: what the indirect light sees (it needs no detail finer than a vertex).
 V3f mean_albedo(const Material& m);
 
@@ -53,6 +59,10 @@ double filtered_square_wave(double x, double h, double w);
 // t: hit distance along the camera-z-scaled ray (the depth), ex / ey: the world-space
 // change of that ray's direction from one sample position to the next in x and y.
 Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex, const V3f& ey);
+// The albedo the tracer gives the primary sample through image point (u, v) of `camera`
+// that hits a surface with unit normal n at `depth` (camera z) - the pattern filtered over
+// that pixel's footprint when `prefilter` - computed from the G-buffer alone, without a ray.
+V3f primary_albedo(const Material& m, const Camera& camera, double u, double v, float depth, const V3f& n, bool prefilter);
 // The footprint of a ray cone of `width` across the unit direction wi on the plane with
 // unit normal n: a square across the ray, projected along wi.
 Footprint cone_footprint(const V3f& wi, const V3f& n, float width);

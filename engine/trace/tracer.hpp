@@ -49,6 +49,7 @@ class Tracer {
   TraceStats trace_gbuffer(Frame& frame) const;
 
   const Scene& scene() const { return scene_; }
+  const TraceOptions& options() const { return options_; }
   const EmbreeScene& embree() const { return *embree_; }
   double setup_seconds() const { return setup_seconds_; }
   int light_sample_count() const;

@@ -27,8 +27,9 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, 
   DeriveWorkspace& ws = workspace ? *workspace : local_workspace;
 
   auto start = std::chrono::steady_clock::now();
-  warp(key_a, camera, ws.from_a, options.warp, &ws.warp);
-  warp(key_b, camera, ws.from_b, options.warp, &ws.warp);
+  const WarpOptions warp_options = options.retexture ? retexturing_warp(tracer, options.warp) : options.warp;
+  warp(key_a, camera, ws.from_a, warp_options, &ws.warp);
+  warp(key_b, camera, ws.from_b, warp_options, &ws.warp);
   st.warp_seconds = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -51,6 +52,12 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, 
   start = std::chrono::steady_clock::now();
   if (st.traced > 0) tracer.trace_masked(frame, mask);
   st.trace_seconds = seconds_since(start);
+}
+
+WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
+  base.textures = &tracer.scene();
+  base.prefilter_textures = tracer.options().prefilter_textures;
+  return base;
 }
 
 std::size_t derive_working_set_bytes(int width, int height) {

@@ -20,6 +20,9 @@ struct DeriveOptions {
   // Objects (ids, sorted) whose pixels are ray traced wherever the blend shows them: the
   // view-dependent objects the metric selected for the segment (PLAN.md, step 4).
   std::vector<std::uint32_t> retrace_objects;
+  // The warps re-evaluate the tracer's patterns at each pixel (WarpOptions::textures from
+  // the tracer's scene and options), so that a derived texture is what the tracer gives.
+  bool retexture = true;
 };
 
 struct DeriveStats {
@@ -35,6 +38,9 @@ struct DeriveWorkspace {
   WarpWorkspace warp;
   WarpedImage from_a, from_b;
 };
+
+// `base` with the tracer's scene as the warp's textures, filtered as the tracer filters them.
+WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
 
 // What deriving a width x height frame holds besides the frame and its keyframes: the
 // workspace (two warps and the warp's scratch) and the blend's mask.

@@ -1,6 +1,7 @@
 #include "engine/warp/forward_warp.hpp"
 
 #include "engine/trace/parallel.hpp"
+#include "engine/trace/surface.hpp"
 #include "engine/warp/warp_equation.hpp"
 
 #include <algorithm>
@@ -80,13 +81,15 @@ struct WarpWorkspace::Buffers {
   std::vector<std::uint8_t> flags;        // kRight, kDown, kCell
   std::vector<std::int32_t> row_lo, row_hi;  // destination rows a source row's footprints reach
   std::vector<Candidate> best;
+  std::vector<V3f> shading;               // source colour / albedo on re-textured surfaces
 };
 
 WarpWorkspace::WarpWorkspace() : buffers(std::make_unique<Buffers>()) {}
 
 std::size_t WarpWorkspace::bytes_for(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) + sizeof(std::uint8_t) + sizeof(Candidate)) +
+  return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) + sizeof(std::uint8_t) + sizeof(Candidate) +
+              sizeof(V3f)) +
          2 * static_cast<std::size_t>(height) * sizeof(std::int32_t);
 }
 
@@ -354,14 +357,15 @@ void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi, co
   }
 }
 
-V3f interpolate_color(const Frame& key, const float* delta, const std::uint8_t* flags, int x, int y, float ox, float oy) {
+V3f interpolate_color(const Frame& key, const V3f* color, const float* delta, const std::uint8_t* flags, int x, int y, float ox,
+                      float oy) {
   const int w = key.width(), h = key.height();
   const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
   // Offsets below a thousandth of a pixel are rounding (no motion): keep the sample
   // itself, bit for bit.
   if (std::abs(ox) < 1e-3f) ox = 0.0f;
   if (std::abs(oy) < 1e-3f) oy = 0.0f;
-  if (ox == 0.0f && oy == 0.0f) return key.color[i];
+  if (ox == 0.0f && oy == 0.0f) return color[i];
   ox = std::clamp(ox, -2.0f, 2.0f);
   oy = std::clamp(oy, -2.0f, 2.0f);
   // In pixel-index units (centres at integers); the cell's corner and the weights.
@@ -371,7 +375,7 @@ V3f interpolate_color(const Frame& key, const float* delta, const std::uint8_t* 
   if (cx >= -1 && cy >= -1 && cx <= 0 && cy <= 0 && x0 >= 0 && y0 >= 0 &&
       (flags[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x0)] & kCell)) {
     // The cell holds the sample and lies on its surface: plain bilinear.
-    const V3f* c = key.color.data() + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x0);
+    const V3f* c = color + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x0);
     const V3f top = c[0] + (c[1] - c[0]) * fx;
     const V3f bottom = c[w] + (c[w + 1] - c[w]) * fx;
     return top + (bottom - top) * fy;
@@ -391,12 +395,40 @@ V3f interpolate_color(const Frame& key, const float* delta, const std::uint8_t* 
       if (wgt <= 0.0f) continue;
       const std::size_t n = static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(xx);
       if (!continuous(delta[n], own_delta, key.id[n], own)) continue;
-      sum += key.color[n] * wgt;
+      sum += color[n] * wgt;
       weight += wgt;
     }
   }
-  if (!(weight > 1e-4f)) return key.color[i];
+  if (!(weight > 1e-4f)) return color[i];
   return sum * (1.0f / weight);
+}
+
+// The re-textured material of each object id (null: its colour is warped as it is): a
+// pattern on a diffuse surface, whose colour is exactly albedo x shading.
+std::vector<const Material*> retextured_materials(const Scene* scene) {
+  std::vector<const Material*> by_id;
+  if (!scene) return by_id;
+  by_id.assign(scene->objects.size() + 1, nullptr);
+  bool any = false;
+  for (std::size_t k = 0; k < scene->objects.size(); ++k) {
+    const Material& m = scene->materials[scene->objects[k].material];
+    if (m.pattern != Pattern::None && m.kind == MaterialClass::Diffuse) {
+      by_id[k + 1] = &m;
+      any = true;
+    }
+  }
+  if (!any) by_id.clear();
+  return by_id;
+}
+
+const Material* retextured(const std::vector<const Material*>& by_id, std::uint32_t id) {
+  return id < by_id.size() ? by_id[id] : nullptr;
+}
+
+// colour / albedo per channel; a channel without albedo has no shading to carry.
+V3f demodulate(const V3f& c, const V3f& albedo) {
+  const auto div = [](float x, float a) { return a > 1e-6f ? x / a : 0.0f; };
+  return V3f(div(c.x, albedo.x), div(c.y, albedo.y), div(c.z, albedo.z));
 }
 
 }  // namespace
@@ -441,6 +473,25 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
     scatter_band(order, sw, tw, lo, hi, options, b);
   });
 
+  // Re-textured surfaces warp their shading: the source colour divided by the albedo the
+  // tracer gave each sample (recomputed from the keyframe's G-buffer).
+  const std::vector<const Material*> retex = retextured_materials(options.textures);
+  const V3f* source_color = key.color.data();
+  if (!retex.empty()) {
+    b.shading.resize(sn);
+    parallel_for(sh, threads, [&](int y) {
+      for (int x = 0; x < sw; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) + static_cast<std::size_t>(x);
+        const Material* m = retextured(retex, key.id[i]);
+        b.shading[i] = m && std::isfinite(key.depth[i])
+                           ? demodulate(key.color[i], primary_albedo(*m, key.camera, x + 0.5, y + 0.5, key.depth[i], key.normal[i],
+                                                                     options.prefilter_textures))
+                           : key.color[i];
+      }
+    });
+    source_color = b.shading.data();
+  }
+
   out.camera = target;
   ensure(out.color, tw, th);
   ensure(out.depth, tw, th);
@@ -470,7 +521,7 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
     const ResolveSample* resolve;
     const float* delta;
     const std::uint8_t* flags;
-  } const in{key.color.data(), key.id.data(), key.material.data(), key.normal.data(),
+  } const in{source_color, key.id.data(), key.material.data(), key.normal.data(),
              b.best.data(),    b.resolve.data(), b.delta.data(),  b.flags.data()};
   const bool resample = options.resample;
   parallel_for(th, threads, [&](int py) {
@@ -516,7 +567,10 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
         o.depth[t] = kInf;
         o.slope[t] = 0;
       }
-      o.color[t] = resample ? interpolate_color(key, in.delta, in.flags, c.sx, c.sy, ox, oy) : in.color[i];
+      o.color[t] = resample ? interpolate_color(key, in.color, in.delta, in.flags, c.sx, c.sy, ox, oy) : in.color[i];
+      if (!retex.empty())
+        if (const Material* m = retextured(retex, in.id[i]); m && std::isfinite(o.depth[t]))
+          o.color[t] *= primary_albedo(*m, target, px + 0.5, py + 0.5, o.depth[t], in.normal[i], options.prefilter_textures);
       o.id[t] = in.id[i];
       o.material[t] = in.material[i];
       o.normal[t] = in.normal[i];

@@ -13,6 +13,7 @@
 #include "engine/frame/frame.hpp"
 #include "engine/frame/plane.hpp"
 #include "engine/scene/camera.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine/warp/depth_test.hpp"
 #include "engine/warp/warp_order.hpp"
 
@@ -37,6 +38,13 @@ struct WarpOptions {
   // On: colour is interpolated (bilinearly, on the sample's surface only) at the source
   // point that lands exactly on the pixel centre, instead of the nearest sample's value.
   bool resample = true;
+  // The scene whose procedural patterns on diffuse surfaces are evaluated anew at each
+  // destination pixel, over that pixel's own footprint, as the tracer evaluates them: only
+  // the shading (colour / albedo) is warped there. A pattern near a pixel's size cannot be
+  // resampled from another view (it comes out blurred, or as another moire), while its
+  // value is a closed form of the point and the footprint. Null: colour warped as it is.
+  const Scene* textures = nullptr;
+  bool prefilter_textures = true;  // as TraceOptions::prefilter_textures of the keyframes
   int threads = 2;  // results are bit-identical for any count
 };
 

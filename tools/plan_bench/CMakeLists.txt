@@ -1,0 +1,3 @@
+add_executable(segment_figure segment_figure.cpp)
+target_include_directories(segment_figure PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(segment_figure PRIVATE wt_plan wt_warp wt_aqm wt_trace wt_io)
