@@ -1,8 +1,9 @@
 // The hybrid's recursion on a constructed room (issue 6): it splits where the warps of a
 // segment's ends disagree (a sideways pass by a near occluder), not where they agree (a
 // slow straight walk, a pure turn, whose holes are only where the view enters at the
-// border). The room's mirrors are there for the object selection, whose constructed case
-// is still open (see the issue's note).
+// border). Its mirrors are there for the object selection: a mirror whose reflection
+// slides as the camera moves is re-traced; one that shows a uniform panel, and any diffuse
+// object, are not.
 #include "engine/plan/segment_plan.hpp"
 #include "engine/scene/builder.hpp"
 #include "engine/scene/camera_path.hpp"
@@ -13,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 namespace wt {
@@ -53,6 +55,13 @@ Room make_room() {
   add_quad(b.add_object("floor", tiled), {-4, 0, -2}, {-4, 0, 8}, {4, 0, 8}, {4, 0, -2}, 8, 8);
   add_quad(b.add_object("right wall", tiled), {4, 0, 8}, {4, 0, -2}, {4, 4, -2}, {4, 4, 8}, 8, 4);
   add_quad(b.add_object("left panel", emitter), {-4, 0, -2}, {-4, 0, 8}, {-4, 4, 8}, {-4, 4, -2}, 4, 4);
+  // A bright strip on the tiled wall, out of the direct views below: the mirror facing
+  // the tiles shows its edge, which slides across the mirror as the camera walks past.
+  Material strip;
+  strip.kind = MaterialClass::Emissive;
+  strip.emission = {1.0f, 1.0f, 1.0f};
+  add_quad(b.add_object("lamp strip", b.add_material(strip)), {3.99f, 0.2f, 3.4f}, {3.99f, 0.2f, 2.4f}, {3.99f, 3.8f, 2.4f},
+           {3.99f, 3.8f, 3.4f}, 1, 2);
   add_box(b.add_object("pillar", diffuse), {-0.15f, 0, 1.6f}, {0.15f, 3, 1.9f}, 0.25f);
   r.pillar = static_cast<std::uint32_t>(b.scene().objects.size());
   // Mirror on the left, facing the tiled right wall (normal (1, 0, -1) / sqrt 2): what it
@@ -69,6 +78,7 @@ Room make_room() {
   r.box = static_cast<std::uint32_t>(b.scene().objects.size());
   r.scene = b.finish();
   r.scene.point_lights.push_back({{0, 3.5f, 3}, {6, 6, 6}});
+
   return r;
 }
 
@@ -84,17 +94,26 @@ class HybridDecisions : public ::testing::Test {
     delete tracer_;
     delete room_;
   }
-  // The analysis of [0, 24] on a path from (eye0, target0) to (eye1, target1).
-  SegmentPlan plan(Imath::V3d eye0, Imath::V3d target0, Imath::V3d eye1, Imath::V3d target1, PlanOptions o = {}) {
+  // The analysis of [0, 24] on a path from (eye0, target0) to (eye1, target1), warped as
+  // the stream warps (re-texturing the tiles).
+  SegmentPlan plan(Imath::V3d eye0, Imath::V3d target0, Imath::V3d eye1, Imath::V3d target1, PlanOptions o = {}, int w = kW,
+                   int h = kH) {
     walk_ = std::make_unique<Walkthrough>(
         CameraPath({{0, eye0, target0, {0, 1, 0}, 60}, {24, eye1, target1, {0, 1, 0}, 60}}, 30, "constructed"), 0, 1);
     keys_.clear();
-    AnimationQualityMetric metric(kW, kH);
+    w_ = w;
+    h_ = h;
+    o.warp = retexturing_warp(*tracer_, o.warp);
+    AnimationQualityMetric metric(w, h);
     return plan_segment(
-        {0, 24}, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
+        {0, 24}, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, w_, h_); },
         walk_->frame_count(), metric, o);
   }
-  const Frame& key(int f) { return keys_.get(f, walk_->camera(f, kW, kH), *tracer_); }
+  const Frame& key(int f) { return keys_.get(f, walk_->camera(f, w_, h_), *tracer_); }
+  static bool selected(const SegmentAnalysis& a, std::uint32_t id) {
+    return std::find(a.retrace_objects.begin(), a.retrace_objects.end(), id) != a.retrace_objects.end();
+  }
+  int w_ = kW, h_ = kH;
   static Room* room_;
   static Tracer* tracer_;
   std::unique_ptr<Walkthrough> walk_;
@@ -134,6 +153,25 @@ TEST_F(HybridDecisions, APureTurnWarpsExactlyAndItsHolesAreAtTheBorder) {
       for (int x = 2; x < kW - 2; ++x) inner_holes += (d.traced(x, y) != 0) ? 1 : 0;
     EXPECT_EQ(inner_holes, 0) << "frame " << f << ": " << ds.holes << " holes";
   }
+}
+
+TEST_F(HybridDecisions, AMirrorWhoseReflectionSlidesIsReTracedAndOneShowingAUniformPanelIsNot) {
+  // A 1 m sideways walk looking at both mirrors: in the left one the tiled right wall
+  // slides by (reflections do not move with the mirror's surface, so the two warps
+  // disagree there); the right one shows the uniform panel from every point of the walk.
+  // Neither diffuse object nor the tiled walls (diffuse) may be selected.
+  const SegmentPlan p = plan({-0.45, 1.5, 0.2}, {-0.45, 1.5, 8}, {0.45, 1.5, 0.2}, {0.45, 1.5, 8}, {}, 160, 120);
+  ASSERT_FALSE(p.analyses.empty());
+  const SegmentAnalysis& a = p.analyses.front();
+  ASSERT_TRUE(a.specular_analysis);
+  EXPECT_TRUE(selected(a, room_->mirror_tiles));
+  EXPECT_FALSE(selected(a, room_->mirror_uniform));
+  for (std::uint32_t id : a.retrace_objects) EXPECT_TRUE(id == room_->mirror_tiles || id == room_->mirror_uniform) << "object " << id;
+  // Every derived frame of the segment then traces the selected mirror's pixels.
+  for (const SegmentAnalysis& leaf : p.leaves)
+    if (leaf.segment.b - leaf.segment.a >= 2) {
+      EXPECT_TRUE(selected(leaf, room_->mirror_tiles)) << "segment " << leaf.segment.a << "-" << leaf.segment.b;
+    }
 }
 
 }  // namespace
