@@ -109,5 +109,30 @@ TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
   EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, frame_planes);
 }
 
+// The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 96x72 keeps the
+// test short) inside a 128 MiB budget: the recursion's pending keyframes, the metric and
+// the analysis are planned, and nothing grows with the frame count (a 500-frame run peaks
+// within 2 MiB of it, about 8 frames' planes at this size: RSS moves by allocator noise).
+TEST_F(MemoryCli, TenThousandFramesOfTheHybridStayInsideTheBudget) {
+  const long long budget = 128ll << 20;
+  const std::vector<std::string> common = {"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51",
+                                           "--memory", "128M", "--pipe", "rgb24", "--quiet", "--threads", "2"};
+  ProcessOptions o;
+  o.discard_stdout = true;
+  o.timeout_seconds = 1200;
+  std::vector<std::string> short_run = common, long_run = common;
+  short_run.insert(short_run.end(), {"--frames", "0-499"});
+  long_run.insert(long_run.end(), {"--frames", "0-9999"});
+  const ProcessResult a = render(short_run, o);
+  ASSERT_TRUE(a.exited(0)) << a.describe();
+  const ProcessResult b = render(long_run, o);
+  ASSERT_TRUE(b.exited(0)) << b.describe();
+  std::printf("hybrid peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB\n",
+              static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
+              b.seconds, static_cast<double>(budget) / (1 << 20));
+  EXPECT_LT(b.peak_rss_bytes, budget);
+  EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, 2ll << 20);
+}
+
 }  // namespace
 }  // namespace wt
