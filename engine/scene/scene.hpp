@@ -41,6 +41,10 @@ struct Material {
   V3f pattern_color{0.1f, 0.1f, 0.1f};  // second colour of the pattern
 };
 
+// A pattern on a diffuse material: its colour is exactly albedo x shading, so a warp can
+// carry the shading alone and evaluate the pattern anew (WarpOptions::textures).
+inline bool has_separable_pattern(const Material& m) { return m.pattern != Pattern::None && m.kind == MaterialClass::Diffuse; }
+
 // One object of the scene. Its id is its index in Scene::objects plus one (0 = background).
 struct Mesh {
   std::string name;

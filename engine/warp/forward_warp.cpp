@@ -412,7 +412,7 @@ std::vector<const Material*> retextured_materials(const Scene* scene) {
   bool any = false;
   for (std::size_t k = 0; k < scene->objects.size(); ++k) {
     const Material& m = scene->materials[scene->objects[k].material];
-    if (m.pattern != Pattern::None && m.kind == MaterialClass::Diffuse) {
+    if (has_separable_pattern(m)) {
       by_id[k + 1] = &m;
       any = true;
     }

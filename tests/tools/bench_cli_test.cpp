@@ -95,7 +95,7 @@ int lines_in(const std::string& path) {
 
 using BenchCli = wt::testing::TempDirTest;
 
-const std::vector<std::string> modes = {"reference", "trace", "trace+filter", "fixed", "hybrid", "hybrid-s0.05", "hybrid-s0.2", "hybrid-s0.4"};
+const std::vector<std::string> modes = {"reference", "trace", "trace+filter", "fixed", "hybrid", "hybrid-nofilter", "hybrid-s0.05", "hybrid-s0.2", "hybrid-s0.4"};
 
 // The quick run on the Cornell box (its setup is cheap; the atrium's would triple the time).
 TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
@@ -160,7 +160,7 @@ TEST_F(BenchCli, MissingGnuplotIsReportedAfterTheTable) {
                               "PATH=/nonexistent");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("gnuplot was not found"), std::string::npos) << r.output;
-  EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(), 6u);
+  EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(), 7u);  // 6 modes and one --split-shares
   EXPECT_TRUE(fs::exists(out + "/bench.md"));
   EXPECT_FALSE(fs::exists(out + "/bench.png"));
 

@@ -27,6 +27,25 @@ class MemoryCli : public wt::testing::TempDirTest {
     for (const auto& e : std::filesystem::directory_iterator(dir_)) n += e.path().extension() == ".png" ? 1 : 0;
     return n;
   }
+  // Renders frames 0-499 and 0-9999 of `args` (whose --memory is `budget`): both succeed, the
+  // long run peaks below the budget and at most `growth` above the short one.
+  void expect_flat_peak_rss(const std::vector<std::string>& args, long long budget, long long growth) {
+    ProcessOptions o;
+    o.discard_stdout = true;
+    o.timeout_seconds = 1200;
+    std::vector<std::string> short_run = args, long_run = args;
+    short_run.insert(short_run.end(), {"--frames", "0-499"});
+    long_run.insert(long_run.end(), {"--frames", "0-9999"});
+    const ProcessResult a = render(short_run, o);
+    ASSERT_TRUE(a.exited(0)) << a.describe();
+    const ProcessResult b = render(long_run, o);
+    ASSERT_TRUE(b.exited(0)) << b.describe();
+    std::printf("peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB, growth bound %.2f MiB\n",
+                static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
+                b.seconds, static_cast<double>(budget) / (1 << 20), static_cast<double>(growth) / (1 << 20));
+    EXPECT_LT(b.peak_rss_bytes, budget);
+    EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, growth);
+  }
 };
 
 // Under AddressSanitizer the child's RSS holds the shadow memory and the quarantine of
@@ -88,25 +107,9 @@ TEST_F(MemoryCli, NonsenseBudgetsAreRefusedNamingTheOption) {
 // 10,000 frames at 320x240 (the camera keeps its speed: --repeat) inside a 256 MiB budget;
 // peak RSS grows from a 500-frame run by less than one frame's planes.
 TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
-  const long long budget = 256ll << 20;
-  const std::vector<std::string> common = {"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200",
-                                           "--memory", "256M", "--pipe", "rgb24", "--quiet", "--threads", "2"};
-  ProcessOptions o;
-  o.discard_stdout = true;
-  o.timeout_seconds = 1200;
-  std::vector<std::string> short_run = common, long_run = common;
-  short_run.insert(short_run.end(), {"--frames", "0-499"});
-  long_run.insert(long_run.end(), {"--frames", "0-9999"});
-  const ProcessResult a = render(short_run, o);
-  ASSERT_TRUE(a.exited(0)) << a.describe();
-  const ProcessResult b = render(long_run, o);
-  ASSERT_TRUE(b.exited(0)) << b.describe();
-  const long long frame_planes = 320ll * 240 * (2 * 12 + 4 + 4 + 2);
-  std::printf("peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB, one frame %.2f MiB\n",
-              static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
-              b.seconds, static_cast<double>(budget) / (1 << 20), static_cast<double>(frame_planes) / (1 << 20));
-  EXPECT_LT(b.peak_rss_bytes, budget);
-  EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, frame_planes);
+  expect_flat_peak_rss({"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200", "--memory", "256M", "--pipe",
+                        "rgb24", "--quiet", "--threads", "2"},
+                       256ll << 20, 320ll * 240 * (2 * 12 + 4 + 4 + 2));
 }
 
 // The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 96x72 keeps the
@@ -114,24 +117,9 @@ TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
 // the analysis are planned, and nothing grows with the frame count (a 500-frame run peaks
 // within 2 MiB of it, about 8 frames' planes at this size: RSS moves by allocator noise).
 TEST_F(MemoryCli, TenThousandFramesOfTheHybridStayInsideTheBudget) {
-  const long long budget = 128ll << 20;
-  const std::vector<std::string> common = {"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51",
-                                           "--memory", "128M", "--pipe", "rgb24", "--quiet", "--threads", "2"};
-  ProcessOptions o;
-  o.discard_stdout = true;
-  o.timeout_seconds = 1200;
-  std::vector<std::string> short_run = common, long_run = common;
-  short_run.insert(short_run.end(), {"--frames", "0-499"});
-  long_run.insert(long_run.end(), {"--frames", "0-9999"});
-  const ProcessResult a = render(short_run, o);
-  ASSERT_TRUE(a.exited(0)) << a.describe();
-  const ProcessResult b = render(long_run, o);
-  ASSERT_TRUE(b.exited(0)) << b.describe();
-  std::printf("hybrid peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB\n",
-              static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
-              b.seconds, static_cast<double>(budget) / (1 << 20));
-  EXPECT_LT(b.peak_rss_bytes, budget);
-  EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, 2ll << 20);
+  expect_flat_peak_rss({"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51", "--memory", "128M", "--pipe",
+                        "rgb24", "--quiet", "--threads", "2"},
+                       128ll << 20, 2ll << 20);
 }
 
 }  // namespace

@@ -234,6 +234,7 @@ TEST_F(RenderCli, InfoSaysWhatARunWillSkip) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("962 triangles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("skipped: no view-dependent material"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warps carry colour as it is"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("MiB  in all"), std::string::npos) << r.output;
   // The plan info prints is the one render enforces.
   const std::size_t at = r.output.find("hybrid ");
@@ -246,6 +247,7 @@ TEST_F(RenderCli, InfoSaysWhatARunWillSkip) {
   r = run("info --scene atrium --size 320x240");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("specular analysis and re-tracing: yes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warps re-texture 1 object with a pattern"), std::string::npos) << r.output;  // the floor
   EXPECT_NE(r.output.find("200 frames"), std::string::npos) << r.output;
   EXPECT_NE(run("info --scene /no/such.obj").status, 0);
 }

@@ -51,7 +51,9 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
                              {"trace", {"--mode", "trace", "--no-filter"}},
                              {"trace+filter", {"--mode", "trace"}},
                              {"fixed", {"--mode", "fixed", "--key-every", every}},
-                             {"hybrid", {"--mode", "hybrid", "--key-every", every}}};
+                             {"hybrid", {"--mode", "hybrid", "--key-every", every}},
+                             // The method's frames before the filter: what the filter adds or costs.
+                             {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--no-filter"}}};
   for (double share : s.split_shares)
     m.push_back({"hybrid-s" + share_text(share), {"--mode", "hybrid", "--key-every", every, "--split-share", share_text(share)}});
   return m;

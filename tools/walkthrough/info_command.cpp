@@ -61,6 +61,12 @@ int run_info(const InfoSettings& s) {
               view_dependent ? "yes (the scene has glossy, mirror or glass objects; skipped per segment when none is in view)"
                              : "skipped: no view-dependent material in the scene");
   std::printf("  secondary rays beyond shadows: %s\n", view_dependent ? "for mirror and glass pixels" : "none");
+  std::size_t retextured = 0;
+  for (const Mesh& mesh : scene.objects) retextured += has_separable_pattern(scene.materials[mesh.material]) ? 1 : 0;
+  if (retextured > 0)
+    std::printf("  warps re-texture %zu object%s with a pattern (only their shading is warped)\n", retextured, retextured == 1 ? "" : "s");
+  else
+    std::printf("  warps carry colour as it is: no patterned diffuse surface\n");
   if (resting > 0) std::printf("  segments where the camera rests reuse their keyframe: no warp, no metric\n");
 
   // Memory: the plan `render` enforces, for each mode, with PNG output and the filter on.
