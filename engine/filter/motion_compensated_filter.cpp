@@ -513,6 +513,25 @@ std::size_t filter_working_set_bytes(int width, int height) {
   return 3 * n * sizeof(V3f);  // temporal, horizontal and the output
 }
 
+namespace {
+// Pixels of an antialiased object whose 3x3 neighbourhood is that object keep the centre
+// frame's colour.
+void pass_antialiased_through(const Frame& c, const std::vector<std::uint8_t>& objects, int threads, Plane<V3f>& out) {
+  const int w = c.width(), h = c.height();
+  parallel_for(h, threads, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t id = c.id(x, y);
+      if (id >= objects.size() || !objects[id]) continue;
+      bool interior = true;
+      for (int dy = -1; dy <= 1 && interior; ++dy)
+        for (int dx = -1; dx <= 1 && interior; ++dx)
+          interior = c.id(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)) == id;
+      if (interior) out(x, y) = c.color(x, y);
+    }
+  });
+}
+}  // namespace
+
 Plane<V3f> filter_frame(std::span<const Frame* const> window, int centre, const FilterOptions& options) {
   Plane<V3f> out;
   filter_frame(window, centre, options, out, nullptr);
@@ -644,6 +663,21 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
     }
     for (std::size_t i = 0; i < row_floats; ++i) dst[i] /= wsum;
   });
+  if (!options.antialiased_objects.empty()) pass_antialiased_through(c, options.antialiased_objects, options.threads, out);
+}
+
+std::vector<std::uint8_t> antialiased_pattern_objects(const Scene& scene, bool prefiltered) {
+  std::vector<std::uint8_t> by_id;
+  if (!prefiltered) return by_id;
+  by_id.assign(scene.objects.size() + 1, 0);
+  bool any = false;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (has_separable_pattern(scene.materials[scene.objects[k].material])) {
+      by_id[k + 1] = 1;
+      any = true;
+    }
+  if (!any) by_id.clear();
+  return by_id;
 }
 
 }  // namespace wt

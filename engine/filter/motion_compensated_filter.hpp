@@ -24,9 +24,11 @@
 // in a fixed tap order: the result is bit-identical for any thread count.
 #include "engine/frame/frame.hpp"
 #include "engine/frame/plane.hpp"
+#include "engine/scene/scene.hpp"
 
 #include <cstddef>
 #include <span>
+#include <vector>
 
 namespace wt {
 
@@ -46,7 +48,17 @@ struct FilterOptions {
   int glossy_temporal_taps = 3;    // odd, on glossy pixels
   float depth_tolerance = 0.02f;   // relative, same-surface test of a temporal tap
   int threads = 2;                 // >= 1; the result does not depend on it
+  // Object ids (index: id, non-zero: yes) whose pixels the tracer has antialiased already: a
+  // pattern prefiltered over each sample's footprint on a diffuse surface, whose shading is
+  // smooth. Their pixels pass through unfiltered wherever the 3x3 neighbourhood is the same
+  // object (silhouettes are filtered as everywhere). The filter's bilinear temporal reads and
+  // its spatial Gaussian would only blur what the prefilter resolved (antialiased_pattern_objects).
+  std::vector<std::uint8_t> antialiased_objects;
 };
+
+// antialiased_objects for `scene`: the objects with a separable pattern when the tracer
+// prefilters patterns (TraceOptions::prefilter_textures), none otherwise.
+std::vector<std::uint8_t> antialiased_pattern_objects(const Scene& scene, bool prefiltered);
 
 // Reusable buffers (one per caller; optional).
 struct FilterWorkspace {

@@ -97,6 +97,42 @@ TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
   EXPECT_GT(e_ta, 5 * e_mc);
 }
 
+TEST(MotionCompensatedFilter, AntialiasedObjectsPassThroughAwayFromTheirSilhouettes) {
+  // The near square (id 2) over the far wall (id 1), both carrying texture: with the square
+  // marked antialiased, its interior pixels are the centre frame's own; its silhouette and
+  // the wall are filtered exactly as without the mark.
+  PanelScene s = edge_scene(2);
+  for (Panel& p : s.panels)
+    p.color = [](double x, double y) {
+      return V3f(static_cast<float>(0.5 + 0.4 * std::sin(40.0 * x)), static_cast<float>(0.5 + 0.4 * std::cos(37.0 * y)), 0.5f);
+    };
+  const std::vector<Frame> frames = sliding(s, 120, 90, 0.15);
+  const std::vector<const Frame*> win = window_of(frames);
+  FilterOptions marked;
+  marked.antialiased_objects = {0, 0, 1};
+  const Plane<V3f> plain = filter_frame(win, 4), kept = filter_frame(win, 4, marked);
+  const Frame& c = frames[4];
+  int interior = 0, silhouette = 0, changed_by_filter = 0;
+  for (int y = 0; y < c.height(); ++y)
+    for (int x = 0; x < c.width(); ++x) {
+      bool inside = c.id(x, y) == 2;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          inside = inside && c.id(std::clamp(x + dx, 0, c.width() - 1), std::clamp(y + dy, 0, c.height() - 1)) == 2;
+      if (inside) {
+        ++interior;
+        ASSERT_EQ(kept(x, y), c.color(x, y)) << x << "," << y;
+        changed_by_filter += plain(x, y) != c.color(x, y);
+      } else {
+        silhouette += c.id(x, y) == 2;
+        ASSERT_EQ(kept(x, y), plain(x, y)) << x << "," << y;
+      }
+    }
+  EXPECT_GT(interior, 100);
+  EXPECT_GT(silhouette, 20);
+  EXPECT_GT(changed_by_filter, interior / 2);  // the mark is what kept them
+}
+
 // A mirror whose reflected pattern slides against the surface's own motion: with the
 // reduced support its pixels are the spatial filter of the centre frame alone.
 std::vector<Frame> mirror_frames(std::uint8_t material) {

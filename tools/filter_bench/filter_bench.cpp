@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
     // Time per frame: the default filter, 2 threads and 1, after one warm-up run.
     FilterOptions defaults;
     defaults.threads = threads;
+    defaults.antialiased_objects = antialiased_pattern_objects(scene, topt.prefilter_textures);  // as render sets it
     FilterOptions one = defaults;
     one.threads = 1;
     FilterWorkspace ws;
@@ -147,6 +148,9 @@ int main(int argc, char** argv) {
     axis.options.variant = Variant::TimeAxis;
     configs.push_back(spatial);
     configs.push_back(axis);
+    Config everything{"mc, patterns filtered too", defaults};  // before antialiased_objects
+    everything.options.antialiased_objects.clear();
+    configs.push_back(everything);
     std::vector<std::string> names;
     if (sweep) {
       for (float ss : {0.3f, 0.4f, 0.5f, 0.65f, 0.8f, 1.0f})

@@ -124,6 +124,8 @@ int run_render(const RenderSettings& s) {
   filter_options.sigma_space = s.sigma_space;
   filter_options.sigma_time = s.sigma_time;
   filter_options.threads = s.threads > 0 ? s.threads : 2;
+  // render's tracer prefilters patterns (TraceOptions' default): the filter passes them through.
+  filter_options.antialiased_objects = antialiased_pattern_objects(source.scene, TraceOptions{}.prefilter_textures);
   validate(filter_options);
   const int halo = filtering ? filter_options.temporal_taps / 2 : 1;
   const bool exr = pattern.format() == ImageFormat::Exr;
