@@ -151,12 +151,15 @@ V3f primary_albedo(const Material& m, const Camera& camera, double u, double v, 
                               V3f(static_cast<float>(camera.eye.x + d.x * depth), static_cast<float>(camera.eye.y + d.y * depth),
                                   static_cast<float>(camera.eye.z + d.z * depth)),
                               facing);
-  if (!prefilter) return albedo_at(m, p);
-  const float step = static_cast<float>(1.0 / camera.focal);
+  return prefilter ? albedo_at(m, p, primary_footprint(camera, wi, facing, depth, 1.0f)) : albedo_at(m, p);
+}
+
+Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n, float depth, float spacing) {
+  const auto step = static_cast<float>(static_cast<double>(spacing) / camera.focal);
   const Imath::V3d r = camera.right(), dn = camera.down();
   const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
   const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z));
-  return albedo_at(m, p, pixel_footprint(wi, facing, depth, ex * step, ey * step));
+  return pixel_footprint(wi, n, depth, ex * step, ey * step);
 }
 
 V3f mean_albedo(const Material& m) {

@@ -59,6 +59,10 @@ double filtered_square_wave(double x, double h, double w);
 // t: hit distance along the camera-z-scaled ray (the depth), ex / ey: the world-space
 // change of that ray's direction from one sample position to the next in x and y.
 Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex, const V3f& ey);
+// The footprint of a primary sample of `camera` hitting a plane with unit normal n at
+// `depth` along the unit direction wi, for sample positions `spacing` pixels apart: the
+// ray differentials of one sample step (1 / focal per pixel) along the camera's right and down.
+Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n, float depth, float spacing);
 // The albedo the tracer gives the primary sample through image point (u, v) of `camera`
 // that hits a surface with unit normal n at `depth` (camera z) - the pattern filtered over
 // that pixel's footprint when `prefilter` - computed from the G-buffer alone, without a ray.

@@ -88,12 +88,7 @@ SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p,
   SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
   const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  if (prefilter && s.material->pattern != Pattern::None) {
-    const Imath::V3d r = cam.right(), dn = cam.down();
-    const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
-    const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z));
-    s.footprint = pixel_footprint(wi, s.geometric_normal, t, ex * step, ey * step);
-  }
+  if (prefilter && s.material->pattern != Pattern::None) s.footprint = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
   // The cone of secondary rays: as wide across the ray as a sample spacing at this depth,
   // spreading by the angle between neighbouring primary rays.
   s.cone_width = t * step;

@@ -27,7 +27,7 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, 
   DeriveWorkspace& ws = workspace ? *workspace : local_workspace;
 
   auto start = std::chrono::steady_clock::now();
-  const WarpOptions warp_options = options.retexture ? retexturing_warp(tracer, options.warp) : options.warp;
+  const WarpOptions warp_options = retexturing_warp(tracer, options.warp);
   warp(key_a, camera, ws.from_a, warp_options, &ws.warp);
   warp(key_b, camera, ws.from_b, warp_options, &ws.warp);
   st.warp_seconds = seconds_since(start);

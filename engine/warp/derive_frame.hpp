@@ -15,14 +15,13 @@
 namespace wt {
 
 struct DeriveOptions {
+  // The warps also re-evaluate the tracer's patterns at each pixel (retexturing_warp), so
+  // that a derived texture is what the tracer gives.
   WarpOptions warp;
   BlendOptions blend;
   // Objects (ids, sorted) whose pixels are ray traced wherever the blend shows them: the
   // view-dependent objects the metric selected for the segment (PLAN.md, step 4).
   std::vector<std::uint32_t> retrace_objects;
-  // The warps re-evaluate the tracer's patterns at each pixel (WarpOptions::textures from
-  // the tracer's scene and options), so that a derived texture is what the tracer gives.
-  bool retexture = true;
 };
 
 struct DeriveStats {
