@@ -107,7 +107,20 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Ma
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   auto flush = [&] {
     if (bundle.count == 0) return;
-    for (int k = bundle.count; k < 16; ++k) bundle.valid[k] = 0;
+    // Inactive lanes hold a harmless ray as well: Embree's AVX2 build splits a 16-wide
+    // packet in two and asserts that every lane of a half it traverses is a valid ray.
+    for (int k = bundle.count; k < 16; ++k) {
+      bundle.valid[k] = 0;
+      bundle.rays.org_x[k] = bundle.rays.org_y[k] = bundle.rays.org_z[k] = 0.0f;
+      bundle.rays.dir_x[k] = bundle.rays.dir_y[k] = 0.0f;
+      bundle.rays.dir_z[k] = 1.0f;
+      bundle.rays.tnear[k] = 0.0f;
+      bundle.rays.tfar[k] = 0.0f;
+      bundle.rays.time[k] = 0.0f;
+      bundle.rays.mask[k] = 0;
+      bundle.rays.flags[k] = 0;
+      bundle.rays.id[k] = static_cast<unsigned>(k);
+    }
     rtcOccluded16(bundle.valid, rtc_, &context, &bundle.rays);
     for (int k = 0; k < bundle.count; ++k)
       if (bundle.rays.tfar[k] >= 0.0f) add(bundle.dir[k], bundle.contribution[k]);
