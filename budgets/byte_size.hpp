@@ -6,7 +6,8 @@
 
 namespace wt {
 
-// Throws wt::Error naming `what` (the option) for anything else, zero or negative included.
+// Throws wt::Error naming `what` (the option) for anything else, zero or negative
+// included.
 std::int64_t parse_byte_size(const std::string& text, const std::string& what);
 // "12.3 MiB" (one decimal), the way the budget is reported.
 std::string format_bytes(std::int64_t bytes);

@@ -21,10 +21,13 @@ class SlotPool {
  public:
   class Handle;
 
-  // Reserves count x slot_bytes in `account` (throws wt::Error via the caller's check when
-  // refused: reserve() returning false is reported by `refused`).
+  // Reserves count x slot_bytes in `account` (throws wt::Error via the caller's check
+  // when refused: reserve() returning false is reported by `refused`).
   SlotPool(int count, std::int64_t slot_bytes, MemoryAccount& account)
-      : slots_(static_cast<std::size_t>(count)), refs_(static_cast<std::size_t>(count)), bytes_(count * slot_bytes), account_(account) {
+      : slots_(static_cast<std::size_t>(count)),
+        refs_(static_cast<std::size_t>(count)),
+        bytes_(count * slot_bytes),
+        account_(account) {
     reserved_ = account_.reserve(bytes_);
     for (int i = 0; i < count; ++i) free_.enqueue(i);
   }
@@ -43,7 +46,9 @@ class SlotPool {
     const auto start = std::chrono::steady_clock::now();
     while (!free_.wait_dequeue_timed(index, std::chrono::milliseconds(20)))
       if (give_up()) return Handle();
-    waited_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count(),
+    waited_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now() - start)
+                             .count(),
                          std::memory_order_relaxed);
     refs_[static_cast<std::size_t>(index)].store(1, std::memory_order_relaxed);
     return Handle(this, index);
@@ -66,7 +71,8 @@ class SlotPool {
     }
     ~Handle() { reset(); }
     void reset() {
-      if (pool_ && pool_->refs_[idx()].fetch_sub(1, std::memory_order_acq_rel) == 1) pool_->free_.enqueue(index_);
+      if (pool_ && pool_->refs_[idx()].fetch_sub(1, std::memory_order_acq_rel) == 1)
+        pool_->free_.enqueue(index_);
       pool_ = nullptr;
     }
     explicit operator bool() const { return pool_ != nullptr; }
@@ -97,7 +103,9 @@ class AccountedBytes {
  public:
   AccountedBytes() = default;
   AccountedBytes(MemoryAccount* account, std::int64_t bytes, const char* what);
-  AccountedBytes(AccountedBytes&& o) noexcept : account_(o.account_), bytes_(o.bytes_) { o.account_ = nullptr; }
+  AccountedBytes(AccountedBytes&& o) noexcept : account_(o.account_), bytes_(o.bytes_) {
+    o.account_ = nullptr;
+  }
   AccountedBytes& operator=(AccountedBytes&& o) noexcept;
   ~AccountedBytes();
 

@@ -12,7 +12,8 @@ bool MemoryAccount::reserve(std::int64_t bytes) {
     return false;
   }
   std::int64_t seen = peak_.load(std::memory_order_relaxed);
-  while (now > seen && !peak_.compare_exchange_weak(seen, now, std::memory_order_relaxed)) {
+  while (now > seen &&
+         !peak_.compare_exchange_weak(seen, now, std::memory_order_relaxed)) {
   }
   return true;
 }

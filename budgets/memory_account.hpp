@@ -12,7 +12,9 @@ class MemoryAccount {
   explicit MemoryAccount(std::int64_t cap_bytes = 0) : cap_(cap_bytes) {}
   // Returns false (and counts nothing) when the cap would be exceeded.
   bool reserve(std::int64_t bytes);
-  void release(std::int64_t bytes) { current_.fetch_sub(bytes, std::memory_order_relaxed); }
+  void release(std::int64_t bytes) {
+    current_.fetch_sub(bytes, std::memory_order_relaxed);
+  }
   std::int64_t current() const { return current_.load(std::memory_order_relaxed); }
   std::int64_t peak() const { return peak_.load(std::memory_order_relaxed); }
   std::int64_t cap() const { return cap_; }

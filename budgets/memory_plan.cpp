@@ -1,7 +1,7 @@
 #include "budgets/memory_plan.hpp"
 
 #include "budgets/byte_size.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <algorithm>
 
@@ -17,14 +17,16 @@ std::int64_t MemoryPlan::accounted() const { return total() - kProgramBaselineBy
 
 std::string MemoryPlan::describe() const {
   std::string text;
-  for (const MemoryItem& i : items) text += "    " + format_bytes(i.bytes) + "  " + i.what + "\n";
+  for (const MemoryItem& i : items)
+    text += "    " + format_bytes(i.bytes) + "  " + i.what + "\n";
   text += "    " + format_bytes(total()) + "  in all";
   return text;
 }
 
 int keyframes_pending(int key_every) {
   int depth = 0;
-  for (int length = std::max(key_every, 1); length > 2; length = (length + 1) / 2) ++depth;
+  for (int length = std::max(key_every, 1); length > 2; length = (length + 1) / 2)
+    ++depth;
   return depth + 2;
 }
 
@@ -33,7 +35,8 @@ MemoryPlan plan_memory(const RunShape& s) {
   plan.window_frames = 2 * s.halo + 1;
   plan.pool_frames = plan.window_frames + 2;
   plan.output_jobs = 2;
-  if (s.keyframes) plan.keyframes_held = (s.recursion ? keyframes_pending(s.key_every) : 2) + 1;
+  if (s.keyframes)
+    plan.keyframes_held = (s.recursion ? keyframes_pending(s.key_every) : 2) + 1;
   auto add = [&](std::string what, std::int64_t bytes) {
     if (bytes > 0) plan.items.push_back({std::move(what), bytes});
   };
@@ -41,21 +44,24 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("scene geometry", s.scene_bytes);
   add("BVH (build peak, upper bound)", s.bvh_bytes);
   add("light samples and indirect light", s.lighting_bytes);
-  add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " + std::to_string(plan.window_frames) +
-          ", one rendered, one written)",
+  add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +
+          std::to_string(plan.window_frames) + ", one rendered, one written)",
       plan.pool_frames * s.frame_bytes);
-  add("keyframes held: " + std::to_string(plan.keyframes_held), plan.keyframes_held * s.frame_bytes);
+  add("keyframes held: " + std::to_string(plan.keyframes_held),
+      plan.keyframes_held * s.frame_bytes);
   if (s.keyframes) add("deriving a frame (two warps, blend)", s.derive_bytes);
   if (s.recursion) add("segment analysis and the metric", s.analysis_bytes);
   add("filter workspace", s.filter_bytes);
-  add("output: " + std::to_string(plan.output_jobs) + " jobs in flight", plan.output_jobs * s.output_bytes);
+  add("output: " + std::to_string(plan.output_jobs) + " jobs in flight",
+      plan.output_jobs * s.output_bytes);
   return plan;
 }
 
 void require_budget(const MemoryPlan& plan, std::int64_t budget_bytes) {
   if (budget_bytes >= plan.total()) return;
-  throw Error("--memory " + format_bytes(budget_bytes) + " is below the minimum of this run, " +
-              std::to_string(plan.total()) + " bytes (" + format_bytes(plan.total()) + "):\n" + plan.describe());
+  throw Error("--memory " + format_bytes(budget_bytes) +
+              " is below the minimum of this run, " + std::to_string(plan.total()) +
+              " bytes (" + format_bytes(plan.total()) + "):\n" + plan.describe());
 }
 
 }  // namespace wt

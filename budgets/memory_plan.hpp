@@ -8,21 +8,23 @@
 
 namespace wt {
 
-// What the run is, as far as memory goes. Every per-frame figure comes from the stage that
-// owns the buffers (their *_bytes functions), so the plan follows the code.
+// What the run is, as far as memory goes. Every per-frame figure comes from the stage
+// that owns the buffers (their *_bytes functions), so the plan follows the code.
 struct RunShape {
-  std::int64_t frame_bytes = 0;      // one frame's planes (colour and G-buffer)
-  int halo = 0;                      // frames on each side the filter (or the flow) needs
-  bool keyframes = false;            // fixed or hybrid: keyframes held by the source
-  int key_every = 25;                // initial segment length (the recursion's depth follows)
-  bool recursion = false;            // hybrid: keyframes pending in the segment recursion
-  std::int64_t derive_bytes = 0;     // working set of deriving one frame (two warps, blend)
-  std::int64_t analysis_bytes = 0;   // hybrid: the metric and the analysis of a middle frame
-  std::int64_t filter_bytes = 0;     // the filter's workspace
-  std::int64_t output_bytes = 0;     // one output job: filtered colour, flow planes, encoder buffer
-  std::int64_t scene_bytes = 0;      // meshes and materials as loaded
-  std::int64_t bvh_bytes = 0;        // Embree's BVH at its build peak (an upper bound)
-  std::int64_t lighting_bytes = 0;   // the tracer's light samples and indirect light store
+  std::int64_t frame_bytes = 0;  // one frame's planes (colour and G-buffer)
+  int halo = 0;                  // frames on each side the filter (or the flow) needs
+  bool keyframes = false;        // fixed or hybrid: keyframes held by the source
+  int key_every = 25;            // initial segment length (the recursion's depth follows)
+  bool recursion = false;        // hybrid: keyframes pending in the segment recursion
+  std::int64_t derive_bytes = 0;  // working set of deriving one frame (two warps, blend)
+  std::int64_t analysis_bytes =
+      0;                          // hybrid: the metric and the analysis of a middle frame
+  std::int64_t filter_bytes = 0;  // the filter's workspace
+  std::int64_t output_bytes =
+      0;  // one output job: filtered colour, flow planes, encoder buffer
+  std::int64_t scene_bytes = 0;     // meshes and materials as loaded
+  std::int64_t bvh_bytes = 0;       // Embree's BVH at its build peak (an upper bound)
+  std::int64_t lighting_bytes = 0;  // the tracer's light samples and indirect light store
 };
 
 struct MemoryItem {
@@ -31,10 +33,12 @@ struct MemoryItem {
 };
 
 struct MemoryPlan {
-  int window_frames = 0;     // frames the filter stage holds at once
-  int pool_frames = 0;       // the frame pool: the window, one being rendered, one being written
-  int output_jobs = 0;       // output buffers in flight between the filter and the writer
-  int keyframes_held = 0;    // keyframes the source may hold at once (pending + one traced ahead)
+  int window_frames = 0;  // frames the filter stage holds at once
+  int pool_frames =
+      0;  // the frame pool: the window, one being rendered, one being written
+  int output_jobs = 0;  // output buffers in flight between the filter and the writer
+  int keyframes_held =
+      0;  // keyframes the source may hold at once (pending + one traced ahead)
   std::vector<MemoryItem> items;
   std::int64_t total() const;
   // Accounted at run time (everything but the program baseline).
@@ -43,7 +47,8 @@ struct MemoryPlan {
 };
 
 // What the program itself, its libraries, thread stacks and the allocator's slack take
-// before any of the run's buffers: a fixed allowance, so that the minimum is reproducible.
+// before any of the run's buffers: a fixed allowance, so that the minimum is
+// reproducible.
 inline constexpr std::int64_t kProgramBaselineBytes = std::int64_t{48} << 20;
 // Embree's BVH build peak per triangle, an upper bound (measured: 153 B on the atrium,
 // 74k triangles, high build quality) plus a fixed part per geometry.

@@ -1,12 +1,12 @@
 #include "io/atomic_file.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 namespace wt {
 
@@ -14,10 +14,13 @@ namespace fs = std::filesystem;
 
 static std::string temporary_name(const std::string& final_path) {
   const fs::path p(final_path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
+  return (p.parent_path() /
+          ("." + p.filename().string() + ".tmp" + std::to_string(::getpid())))
+      .string();
 }
 
-void write_atomically(const std::string& final_path, const std::function<void(const std::string&)>& write) {
+void write_atomically(const std::string& final_path,
+                      const std::function<void(const std::string&)>& write) {
   const std::string tmp = temporary_name(final_path);
   try {
     write(tmp);
@@ -38,10 +41,13 @@ void check_writable_folder(const std::string& path) {
   std::error_code ec;
   if (fs::exists(folder, ec) && !fs::is_directory(folder, ec))
     throw Error("output folder '" + folder.string() + "' is not a folder");
-  if (!fs::is_directory(folder, ec)) throw Error("output folder '" + folder.string() + "' does not exist");
+  if (!fs::is_directory(folder, ec))
+    throw Error("output folder '" + folder.string() + "' does not exist");
   const std::string probe = temporary_name((folder / "probe").string());
   std::FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f) throw Error("output folder '" + folder.string() + "' is not writable: " + std::strerror(errno));
+  if (!f)
+    throw Error("output folder '" + folder.string() +
+                "' is not writable: " + std::strerror(errno));
   std::fclose(f);
   std::remove(probe.c_str());
 }

@@ -8,7 +8,8 @@ namespace wt {
 
 // Calls write(temporary_path), then renames it to final_path. On any failure the
 // temporary file is removed and wt::Error is thrown naming final_path.
-void write_atomically(const std::string& final_path, const std::function<void(const std::string&)>& write);
+void write_atomically(const std::string& final_path,
+                      const std::function<void(const std::string&)>& write);
 
 // Throws wt::Error when a file cannot be created in the folder of `path`.
 void check_writable_folder(const std::string& path);

@@ -13,11 +13,13 @@ namespace wt {
 struct ExrWriteOptions {
   bool float_color = false;
   std::map<std::string, const Plane<float>*> extra;  // e.g. "forward.u"
-  const Plane<V3f>* color = nullptr;  // written instead of the frame's colour (e.g. filtered)
+  const Plane<V3f>* color =
+      nullptr;  // written instead of the frame's colour (e.g. filtered)
 };
 
 // Written under a temporary name and renamed; throws wt::Error naming the file.
-void write_exr(const std::string& path, const Frame& frame, const ExrWriteOptions& options = {});
+void write_exr(const std::string& path, const Frame& frame,
+               const ExrWriteOptions& options = {});
 
 struct ExrImage {
   Plane<V3f> color;

@@ -1,6 +1,6 @@
 #include "io/obj_reader.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <tiny_obj_loader.h>
 
@@ -23,10 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// ---- What tinyobjloader lets through ---------------------------------------------------
-// It reads "nan" or "abc" as 0 and keeps 1e400 as inf, drops polygons with an index out of
-// range (or passes a triangle's through) with only a warning naming the last line. One
-// pass over the text finds these with their line numbers first.
+// ---- What tinyobjloader lets through
+// --------------------------------------------------- It reads "nan" or "abc" as 0 and
+// keeps 1e400 as inf, drops polygons with an index out of range (or passes a triangle's
+// through) with only a warning naming the last line. One pass over the text finds these
+// with their line numbers first.
 
 std::vector<std::string_view> split_ws(std::string_view line) {
   std::vector<std::string_view> out;
@@ -52,18 +53,23 @@ bool float_number(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  return ec == std::errc() && end == s.data() + s.size() && std::abs(v) <= std::numeric_limits<float>::max();
+  return ec == std::errc() && end == s.data() + s.size() &&
+         std::abs(v) <= std::numeric_limits<float>::max();
 }
 
-std::string at(const std::string& file, std::size_t line) { return file + ":" + std::to_string(line) + ": "; }
+std::string at(const std::string& file, std::size_t line) {
+  return file + ":" + std::to_string(line) + ": ";
+}
 
 // A NUL byte never occurs in an OBJ or MTL text; say "binary" rather than whatever the
 // parser makes of the bytes.
 void refuse_binary(const std::string& text, const std::string& file, const char* kind) {
   const std::size_t nul = text.find('\0');
   if (nul == std::string::npos) return;
-  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
-  throw Error(at(file, static_cast<std::size_t>(line)) + "binary data (a NUL byte at offset " + std::to_string(nul) +
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+  throw Error(at(file, static_cast<std::size_t>(line)) +
+              "binary data (a NUL byte at offset " + std::to_string(nul) +
               "): not a text " + kind + " file");
 }
 
@@ -76,38 +82,44 @@ void for_each_line(const std::string& text, F f) {
     std::size_t end = text.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = text.size();
     const std::string_view l(text.data() + pos, end - pos);
-    pos = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
+    pos = end +
+          (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
     ++line;
     auto tok = split_ws(l);
     // A comment runs to the end of the line ("Ka 0.1 0.1 0.4 # Blue").
-    const auto comment = std::find_if(tok.begin(), tok.end(), [](std::string_view t) { return t.front() == '#'; });
+    const auto comment = std::find_if(
+        tok.begin(), tok.end(), [](std::string_view t) { return t.front() == '#'; });
     tok.erase(comment, tok.end());
     if (!tok.empty()) f(line, tok);
   }
 }
 
 struct IndexCheck {
-  const char* what;      // "vertex" or "normal"
-  long count = 0;        // defined so far
-  long max_forward = 0;  // largest positive index seen (checked against the total at the end)
+  const char* what;  // "vertex" or "normal"
+  long count = 0;    // defined so far
+  long max_forward =
+      0;  // largest positive index seen (checked against the total at the end)
   std::size_t max_line = 0;
 };
 
-void check_index(std::string_view s, IndexCheck& c, const std::string& file, std::size_t line) {
+void check_index(std::string_view s, IndexCheck& c, const std::string& file,
+                 std::size_t line) {
   long idx = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), idx);
-  if (ec != std::errc() || end == s.data()) return;  // malformed: tinyobjloader reports it
+  if (ec != std::errc() || end == s.data())
+    return;  // malformed: tinyobjloader reports it
   if (idx < 0 && c.count + idx < 0)
-    throw Error(file + ":" + std::to_string(line) + ": " + c.what + " index " + std::to_string(idx) +
-                " out of range (" + std::to_string(c.count) + " defined before this line)");
+    throw Error(file + ":" + std::to_string(line) + ": " + c.what + " index " +
+                std::to_string(idx) + " out of range (" + std::to_string(c.count) +
+                " defined before this line)");
   if (idx > c.max_forward) {
     c.max_forward = idx;
     c.max_line = line;
   }
 }
 
-void check_face(std::string_view corner, IndexCheck& v, IndexCheck& vn, const std::string& file,
-                std::size_t line) {
+void check_face(std::string_view corner, IndexCheck& v, IndexCheck& vn,
+                const std::string& file, std::size_t line) {
   const std::size_t s1 = corner.find('/');
   check_index(corner.substr(0, s1), v, file, line);
   if (s1 == std::string_view::npos) return;
@@ -117,8 +129,9 @@ void check_face(std::string_view corner, IndexCheck& v, IndexCheck& vn, const st
 
 void check_total(const IndexCheck& c, const std::string& file) {
   if (c.max_forward > c.count)
-    throw Error(file + ":" + std::to_string(c.max_line) + ": " + c.what + " index " + std::to_string(c.max_forward) +
-                " out of range (the file has " + std::to_string(c.count) + ")");
+    throw Error(file + ":" + std::to_string(c.max_line) + ": " + c.what + " index " +
+                std::to_string(c.max_forward) + " out of range (the file has " +
+                std::to_string(c.count) + ")");
 }
 
 void prescan(const std::string& text, const std::string& file) {
@@ -126,17 +139,22 @@ void prescan(const std::string& text, const std::string& file) {
   IndexCheck v{"vertex"}, vn{"normal"};
   for_each_line(text, [&](std::size_t line, const std::vector<std::string_view>& tok) {
     if (tok[0] == "v" || tok[0] == "vn") {
-      if (tok.size() < 4) throw Error(at(file, line) + "'" + std::string(tok[0]) + "' needs 3 coordinates");
+      if (tok.size() < 4)
+        throw Error(at(file, line) + "'" + std::string(tok[0]) + "' needs 3 coordinates");
       for (std::size_t i = 1; i < tok.size(); ++i) {
         if (!finite_number(tok[i]))
-          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) + "' is not a finite number");
+          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) +
+                      "' is not a finite number");
         if (!float_number(tok[i]))
-          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) + "' is out of the range of a float");
+          throw Error(at(file, line) + "coordinate '" + std::string(tok[i]) +
+                      "' is out of the range of a float");
       }
       ++(tok[0] == "v" ? v : vn).count;
     } else if (tok[0] == "f") {
       // tinyobjloader drops a face of one or two corners without a word (a cut-off line).
-      if (tok.size() < 4) throw Error(at(file, line) + "a face needs at least 3 corners, got " + std::to_string(tok.size() - 1));
+      if (tok.size() < 4)
+        throw Error(at(file, line) + "a face needs at least 3 corners, got " +
+                    std::to_string(tok.size() - 1));
       for (std::size_t i = 1; i < tok.size(); ++i) check_face(tok[i], v, vn, file, line);
     }
   });
@@ -155,39 +173,50 @@ void prescan_mtl(const std::string& text, const std::string& file) {
     std::size_t first = 1;
     std::size_t min = 0, max = 0;
     if (key == "Ka" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Tf") {
-      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz")) return;  // not read
+      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz"))
+        return;       // not read
       min = max = 3;  // "Kd r" would be read as (r, 0, 0), not as a grey
-    } else if (key == "Ns" || key == "Ni" || key == "d" || key == "Tr" || key == "illum") {
+    } else if (key == "Ns" || key == "Ni" || key == "d" || key == "Tr" ||
+               key == "illum") {
       if (key == "d" && tok.size() > 1 && tok[1] == "-halo") first = 2;
       min = max = 1;
-    } else if (key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" || key == "decal" || key == "refl") {
-      if (maps++ == 0) first_map = at(file, line) + key + " '" + std::string(tok.back()) + "'";
+    } else if (key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" ||
+               key == "decal" || key == "refl") {
+      if (maps++ == 0)
+        first_map = at(file, line) + key + " '" + std::string(tok.back()) + "'";
       return;
     } else {
       return;
     }
     const std::size_t n = tok.size() - first;
     if (n < min || n > max)
-      throw Error(at(file, line) + "'" + key + "' needs " + (max == 3 ? "3 numbers (r g b)" : "1 number") + ", got " +
+      throw Error(at(file, line) + "'" + key + "' needs " +
+                  (max == 3 ? "3 numbers (r g b)" : "1 number") + ", got " +
                   std::to_string(n));
     for (std::size_t i = first; i < tok.size(); ++i)
       if (!finite_number(tok[i]) || !float_number(tok[i]))
-        throw Error(at(file, line) + "'" + key + "' value '" + std::string(tok[i]) + "' is not a finite number");
+        throw Error(at(file, line) + "'" + key + "' value '" + std::string(tok[i]) +
+                    "' is not a finite number");
   });
   if (maps > 0)
-    std::cerr << "warning: " << first_map << (maps > 1 ? " and " + std::to_string(maps - 1) + " more texture maps" : std::string())
-              << ": texture maps are not rendered (materials use their Kd, Ks and Ke colours)\n";
+    std::cerr << "warning: " << first_map
+              << (maps > 1 ? " and " + std::to_string(maps - 1) + " more texture maps"
+                           : std::string())
+              << ": texture maps are not rendered (materials use their Kd, Ks and Ke "
+                 "colours)\n";
 }
 
-// ---- MTL --------------------------------------------------------------------------------
+// ---- MTL
+// --------------------------------------------------------------------------------
 
-// Loads mtllib files beside the OBJ and remembers the ones that are missing: tinyobjloader
-// would only warn and fall back to its default material.
+// Loads mtllib files beside the OBJ and remembers the ones that are missing:
+// tinyobjloader would only warn and fall back to its default material.
 class MtlLibrary : public tinyobj::MaterialReader {
  public:
   explicit MtlLibrary(fs::path dir) : dir_(std::move(dir)) {}
   bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
-                  std::map<std::string, int>* names, std::string* warn, std::string* err) override {
+                  std::map<std::string, int>* names, std::string* warn,
+                  std::string* err) override {
     const std::string path = (dir_ / name).string();
     std::error_code ec;
     std::ifstream in(path, std::ios::binary);
@@ -220,19 +249,24 @@ class MtlLibrary : public tinyobj::MaterialReader {
 V3f rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
 float max_of(const V3f& c) { return std::max({c.x, c.y, c.z}); }
 float min_of(const V3f& c) { return std::min({c.x, c.y, c.z}); }
-bool finite(const V3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const V3f& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 V3f clamp01(const V3f& c) {
-  return {std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f), std::clamp(c.z, 0.0f, 1.0f)};
+  return {std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f),
+          std::clamp(c.z, 0.0f, 1.0f)};
 }
 
 // The classes of obj_reader.hpp, tested in its order.
 Material convert(const tinyobj::material_t& m, const std::string& file) {
-  const V3f kd = rgb(m.diffuse), ks = rgb(m.specular), ke = rgb(m.emission), tf = rgb(m.transmittance);
+  const V3f kd = rgb(m.diffuse), ks = rgb(m.specular), ke = rgb(m.emission),
+            tf = rgb(m.transmittance);
   const float ns = float(m.shininess), ni = float(m.ior), d = float(m.dissolve);
-  if (!finite(kd) || !finite(ks) || !finite(ke) || !finite(tf) || !std::isfinite(ns) || !std::isfinite(ni) ||
-      !std::isfinite(d))
+  if (!finite(kd) || !finite(ks) || !finite(ke) || !finite(tf) || !std::isfinite(ns) ||
+      !std::isfinite(ni) || !std::isfinite(d))
     throw Error(file + ": material '" + m.name + "' has a value that is not finite");
-  // tinyobjloader leaves Tf at 0 when the file has none; an all-black filter means "absent".
+  // tinyobjloader leaves Tf at 0 when the file has none; an all-black filter means
+  // "absent".
   const bool has_tf = max_of(tf) > 0.0f;
   Material out;
   out.name = m.name;
@@ -242,14 +276,17 @@ Material convert(const tinyobj::material_t& m, const std::string& file) {
   if (max_of(ke) > 0.0f) {
     out.kind = MaterialClass::Emissive;
     out.emission = V3f(std::max(ke.x, 0.0f), std::max(ke.y, 0.0f), std::max(ke.z, 0.0f));
-  } else if (m.illum == 4 || m.illum == 6 || m.illum == 7 || d < 1.0f || (has_tf && min_of(tf) < 1.0f && ni > 1.0f)) {
+  } else if (m.illum == 4 || m.illum == 6 || m.illum == 7 || d < 1.0f ||
+             (has_tf && min_of(tf) < 1.0f && ni > 1.0f)) {
     out.kind = MaterialClass::Glass;
     out.specular = clamp01(ks);
     // Ni defaults to 1 in tinyobjloader, which would make a glass that does not refract.
     out.ior = ni > 1.0f ? ni : 1.5f;
     // Tf filters the light through; without it, the dissolve's transparency 1 - d does
     // (opaque d = 1 with an explicit glass illum means clear glass).
-    out.transmission = has_tf ? clamp01(tf) : d < 1.0f ? V3f(std::max(1.0f - d, 0.0f)) : V3f(1.0f);
+    out.transmission = has_tf     ? clamp01(tf)
+                       : d < 1.0f ? V3f(std::max(1.0f - d, 0.0f))
+                                  : V3f(1.0f);
   } else if (m.illum == 3 || m.illum == 5) {
     out.kind = MaterialClass::Mirror;
     // A mirror authored without Ks gets a silvered reflectance rather than black.
@@ -267,7 +304,8 @@ Material convert(const tinyobj::material_t& m, const std::string& file) {
   return out;
 }
 
-// ---- Meshes -----------------------------------------------------------------------------
+// ---- Meshes
+// -----------------------------------------------------------------------------
 
 struct Transform {
   double scale;
@@ -301,7 +339,8 @@ class MeshBuilder {
     mesh_.material = material;
   }
   void corner(const VertexKey& key, const V3d& p, const V3d& n) {
-    const auto [it, added] = index_.try_emplace(key, static_cast<std::uint32_t>(mesh_.positions.size()));
+    const auto [it, added] =
+        index_.try_emplace(key, static_cast<std::uint32_t>(mesh_.positions.size()));
     if (added) {
       mesh_.positions.emplace_back(float(p.x), float(p.y), float(p.z));
       mesh_.normals.emplace_back(float(n.x), float(n.y), float(n.z));
@@ -330,8 +369,9 @@ V3d attrib3(const std::vector<tinyobj::real_t>& a, int i) {
 
 // Adds the triangles of `faces` (offsets into the shape's index list); returns the count
 // of degenerate ones dropped.
-std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m, const std::vector<std::size_t>& faces,
-                      const Loaded& in, const std::string& object) {
+std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m,
+                      const std::vector<std::size_t>& faces, const Loaded& in,
+                      const std::string& object) {
   const int nv = static_cast<int>(in.attrib.vertices.size() / 3);
   const int nn = static_cast<int>(in.attrib.normals.size() / 3);
   std::size_t dropped = 0;
@@ -340,13 +380,15 @@ std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m, const std::vect
     V3d p[3];
     for (int c = 0; c < 3; ++c) {
       idx[c] = m.indices[base + c];
-      if (idx[c].vertex_index < 0 || idx[c].vertex_index >= nv || idx[c].normal_index >= nn)
+      if (idx[c].vertex_index < 0 || idx[c].vertex_index >= nv ||
+          idx[c].normal_index >= nn)
         throw Error(in.file + ": object '" + object + "': index out of range");
       p[c] = in.xf.point(attrib3(in.attrib.vertices, idx[c].vertex_index));
       for (const double coord : {p[c].x, p[c].y, p[c].z})
         if (!(std::abs(coord) <= std::numeric_limits<float>::max()))
-          throw Error(in.file + ": object '" + object + "': vertex " + std::to_string(idx[c].vertex_index + 1) +
-                      " times --scale " + std::to_string(in.xf.scale) + " is out of the range of a float");
+          throw Error(in.file + ": object '" + object + "': vertex " +
+                      std::to_string(idx[c].vertex_index + 1) + " times --scale " +
+                      std::to_string(in.xf.scale) + " is out of the range of a float");
     }
     const V3d e1 = p[1] - p[0], e2 = p[2] - p[0];
     const V3d cross = e1.cross(e2);
@@ -356,14 +398,17 @@ std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m, const std::vect
       continue;
     }
     const V3d flat = cross.normalized();
-    const bool has_normals = idx[0].normal_index >= 0 && idx[1].normal_index >= 0 && idx[2].normal_index >= 0;
+    const bool has_normals =
+        idx[0].normal_index >= 0 && idx[1].normal_index >= 0 && idx[2].normal_index >= 0;
     for (int c = 0; c < 3; ++c) {
       if (has_normals) {
         V3d n = in.xf.rotate(attrib3(in.attrib.normals, idx[c].normal_index));
         n = n.length() > 0 ? n.normalized() : flat;  // a zero vn has no direction to give
         mb.corner({idx[c].vertex_index, idx[c].normal_index, 0, 0, 0}, p[c], n);
       } else {
-        mb.corner({idx[c].vertex_index, -1, quantise(flat.x), quantise(flat.y), quantise(flat.z)}, p[c], flat);
+        mb.corner({idx[c].vertex_index, -1, quantise(flat.x), quantise(flat.y),
+                   quantise(flat.z)},
+                  p[c], flat);
       }
     }
   }
@@ -393,13 +438,18 @@ ObjData parse(const std::string& path, const std::string& text) {
   std::string warn, err;
   MtlLibrary library(fs::path(path).parent_path());
   std::istringstream in(text);
-  const bool ok = tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in, &library, true, false);
+  const bool ok = tinyobj::LoadObj(&d.attrib, &d.shapes, &d.materials, &warn, &err, &in,
+                                   &library, true, false);
   if (!library.refused().empty()) throw Error(library.refused());
-  if (!library.missing().empty()) throw Error(path + ": material library '" + library.missing().front() + "' not found");
-  if (!ok || !err.empty()) throw Error(path + ": " + one_line(err.empty() ? "cannot parse" : err));
+  if (!library.missing().empty())
+    throw Error(path + ": material library '" + library.missing().front() +
+                "' not found");
+  if (!ok || !err.empty())
+    throw Error(path + ": " + one_line(err.empty() ? "cannot parse" : err));
   // prescan() finds these first with their lines; this is the net under it (texture
   // coordinates are not used, so their indices may be wrong).
-  for (const char* bad : {"Vertex indices out of bounds", "Vertex normal indices out of bounds", "invalid vertex index"})
+  for (const char* bad : {"Vertex indices out of bounds",
+                          "Vertex normal indices out of bounds", "invalid vertex index"})
     if (warn.find(bad) != std::string::npos) throw Error(path + ": " + one_line(warn));
   // Unknown usemtl names fall back to the default material; say so once per name.
   std::set<std::string> said;
@@ -412,8 +462,8 @@ ObjData parse(const std::string& path, const std::string& text) {
 
 // Offsets of a shape's triangles by material (-1: none or unknown), in order of each
 // material's first face: deterministic ids.
-std::vector<std::pair<int, std::vector<std::size_t>>> faces_by_material(const tinyobj::mesh_t& m,
-                                                                       std::size_t material_count) {
+std::vector<std::pair<int, std::vector<std::size_t>>> faces_by_material(
+    const tinyobj::mesh_t& m, std::size_t material_count) {
   std::vector<std::pair<int, std::vector<std::size_t>>> groups;
   std::size_t offset = 0;
   for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f) {
@@ -421,7 +471,8 @@ std::vector<std::pair<int, std::vector<std::size_t>>> faces_by_material(const ti
     if (n == 3) {
       int id = f < m.material_ids.size() ? m.material_ids[f] : -1;
       if (id < 0 || static_cast<std::size_t>(id) >= material_count) id = -1;
-      auto it = std::find_if(groups.begin(), groups.end(), [id](const auto& g) { return g.first == id; });
+      auto it = std::find_if(groups.begin(), groups.end(),
+                             [id](const auto& g) { return g.first == id; });
       if (it == groups.end()) it = groups.insert(groups.end(), {id, {}});
       it->second.push_back(offset);
     }
@@ -445,7 +496,8 @@ std::string read_text(const std::string& path) {
 
 Scene read_obj(const std::string& path, const ObjOptions& options) {
   if (!std::isfinite(options.scale) || !(options.scale > 0))
-    throw Error(path + ": scale must be a finite number > 0, got " + std::to_string(options.scale));
+    throw Error(path + ": scale must be a finite number > 0, got " +
+                std::to_string(options.scale));
   const std::string text = read_text(path);
   prescan(text, path);
   const ObjData obj = parse(path, text);
@@ -462,13 +514,17 @@ Scene read_obj(const std::string& path, const ObjOptions& options) {
   std::size_t dropped = 0;
   for (std::size_t s = 0; s < obj.shapes.size(); ++s) {
     const tinyobj::mesh_t& m = obj.shapes[s].mesh;
-    const std::string group = obj.shapes[s].name.empty() ? "shape" + std::to_string(s) : trimmed(obj.shapes[s].name);
+    const std::string group = obj.shapes[s].name.empty() ? "shape" + std::to_string(s)
+                                                         : trimmed(obj.shapes[s].name);
     const auto groups = faces_by_material(m, mtl.size());
     for (const auto& [id, faces] : groups) {
-      const std::uint32_t material = id < 0 ? default_material : static_cast<std::uint32_t>(id);
+      const std::uint32_t material =
+          id < 0 ? default_material : static_cast<std::uint32_t>(id);
       default_used |= id < 0;
       const std::string name =
-          groups.size() == 1 ? group : group + "/" + (id < 0 ? std::string("default") : mtl[id].name);
+          groups.size() == 1
+              ? group
+              : group + "/" + (id < 0 ? std::string("default") : mtl[id].name);
       MeshBuilder mb(name, material);
       dropped += add_faces(mb, m, faces, loaded, name);
       Mesh mesh = mb.take();
@@ -480,7 +536,9 @@ Scene read_obj(const std::string& path, const ObjOptions& options) {
     grey.name = "default";
     scene.materials.push_back(grey);
   }
-  if (dropped > 0) std::cerr << "warning: " << path << ": dropped " << dropped << " degenerate triangles\n";
+  if (dropped > 0)
+    std::cerr << "warning: " << path << ": dropped " << dropped
+              << " degenerate triangles\n";
   if (scene.triangle_count() == 0) throw Error(path + ": no triangles (empty scene)");
   try {
     scene.validate();

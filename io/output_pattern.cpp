@@ -1,6 +1,6 @@
 #include "io/output_pattern.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -14,10 +14,16 @@ OutputPattern::OutputPattern(std::string pattern) : pattern_(std::move(pattern))
   static const std::regex printf_field(R"(%(0?)(\d*)d)");
   static const std::regex hash_field(R"(#+)");
   std::smatch m;
-  const auto printf_count = std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), printf_field), std::sregex_iterator());
-  const auto hash_count = std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), hash_field), std::sregex_iterator());
-  if (printf_count + hash_count == 0) throw UsageError(where + ": the pattern needs a frame number, e.g. %04d or ####");
-  if (printf_count + hash_count > 1) throw UsageError(where + ": the pattern has more than one frame number");
+  const auto printf_count =
+      std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), printf_field),
+                    std::sregex_iterator());
+  const auto hash_count =
+      std::distance(std::sregex_iterator(pattern_.begin(), pattern_.end(), hash_field),
+                    std::sregex_iterator());
+  if (printf_count + hash_count == 0)
+    throw UsageError(where + ": the pattern needs a frame number, e.g. %04d or ####");
+  if (printf_count + hash_count > 1)
+    throw UsageError(where + ": the pattern has more than one frame number");
   if (printf_count == 1) {
     std::regex_search(pattern_, m, printf_field);
     digits_ = m[2].length() ? std::stoi(m[2].str()) : 0;
@@ -28,14 +34,22 @@ OutputPattern::OutputPattern(std::string pattern) : pattern_(std::move(pattern))
   }
   prefix_ = m.prefix().str();
   suffix_ = m.suffix().str();
-  if (pattern_.find('%', static_cast<std::size_t>(m.position(0)) + static_cast<std::size_t>(m.length(0))) != std::string::npos ||
+  if (pattern_.find('%', static_cast<std::size_t>(m.position(0)) +
+                             static_cast<std::size_t>(m.length(0))) !=
+          std::string::npos ||
       prefix_.find('%') != std::string::npos)
     throw UsageError(where + ": only one %d field is allowed");
-  std::string ext = suffix_.substr(std::min(suffix_.size(), suffix_.rfind('.') == std::string::npos ? suffix_.size() : suffix_.rfind('.')));
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".exr") format_ = ImageFormat::Exr;
-  else if (ext == ".png") format_ = ImageFormat::Png;
-  else throw UsageError(where + ": the extension must be .exr or .png");
+  std::string ext = suffix_.substr(std::min(
+      suffix_.size(),
+      suffix_.rfind('.') == std::string::npos ? suffix_.size() : suffix_.rfind('.')));
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".exr")
+    format_ = ImageFormat::Exr;
+  else if (ext == ".png")
+    format_ = ImageFormat::Png;
+  else
+    throw UsageError(where + ": the extension must be .exr or .png");
 }
 
 std::string OutputPattern::path(int frame) const {

@@ -1,6 +1,6 @@
 #include "io/path_reader.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -25,8 +25,10 @@ double number(const json& v, const std::string& where, const char* field) {
 }
 
 Imath::V3d vec3(const json& v, const std::string& where, const char* field) {
-  if (!v.is_array() || v.size() != 3) throw Error(where + ": '" + field + "' must be an array of 3 numbers");
-  return {number(v[0], where, field), number(v[1], where, field), number(v[2], where, field)};
+  if (!v.is_array() || v.size() != 3)
+    throw Error(where + ": '" + field + "' must be an array of 3 numbers");
+  return {number(v[0], where, field), number(v[1], where, field),
+          number(v[2], where, field)};
 }
 
 PathKey parse_key(const json& k, double fps, const std::string& where) {
@@ -34,13 +36,17 @@ PathKey parse_key(const json& k, double fps, const std::string& where) {
   // Unknown fields are refused: a misspelt "fvo" would otherwise be silently ignored.
   for (const auto& item : k.items()) {
     const std::string& f = item.key();
-    if (f != "frame" && f != "time" && f != "eye" && f != "target" && f != "up" && f != "fov")
-      throw Error(where + ": unknown field '" + f + "' (expected frame or time, eye, target, up, fov)");
+    if (f != "frame" && f != "time" && f != "eye" && f != "target" && f != "up" &&
+        f != "fov")
+      throw Error(where + ": unknown field '" + f +
+                  "' (expected frame or time, eye, target, up, fov)");
   }
   const bool has_frame = k.contains("frame"), has_time = k.contains("time");
-  if (has_frame == has_time) throw Error(where + ": give exactly one of 'frame' and 'time'");
+  if (has_frame == has_time)
+    throw Error(where + ": give exactly one of 'frame' and 'time'");
   PathKey key;
-  key.frame = has_frame ? number(k["frame"], where, "frame") : number(k["time"], where, "time") * fps;
+  key.frame = has_frame ? number(k["frame"], where, "frame")
+                        : number(k["time"], where, "time") * fps;
   if (!k.contains("eye")) throw Error(where + ": missing 'eye'");
   if (!k.contains("target")) throw Error(where + ": missing 'target'");
   key.eye = vec3(k["eye"], where, "eye");
@@ -58,7 +64,8 @@ std::string overflow_message(const std::string& text, const std::string& what) {
   const std::string literal = what.substr(open + 1, close - open - 1);
   const auto at = text.find(literal);
   if (at == std::string::npos) return what;
-  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
   return "line " + std::to_string(line) + ": number " + literal + " is out of range";
 }
 
@@ -69,7 +76,8 @@ CameraPath parse_path(const std::string& text, const std::string& origin) {
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    // what() reads "[json.exception.parse_error.101] parse error at line L, column C: ...".
+    // what() reads "[json.exception.parse_error.101] parse error at line L, column C:
+    // ...".
     std::string msg = e.what();
     if (const auto cut = msg.find("] "); cut != std::string::npos) msg.erase(0, cut + 2);
     throw Error(origin + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + msg);
@@ -85,7 +93,8 @@ CameraPath parse_path(const std::string& text, const std::string& origin) {
     fps = number(doc["fps"], origin, "fps");
     if (fps <= 0) throw Error(origin + ": 'fps' must be > 0");
   }
-  if (!doc.contains("keys") || !doc["keys"].is_array()) throw Error(origin + ": missing 'keys' array");
+  if (!doc.contains("keys") || !doc["keys"].is_array())
+    throw Error(origin + ": missing 'keys' array");
   const json& list = doc["keys"];
   std::vector<PathKey> keys;
   keys.reserve(list.size());
@@ -96,7 +105,8 @@ CameraPath parse_path(const std::string& text, const std::string& origin) {
 
 CameraPath read_path(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such camera path file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(path + ": no such camera path file");
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();

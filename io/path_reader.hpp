@@ -1,7 +1,7 @@
 #pragma once
 // Camera path files (JSON), see INTERFACE.md:
-// {"fps": 30, "keys": [{"frame": 0, "eye": [..], "target": [..], "up": [..], "fov": 60}, ...]}
-// A key may give "time" in seconds instead of "frame" (frame = time * fps).
+// {"fps": 30, "keys": [{"frame": 0, "eye": [..], "target": [..], "up": [..], "fov": 60},
+// ...]} A key may give "time" in seconds instead of "frame" (frame = time * fps).
 #include "engine/scene/camera_path.hpp"
 
 #include <string>

@@ -1,7 +1,7 @@
 #include "io/png_io.hpp"
 
 #include "engine/frame/display.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "io/atomic_file.hpp"
 
 #include <png.h>
@@ -33,16 +33,21 @@ struct PngError {
 };
 void on_error(png_structp png, png_const_charp msg) {
   auto* e = static_cast<PngError*>(png_get_error_ptr(png));
-  // libpng's "Write Error" hides why fwrite failed (a full disk, EFBIG); errno still says.
-  if (e->writing && errno != 0) std::snprintf(e->message, sizeof(e->message), "%s", std::strerror(errno));
-  else std::snprintf(e->message, sizeof(e->message), "%s", msg);
+  // libpng's "Write Error" hides why fwrite failed (a full disk, EFBIG); errno still
+  // says.
+  if (e->writing && errno != 0)
+    std::snprintf(e->message, sizeof(e->message), "%s", std::strerror(errno));
+  else
+    std::snprintf(e->message, sizeof(e->message), "%s", msg);
   png_longjmp(png, 1);
 }
 void on_warning(png_structp, png_const_charp) {}
 
 // The setjmp must live in a plain C-style function with no objects needing destructors.
-bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data, std::size_t row_bytes, PngError& err) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
+bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
+                std::size_t row_bytes, PngError& err) {
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
   if (!info || setjmp(png_jmpbuf(png))) {
@@ -50,12 +55,14 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
     return false;
   }
   png_init_io(png, f);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), bits, PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), bits,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   if (bits == 16) png_set_swap(png);  // our samples are little-endian in memory
-  for (int y = 0; y < h; ++y) png_write_row(png, data + static_cast<std::size_t>(y) * row_bytes);
+  for (int y = 0; y < h; ++y)
+    png_write_row(png, data + static_cast<std::size_t>(y) * row_bytes);
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
   return true;
@@ -63,9 +70,10 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
 
 // `rows` belongs to the caller: a vector local to this function would leak when libpng
 // longjmps out of it (found by tools/fuzz/fuzz_png).
-bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, std::vector<png_bytep>& rows, int& w, int& h, int& bits,
-               PngError& err) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
+bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels,
+               std::vector<png_bytep>& rows, int& w, int& h, int& bits, PngError& err) {
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
   if (!info || setjmp(png_jmpbuf(png))) {
@@ -76,14 +84,17 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, std::vector<png
   png_read_info(png, info);
   // A header may claim up to a million on a side (libpng's limit); refuse what no frame
   // is before allocating for it.
-  const png_uint_32 iw = png_get_image_width(png, info), ih = png_get_image_height(png, info);
-  if (iw > kMaxSide || ih > kMaxSide || static_cast<std::uint64_t>(iw) * ih > kMaxPixels) {
-    std::snprintf(err.message, sizeof(err.message), "image too large (%ux%u; at most 16384 on a side and 2^28 pixels)",
+  const png_uint_32 iw = png_get_image_width(png, info),
+                    ih = png_get_image_height(png, info);
+  if (iw > kMaxSide || ih > kMaxSide ||
+      static_cast<std::uint64_t>(iw) * ih > kMaxPixels) {
+    std::snprintf(err.message, sizeof(err.message),
+                  "image too large (%ux%u; at most 16384 on a side and 2^28 pixels)",
                   static_cast<unsigned>(iw), static_cast<unsigned>(ih));
     png_destroy_read_struct(&png, &info, nullptr);
     return false;
   }
-  png_set_expand(png);          // palette, low-bit grey, tRNS -> 8-bit channels
+  png_set_expand(png);  // palette, low-bit grey, tRNS -> 8-bit channels
   png_set_gray_to_rgb(png);
   png_set_strip_alpha(png);
   png_set_interlace_handling(png);
@@ -95,7 +106,8 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, std::vector<png
   const std::size_t row = png_get_rowbytes(png, info);
   pixels.assign(row * static_cast<std::size_t>(h), 0);
   rows.assign(static_cast<std::size_t>(h), nullptr);
-  for (int y = 0; y < h; ++y) rows[static_cast<std::size_t>(y)] = pixels.data() + static_cast<std::size_t>(y) * row;
+  for (int y = 0; y < h; ++y)
+    rows[static_cast<std::size_t>(y)] = pixels.data() + static_cast<std::size_t>(y) * row;
   png_read_image(png, rows.data());
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
@@ -103,18 +115,22 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels, std::vector<png
 }
 }  // namespace
 
-void write_png(const std::string& path, const Plane<V3f>& rgb, const PngWriteOptions& options) {
-  if (options.bits != 8 && options.bits != 16) throw Error("PNG '" + path + "': bit depth must be 8 or 16");
+void write_png(const std::string& path, const Plane<V3f>& rgb,
+               const PngWriteOptions& options) {
+  if (options.bits != 8 && options.bits != 16)
+    throw Error("PNG '" + path + "': bit depth must be 8 or 16");
   const int w = rgb.width(), h = rgb.height();
   const int bytes = options.bits / 8;
-  const std::size_t row = static_cast<std::size_t>(w) * 3 * static_cast<std::size_t>(bytes);
+  const std::size_t row =
+      static_cast<std::size_t>(w) * 3 * static_cast<std::size_t>(bytes);
   std::vector<unsigned char> data(row * static_cast<std::size_t>(h));
   const float scale = options.bits == 16 ? 65535.0f : 255.0f;
   for (std::size_t i = 0; i < rgb.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float e = srgb_encode(display_value(rgb[i][c], options.exposure));
       const auto q = static_cast<unsigned>(std::lround(e * scale));
-      unsigned char* out = data.data() + (3 * i + static_cast<std::size_t>(c)) * static_cast<std::size_t>(bytes);
+      unsigned char* out = data.data() + (3 * i + static_cast<std::size_t>(c)) *
+                                             static_cast<std::size_t>(bytes);
       if (bytes == 1) {
         out[0] = static_cast<unsigned char>(q);
       } else {
@@ -128,8 +144,10 @@ void write_png(const std::string& path, const Plane<V3f>& rgb, const PngWriteOpt
     PngError err;
     err.writing = true;
     errno = 0;
-    if (!write_rows(f.get(), w, h, options.bits, data.data(), row, err)) throw Error(err.message[0] ? err.message : "libpng failed");
-    if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw Error(std::strerror(errno));
+    if (!write_rows(f.get(), w, h, options.bits, data.data(), row, err))
+      throw Error(err.message[0] ? err.message : "libpng failed");
+    if (std::fflush(f.get()) != 0 || std::ferror(f.get()))
+      throw Error(std::strerror(errno));
   });
 }
 
@@ -137,7 +155,8 @@ Plane<V3f> read_png(const std::string& path) {
   File f(std::fopen(path.c_str(), "rb"));
   if (!f) throw Error("'" + path + "': " + std::strerror(errno));
   unsigned char sig[8] = {};
-  if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0) throw Error("'" + path + "': not a PNG file");
+  if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0)
+    throw Error("'" + path + "': not a PNG file");
   std::rewind(f.get());
   std::vector<unsigned char> pixels;
   std::vector<png_bytep> rows;
@@ -145,7 +164,9 @@ Plane<V3f> read_png(const std::string& path) {
   PngError err;
   if (!read_rows(f.get(), pixels, rows, w, h, bits, err)) {
     // libpng says "Read Error" when the file ends early.
-    const std::string why = std::feof(f.get()) ? "truncated: the file ends early" : err.message[0] ? err.message : "libpng failed";
+    const std::string why = std::feof(f.get()) ? "truncated: the file ends early"
+                            : err.message[0]   ? err.message
+                                               : "libpng failed";
     throw Error("'" + path + "': unreadable PNG (" + why + ")");
   }
   Plane<V3f> out(w, h);
@@ -153,7 +174,9 @@ Plane<V3f> read_png(const std::string& path) {
   for (std::size_t i = 0; i < out.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       const std::size_t k = 3 * i + static_cast<std::size_t>(c);
-      const float e = bits == 16 ? static_cast<float>(pixels[2 * k] | (pixels[2 * k + 1] << 8)) : static_cast<float>(pixels[k]);
+      const float e = bits == 16
+                          ? static_cast<float>(pixels[2 * k] | (pixels[2 * k + 1] << 8))
+                          : static_cast<float>(pixels[k]);
       out[i][c] = srgb_decode(e * scale);
     }
   return out;

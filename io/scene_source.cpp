@@ -5,7 +5,8 @@
 
 namespace wt {
 
-SceneSource load_scene(const std::string& name, const ObjOptions& obj, const std::string& path_file) {
+SceneSource load_scene(const std::string& name, const ObjOptions& obj,
+                       const std::string& path_file) {
   SceneSource s;
   bool has_path = false;
   if (name == "atrium") {
@@ -20,8 +21,10 @@ SceneSource load_scene(const std::string& name, const ObjOptions& obj, const std
     s.scene = read_obj(name, obj);
     add_default_lights(s.scene);
   }
-  if (!path_file.empty()) s.path = read_path(path_file);
-  else if (!has_path) s.path = default_path(s.scene.bounds(), Imath::V3d(0, 1, 0));
+  if (!path_file.empty())
+    s.path = read_path(path_file);
+  else if (!has_path)
+    s.path = default_path(s.scene.bounds(), Imath::V3d(0, 1, 0));
   return s;
 }
 

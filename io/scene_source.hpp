@@ -14,6 +14,7 @@ struct SceneSource {
   CameraPath path;
 };
 
-SceneSource load_scene(const std::string& scene_name, const ObjOptions& obj, const std::string& path_file);
+SceneSource load_scene(const std::string& scene_name, const ObjOptions& obj,
+                       const std::string& path_file);
 
 }  // namespace wt

@@ -9,12 +9,12 @@
 // wt::Error saying how many whole frames had been sent. Each frame is written fully
 // (partial writes and EINTR are retried), so the frames a reader got are whole.
 #include "engine/frame/plane.hpp"
-#include "engine/scene/scene.hpp"
+#include "engine/util/vector.hpp"
 
+#include <sys/types.h>
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <sys/types.h>
 #include <vector>
 
 namespace wt {
@@ -64,12 +64,12 @@ enum class Chroma {
 // pipe in error messages.
 class Y4mWriter final : public VideoSink {
  public:
-  Y4mWriter(int fd, int width, int height, double fps, float exposure = 1.0f, Chroma chroma = Chroma::C444,
-            std::string reader = "the reader of stdout");
+  Y4mWriter(int fd, int width, int height, double fps, float exposure = 1.0f,
+            Chroma chroma = Chroma::C444, std::string reader = "the reader of stdout");
   void write_frame(const Plane<V3f>& linear_rgb) override;
   void finish() override;
 
-  std::string header() const;  // with its final '\n'
+  std::string header() const;       // with its final '\n'
   std::size_t frame_bytes() const;  // including "FRAME\n"
   long frames_written() const { return frames_; }
 
@@ -91,7 +91,8 @@ class Y4mWriter final : public VideoSink {
 class RawVideoWriter final : public VideoSink {
  public:
   enum class Format { Rgb24, Rgb48le };
-  RawVideoWriter(int fd, int width, int height, float exposure = 1.0f, Format format = Format::Rgb24,
+  RawVideoWriter(int fd, int width, int height, float exposure = 1.0f,
+                 Format format = Format::Rgb24,
                  std::string reader = "the reader of stdout");
   void write_frame(const Plane<V3f>& linear_rgb) override;
   void finish() override;
@@ -112,15 +113,16 @@ class RawVideoWriter final : public VideoSink {
 // An ffmpeg child process fed 4:4:4 full-range y4m on its stdin, encoding H.264 (libx264,
 // yuv420p, BT.709, CRF 18) into `path` (the container follows the extension, e.g. .mp4,
 // .mkv). Odd sizes are padded by one black row/column on the encoder side (yuv420p needs
-// even sizes). ffmpeg writes to a temporary name in the same folder ("."+name+".<pid>.tmp"
-// + extension), renamed to `path` by a successful finish(); on failure, or when the object
-// is destroyed without finish(), the temporary file is removed. ffmpeg's stderr is kept
-// and its last lines go into the wt::Error message when it fails. `program` is the
+// even sizes). ffmpeg writes to a temporary name in the same folder
+// ("."+name+".<pid>.tmp"
+// + extension), renamed to `path` by a successful finish(); on failure, or when the
+// object is destroyed without finish(), the temporary file is removed. ffmpeg's stderr is
+// kept and its last lines go into the wt::Error message when it fails. `program` is the
 // encoder executable, looked up in PATH.
 class EncoderProcess final : public VideoSink {
  public:
-  EncoderProcess(std::string path, int width, int height, double fps, float exposure = 1.0f,
-                 std::string program = "ffmpeg");
+  EncoderProcess(std::string path, int width, int height, double fps,
+                 float exposure = 1.0f, std::string program = "ffmpeg");
   ~EncoderProcess() override;
   EncoderProcess(const EncoderProcess&) = delete;
   EncoderProcess& operator=(const EncoderProcess&) = delete;

@@ -21,10 +21,10 @@ namespace wt::testing {
 
 struct ProcessOptions {
   double timeout_seconds = 60;
-  long long file_size_limit = -1;                           // bytes; < 0: none
-  std::vector<std::pair<std::string, std::string>> env;     // set in the child
-  long long close_stdout_after = -1;                        // bytes read before closing; < 0: read all
-  bool discard_stdout = false;                              // stdout to /dev/null (a long video stream)
+  long long file_size_limit = -1;                        // bytes; < 0: none
+  std::vector<std::pair<std::string, std::string>> env;  // set in the child
+  long long close_stdout_after = -1;  // bytes read before closing; < 0: read all
+  bool discard_stdout = false;        // stdout to /dev/null (a long video stream)
 };
 
 struct ProcessResult {
@@ -36,12 +36,14 @@ struct ProcessResult {
   std::string out, err;
   bool exited(int code) const { return !timed_out && signal == 0 && status == code; }
   std::string describe() const {
-    return "status " + std::to_string(status) + (signal ? ", signal " + std::to_string(signal) : std::string()) +
+    return "status " + std::to_string(status) +
+           (signal ? ", signal " + std::to_string(signal) : std::string()) +
            (timed_out ? ", timed out" : "") + "\nstderr:\n" + err;
   }
 };
 
-inline ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {}) {
+inline ProcessResult run_process(const std::vector<std::string>& argv,
+                                 const ProcessOptions& options = {}) {
   ProcessResult r;
   int out_pipe[2], err_pipe[2];
   if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) return r;
@@ -57,11 +59,13 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
     ::dup2(out_pipe[1], 1);
     ::dup2(err_pipe[1], 2);
     for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) ::close(fd);
-    for (const auto& [name, value] : options.env) ::setenv(name.c_str(), value.c_str(), 1);
+    for (const auto& [name, value] : options.env)
+      ::setenv(name.c_str(), value.c_str(), 1);
     if (options.file_size_limit >= 0) {
       // An ignored SIGXFSZ survives exec: writes past the limit fail with EFBIG.
       ::signal(SIGXFSZ, SIG_IGN);
-      const rlimit lim{static_cast<rlim_t>(options.file_size_limit), static_cast<rlim_t>(options.file_size_limit)};
+      const rlimit lim{static_cast<rlim_t>(options.file_size_limit),
+                       static_cast<rlim_t>(options.file_size_limit)};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
     ::signal(SIGPIPE, SIG_DFL);
@@ -83,7 +87,9 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
   int open = out_pipe[0] < 0 ? 1 : 2;
   char buf[65536];
   while (open > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) {
       r.timed_out = true;
       ::kill(pid, SIGKILL);
@@ -94,8 +100,9 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
       if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
       if (n > 0) (i == 0 ? r.out : r.err).append(buf, static_cast<std::size_t>(n));
-      const bool stop_reading = i == 0 && options.close_stdout_after >= 0 &&
-                                static_cast<long long>(r.out.size()) >= options.close_stdout_after;
+      const bool stop_reading =
+          i == 0 && options.close_stdout_after >= 0 &&
+          static_cast<long long>(r.out.size()) >= options.close_stdout_after;
       if (n <= 0 || stop_reading) {
         ::close(fds[i].fd);
         fds[i].fd = -1;
@@ -109,7 +116,8 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, const Pro
   rusage usage{};
   ::wait4(pid, &st, 0, &usage);
   r.peak_rss_bytes = static_cast<long long>(usage.ru_maxrss) * 1024;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
   if (WIFSIGNALED(st)) r.signal = WTERMSIG(st);
   return r;

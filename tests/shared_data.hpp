@@ -15,11 +15,11 @@ inline bool in_ci() {
 }
 
 // Evaluates to the path of ../shared/<relative>, or skips / fails the test.
-#define WT_REQUIRE_SHARED(var, relative)                                                  \
-  const std::filesystem::path var = std::filesystem::path("../shared") / (relative);      \
-  if (!std::filesystem::exists(var)) {                                                     \
-    if (::wt::testing::in_ci()) FAIL() << var << " is missing, and CI=true requires it";   \
-    GTEST_SKIP() << var << " is absent (a clone outside the project): skipped";            \
+#define WT_REQUIRE_SHARED(var, relative)                                                 \
+  const std::filesystem::path var = std::filesystem::path("../shared") / (relative);     \
+  if (!std::filesystem::exists(var)) {                                                   \
+    if (::wt::testing::in_ci()) FAIL() << var << " is missing, and CI=true requires it"; \
+    GTEST_SKIP() << var << " is absent (a clone outside the project): skipped";          \
   }
 
 }  // namespace wt::testing

@@ -3,12 +3,11 @@ add_executable(walkthrough
   walkthrough/options.cpp
   walkthrough/render_command.cpp
   walkthrough/aqm_command.cpp
-  walkthrough/run_memory.cpp
   walkthrough/info_command.cpp
   walkthrough/bench_command.cpp walkthrough/bench_child.cpp walkthrough/bench_stats.cpp walkthrough/bench_quality.cpp walkthrough/bench_report.cpp
   walkthrough/signals.cpp)
 target_include_directories(walkthrough PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(walkthrough PRIVATE wt_stream wt_trace wt_warp wt_filter wt_plan wt_aqm wt_io wt_budgets CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(walkthrough PRIVATE wt_run CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_subdirectory(trace_bench)
 add_subdirectory(aqm_bench)
 add_subdirectory(warp_bench)

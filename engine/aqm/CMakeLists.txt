@@ -12,7 +12,7 @@ wt_library(wt_aqm
   spatio_velocity_csf.cpp
   threshold_elevation.cpp
   viewing_conditions.cpp)
-target_link_libraries(wt_aqm PUBLIC Imath::Imath PRIVATE PkgConfig::FFTW3F Threads::Threads)
+target_link_libraries(wt_aqm PUBLIC wt_util PRIVATE PkgConfig::FFTW3F)
 # sqrt without the errno branch, and -O3's cost model at -O2 too, let the per-pixel loops
 # vectorise. Results are unchanged: IEEE sqrt either way, no reassociation, no fast-math.
 set_source_files_properties(animation_quality_metric.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fvect-cost-model=dynamic")

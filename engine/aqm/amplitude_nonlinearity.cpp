@@ -9,6 +9,8 @@ float amplitude_nonlinearity(float l) {
   return static_cast<float>(kNonlinearityScale) * l / (l + 12.6f * std::pow(l, 0.63f));
 }
 
-double nonlinearity_log_slope(double response) { return 0.37 * (1.0 - response / kNonlinearityScale); }
+double nonlinearity_log_slope(double response) {
+  return 0.37 * (1.0 - response / kNonlinearityScale);
+}
 
 }  // namespace wt

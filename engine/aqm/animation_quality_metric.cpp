@@ -16,7 +16,7 @@
 #include "engine/aqm/mirror_padding.hpp"
 #include "engine/aqm/spatio_velocity_csf.hpp"
 #include "engine/aqm/threshold_elevation.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
@@ -26,7 +26,9 @@ namespace {
 // in a fixed order, so 1 and 2 threads give bit-identical maps.
 constexpr int kLanes = 2;
 
-std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+std::string size_text(int w, int h) {
+  return std::to_string(w) + "x" + std::to_string(h);
+}
 
 // Runs task(0) and task(1), on two threads when asked.
 template <class Task>
@@ -56,8 +58,8 @@ struct Lane {
 // a sinusoid whose mean absolute value that is). Separable running sums over the padded
 // plane (its mirror margins serve the borders).
 // The base band has no carrier: its local mean |value - offset| is its contrast (gain 1).
-void local_amplitude(const float* in, float offset, int w, int h, int radius, bool carrier, float* out,
-                     std::vector<float>& column) {
+void local_amplitude(const float* in, float offset, int w, int h, int radius,
+                     bool carrier, float* out, std::vector<float>& column) {
   const auto n = static_cast<float>(2 * radius + 1);
   const float gain = (carrier ? std::numbers::pi_v<float> / 2.0f : 1.0f) / (n * n);
   const auto at = [](int i, int size) { return std::clamp(i, 0, size - 1); };
@@ -69,25 +71,31 @@ void local_amplitude(const float* in, float offset, int w, int h, int radius, bo
     for (int k = -radius; k <= radius; ++k) acc += std::abs(row[at(k, w)] - offset);
     for (int x = 0; x < w; ++x) {
       dst[x] = acc;
-      acc += std::abs(row[at(x + radius + 1, w)] - offset) - std::abs(row[at(x - radius, w)] - offset);
+      acc += std::abs(row[at(x + radius + 1, w)] - offset) -
+             std::abs(row[at(x - radius, w)] - offset);
     }
   }
   // Columns, in place through one column of scratch.
   column.resize(static_cast<std::size_t>(h));
   for (int x = 0; x < w; ++x) {
-    for (int y = 0; y < h; ++y) column[static_cast<std::size_t>(y)] = out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x];
+    for (int y = 0; y < h; ++y)
+      column[static_cast<std::size_t>(y)] =
+          out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x];
     float acc = 0;
-    for (int k = -radius; k <= radius; ++k) acc += column[static_cast<std::size_t>(at(k, h))];
+    for (int k = -radius; k <= radius; ++k)
+      acc += column[static_cast<std::size_t>(at(k, h))];
     for (int y = 0; y < h; ++y) {
       out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x] = acc * gain;
-      acc += column[static_cast<std::size_t>(at(y + radius + 1, h))] - column[static_cast<std::size_t>(at(y - radius, h))];
+      acc += column[static_cast<std::size_t>(at(y + radius + 1, h))] -
+             column[static_cast<std::size_t>(at(y - radius, h))];
     }
   }
 }
 
 // Half the carrier period of a band, in pixels: the box is 2 radius + 1 wide.
 int phase_radius(int band) {
-  return std::max(1, static_cast<int>(std::lround(0.5 / band_peak_cycles_per_pixel(band))));
+  return std::max(1,
+                  static_cast<int>(std::lround(0.5 / band_peak_cycles_per_pixel(band))));
 }
 
 }  // namespace
@@ -108,8 +116,14 @@ struct AnimationQualityMetric::Impl {
   std::vector<V2f> pursuit, untracked;
 
   Impl(int w, int h, const ViewingConditions& v, int t)
-      : width(w), height(h), viewing(v), threads(t), padded_width(padded_size(w)),
-        padded_height(padded_size(h)), fft(padded_width, padded_height), bank(padded_width, padded_height) {
+      : width(w),
+        height(h),
+        viewing(v),
+        threads(t),
+        padded_width(padded_size(w)),
+        padded_height(padded_size(h)),
+        fft(padded_width, padded_height),
+        bank(padded_width, padded_height) {
     for (int b = 1; b <= kBaseBand; ++b) {
       csf[b - 1] = CsfTable(band_peak_cycles_per_pixel(b) * v.ppd);
       elevation[b - 1] = ThresholdElevationTable(masking_slope(b));
@@ -125,7 +139,9 @@ struct AnimationQualityMetric::Impl {
     untracked.assign(pixels(), V2f(0, 0));
   }
 
-  std::size_t pixels() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+  std::size_t pixels() const {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  }
 
   // Display model, luminance and non-linearity into the padded buffer, mirror margins,
   // one forward FFT. Returns the sum of R over the image's own pixels.
@@ -135,7 +151,8 @@ struct AnimationQualityMetric::Impl {
     const auto peak = static_cast<float>(viewing.peak_luminance);
     double sum = 0;
     for (int y = 0; y < height; ++y) {
-      float* row = padded + static_cast<std::size_t>(y + kMirrorMargin) * pw + kMirrorMargin;
+      float* row =
+          padded + static_cast<std::size_t>(y + kMirrorMargin) * pw + kMirrorMargin;
       double row_sum = 0;
       for (int x = 0; x < width; ++x) {
         row[x] = amplitude_nonlinearity(displayed_luminance(image(x, y), exposure, peak));
@@ -173,22 +190,26 @@ struct AnimationQualityMetric::Impl {
   // One channel's contribution to S at every pixel. Per row, in passes: table lookups
   // (scalar) apart from the arithmetic between them (which the compiler vectorises).
   template <Tracking mode, bool oriented>
-  void accumulate(const Lane& lane, int band, V2f n, float scale, float offset, float* sum) const {
+  void accumulate(const Lane& lane, int band, V2f n, float scale, float offset,
+                  float* sum) const {
     const CsfTable& table = csf[band - 1];
     const ThresholdElevationTable& te = elevation[band - 1];
     const auto drift = static_cast<float>(kDriftVelocity);
     // Velocity along the channel's frequency vector: motion along the stripes does not
     // blur them. The base band has no orientation and sees the whole speed.
     auto speed = [&](const V2f& r) {
-      const float s = oriented ? std::abs(r.x * n.x + r.y * n.y) : std::sqrt(r.x * r.x + r.y * r.y);
+      const float s =
+          oriented ? std::abs(r.x * n.x + r.y * n.y) : std::sqrt(r.x * r.x + r.y * r.y);
       return s > drift ? s : drift;
     };
     constexpr int kChunk = 256;
     float sensitivity[kChunk], masking[kChunk], difference[kChunk], elevation_[kChunk];
     const std::size_t pw = static_cast<std::size_t>(padded_width);
     for (int y = 0; y < height; ++y) {
-      const std::size_t start = (static_cast<std::size_t>(y) + kMirrorMargin) * pw + kMirrorMargin;
-      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+      const std::size_t start =
+          (static_cast<std::size_t>(y) + kMirrorMargin) * pw + kMirrorMargin;
+      const std::size_t row =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
       for (int x0 = 0; x0 < width; x0 += kChunk) {
         const int count = std::min(kChunk, width - x0);
         const std::size_t first = row + static_cast<std::size_t>(x0);
@@ -219,7 +240,8 @@ struct AnimationQualityMetric::Impl {
         }
         for (int j = 0; j < count; ++j) elevation_[j] = te(masking[j]);
         float* out = sum + first;
-        for (int j = 0; j < count; ++j) out[j] += psychometric_term(difference[j] / elevation_[j]);
+        for (int j = 0; j < count; ++j)
+          out[j] += psychometric_term(difference[j] / elevation_[j]);
       }
     }
   }
@@ -238,32 +260,39 @@ struct AnimationQualityMetric::Impl {
     const auto scale = static_cast<float>(contrast.scale / count);
     // The base band holds the mean itself: its contrast is the departure from the common
     // mean, or every pixel would carry contrast 1 and mask itself.
-    const auto offset = static_cast<float>(oriented ? 0.0 : contrast.mean_response * count);
+    const auto offset =
+        static_cast<float>(oriented ? 0.0 : contrast.mean_response * count);
     for (int image = 0; image < 2; ++image)
-      local_amplitude(lane.channel[image].data(), offset, padded_width, padded_height, phase_radius(ch.band), oriented,
-                      lane.envelope[image].data(), lane.scratch);
+      local_amplitude(lane.channel[image].data(), offset, padded_width, padded_height,
+                      phase_radius(ch.band), oriented, lane.envelope[image].data(),
+                      lane.scratch);
     float* sum = lane.sum.data();
     switch (viewing.tracking) {
       case Tracking::Pursuit:
-        oriented ? accumulate<Tracking::Pursuit, true>(lane, ch.band, n, scale, offset, sum)
-                 : accumulate<Tracking::Pursuit, false>(lane, ch.band, n, scale, offset, sum);
+        oriented
+            ? accumulate<Tracking::Pursuit, true>(lane, ch.band, n, scale, offset, sum)
+            : accumulate<Tracking::Pursuit, false>(lane, ch.band, n, scale, offset, sum);
         break;
       case Tracking::None:
-        oriented ? accumulate<Tracking::None, true>(lane, ch.band, n, scale, offset, sum)
-                 : accumulate<Tracking::None, false>(lane, ch.band, n, scale, offset, sum);
+        oriented
+            ? accumulate<Tracking::None, true>(lane, ch.band, n, scale, offset, sum)
+            : accumulate<Tracking::None, false>(lane, ch.band, n, scale, offset, sum);
         break;
       case Tracking::Conservative:
-        oriented ? accumulate<Tracking::Conservative, true>(lane, ch.band, n, scale, offset, sum)
-                 : accumulate<Tracking::Conservative, false>(lane, ch.band, n, scale, offset, sum);
+        oriented ? accumulate<Tracking::Conservative, true>(lane, ch.band, n, scale,
+                                                            offset, sum)
+                 : accumulate<Tracking::Conservative, false>(lane, ch.band, n, scale,
+                                                             offset, sum);
         break;
     }
   }
 
-  void check_inputs(const Plane<V3f>& reference, const Plane<V3f>& test, const Plane<V2f>* velocity) const {
+  void check_inputs(const Plane<V3f>& reference, const Plane<V3f>& test,
+                    const Plane<V2f>* velocity) const {
     auto check_size = [&](int w, int h, const char* what) {
       if (w != width || h != height)
-        throw Error(std::string("aqm: the ") + what + " is " + size_text(w, h) + " but the metric was made for " +
-                    size_text(width, height));
+        throw Error(std::string("aqm: the ") + what + " is " + size_text(w, h) +
+                    " but the metric was made for " + size_text(width, height));
     };
     check_size(reference.width(), reference.height(), "reference frame");
     check_size(test.width(), test.height(), "test frame");
@@ -273,7 +302,8 @@ struct AnimationQualityMetric::Impl {
     if (velocity) require_finite(*velocity, "the velocity field");
   }
 
-  AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test, const Plane<V2f>* field, V2f uniform) {
+  AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test,
+                    const Plane<V2f>* field, V2f uniform) {
     check_inputs(reference, test, field);
     if (!field && !(std::isfinite(uniform.x) && std::isfinite(uniform.y)))
       throw Error("aqm: the velocity is not finite; NaN and Inf are refused");
@@ -284,15 +314,18 @@ struct AnimationQualityMetric::Impl {
     std::array<double, 2> response_sum{};
     const std::array<const Plane<V3f>*, 2> images{&reference, &test};
     run_lanes(threads, [&](int i) {
-      response_sum[i] = analyse(*images[i], lanes[i].channel[0].data(), spectrum[i].data());
+      response_sum[i] =
+          analyse(*images[i], lanes[i].channel[0].data(), spectrum[i].data());
       if (i == 0) prepare_velocity(field, uniform);
     });
 
-    const GlobalContrast contrast = global_contrast(response_sum[0], response_sum[1], pixels());
+    const GlobalContrast contrast =
+        global_contrast(response_sum[0], response_sum[1], pixels());
     run_lanes(threads, [&](int l) {
       Lane& lane = lanes[l];
       std::fill(lane.sum.begin(), lane.sum.end(), 0.0f);
-      for (int c = l; c < kCortexChannels; c += kLanes) process_channel(lane, c, contrast);
+      for (int c = l; c < kCortexChannels; c += kLanes)
+        process_channel(lane, c, contrast);
     });
 
     const float per_jnd = static_cast<float>(1.0 / std::log(4.0));
@@ -311,8 +344,8 @@ struct AnimationQualityMetric::Impl {
     const auto n = static_cast<double>(pixels());
     result.max_probability = highest;
     result.mean_probability = total / n;
-    result.share_above_75 = static_cast<double>(above_1) / n;
-    result.share_above_9375 = static_cast<double>(above_2) / n;
+    result.share_above_1jnd = static_cast<double>(above_1) / n;
+    result.share_above_2jnd = static_cast<double>(above_2) / n;
     return result;
   }
 
@@ -324,38 +357,49 @@ struct AnimationQualityMetric::Impl {
   }
 };
 
-AnimationQualityMetric::AnimationQualityMetric(int width, int height, const ViewingConditions& viewing, int threads) {
-  if (width < 1 || height < 1) throw Error("aqm: frame size " + size_text(width, height) + " is empty");
-  if (threads < 1 || threads > 2) throw Error("aqm: threads must be 1 or 2, got " + std::to_string(threads));
+AnimationQualityMetric::AnimationQualityMetric(int width, int height,
+                                               const ViewingConditions& viewing,
+                                               int threads) {
+  if (width < 1 || height < 1)
+    throw Error("aqm: frame size " + size_text(width, height) + " is empty");
+  if (threads < 1 || threads > 2)
+    throw Error("aqm: threads must be 1 or 2, got " + std::to_string(threads));
   validate(viewing);
   impl_ = std::make_unique<Impl>(width, height, viewing, threads);
 }
 
 AnimationQualityMetric::~AnimationQualityMetric() = default;
 
-AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference, const Plane<V3f>& test,
+AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference,
+                                          const Plane<V3f>& test,
                                           const Plane<V2f>& velocity) {
   return impl_->compare(reference, test, &velocity, V2f(0, 0));
 }
 
-AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference, const Plane<V3f>& test, V2f velocity) {
+AqmResult AnimationQualityMetric::compare(const Plane<V3f>& reference,
+                                          const Plane<V3f>& test, V2f velocity) {
   return impl_->compare(reference, test, nullptr, velocity);
 }
 
 int AnimationQualityMetric::width() const { return impl_->width; }
 int AnimationQualityMetric::height() const { return impl_->height; }
-const ViewingConditions& AnimationQualityMetric::viewing() const { return impl_->viewing; }
+const ViewingConditions& AnimationQualityMetric::viewing() const {
+  return impl_->viewing;
+}
 
 namespace {
 
-std::size_t working_set(int width, int height, std::size_t bank_bytes, std::size_t table_bytes) {
+std::size_t working_set(int width, int height, std::size_t bank_bytes,
+                        std::size_t table_bytes) {
   const std::size_t pw = static_cast<std::size_t>(padded_size(width));
   const std::size_t ph = static_cast<std::size_t>(padded_size(height));
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t pixels =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   const std::size_t bins = ph * (pw / 2 + 1) * sizeof(std::complex<float>);
   const std::size_t reals = pw * ph * sizeof(float);
   const std::size_t spectra = 2 * bins;
-  const std::size_t lanes = kLanes * (bins + 4 * reals + ph * sizeof(float) + pixels * sizeof(float));
+  const std::size_t lanes =
+      kLanes * (bins + 4 * reals + ph * sizeof(float) + pixels * sizeof(float));
   const std::size_t velocity = 2 * pixels * sizeof(V2f);
   const std::size_t result = 2 * pixels * sizeof(float);
   return spectra + lanes + velocity + result + bank_bytes + table_bytes;
@@ -368,7 +412,9 @@ std::size_t AnimationQualityMetric::working_set_bytes(int width, int height) {
   // The tables' sizes depend only on their constant ranges.
   const std::size_t tables =
       kBaseBand * (CsfTable(1.0).bytes() + ThresholdElevationTable(1.0).bytes());
-  return working_set(width, height, CortexFilterBank::bytes_for(padded_size(width), padded_size(height)), tables);
+  return working_set(width, height,
+                     CortexFilterBank::bytes_for(padded_size(width), padded_size(height)),
+                     tables);
 }
 
 std::size_t AnimationQualityMetric::allocated_bytes() const {

@@ -1,9 +1,10 @@
 #pragma once
-// The Animation Quality Metric (the paper, section 5.2): per pixel, the probability that an
-// observer watching the animation sees the difference between two versions of a frame.
+// The Animation Quality Metric (the paper, section 5.2): per pixel, the probability that
+// an observer watching the animation sees the difference between two versions of a frame.
 // Daly's VDP in Eriksson's form, with the Kelly-Daly spatio-velocity CSF read at each
 // pixel's retinal velocity. Stages: display model -> luminance -> amplitude non-linearity
-// -> Cortex transform -> global contrast -> CSF -> mutual masking -> probability summation.
+// -> Cortex transform -> global contrast -> CSF -> mutual masking -> probability
+// summation.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -11,7 +12,7 @@
 #include "engine/aqm/probability_summation.hpp"
 #include "engine/aqm/viewing_conditions.hpp"
 #include "engine/frame/plane.hpp"
-#include "engine/scene/scene.hpp"
+#include "engine/util/vector.hpp"
 
 namespace wt {
 
@@ -20,8 +21,8 @@ struct AqmResult {
   Plane<float> jnd;          // log(1 - P) / log(0.25), kept exact where P rounds to 1
   double max_probability = 0;
   double mean_probability = 0;
-  double share_above_75 = 0;    // share of pixels with P >= 0.75 (1 JND)
-  double share_above_9375 = 0;  // share of pixels with P >= 0.9375 (2 JND)
+  double share_above_1jnd = 0;  // share of pixels with P >= 0.75 (1 JND)
+  double share_above_2jnd = 0;  // share of pixels with P >= 0.9375 (2 JND)
 };
 
 class AnimationQualityMetric {
@@ -29,7 +30,8 @@ class AnimationQualityMetric {
   // Plans the FFTs and builds the filter bank for width x height frames (the costly part;
   // make one and reuse it). threads: 1 or 2; the result does not depend on it.
   // Throws wt::Error for a size < 1 or invalid viewing conditions.
-  AnimationQualityMetric(int width, int height, const ViewingConditions& viewing = {}, int threads = 2);
+  AnimationQualityMetric(int width, int height, const ViewingConditions& viewing = {},
+                         int threads = 2);
   ~AnimationQualityMetric();
   AnimationQualityMetric(const AnimationQualityMetric&) = delete;
   AnimationQualityMetric& operator=(const AnimationQualityMetric&) = delete;
@@ -37,8 +39,10 @@ class AnimationQualityMetric {
   // reference and test: linear RGB as rendered (the display model applies exposure and
   // the clamp); velocity: the image velocity of each pixel in pixels per frame, x right,
   // y down. Throws wt::Error on a size other than the metric's or a NaN / Inf anywhere.
-  // One compare at a time per instance (it reuses its buffers); instances are independent.
-  AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test, const Plane<V2f>& velocity);
+  // One compare at a time per instance (it reuses its buffers); instances are
+  // independent.
+  AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test,
+                    const Plane<V2f>& velocity);
   // The same with one velocity for every pixel.
   AqmResult compare(const Plane<V3f>& reference, const Plane<V3f>& test, V2f velocity);
 

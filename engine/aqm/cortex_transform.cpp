@@ -29,7 +29,9 @@ BinWeights bin_weights(double fx, double fy) {
   return w;
 }
 
-double frequency(int i, int n) { return (2 * i <= n ? i : i - n) / static_cast<double>(n); }
+double frequency(int i, int n) {
+  return (2 * i <= n ? i : i - n) / static_cast<double>(n);
+}
 
 // Calls emit(channel, bin, weight) for every non-zero filter weight, bins in order.
 template <class Emit>
@@ -43,9 +45,11 @@ void for_each_weight(int width, int height, Emit emit) {
       for (int k = 0; k < kCortexBands; ++k) {
         if (w.radial[k] <= 0) continue;
         for (int l = 0; l < kCortexOrientations; ++l)
-          if (w.fan[l] > 0) emit(k * kCortexOrientations + l, bin, w.radial[k] * w.fan[l]);
+          if (w.fan[l] > 0)
+            emit(k * kCortexOrientations + l, bin, w.radial[k] * w.fan[l]);
       }
-      if (w.radial[kCortexBands] > 0) emit(kCortexChannels - 1, bin, w.radial[kCortexBands]);
+      if (w.radial[kCortexBands] > 0)
+        emit(kCortexChannels - 1, bin, w.radial[kCortexBands]);
     }
   }
 }
@@ -66,11 +70,14 @@ double base_filter(double rho) {
 
 double dom_filter(int band, double rho) {
   const double outer = mesa(rho, std::ldexp(1.0, -(band - 1)));
-  const double inner = band < kCortexBands ? mesa(rho, std::ldexp(1.0, -band)) : base_filter(rho);
+  const double inner =
+      band < kCortexBands ? mesa(rho, std::ldexp(1.0, -band)) : base_filter(rho);
   return std::max(0.0, outer - inner);
 }
 
-double fan_center_rad(int orientation) { return (orientation - 1) * (kPi / 6.0) - kPi / 2.0; }
+double fan_center_rad(int orientation) {
+  return (orientation - 1) * (kPi / 6.0) - kPi / 2.0;
+}
 
 double fan_filter(int orientation, double theta) {
   double d = theta - fan_center_rad(orientation);
@@ -95,7 +102,8 @@ CortexFilterBank::CortexFilterBank(int width, int height)
       offsets_(kCortexChannels + 1, 0) {
   // Two passes: count per channel, then fill, so that each channel's entries are
   // contiguous and in bin order without a sort.
-  for_each_weight(width, height, [&](int c, std::uint32_t, double) { ++offsets_[c + 1]; });
+  for_each_weight(width, height,
+                  [&](int c, std::uint32_t, double) { ++offsets_[c + 1]; });
   for (int c = 0; c < kCortexChannels; ++c) offsets_[c + 1] += offsets_[c];
   entries_.resize(offsets_[kCortexChannels]);
   std::vector<std::size_t> next(offsets_.begin(), offsets_.end() - 1);
@@ -110,9 +118,11 @@ std::size_t CortexFilterBank::bytes_for(int width, int height) {
   return n * sizeof(Entry) + (kCortexChannels + 1) * sizeof(std::size_t);
 }
 
-void CortexFilterBank::apply(int c, const std::complex<float>* spectrum, std::complex<float>* out) const {
+void CortexFilterBank::apply(int c, const std::complex<float>* spectrum,
+                             std::complex<float>* out) const {
   std::memset(static_cast<void*>(out), 0, bins_ * sizeof(std::complex<float>));
-  for (const Entry* e = begin(c); e != end(c); ++e) out[e->bin] = spectrum[e->bin] * e->weight;
+  for (const Entry* e = begin(c); e != end(c); ++e)
+    out[e->bin] = spectrum[e->bin] * e->weight;
 }
 
 }  // namespace wt

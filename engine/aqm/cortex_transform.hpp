@@ -28,7 +28,8 @@ double fan_center_rad(int orientation);
 // Where dom_k is 1: (2/3) 2^-(k-1) c/p. For the base band, half its cutoff.
 double band_peak_cycles_per_pixel(int band);
 
-// Channel c in [0, 31): c < 30 is band c / 6 + 1, orientation c % 6 + 1; c = 30 is the base.
+// Channel c in [0, 31): c < 30 is band c / 6 + 1, orientation c % 6 + 1; c = 30 is the
+// base.
 struct CortexChannel {
   int band;         // 1..5, or kBaseBand
   int orientation;  // 1..6; 0 for the base
@@ -53,7 +54,9 @@ class CortexFilterBank {
   void apply(int c, const std::complex<float>* spectrum, std::complex<float>* out) const;
 
   std::size_t bin_count() const { return bins_; }
-  std::size_t bytes() const { return entries_.size() * sizeof(Entry) + offsets_.size() * sizeof(std::size_t); }
+  std::size_t bytes() const {
+    return entries_.size() * sizeof(Entry) + offsets_.size() * sizeof(std::size_t);
+  }
   // What a bank for this FFT size allocates, without building it.
   static std::size_t bytes_for(int width, int height);
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
@@ -16,8 +16,8 @@ void check(const Plane<V>& p, std::string_view what) {
       for (int i = 0; i < N; ++i)
         if (!std::isfinite(v[i])) {
           std::ostringstream s;
-          s << "aqm: " << what << " has a non-finite value (" << v[i] << ") at pixel (" << x << ", " << y
-            << "), component " << i << "; NaN and Inf are refused";
+          s << "aqm: " << what << " has a non-finite value (" << v[i] << ") at pixel ("
+            << x << ", " << y << "), component " << i << "; NaN and Inf are refused";
           throw Error(s.str());
         }
     }
@@ -25,7 +25,11 @@ void check(const Plane<V>& p, std::string_view what) {
 
 }  // namespace
 
-void require_finite(const Plane<V3f>& image, std::string_view what) { check<V3f, 3>(image, what); }
-void require_finite(const Plane<V2f>& velocity, std::string_view what) { check<V2f, 2>(velocity, what); }
+void require_finite(const Plane<V3f>& image, std::string_view what) {
+  check<V3f, 3>(image, what);
+}
+void require_finite(const Plane<V2f>& velocity, std::string_view what) {
+  check<V2f, 2>(velocity, what);
+}
 
 }  // namespace wt

@@ -1,11 +1,12 @@
 #pragma once
 // INTERFACE.md's display model, the one transform used everywhere: display value =
-// clamp(exposure x linear RGB, 0, 1) per channel, emitted as linear light x peak luminance.
+// clamp(exposure x linear RGB, 0, 1) per channel, emitted as linear light x peak
+// luminance.
 #include <string_view>
 
 #include "engine/frame/display.hpp"
 #include "engine/frame/plane.hpp"
-#include "engine/scene/scene.hpp"
+#include "engine/util/vector.hpp"
 
 namespace wt {
 
@@ -14,10 +15,10 @@ inline constexpr float kLumaR = 0.2126f;
 inline constexpr float kLumaG = 0.7152f;
 inline constexpr float kLumaB = 0.0722f;
 
-
 // Luminance in cd/m^2 of one pixel as displayed.
 inline float displayed_luminance(const V3f& rgb, float exposure, float peak) {
-  return peak * (kLumaR * display_value(rgb.x, exposure) + kLumaG * display_value(rgb.y, exposure) +
+  return peak * (kLumaR * display_value(rgb.x, exposure) +
+                 kLumaG * display_value(rgb.y, exposure) +
                  kLumaB * display_value(rgb.z, exposure));
 }
 

@@ -5,7 +5,7 @@
 #include <new>
 #include <string>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 
@@ -41,7 +41,9 @@ template class FftArray<float>;
 template class FftArray<std::complex<float>>;
 
 namespace {
-fftwf_complex* as_fftw(std::complex<float>* p) { return reinterpret_cast<fftwf_complex*>(p); }
+fftwf_complex* as_fftw(std::complex<float>* p) {
+  return reinterpret_cast<fftwf_complex*>(p);
+}
 }  // namespace
 
 RealFft2d::RealFft2d(int width, int height) : width_(width), height_(height) {
@@ -50,12 +52,15 @@ RealFft2d::RealFft2d(int width, int height) : width_(width), height_(height) {
   FftArray<float> real(real_count());
   FftArray<std::complex<float>> bins(bin_count());
   std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-  forward_ = fftwf_plan_dft_r2c_2d(height, width, real.data(), as_fftw(bins.data()), FFTW_ESTIMATE);
-  inverse_ = fftwf_plan_dft_c2r_2d(height, width, as_fftw(bins.data()), real.data(), FFTW_ESTIMATE);
+  forward_ = fftwf_plan_dft_r2c_2d(height, width, real.data(), as_fftw(bins.data()),
+                                   FFTW_ESTIMATE);
+  inverse_ = fftwf_plan_dft_c2r_2d(height, width, as_fftw(bins.data()), real.data(),
+                                   FFTW_ESTIMATE);
   if (!forward_ || !inverse_) {
     if (forward_) fftwf_destroy_plan(forward_);
     if (inverse_) fftwf_destroy_plan(inverse_);
-    throw Error("aqm: FFTW could not plan a " + std::to_string(width) + "x" + std::to_string(height) + " transform");
+    throw Error("aqm: FFTW could not plan a " + std::to_string(width) + "x" +
+                std::to_string(height) + " transform");
   }
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// The few FFTW pieces the metric uses: SIMD-aligned arrays and one pair of single-precision
-// 2D real plans, made once with FFTW_ESTIMATE (deterministic: FFTW_MEASURE may pick a
-// different algorithm, and different rounding, on every run) and executed on any array of
-// the same size and alignment, from any thread.
+// The few FFTW pieces the metric uses: SIMD-aligned arrays and one pair of
+// single-precision 2D real plans, made once with FFTW_ESTIMATE (deterministic:
+// FFTW_MEASURE may pick a different algorithm, and different rounding, on every run) and
+// executed on any array of the same size and alignment, from any thread.
 #include <complex>
 #include <cstddef>
 #include <mutex>
@@ -22,7 +22,10 @@ class FftArray {
   FftArray() = default;
   explicit FftArray(std::size_t n);
   ~FftArray();
-  FftArray(FftArray&& o) noexcept : data_(o.data_), size_(o.size_) { o.data_ = nullptr; o.size_ = 0; }
+  FftArray(FftArray&& o) noexcept : data_(o.data_), size_(o.size_) {
+    o.data_ = nullptr;
+    o.size_ = 0;
+  }
   FftArray& operator=(FftArray&& o) noexcept;
   FftArray(const FftArray&) = delete;
   FftArray& operator=(const FftArray&) = delete;
@@ -52,8 +55,12 @@ class RealFft2d {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  std::size_t real_count() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
-  std::size_t bin_count() const { return static_cast<std::size_t>(height_) * static_cast<std::size_t>(width_ / 2 + 1); }
+  std::size_t real_count() const {
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  }
+  std::size_t bin_count() const {
+    return static_cast<std::size_t>(height_) * static_cast<std::size_t>(width_ / 2 + 1);
+  }
 
   void forward(const float* in, std::complex<float>* out) const;
   // Overwrites `in` (FFTW's multi-dimensional c2r cannot preserve its input).

@@ -1,19 +1,19 @@
 #pragma once
-// The metric's detection threshold for a drifting Gabor, measured the way an observer's is:
-// the contrast at which the peak probability reaches 0.75 (1 JND), against a uniform field.
-// Used to calibrate the metric once and to check it against 1/CSF and human data.
+// The metric's detection threshold for a drifting Gabor, measured the way an observer's
+// is: the contrast at which the peak probability reaches 0.75 (1 JND), against a uniform
+// field. Used to calibrate the metric once and to check it against 1/CSF and human data.
 #include "engine/aqm/viewing_conditions.hpp"
 #include "engine/frame/plane.hpp"
-#include "engine/scene/scene.hpp"
+#include "engine/util/vector.hpp"
 
 namespace wt {
 
 struct GaborStimulus {
   double frequency_cpd = 5;
-  double sigma_deg = 1;         // standard deviation of the Gaussian envelope
-  double velocity_deg_s = 0;    // drift along the frequency vector (across the stripes)
-  double orientation_deg = 0;   // direction of the frequency vector; 0 = along x
-  double background = 0.5;      // display value of the field (x peak = cd/m^2)
+  double sigma_deg = 1;        // standard deviation of the Gaussian envelope
+  double velocity_deg_s = 0;   // drift along the frequency vector (across the stripes)
+  double orientation_deg = 0;  // direction of the frequency vector; 0 = along x
+  double background = 0.5;     // display value of the field (x peak = cd/m^2)
 };
 
 // Square image side covering +-3 sigma (even, at least 16 pixels).
@@ -31,7 +31,8 @@ struct ThresholdMeasurement {
 
 // Searches the contrast (secant on log P-summation vs log contrast, starting at 1 / CSF)
 // until the peak probability is within 1e-4 of `target`.
-ThresholdMeasurement detection_threshold(const GaborStimulus& s, const ViewingConditions& viewing,
+ThresholdMeasurement detection_threshold(const GaborStimulus& s,
+                                         const ViewingConditions& viewing,
                                          double target = 0.75, int threads = 2);
 
 }  // namespace wt

@@ -12,7 +12,8 @@ namespace wt {
 // 5 cpd Gabor, sigma 1 deg, at 30 ppd on a 50 cd/m^2 background), so that the Michelson
 // contrast 1 / CSF(5 cpd, 0.15 deg/s) is detected with probability 0.75 (1 JND).
 // Measured: 1.1146 (stored rounded). (ln 4)^(1/3.5) = 1.0978 would be the gain if the
-// stimulus fell into one channel with filter gain 1; the rest is the Gabor's spectral spread.
+// stimulus fell into one channel with filter gain 1; the rest is the Gabor's spectral
+// spread.
 inline constexpr double kCalibrationGain = 1.115;
 
 // A display never emits less than about 0.01 cd/m^2; the mean response is kept at least
@@ -25,6 +26,7 @@ struct GlobalContrast {
   double scale;          // channel value -> calibrated contrast: gain / (mean x slope)
 };
 
-GlobalContrast global_contrast(double response_sum_reference, double response_sum_test, std::size_t pixels);
+GlobalContrast global_contrast(double response_sum_reference, double response_sum_test,
+                               std::size_t pixels);
 
 }  // namespace wt

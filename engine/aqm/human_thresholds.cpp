@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
@@ -31,8 +31,9 @@ std::vector<HumanThreshold> read_human_thresholds(const std::string& path) {
       if (header[i] == name) return i;
     throw Error(path + ":1: no column '" + name + "'");
   };
-  const std::size_t c_dataset = column("dataset"), c_lum = column("luminance"), c_freq = column("s_frequency"),
-                    c_sigma = column("ge_sigma"), c_temp = column("t_frequency"), c_sens = column("sensitivity");
+  const std::size_t c_dataset = column("dataset"), c_lum = column("luminance"),
+                    c_freq = column("s_frequency"), c_sigma = column("ge_sigma"),
+                    c_temp = column("t_frequency"), c_sens = column("sensitivity");
   std::vector<HumanThreshold> rows;
   for (int number = 2; std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -43,10 +44,12 @@ std::vector<HumanThreshold> read_human_thresholds(const std::string& path) {
         if (c >= cells.size()) throw std::invalid_argument("missing");
         std::size_t used = 0;
         const double v = std::stod(cells[c], &used);
-        if (used != cells[c].size() || !std::isfinite(v)) throw std::invalid_argument("bad");
+        if (used != cells[c].size() || !std::isfinite(v))
+          throw std::invalid_argument("bad");
         return v;
       } catch (const std::logic_error&) {
-        throw Error(path + ":" + std::to_string(number) + ": column '" + name + "' is not a finite number");
+        throw Error(path + ":" + std::to_string(number) + ": column '" + name +
+                    "' is not a finite number");
       }
     };
     HumanThreshold r;
@@ -57,7 +60,8 @@ std::vector<HumanThreshold> read_human_thresholds(const std::string& path) {
     r.temporal_hz = number_at(c_temp, "t_frequency");
     r.sensitivity = number_at(c_sens, "sensitivity");
     if (r.frequency_cpd <= 0 || r.sensitivity <= 0)
-      throw Error(path + ":" + std::to_string(number) + ": frequency and sensitivity must be > 0");
+      throw Error(path + ":" + std::to_string(number) +
+                  ": frequency and sensitivity must be > 0");
     rows.push_back(r);
   }
   return rows;

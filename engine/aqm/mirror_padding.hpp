@@ -11,8 +11,8 @@ int fast_fft_size(int n);
 // Padded size for an image side: fast_fft_size(n + 2 * margin).
 inline int padded_size(int n) { return fast_fft_size(n + 2 * kMirrorMargin); }
 
-// Source index of padded position p (image starts at kMirrorMargin): half-sample symmetric
-// reflection, repeated as often as needed (a 1-pixel image pads to a constant).
+// Source index of padded position p (image starts at kMirrorMargin): half-sample
+// symmetric reflection, repeated as often as needed (a 1-pixel image pads to a constant).
 int mirror_index(int p, int n);
 
 }  // namespace wt

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 
@@ -18,10 +18,13 @@ double jnd(double p) { return std::log1p(-p) / std::log(0.25); }
 
 double probability_of_jnd(double n) { return 1.0 - std::pow(0.25, n); }
 
-double share_above(const Plane<float>& probability, double threshold, const Plane<std::uint8_t>* ignore) {
-  if (ignore && (ignore->width() != probability.width() || ignore->height() != probability.height()))
-    throw Error("aqm: the ignore mask is " + std::to_string(ignore->width()) + "x" + std::to_string(ignore->height()) +
-                " but the probability map is " + std::to_string(probability.width()) + "x" +
+double share_above(const Plane<float>& probability, double threshold,
+                   const Plane<std::uint8_t>* ignore) {
+  if (ignore && (ignore->width() != probability.width() ||
+                 ignore->height() != probability.height()))
+    throw Error("aqm: the ignore mask is " + std::to_string(ignore->width()) + "x" +
+                std::to_string(ignore->height()) + " but the probability map is " +
+                std::to_string(probability.width()) + "x" +
                 std::to_string(probability.height()));
   std::size_t counted = 0, above = 0;
   for (std::size_t i = 0; i < probability.size(); ++i) {

@@ -1,8 +1,8 @@
 #pragma once
 // The psychometric function of each channel and the probability summation over channels:
-// P = 1 - prod_c (1 - P_c) with P_c = 1 - exp(-(|dC| / Te)^3.5), i.e. P = 1 - exp(-S) with
-// S = sum_c (|dC| / Te)^3.5. The metric accumulates S, which stays exact where P rounds
-// to 1, and reads JNDs from it: 1 JND = 75 %, n JND = 1 - 0.25^n.
+// P = 1 - prod_c (1 - P_c) with P_c = 1 - exp(-(|dC| / Te)^3.5), i.e. P = 1 - exp(-S)
+// with S = sum_c (|dC| / Te)^3.5. The metric accumulates S, which stays exact where P
+// rounds to 1, and reads JNDs from it: 1 JND = 75 %, n JND = 1 - 0.25^n.
 #include <cmath>
 #include <cstdint>
 
@@ -29,6 +29,7 @@ double probability_of_jnd(double n);
 
 // Share of pixels with P >= threshold among those whose `ignore` byte is 0 (all pixels
 // when ignore is null; it must have the map's size). 0 when no pixel counts.
-double share_above(const Plane<float>& probability, double threshold, const Plane<std::uint8_t>* ignore = nullptr);
+double share_above(const Plane<float>& probability, double threshold,
+                   const Plane<std::uint8_t>* ignore = nullptr);
 
 }  // namespace wt

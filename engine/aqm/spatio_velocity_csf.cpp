@@ -25,7 +25,8 @@ double pursuit_retinal_speed(double v) {
 }
 
 double csf_for_image_velocity(double rho, double v, Tracking tracking) {
-  const double pursued = spatio_velocity_csf(rho, drift_floor(pursuit_retinal_speed(std::abs(v))));
+  const double pursued =
+      spatio_velocity_csf(rho, drift_floor(pursuit_retinal_speed(std::abs(v))));
   const double untracked = spatio_velocity_csf(rho, drift_floor(v));
   switch (tracking) {
     case Tracking::Pursuit: return pursued;

@@ -1,6 +1,7 @@
 #pragma once
 // Kelly's spatio-velocity contrast sensitivity function with Daly's coefficients for CRT
-// luminance levels (~100 cd/m^2), and the retinal velocity it is read at (paper, eq. 4-5).
+// luminance levels (~100 cd/m^2), and the retinal velocity it is read at (paper, eq.
+// 4-5).
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +14,7 @@ inline constexpr double kCsfC0 = 1.14;
 inline constexpr double kCsfC1 = 0.67;
 inline constexpr double kCsfC2 = 1.7;
 // Natural drift of a fixating eye: the retinal image never stands still.
-inline constexpr double kDriftVelocity = 0.15;   // deg/s
+inline constexpr double kDriftVelocity = 0.15;  // deg/s
 inline constexpr double kPursuitEfficiency = 0.82;
 inline constexpr double kPursuitMaxVelocity = 80.0;  // deg/s
 
@@ -30,7 +31,9 @@ double csf_peak_frequency(double r_deg_s);
 double pursuit_retinal_speed(double v_deg_s);
 
 // The eye's drift keeps the retinal speed from reaching 0.
-inline double drift_floor(double r_deg_s) { return std::max(std::abs(r_deg_s), kDriftVelocity); }
+inline double drift_floor(double r_deg_s) {
+  return std::max(std::abs(r_deg_s), kDriftVelocity);
+}
 
 // Sensitivity to a pattern of frequency rho moving at v deg/s across its stripes, read at
 // the retinal velocity the tracking mode implies (Conservative: the larger of the two).

@@ -16,6 +16,7 @@ double masking_slope(int band) {
 }
 
 ThresholdElevationTable::ThresholdElevationTable(double slope)
-    : table_(1e-6f, 1e7f, 7, [slope](double m) { return threshold_elevation(m, slope); }) {}
+    : table_(1e-6f, 1e7f, 7,
+             [slope](double m) { return threshold_elevation(m, slope); }) {}
 
 }  // namespace wt

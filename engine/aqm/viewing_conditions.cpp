@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 
@@ -20,13 +20,14 @@ Tracking parse_tracking(std::string_view word) {
   if (word == "pursuit") return Tracking::Pursuit;
   if (word == "none") return Tracking::None;
   if (word == "conservative") return Tracking::Conservative;
-  throw Error("--tracking: '" + std::string(word) + "' is not one of pursuit, none, conservative");
+  throw Error("--tracking: '" + std::string(word) +
+              "' is not one of pursuit, none, conservative");
 }
 
 std::string describe(const ViewingConditions& v) {
   std::ostringstream s;
-  s << "ppd " << v.ppd << ", fps " << v.fps << ", peak " << v.peak_luminance << " cd/m^2, exposure "
-    << v.exposure << ", tracking " << to_string(v.tracking);
+  s << "ppd " << v.ppd << ", fps " << v.fps << ", peak " << v.peak_luminance
+    << " cd/m^2, exposure " << v.exposure << ", tracking " << to_string(v.tracking);
   return s.str();
 }
 

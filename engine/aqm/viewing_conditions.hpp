@@ -8,7 +8,8 @@
 namespace wt {
 
 // Which retinal velocity the CSF is read at (paper, section 5.2): the eye tracks the
-// motion (smooth pursuit), does not track it, or the more sensitive of the two per channel.
+// motion (smooth pursuit), does not track it, or the more sensitive of the two per
+// channel.
 enum class Tracking { Pursuit, None, Conservative };
 
 const char* to_string(Tracking t);  // "pursuit", "none", "conservative"

@@ -1,8 +1,8 @@
 #include "engine/filter/motion_compensated_filter.hpp"
 
-#include "engine/scene/error.hpp"
 #include "engine/scene/scene.hpp"
-#include "engine/trace/parallel.hpp"
+#include "engine/util/error.hpp"
+#include "engine/util/parallel.hpp"
 #include "engine/warp/warp_equation.hpp"
 
 #include <algorithm>
@@ -11,28 +11,20 @@
 #include <limits>
 #include <string>
 
-#if defined(__SSE2__) && !defined(WT_FILTER_NO_SIMD)
-#include <emmintrin.h>
-#include <xmmintrin.h>
-#define WT_FILTER_SSE2 1
-#else
-#define WT_FILTER_SSE2 0
-#endif
-
 namespace wt {
 
 namespace {
 
-static_assert(sizeof(V3f) == 3 * sizeof(float), "the spatial pass reads colour planes as floats");
+static_assert(sizeof(V3f) == 3 * sizeof(float),
+              "the spatial pass reads colour planes as floats");
 
-constexpr int kMaxRadius = 4;     // 9 taps
-constexpr double kMinQz = 1e-6;   // as in the warp: q.z = z2 / z1 must be positive
+constexpr int kMaxRadius = 4;  // 9 taps
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 bool is_background(float depth) { return !(depth < kInf); }  // +inf (and NaN) depth
 
-// Gaussian weights w[k] = exp(-k^2 / (2 sigma^2)) for k = 0..radius (not normalised: every
-// use renormalises over the taps that exist).
+// Gaussian weights w[k] = exp(-k^2 / (2 sigma^2)) for k = 0..radius (not normalised:
+// every use renormalises over the taps that exist).
 std::array<float, kMaxRadius + 1> gaussian(int radius, float sigma) {
   std::array<float, kMaxRadius + 1> w{};
   for (int k = 0; k <= radius; ++k) {
@@ -80,15 +72,19 @@ bool same_surface(const Surface& s, const Neighbour& f, std::size_t i) {
 void check_frame(const Frame& f, bool centre) {
   const int w = f.camera.width, h = f.camera.height;
   auto fits = [&](const auto& p) { return p.width() == w && p.height() == h; };
-  if (w < 1 || h < 1) throw Error("filter_frame: frame " + std::to_string(f.index) + " has an empty camera");
+  if (w < 1 || h < 1)
+    throw Error("filter_frame: frame " + std::to_string(f.index) +
+                " has an empty camera");
   if (!fits(f.color) || !fits(f.depth) || !fits(f.id) || (centre && !fits(f.material)))
-    throw Error("filter_frame: frame " + std::to_string(f.index) + " has planes of another size than its camera");
+    throw Error("filter_frame: frame " + std::to_string(f.index) +
+                " has planes of another size than its camera");
 }
 
 int temporal_radius(const FilterOptions& o, std::uint8_t material) {
   int taps = o.temporal_taps;
   const auto m = static_cast<MaterialClass>(material);
-  if (m == MaterialClass::Mirror || m == MaterialClass::Glass) taps = std::min(taps, o.specular_temporal_taps);
+  if (m == MaterialClass::Mirror || m == MaterialClass::Glass)
+    taps = std::min(taps, o.specular_temporal_taps);
   if (m == MaterialClass::Glossy) taps = std::min(taps, o.glossy_temporal_taps);
   return taps / 2;
 }
@@ -102,7 +98,8 @@ struct CentreView {
   int width, height;
 };
 
-using Sides = std::array<std::array<Neighbour, kMaxRadius>, 2>;  // [0]: before, [1]: after
+using Sides =
+    std::array<std::array<Neighbour, kMaxRadius>, 2>;  // [0]: before, [1]: after
 using Weights = std::array<float, kMaxRadius + 1>;
 
 // The smaller in magnitude of the two one-sided depth differences at a pixel along one
@@ -137,10 +134,7 @@ inline float slope_y(const float* up, const float* row, const float* down, int x
   return best < kInf ? best : 0.0f;
 }
 
-#if WT_FILTER_SSE2
 constexpr std::size_t kPrefetchAhead = 16;  // texels (8 to 64 measure the same)
-inline __m128 load3(const V3f& v) { return _mm_setr_ps(v.x, v.y, v.z, 0.0f); }
-#endif
 
 // One neighbour frame for one row of the centre frame: H's first and last columns, its
 // second column times the row's v (the sum keeps the warp equation's order of operations,
@@ -165,47 +159,13 @@ struct Projection {
   alignas(16) float fx[kChunk];
   alignas(16) float fy[kChunk];
   alignas(16) float ratio[kChunk];  // q.z = z2 / z1
-  alignas(16) int ok[kChunk];       // nonzero: in front of the camera and inside the image
+  alignas(16) int ok[kChunk];  // nonzero: in front of the camera and inside the image
 };
 
 // u1 and delta hold an even count of entries >= n (the SSE2 version does two at a time).
-void project(const RowWarp& f, const double* u1, const double* delta, int n, Projection& p) {
+void project(const RowWarp& f, const double* u1, const double* delta, int n,
+             Projection& p) {
   const double fw = f.width, fh = f.height;
-#if WT_FILTER_SSE2
-  const __m128d h00 = _mm_set1_pd(f.h0[0]), h01 = _mm_set1_pd(f.h0[1]), h02 = _mm_set1_pd(f.h0[2]);
-  const __m128d hv0 = _mm_set1_pd(f.hv[0]), hv1 = _mm_set1_pd(f.hv[1]), hv2 = _mm_set1_pd(f.hv[2]);
-  const __m128d h20 = _mm_set1_pd(f.h2[0]), h21 = _mm_set1_pd(f.h2[1]), h22 = _mm_set1_pd(f.h2[2]);
-  const __m128d e0 = _mm_set1_pd(f.e[0]), e1 = _mm_set1_pd(f.e[1]), e2 = _mm_set1_pd(f.e[2]);
-  const __m128d zero = _mm_setzero_pd(), half = _mm_set1_pd(0.5), one = _mm_set1_pd(1.0);
-  const __m128d lo = _mm_set1_pd(-0.5), hi = _mm_set1_pd(1.0e9), min_qz = _mm_set1_pd(kMinQz);
-  const __m128d wd = _mm_set1_pd(fw), hd = _mm_set1_pd(fh);
-  for (int i = 0; i < n; i += 2) {
-    const __m128d u = _mm_load_pd(u1 + i), d = _mm_load_pd(delta + i);
-    const __m128d q0 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h00, u), hv0), h20), _mm_mul_pd(d, e0));
-    const __m128d q1 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h01, u), hv1), h21), _mm_mul_pd(d, e1));
-    const __m128d q2 = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h02, u), hv2), h22), _mm_mul_pd(d, e2));
-    const __m128d iz = _mm_div_pd(one, q2);
-    const __m128d u2 = _mm_mul_pd(q0, iz), v2 = _mm_mul_pd(q1, iz);
-    const __m128d ok = _mm_and_pd(_mm_and_pd(_mm_and_pd(_mm_cmpgt_pd(q2, min_qz), _mm_cmpge_pd(u2, zero)),
-                                             _mm_and_pd(_mm_cmplt_pd(u2, wd), _mm_cmpge_pd(v2, zero))),
-                                  _mm_cmplt_pd(v2, hd));
-    // max(x, lo) gives lo for NaN (see the scalar version).
-    const __m128d sx = _mm_min_pd(_mm_max_pd(_mm_sub_pd(u2, half), lo), hi);
-    const __m128d sy = _mm_min_pd(_mm_max_pd(_mm_sub_pd(v2, half), lo), hi);
-    const __m128i m1 = _mm_set1_epi32(1);
-    const __m128i x0 = _mm_sub_epi32(_mm_cvttpd_epi32(_mm_add_pd(sx, one)), m1);
-    const __m128i y0 = _mm_sub_epi32(_mm_cvttpd_epi32(_mm_add_pd(sy, one)), m1);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.x0 + i), x0);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.y0 + i), y0);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.fx + i),
-                     _mm_castps_si128(_mm_cvtpd_ps(_mm_sub_pd(sx, _mm_cvtepi32_pd(x0)))));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.fy + i),
-                     _mm_castps_si128(_mm_cvtpd_ps(_mm_sub_pd(sy, _mm_cvtepi32_pd(y0)))));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.ratio + i), _mm_castps_si128(_mm_cvtpd_ps(q2)));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(p.ok + i),
-                     _mm_shuffle_epi32(_mm_castpd_si128(ok), _MM_SHUFFLE(2, 0, 2, 0)));
-  }
-#else
   for (int i = 0; i < n; ++i) {
     const double q0 = f.h0[0] * u1[i] + f.hv[0] + f.h2[0] + delta[i] * f.e[0];
     const double q1 = f.h0[1] * u1[i] + f.hv[1] + f.h2[1] + delta[i] * f.e[1];
@@ -215,8 +175,10 @@ void project(const RowWarp& f, const double* u1, const double* delta, int n, Pro
     const bool ok = (q2 > kMinQz) & (u2 >= 0) & (u2 < fw) & (v2 >= 0) & (v2 < fh);
     // Clamped so that the conversions below stay defined where !ok (NaN goes to -0.5); a
     // point that is ok lies in [-0.5, size - 0.5) and keeps its value.
-    const double sx = std::min(1.0e9, std::max(-0.5, u2 - 0.5)), sy = std::min(1.0e9, std::max(-0.5, v2 - 0.5));
-    const int x0 = static_cast<int>(sx + 1.0) - 1, y0 = static_cast<int>(sy + 1.0) - 1;  // floor: sx, sy >= -0.5
+    const double sx = std::min(1.0e9, std::max(-0.5, u2 - 0.5)),
+                 sy = std::min(1.0e9, std::max(-0.5, v2 - 0.5));
+    const int x0 = static_cast<int>(sx + 1.0) - 1,
+              y0 = static_cast<int>(sy + 1.0) - 1;  // floor: sx, sy >= -0.5
     p.x0[i] = x0;
     p.y0[i] = y0;
     p.fx[i] = static_cast<float>(sx - x0);
@@ -224,11 +186,11 @@ void project(const RowWarp& f, const double* u1, const double* delta, int n, Pro
     p.ratio[i] = static_cast<float>(q2);
     p.ok[i] = ok ? 1 : 0;
   }
-#endif
 }
 
 // The temporal taps of row y of the motion-compensated variant.
-void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, const std::array<int, 256>& radius_of,
+void temporal_row_compensated(const CentreView& c, int y, const Sides& sides,
+                              const std::array<int, 256>& radius_of,
                               const Weights& time_w, float tolerance, V3f* out) {
   const int w = c.width, h = c.height;
   const std::size_t stride = static_cast<std::size_t>(w);
@@ -247,7 +209,8 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
   for (int side = 0; side < 2; ++side) {
     int n = 0;
     for (int k = 0; k < kMaxRadius; ++k) {
-      const Neighbour& f = sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)];
+      const Neighbour& f =
+          sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)];
       if (!f.color) break;
       RowWarp& r = rw[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)];
       r.color = f.color;
@@ -284,7 +247,8 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
     }
     for (int side = 0; side < 2; ++side)
       for (int k = 0; k < std::min(chunk_r, present[static_cast<std::size_t>(side)]); ++k)
-        project(rw[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)], u1s, deltas, n,
+        project(rw[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)], u1s,
+                deltas, n,
                 proj[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)]);
     for (int i = 0; i < n; ++i) {
       const int x = x_begin + i;
@@ -296,20 +260,18 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
       }
       const float z1 = cdep[x];
       const bool background = is_background(z1);
-      const float slack = background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
+      const float slack =
+          background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
       const std::uint32_t id = cid[x];
       float wsum = time_w[0];
-#if WT_FILTER_SSE2
-      __m128 acc = _mm_mul_ps(load3(own), _mm_set1_ps(time_w[0]));
-#else
       V3f acc = own * time_w[0];
-#endif
       for (int side = 0; side < 2; ++side) {
         const int kmax = std::min(r, present[static_cast<std::size_t>(side)]);
         const RowWarp* const frames = rw[static_cast<std::size_t>(side)].data();
         for (int k = 1; k <= kmax; ++k) {
           const RowWarp& f = frames[k - 1];
-          const Projection& p = proj[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
+          const Projection& p =
+              proj[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
           if (!p.ok[i]) break;  // behind the camera or outside the image
           const int fw = f.width, fh = f.height;
           // The point's depth there is q.z z1; the texels sit up to a pixel away from it,
@@ -319,99 +281,31 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
           const float tol = tolerance * z2 + slack * ratio;
           const int x0 = p.x0[i], y0 = p.y0[i];
           const float fx = p.fx[i], fy = p.fy[i];
-#if WT_FILTER_SSE2
-          // The same tests and sums, four texels (and three colour channels) a vector.
-          const __m128 bw =
-              _mm_mul_ps(_mm_setr_ps(1.0f - fx, fx, 1.0f - fx, fx), _mm_setr_ps(1.0f - fy, 1.0f - fy, fy, fy));
-          __m128 wk;
-          const V3f* texel[4];
-          bool wide;  // the colours can be read 4 floats at a time (not the plane's last texel)
-          const std::size_t j0 = static_cast<std::size_t>(std::max(y0, 0)) * static_cast<std::size_t>(fw) +
-                                 static_cast<std::size_t>(std::max(x0, 0));
-          if (x0 >= 0 && y0 >= 0 && x0 + 1 < fw && y0 + 1 < fh) {
-            const std::size_t j2 = j0 + static_cast<std::size_t>(fw);
-            const __m128 d =
-                _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.depth + j0)),
-                                                    _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.depth + j2))));
-            const __m128 inf = _mm_set1_ps(kInf);
-            __m128 same;
-            if (background) {
-              same = _mm_cmpnlt_ps(d, inf);  // !(d < inf): background
-            } else {
-              const __m128i ids = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.id + j0)),
-                                                     _mm_loadl_epi64(reinterpret_cast<const __m128i*>(f.id + j2)));
-              const __m128 id_eq = _mm_castsi128_ps(_mm_cmpeq_epi32(ids, _mm_set1_epi32(static_cast<int>(id))));
-              const __m128 dist =
-                  _mm_and_ps(_mm_sub_ps(d, _mm_set1_ps(z2)), _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff)));
-              same = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(d, inf), id_eq), _mm_cmple_ps(dist, _mm_set1_ps(tol)));
-            }
-            wk = _mm_and_ps(same, bw);
-            // The row below is the one this row of the centre frame reads first: fetch it
-            // ahead of the trajectory (the hardware prefetcher loses track of 24 streams).
-            const std::size_t ahead = std::min(j2 + kPrefetchAhead, f.size - 1);
-            _mm_prefetch(reinterpret_cast<const char*>(f.depth + ahead), _MM_HINT_T0);
-            _mm_prefetch(reinterpret_cast<const char*>(f.id + ahead), _MM_HINT_T0);
-            _mm_prefetch(reinterpret_cast<const char*>(f.color + ahead), _MM_HINT_T0);
-            texel[0] = f.color + j0;
-            texel[1] = texel[0] + 1;
-            texel[2] = f.color + j2;
-            texel[3] = texel[2] + 1;
-            wide = j2 + 2 < f.size;
-          } else {
-            alignas(16) float bws[4], wks[4];
-            _mm_store_ps(bws, bw);
-            for (int t = 0; t < 4; ++t) {
-              const int tx = x0 + (t & 1), ty = y0 + (t >> 1);
-              const bool inside = tx >= 0 && ty >= 0 && tx < fw && ty < fh;
-              const int cx = std::clamp(tx, 0, fw - 1), cy = std::clamp(ty, 0, fh - 1);
-              const std::size_t j =
-                  static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(cx);
-              const float d = f.depth[j];
-              const bool bg = is_background(d);
-              const bool same = background ? bg : (!bg && f.id[j] == id && std::abs(d - z2) <= tol);
-              wks[t] = inside && same ? bws[t] : 0.0f;
-              texel[t] = f.color + j;
-            }
-            wk = _mm_load_ps(wks);
-            wide = false;
-          }
-          // ((0 + w0) + w1) + w2) + w3, as the scalar sum.
-          __m128 ws = _mm_add_ss(_mm_setzero_ps(), wk);
-          ws = _mm_add_ss(ws, _mm_shuffle_ps(wk, wk, 1));
-          ws = _mm_add_ss(ws, _mm_movehl_ps(wk, wk));
-          ws = _mm_add_ss(ws, _mm_shuffle_ps(wk, wk, 3));
-          const float tap_w = _mm_cvtss_f32(ws);
-          if (tap_w <= 0.0f) break;  // the trajectory is broken: another surface
-          __m128 tap = _mm_setzero_ps();
-          if (wide) {
-            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[0]->x), _mm_shuffle_ps(wk, wk, 0x00)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[1]->x), _mm_shuffle_ps(wk, wk, 0x55)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[2]->x), _mm_shuffle_ps(wk, wk, 0xaa)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(_mm_loadu_ps(&texel[3]->x), _mm_shuffle_ps(wk, wk, 0xff)));
-          } else {
-            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[0]), _mm_shuffle_ps(wk, wk, 0x00)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[1]), _mm_shuffle_ps(wk, wk, 0x55)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[2]), _mm_shuffle_ps(wk, wk, 0xaa)));
-            tap = _mm_add_ps(tap, _mm_mul_ps(load3(*texel[3]), _mm_shuffle_ps(wk, wk, 0xff)));
-          }
-          const float tw = time_w[static_cast<std::size_t>(k)];
-          acc = _mm_add_ps(acc, _mm_mul_ps(tap, _mm_set1_ps(tw)));
-          wsum += tap_w * tw;
-#else
-          const float bw[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy), (1.0f - fx) * fy, fx * fy};
+          const float bw[4] = {(1.0f - fx) * (1.0f - fy), fx * (1.0f - fy),
+                               (1.0f - fx) * fy, fx * fy};
           // The four texels without branches on their outcome (they mispredict at edges):
           // a texel outside the image is read clamped and weighted 0.
           std::size_t j[4];
           float wk[4];
           if (x0 >= 0 && y0 >= 0 && x0 + 1 < fw && y0 + 1 < fh) {
-            j[0] = static_cast<std::size_t>(y0) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(x0);
+            j[0] = static_cast<std::size_t>(y0) * static_cast<std::size_t>(fw) +
+                   static_cast<std::size_t>(x0);
             j[1] = j[0] + 1;
             j[2] = j[0] + static_cast<std::size_t>(fw);
             j[3] = j[2] + 1;
+            // The row below is the one this row of the centre frame reads first: fetch it
+            // ahead of the trajectory (the hardware prefetcher loses track of 24
+            // streams).
+            const std::size_t ahead = std::min(j[2] + kPrefetchAhead, f.size - 1);
+            __builtin_prefetch(f.depth + ahead);
+            __builtin_prefetch(f.id + ahead);
+            __builtin_prefetch(f.color + ahead);
             for (int t = 0; t < 4; ++t) {
               const float d = f.depth[j[t]];
               const bool bg = is_background(d);
-              const bool same = background ? bg : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
+              const bool same =
+                  background ? bg
+                             : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
               wk[t] = same ? bw[t] : 0.0f;
             }
           } else {
@@ -419,10 +313,13 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
               const int tx = x0 + (t & 1), ty = y0 + (t >> 1);
               const bool inside = tx >= 0 && ty >= 0 && tx < fw && ty < fh;
               const int cx = std::clamp(tx, 0, fw - 1), cy = std::clamp(ty, 0, fh - 1);
-              j[t] = static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) + static_cast<std::size_t>(cx);
+              j[t] = static_cast<std::size_t>(cy) * static_cast<std::size_t>(fw) +
+                     static_cast<std::size_t>(cx);
               const float d = f.depth[j[t]];
               const bool bg = is_background(d);
-              const bool same = background ? bg : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
+              const bool same =
+                  background ? bg
+                             : (!bg & (f.id[j[t]] == id) & (std::abs(d - z2) <= tol));
               wk[t] = inside && same ? bw[t] : 0.0f;
             }
           }
@@ -436,24 +333,18 @@ void temporal_row_compensated(const CentreView& c, int y, const Sides& sides, co
           const float tw = time_w[static_cast<std::size_t>(k)];
           acc += tap * tw;
           wsum += tap_w * tw;
-#endif
         }
       }
-#if WT_FILTER_SSE2
-      alignas(16) float result[4];
-      _mm_store_ps(result, _mm_div_ps(acc, _mm_set1_ps(wsum)));
-      out[x] = V3f(result[0], result[1], result[2]);
-#else
       out[x] = acc / wsum;
-#endif
     }
   }
 }
 
 // The temporal taps of row y of the time-axis variant: the same pixel of each frame, the
 // same surface test.
-void temporal_row_time_axis(const CentreView& c, int y, const Sides& sides, const std::array<int, 256>& radius_of,
-                            const Weights& time_w, float tolerance, V3f* out) {
+void temporal_row_time_axis(const CentreView& c, int y, const Sides& sides,
+                            const std::array<int, 256>& radius_of, const Weights& time_w,
+                            float tolerance, V3f* out) {
   const int w = c.width, h = c.height;
   const std::size_t stride = static_cast<std::size_t>(w);
   const std::size_t row0 = static_cast<std::size_t>(y) * stride;
@@ -469,17 +360,21 @@ void temporal_row_time_axis(const CentreView& c, int y, const Sides& sides, cons
     }
     const float z1 = cdep[x];
     const bool background = is_background(z1);
-    const float slack = background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
-    const Surface s{background, c.id[row0 + static_cast<std::size_t>(x)], z1, tolerance * z1 + slack};
+    const float slack =
+        background ? 0.0f : slope_x(cdep, x, w) + slope_y(dup, cdep, ddown, x);
+    const Surface s{background, c.id[row0 + static_cast<std::size_t>(x)], z1,
+                    tolerance * z1 + slack};
     float wsum = time_w[0];
     V3f acc = own * time_w[0];
     for (int side = 0; side < 2; ++side) {
       for (int k = 1; k <= r; ++k) {
-        const Neighbour& f = sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
+        const Neighbour& f =
+            sides[static_cast<std::size_t>(side)][static_cast<std::size_t>(k - 1)];
         if (!f.color) break;
         if (x >= f.width || y >= f.height) break;
         const std::size_t j =
-            static_cast<std::size_t>(y) * static_cast<std::size_t>(f.width) + static_cast<std::size_t>(x);
+            static_cast<std::size_t>(y) * static_cast<std::size_t>(f.width) +
+            static_cast<std::size_t>(x);
         if (!same_surface(s, f, j)) break;
         const float tw = time_w[static_cast<std::size_t>(k)];
         acc += f.color[j] * tw;
@@ -495,28 +390,33 @@ void temporal_row_time_axis(const CentreView& c, int y, const Sides& sides, cons
 void validate(const FilterOptions& o) {
   auto odd = [](int taps, const char* name) {
     if (taps < 1 || taps > 2 * kMaxRadius + 1 || taps % 2 == 0)
-      throw Error(std::string("filter: ") + name + " must be odd, 1 to 9 (got " + std::to_string(taps) + ")");
+      throw Error(std::string("filter: ") + name + " must be odd, 1 to 9 (got " +
+                  std::to_string(taps) + ")");
   };
   odd(o.spatial_taps, "spatial_taps");
   odd(o.temporal_taps, "temporal_taps");
   odd(o.specular_temporal_taps, "specular_temporal_taps");
   odd(o.glossy_temporal_taps, "glossy_temporal_taps");
-  if (!(o.sigma_space > 0.0f) || !std::isfinite(o.sigma_space)) throw Error("filter: sigma_space must be finite and > 0");
-  if (!(o.sigma_time > 0.0f) || !std::isfinite(o.sigma_time)) throw Error("filter: sigma_time must be finite and > 0");
+  if (!(o.sigma_space > 0.0f) || !std::isfinite(o.sigma_space))
+    throw Error("filter: sigma_space must be finite and > 0");
+  if (!(o.sigma_time > 0.0f) || !std::isfinite(o.sigma_time))
+    throw Error("filter: sigma_time must be finite and > 0");
   if (!(o.depth_tolerance >= 0.0f) || !std::isfinite(o.depth_tolerance))
     throw Error("filter: depth_tolerance must be finite and >= 0");
   if (o.threads < 1) throw Error("filter: threads must be >= 1");
 }
 
 std::size_t filter_working_set_bytes(int width, int height) {
-  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) *
+                        static_cast<std::size_t>(std::max(height, 0));
   return 3 * n * sizeof(V3f);  // temporal, horizontal and the output
 }
 
 namespace {
 // Pixels of an antialiased object whose 3x3 neighbourhood is that object keep the centre
 // frame's colour.
-void pass_antialiased_through(const Frame& c, const std::vector<std::uint8_t>& objects, int threads, Plane<V3f>& out) {
+void pass_antialiased_through(const Frame& c, const std::vector<std::uint8_t>& objects,
+                              int threads, Plane<V3f>& out) {
   const int w = c.width(), h = c.height();
   parallel_for(h, threads, [&](int y) {
     for (int x = 0; x < w; ++x) {
@@ -525,37 +425,45 @@ void pass_antialiased_through(const Frame& c, const std::vector<std::uint8_t>& o
       bool interior = true;
       for (int dy = -1; dy <= 1 && interior; ++dy)
         for (int dx = -1; dx <= 1 && interior; ++dx)
-          interior = c.id(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)) == id;
+          interior =
+              c.id(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)) == id;
       if (interior) out(x, y) = c.color(x, y);
     }
   });
 }
 }  // namespace
 
-Plane<V3f> filter_frame(std::span<const Frame* const> window, int centre, const FilterOptions& options) {
+Plane<V3f> filter_frame(std::span<const Frame* const> window, int centre,
+                        const FilterOptions& options) {
   Plane<V3f> out;
   filter_frame(window, centre, options, out, nullptr);
   return out;
 }
 
-void filter_frame(std::span<const Frame* const> window, int centre, const FilterOptions& options, Plane<V3f>& out,
+void filter_frame(std::span<const Frame* const> window, int centre,
+                  const FilterOptions& options, Plane<V3f>& out,
                   FilterWorkspace* workspace) {
   validate(options);
-  if (centre < 0 || static_cast<std::size_t>(centre) >= window.size() || !window[static_cast<std::size_t>(centre)])
+  if (centre < 0 || static_cast<std::size_t>(centre) >= window.size() ||
+      !window[static_cast<std::size_t>(centre)])
     throw Error("filter_frame: the centre frame is missing from the window");
   const Frame& c = *window[static_cast<std::size_t>(centre)];
   check_frame(c, true);
   const int w = c.width(), h = c.height();
   using Variant = FilterOptions::Variant;
-  const int radius = options.variant == Variant::SpatialOnly ? 0 : options.temporal_taps / 2;
+  const int radius =
+      options.variant == Variant::SpatialOnly ? 0 : options.temporal_taps / 2;
 
-  // The neighbours, index k - 1 for offset -k (before) and +k (after); null where missing.
+  // The neighbours, index k - 1 for offset -k (before) and +k (after); null where
+  // missing.
   std::array<Neighbour, kMaxRadius> before{}, after{};
   for (int k = 1; k <= radius; ++k) {
     const auto slot = static_cast<std::size_t>(k - 1);
     const long lo = static_cast<long>(centre) - k, hi = static_cast<long>(centre) + k;
     const Frame* b = lo >= 0 ? window[static_cast<std::size_t>(lo)] : nullptr;
-    const Frame* a = hi < static_cast<long>(window.size()) ? window[static_cast<std::size_t>(hi)] : nullptr;
+    const Frame* a = hi < static_cast<long>(window.size())
+                         ? window[static_cast<std::size_t>(hi)]
+                         : nullptr;
     for (const Frame* f : {b, a})
       if (f) check_frame(*f, false);
     before[slot] = neighbour(b, c.camera);
@@ -568,24 +476,29 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
 
   FilterWorkspace local;
   FilterWorkspace& ws = workspace ? *workspace : local;
-  if (ws.temporal.width() != w || ws.temporal.height() != h) ws.temporal = Plane<V3f>(w, h);
-  if (ws.horizontal.width() != w || ws.horizontal.height() != h) ws.horizontal = Plane<V3f>(w, h);
+  if (ws.temporal.width() != w || ws.temporal.height() != h)
+    ws.temporal = Plane<V3f>(w, h);
+  if (ws.horizontal.width() != w || ws.horizontal.height() != h)
+    ws.horizontal = Plane<V3f>(w, h);
   if (out.width() != w || out.height() != h) out = Plane<V3f>(w, h);
   Plane<V3f>& temporal = ws.temporal;
   Plane<V3f>& horizontal = ws.horizontal;
 
-  // Temporal pass, along each pixel's trajectory. The arithmetic of every tap (projection,
-  // tests, weights, the order of the sums) is the straightforward one, written on raw row
-  // pointers with the per-row and per-frame invariants hoisted.
+  // Temporal pass, along each pixel's trajectory. The arithmetic of every tap
+  // (projection, tests, weights, the order of the sums) is the straightforward one,
+  // written on raw row pointers with the per-row and per-frame invariants hoisted.
   std::array<int, 256> radius_of{};
   for (int m = 0; m < 256; ++m)
-    radius_of[static_cast<std::size_t>(m)] = std::min(radius, temporal_radius(options, static_cast<std::uint8_t>(m)));
+    radius_of[static_cast<std::size_t>(m)] =
+        std::min(radius, temporal_radius(options, static_cast<std::uint8_t>(m)));
   std::array<std::array<Neighbour, kMaxRadius>, 2> sides{before, after};
-  const CentreView cv{c.color.data(), c.depth.data(), c.id.data(), c.material.data(), w, h};
+  const CentreView cv{
+      c.color.data(), c.depth.data(), c.id.data(), c.material.data(), w, h};
   V3f* const temporal_data = temporal.data();
   const float tolerance = options.depth_tolerance;
   parallel_for(h, options.threads, [&](int y) {
-    V3f* const row_out = temporal_data + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    V3f* const row_out =
+        temporal_data + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     if (compensate)
       temporal_row_compensated(cv, y, sides, radius_of, time_w, tolerance, row_out);
     else
@@ -603,7 +516,8 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
     float* dst = hdst + static_cast<std::size_t>(y) * row_floats;
     const auto border = [&](int x) {
       const std::size_t i = 3 * static_cast<std::size_t>(x);
-      float acc[3] = {row[i] * space_w[0], row[i + 1] * space_w[0], row[i + 2] * space_w[0]};
+      float acc[3] = {row[i] * space_w[0], row[i + 1] * space_w[0],
+                      row[i + 2] * space_w[0]};
       float wsum = space_w[0];
       for (int k = 1; k <= sr; ++k) {
         const float sw = space_w[static_cast<std::size_t>(k)];
@@ -631,7 +545,8 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
       interior_sum += space_w[static_cast<std::size_t>(k)];
       interior_sum += space_w[static_cast<std::size_t>(k)];
     }
-    const std::size_t lo = 3 * static_cast<std::size_t>(sr), hi = 3 * static_cast<std::size_t>(w - sr);
+    const std::size_t lo = 3 * static_cast<std::size_t>(sr),
+                      hi = 3 * static_cast<std::size_t>(w - sr);
     for (std::size_t i = lo; i < hi; ++i) dst[i] = row[i] * space_w[0];
     for (int k = 1; k <= sr; ++k) {
       const float sw = space_w[static_cast<std::size_t>(k)];
@@ -663,21 +578,8 @@ void filter_frame(std::span<const Frame* const> window, int centre, const Filter
     }
     for (std::size_t i = 0; i < row_floats; ++i) dst[i] /= wsum;
   });
-  if (!options.antialiased_objects.empty()) pass_antialiased_through(c, options.antialiased_objects, options.threads, out);
-}
-
-std::vector<std::uint8_t> antialiased_pattern_objects(const Scene& scene, bool prefiltered) {
-  std::vector<std::uint8_t> by_id;
-  if (!prefiltered) return by_id;
-  by_id.assign(scene.objects.size() + 1, 0);
-  bool any = false;
-  for (std::size_t k = 0; k < scene.objects.size(); ++k)
-    if (has_separable_pattern(scene.materials[scene.objects[k].material])) {
-      by_id[k + 1] = 1;
-      any = true;
-    }
-  if (!any) by_id.clear();
-  return by_id;
+  if (!options.antialiased_objects.empty())
+    pass_antialiased_through(c, options.antialiased_objects, options.threads, out);
 }
 
 }  // namespace wt

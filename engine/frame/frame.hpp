@@ -36,8 +36,10 @@ struct Frame {
 
 // The bytes of one width x height frame's planes.
 inline std::size_t frame_bytes(int width, int height) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t));
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+              2 * sizeof(std::uint8_t));
 }
 
 }  // namespace wt

@@ -11,8 +11,10 @@ class Plane {
  public:
   Plane() = default;
   // Zero-filled (Imath's vectors leave their components uninitialised by default).
-  Plane(int width, int height) : width_(width), height_(height), data_(count(width, height), T(0)) {}
-  Plane(int width, int height, const T& fill) : width_(width), height_(height), data_(count(width, height), fill) {}
+  Plane(int width, int height)
+      : width_(width), height_(height), data_(count(width, height), T(0)) {}
+  Plane(int width, int height, const T& fill)
+      : width_(width), height_(height), data_(count(width, height), fill) {}
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -29,10 +31,13 @@ class Plane {
   std::size_t bytes() const { return data_.size() * sizeof(T); }
 
  private:
-  static std::size_t count(int w, int h) { return static_cast<std::size_t>(w) * static_cast<std::size_t>(h); }
+  static std::size_t count(int w, int h) {
+    return static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  }
   std::size_t index(int x, int y) const {
     assert(x >= 0 && y >= 0 && x < width_ && y < height_);
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(x);
   }
   int width_ = 0;
   int height_ = 0;

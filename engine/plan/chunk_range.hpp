@@ -1,10 +1,10 @@
 #pragma once
-// --chunk i/N: the i-th of N frame ranges of a walkthrough, for render farms. A chunk is a
-// run of whole initial segments of the keyframe spacing rule, so that its frames are those
-// of a run over the whole walkthrough (the hybrid plans each initial segment on its own).
-// Keyframe a of segment [a, b] belongs to that segment's chunk, the last frame to the
-// last chunk. With S segments, chunk i holds segments floor((i-1)S/N) to floor(iS/N) - 1:
-// the chunks differ by at most one segment and cover every frame exactly once.
+// --chunk i/N: the i-th of N frame ranges of a walkthrough, for render farms. A chunk is
+// a run of whole initial segments of the keyframe spacing rule, so that its frames are
+// those of a run over the whole walkthrough (the hybrid plans each initial segment on its
+// own). Keyframe a of segment [a, b] belongs to that segment's chunk, the last frame to
+// the last chunk. With S segments, chunk i holds segments floor((i-1)S/N) to floor(iS/N)
+// - 1: the chunks differ by at most one segment and cover every frame exactly once.
 #include "engine/plan/key_spacing.hpp"
 
 #include <string>

@@ -1,14 +1,16 @@
 #include "engine/plan/key_spacing.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <string>
 
 namespace wt {
 
-KeySpacing::KeySpacing(int frame_count, int spacing) : frames_(frame_count), spacing_(spacing) {
+KeySpacing::KeySpacing(int frame_count, int spacing)
+    : frames_(frame_count), spacing_(spacing) {
   if (frame_count < 1) throw Error("a walkthrough needs at least one frame");
-  if (spacing < 1) throw Error("--key-every " + std::to_string(spacing) + ": must be at least 1");
+  if (spacing < 1)
+    throw Error("--key-every " + std::to_string(spacing) + ": must be at least 1");
 }
 
 std::vector<int> KeySpacing::keyframes() const {
@@ -18,7 +20,9 @@ std::vector<int> KeySpacing::keyframes() const {
   return k;
 }
 
-bool KeySpacing::is_keyframe(int frame) const { return frame % spacing_ == 0 || frame == frames_ - 1; }
+bool KeySpacing::is_keyframe(int frame) const {
+  return frame % spacing_ == 0 || frame == frames_ - 1;
+}
 
 Segment KeySpacing::segment_of(int frame) const {
   const int last = frames_ - 1;

@@ -1,7 +1,7 @@
 #pragma once
 // The spacing rule of INTERFACE.md, shared by --mode fixed and the hybrid's initial
-// segments: keyframes at 0, N, 2N, ... and the last frame always; a segment [a, b] has its
-// middle at m = a + floor((b - a) / 2) and is never split when b - a <= 2.
+// segments: keyframes at 0, N, 2N, ... and the last frame always; a segment [a, b] has
+// its middle at m = a + floor((b - a) / 2) and is never split when b - a <= 2.
 #include <vector>
 
 namespace wt {

@@ -4,17 +4,14 @@
 #include "engine/warp/pixel_flow.hpp"
 
 #include <algorithm>
+#include "engine/util/timing.hpp"
+
 #include <chrono>
 #include <map>
 
 namespace wt {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-bool same_camera(const Camera& a, const Camera& b) { return a.eye == b.eye && a.rotation == b.rotation && a.focal == b.focal; }
 
 // Marks every pixel within `radius` (a square) of a set pixel.
 Plane<std::uint8_t> dilate(const Plane<std::uint8_t>& mask, int radius) {
@@ -23,24 +20,31 @@ Plane<std::uint8_t> dilate(const Plane<std::uint8_t>& mask, int radius) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (mask(x, y))
-        for (int dx = std::max(0, x - radius); dx <= std::min(w - 1, x + radius); ++dx) rows(dx, y) = 1;
+        for (int dx = std::max(0, x - radius); dx <= std::min(w - 1, x + radius); ++dx)
+          rows(dx, y) = 1;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (rows(x, y))
-        for (int dy = std::max(0, y - radius); dy <= std::min(h - 1, y + radius); ++dy) out(x, dy) = 1;
+        for (int dy = std::max(0, y - radius); dy <= std::min(h - 1, y + radius); ++dy)
+          out(x, dy) = 1;
   return out;
 }
 }  // namespace
 
-std::vector<std::uint32_t> select_objects(const Plane<float>& p, const Plane<std::uint32_t>& id, const Plane<std::uint8_t>& material,
-                                          const Plane<std::uint8_t>& ignore, const PlanOptions& options) {
+std::vector<std::uint32_t> select_objects(const Plane<float>& p,
+                                          const Plane<std::uint32_t>& id,
+                                          const Plane<std::uint8_t>& material,
+                                          const Plane<std::uint8_t>& ignore,
+                                          const PlacementOptions& options) {
   const int w = p.width(), h = p.height();
   struct Count {
     std::size_t pixels = 0, above_1jnd = 0, largest_group = 0;
   };
   std::map<std::uint32_t, Count> objects;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (ignore[i] || id[i] == 0 || !is_view_dependent(static_cast<MaterialClass>(material[i]))) continue;
+    if (ignore[i] || id[i] == 0 ||
+        !is_view_dependent(static_cast<MaterialClass>(material[i])))
+      continue;
     Count& c = objects[id[i]];
     ++c.pixels;
     if (p[i] >= 0.75f) ++c.above_1jnd;
@@ -51,7 +55,8 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p, const Plane<std
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint32_t obj = id(x, y);
-      if (seen(x, y) || ignore(x, y) || p(x, y) < 0.9375f || !objects.count(obj)) continue;
+      if (seen(x, y) || ignore(x, y) || p(x, y) < 0.9375f || !objects.count(obj))
+        continue;
       std::size_t size = 0;
       stack.assign(1, y * w + x);
       seen(x, y) = 1;
@@ -75,33 +80,39 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p, const Plane<std
   std::vector<std::uint32_t> selected;
   for (const auto& [obj, c] : objects)
     if (c.largest_group >= static_cast<std::size_t>(options.min_group) ||
-        static_cast<double>(c.above_1jnd) > options.object_share * static_cast<double>(c.pixels))
+        static_cast<double>(c.above_1jnd) >
+            options.object_share * static_cast<double>(c.pixels))
       selected.push_back(obj);
   return selected;  // std::map iterates in id order: sorted
 }
 
 std::size_t analysis_working_set_bytes(int width, int height) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
-         n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t)) +
+         n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+              2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float);  // the probability map and the dilated masks
 }
 
-SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, const Frame& key_b, const Camera& camera_m,
-                                const Camera* camera_before, const Camera* camera_after, AnimationQualityMetric& metric,
-                                const PlanOptions& options) {
+SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
+                                const Frame& key_b, const Camera& camera_m,
+                                const Camera* camera_before, const Camera* camera_after,
+                                AnimationQualityMetric& metric,
+                                const PlacementOptions& options) {
   SegmentAnalysis r;
   r.segment = segment;
-  if (same_camera(key_a.camera, camera_m) && same_camera(key_b.camera, camera_m)) {
+  if (same_pose(key_a.camera, camera_m) && same_pose(key_b.camera, camera_m)) {
     r.camera_at_rest = true;  // nothing moves: every frame is the keyframe
     return r;
   }
   auto t0 = std::chrono::steady_clock::now();
-  const WarpedImage wa = warp(key_a, camera_m, options.warp), wb = warp(key_b, camera_m, options.warp);
-  // Frame m is never traced: its planes come from the warps (the nearer surface where both
-  // cover a pixel). A pixel one warp covers is copied into the other (not a difference);
-  // a pixel neither covers is a hole, equal in both and masked.
+  const WarpedImage wa = warp(key_a, camera_m, options.warp),
+                    wb = warp(key_b, camera_m, options.warp);
+  // Frame m is never traced: its planes come from the warps (the nearer surface where
+  // both cover a pixel). A pixel one warp covers is copied into the other (not a
+  // difference); a pixel neither covers is a hole, equal in both and masked.
   const int w = camera_m.width, h = camera_m.height;
   Plane<V3f> image_a(w, h), image_b(w, h);
   Plane<float> depth(w, h, std::numeric_limits<float>::infinity());
@@ -126,7 +137,8 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, cons
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).
-  FrameFlow flow = frame_flow(camera_m, depth, camera_before, nullptr, camera_after, nullptr);
+  FrameFlow flow =
+      frame_flow(camera_m, depth, camera_before, nullptr, camera_after, nullptr);
   const Plane<V2f> velocity = image_velocity(flow);
   r.warp_seconds = seconds_since(t0);
 
@@ -134,15 +146,17 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, cons
   const AqmResult aqm = metric.compare(image_a, image_b, velocity);
   r.aqm_seconds = seconds_since(t0);
   r.max_probability = aqm.max_probability;
-  r.share_above_1jnd_all = aqm.share_above_75;
+  r.share_above_1jnd_unmasked = aqm.share_above_1jnd;
 
   Plane<std::uint8_t> ignore = dilate(holes, options.hole_margin);
   for (std::size_t i = 0; i < material.size() && !r.specular_analysis; ++i)
-    r.specular_analysis = id[i] != 0 && is_view_dependent(static_cast<MaterialClass>(material[i]));
+    r.specular_analysis =
+        id[i] != 0 && is_view_dependent(static_cast<MaterialClass>(material[i]));
   if (r.specular_analysis) {
     r.retrace_objects = select_objects(aqm.probability, id, material, ignore, options);
     for (std::size_t i = 0; i < ignore.size(); ++i)
-      if (std::binary_search(r.retrace_objects.begin(), r.retrace_objects.end(), id[i])) ignore[i] = 1;
+      if (std::binary_search(r.retrace_objects.begin(), r.retrace_objects.end(), id[i]))
+        ignore[i] = 1;
   }
   r.share_above_1jnd = share_above(aqm.probability, 0.75, &ignore);
   r.split = segment.splittable() && r.share_above_1jnd > options.split_share;

@@ -1,8 +1,8 @@
 #pragma once
 // The analysis of one segment [a, b] of the walkthrough (PLAN.md, "Segment recursion",
-// steps 2-6; the paper, section 3.2): warp both keyframes into the middle frame m, compare
-// the two warps with the AQM at m's velocities, select the view-dependent objects to
-// re-trace, mask them and the holes, and decide whether to split the segment at m.
+// steps 2-6; the paper, section 3.2): warp both keyframes into the middle frame m,
+// compare the two warps with the AQM at m's velocities, select the view-dependent objects
+// to re-trace, mask them and the holes, and decide whether to split the segment at m.
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/frame/frame.hpp"
 #include "engine/plan/key_spacing.hpp"
@@ -13,7 +13,7 @@
 
 namespace wt {
 
-struct PlanOptions {
+struct PlacementOptions {
   int key_every = 25;
   double split_share = 0.10;   // split when more of the unmasked pixels are above 1 JND
   double object_share = 0.25;  // re-trace an object with more of its pixels above 1 JND
@@ -29,21 +29,23 @@ struct PlanOptions {
 struct SegmentAnalysis {
   Segment segment;
   bool split = false;
-  bool camera_at_rest = false;       // a, m and b share one camera: no warp, no metric
-  bool specular_analysis = false;    // view-dependent pixels were in view at m
-  double share_above_1jnd = 0;       // of the pixels neither masked as hole nor object
-  double share_above_1jnd_all = 0;   // of all pixels, before masking
+  bool camera_at_rest = false;     // a, m and b share one camera: no warp, no metric
+  bool specular_analysis = false;  // view-dependent pixels were in view at m
+  double share_above_1jnd = 0;     // of the pixels neither masked as hole nor object
+  double share_above_1jnd_unmasked = 0;  // of all pixels, before masking
   double max_probability = 0;
-  double hole_share = 0;             // pixels neither warp covers at m
+  double hole_share = 0;                       // pixels neither warp covers at m
   std::vector<std::uint32_t> retrace_objects;  // sorted ids
   double warp_seconds = 0, aqm_seconds = 0;
 };
 
 // key_a and key_b are the traced keyframes of `segment`; camera_m is frame m's camera,
 // camera_before / camera_after those of m - 1 and m + 1 (null beyond the walkthrough).
-SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a, const Frame& key_b, const Camera& camera_m,
-                                const Camera* camera_before, const Camera* camera_after, AnimationQualityMetric& metric,
-                                const PlanOptions& options);
+SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
+                                const Frame& key_b, const Camera& camera_m,
+                                const Camera* camera_before, const Camera* camera_after,
+                                AnimationQualityMetric& metric,
+                                const PlacementOptions& options);
 
 // What analyse_segment holds besides the keyframes and the metric's own working set: two
 // warps (one scratch at a time) and the middle frame's planes.
@@ -52,8 +54,10 @@ std::size_t analysis_working_set_bytes(int width, int height);
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item
 // buffer: an 8-connected group of at least min_group of the object's pixels with
 // P >= 0.9375 (2 JND), or more than object_share of its pixels with P >= 0.75 (1 JND).
-std::vector<std::uint32_t> select_objects(const Plane<float>& probability, const Plane<std::uint32_t>& id,
-                                          const Plane<std::uint8_t>& material, const Plane<std::uint8_t>& ignore,
-                                          const PlanOptions& options);
+std::vector<std::uint32_t> select_objects(const Plane<float>& probability,
+                                          const Plane<std::uint32_t>& id,
+                                          const Plane<std::uint8_t>& material,
+                                          const Plane<std::uint8_t>& ignore,
+                                          const PlacementOptions& options);
 
 }  // namespace wt

@@ -1,14 +1,16 @@
 #include "engine/plan/segment_recursion.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <algorithm>
 
 namespace wt {
 
-SegmentRecursion::SegmentRecursion(const Segment& initial, std::function<const Frame&(int)> keyframe,
-                                   std::function<Camera(int)> camera, int frame_count, AnimationQualityMetric* metric,
-                                   const PlanOptions& options)
+SegmentRecursion::SegmentRecursion(const Segment& initial,
+                                   std::function<const Frame&(int)> keyframe,
+                                   std::function<Camera(int)> camera, int frame_count,
+                                   AnimationQualityMetric* metric,
+                                   const PlacementOptions& options)
     : initial_(initial),
       keyframe_(std::move(keyframe)),
       camera_(std::move(camera)),
@@ -25,7 +27,8 @@ std::vector<int> SegmentRecursion::pending_keyframes() const {
   return keys;
 }
 
-std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(std::vector<SegmentAnalysis>* analyses) {
+std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(
+    std::vector<SegmentAnalysis>* analyses) {
   while (!pending_.empty()) {
     const Segment seg = pending_.back();
     pending_.pop_back();
@@ -34,14 +37,16 @@ std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(std::vector<SegmentAn
       leaf.segment = seg;
       return leaf;
     }
-    if (!metric_) throw Error("segment recursion: a segment with frames in between needs the metric");
+    if (!metric_)
+      throw Error("segment recursion: a segment with frames in between needs the metric");
     const int m = seg.middle();
     const Frame& a = keyframe_(seg.a);
     const Frame& b = keyframe_(seg.b);
     const Camera cm = camera_(m);
     const Camera before = camera_(m - 1), after = camera_(m + 1);
-    SegmentAnalysis r = analyse_segment(seg, a, b, cm, m > 0 ? &before : nullptr, m + 1 < frame_count_ ? &after : nullptr,
-                                        *metric_, options_);
+    SegmentAnalysis r =
+        analyse_segment(seg, a, b, cm, m > 0 ? &before : nullptr,
+                        m + 1 < frame_count_ ? &after : nullptr, *metric_, options_);
     if (analyses) analyses->push_back(r);
     if (r.split) {
       pending_.push_back({m, seg.b});  // visited after the left half
@@ -53,7 +58,7 @@ std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(std::vector<SegmentAn
       const Camera k = keyframe_(seg.a).camera;
       for (int f = seg.a + 1; f < seg.b && r.camera_at_rest; ++f) {
         const Camera c = camera_(f);
-        r.camera_at_rest = c.eye == k.eye && c.rotation == k.rotation && c.focal == k.focal;
+        r.camera_at_rest = same_pose(c, k);
       }
     }
     return r;

@@ -16,13 +16,15 @@ class SegmentRecursion {
  public:
   // keyframe(f): the traced keyframe f (the caller traces and keeps it until the leaves
   // have passed it); camera(f): frame f's camera, 0 <= f < frame_count.
-  SegmentRecursion(const Segment& initial, std::function<const Frame&(int)> keyframe, std::function<Camera(int)> camera,
-                   int frame_count, AnimationQualityMetric* metric, const PlanOptions& options);
+  SegmentRecursion(const Segment& initial, std::function<const Frame&(int)> keyframe,
+                   std::function<Camera(int)> camera, int frame_count,
+                   AnimationQualityMetric* metric, const PlacementOptions& options);
 
   // The next segment to derive, in frame order (analysing and splitting on the way); none
   // once the initial segment is covered. The analyses made on the way are appended to
   // `analyses` (when not null).
-  std::optional<SegmentAnalysis> next_leaf(std::vector<SegmentAnalysis>* analyses = nullptr);
+  std::optional<SegmentAnalysis> next_leaf(
+      std::vector<SegmentAnalysis>* analyses = nullptr);
   const Segment& initial() const { return initial_; }
   // The keyframes whose warps are still to come: the ends of the pending segments.
   std::vector<int> pending_keyframes() const;
@@ -33,7 +35,7 @@ class SegmentRecursion {
   std::function<Camera(int)> camera_;
   int frame_count_;
   AnimationQualityMetric* metric_;
-  PlanOptions options_;
+  PlacementOptions options_;
   std::vector<Segment> pending_;  // a stack: the next segment to visit on top
 };
 

@@ -5,4 +5,4 @@ wt_library(wt_scene
   atrium.cpp
   cornell.cpp
   builder.cpp)
-target_link_libraries(wt_scene PUBLIC Imath::Imath)
+target_link_libraries(wt_scene PUBLIC wt_util)

@@ -61,72 +61,86 @@ Scene make_atrium() {
   const auto lamp_m = b.add_material(lamp);
 
   // Floor, walls, ceiling: cells of 0.5 m so the indirect light has vertices to live on.
-  add_quad(b.add_object("floor", floor_m), V3f(-kHalfX, 0, kHalfZ), V3f(kHalfX, 0, kHalfZ), V3f(kHalfX, 0, -kHalfZ),
-           V3f(-kHalfX, 0, -kHalfZ), 48, 32);
-  add_quad(b.add_object("ceiling", ceiling_m), V3f(-kHalfX, kHeight, -kHalfZ), V3f(kHalfX, kHeight, -kHalfZ),
-           V3f(kHalfX, kHeight, kHalfZ), V3f(-kHalfX, kHeight, kHalfZ), 24, 16);
+  add_quad(b.add_object("floor", floor_m), V3f(-kHalfX, 0, kHalfZ),
+           V3f(kHalfX, 0, kHalfZ), V3f(kHalfX, 0, -kHalfZ), V3f(-kHalfX, 0, -kHalfZ), 48,
+           32);
+  add_quad(b.add_object("ceiling", ceiling_m), V3f(-kHalfX, kHeight, -kHalfZ),
+           V3f(kHalfX, kHeight, -kHalfZ), V3f(kHalfX, kHeight, kHalfZ),
+           V3f(-kHalfX, kHeight, kHalfZ), 24, 16);
   Mesh& walls = b.add_object("walls", wall_m);
-  add_quad(walls, V3f(-kHalfX, 0, -kHalfZ), V3f(kHalfX, 0, -kHalfZ), V3f(kHalfX, kHeight, -kHalfZ),
-           V3f(-kHalfX, kHeight, -kHalfZ), 24, 12);
-  add_quad(walls, V3f(kHalfX, 0, kHalfZ), V3f(-kHalfX, 0, kHalfZ), V3f(-kHalfX, kHeight, kHalfZ),
-           V3f(kHalfX, kHeight, kHalfZ), 24, 12);
-  add_quad(walls, V3f(-kHalfX, 0, kHalfZ), V3f(-kHalfX, 0, -kHalfZ), V3f(-kHalfX, kHeight, -kHalfZ),
-           V3f(-kHalfX, kHeight, kHalfZ), 16, 12);
-  add_quad(walls, V3f(kHalfX, 0, -kHalfZ), V3f(kHalfX, 0, kHalfZ), V3f(kHalfX, kHeight, kHalfZ),
-           V3f(kHalfX, kHeight, -kHalfZ), 16, 12);
+  add_quad(walls, V3f(-kHalfX, 0, -kHalfZ), V3f(kHalfX, 0, -kHalfZ),
+           V3f(kHalfX, kHeight, -kHalfZ), V3f(-kHalfX, kHeight, -kHalfZ), 24, 12);
+  add_quad(walls, V3f(kHalfX, 0, kHalfZ), V3f(-kHalfX, 0, kHalfZ),
+           V3f(-kHalfX, kHeight, kHalfZ), V3f(kHalfX, kHeight, kHalfZ), 24, 12);
+  add_quad(walls, V3f(-kHalfX, 0, kHalfZ), V3f(-kHalfX, 0, -kHalfZ),
+           V3f(-kHalfX, kHeight, -kHalfZ), V3f(-kHalfX, kHeight, kHalfZ), 16, 12);
+  add_quad(walls, V3f(kHalfX, 0, -kHalfZ), V3f(kHalfX, 0, kHalfZ),
+           V3f(kHalfX, kHeight, kHalfZ), V3f(kHalfX, kHeight, -kHalfZ), 16, 12);
 
   // Two rows of columns through all storeys, arches between them on the two lower
   // storeys, galleries with balustrades behind the columns.
   for (int side = -1; side <= 1; side += 2) {
     const float z = static_cast<float>(side) * kColumnZ;
     for (int i = 0; i < kColumnsPerRow; ++i) {
-      const float x = (static_cast<float>(i) - 0.5f * (kColumnsPerRow - 1)) * kColumnSpacing;
+      const float x =
+          (static_cast<float>(i) - 0.5f * (kColumnsPerRow - 1)) * kColumnSpacing;
       Mesh& column = b.add_object("column", stone_m);
       add_cylinder(column, V3f(x, 0, z), kColumnRadius, kHeight, 48, 24);
-      add_box(column, V3f(x - 0.5f, 0, z - 0.5f), V3f(x + 0.5f, 0.3f, z + 0.5f));  // plinth
+      add_box(column, V3f(x - 0.5f, 0, z - 0.5f),
+              V3f(x + 0.5f, 0.3f, z + 0.5f));  // plinth
     }
     for (int storey = 0; storey < 2; ++storey) {
       const float slab = kStorey * static_cast<float>(storey + 1);
       Mesh& arches = b.add_object("arches", stone_m);
       for (int i = 0; i + 1 < kColumnsPerRow; ++i) {
-        const float x = (static_cast<float>(i) + 0.5f - 0.5f * (kColumnsPerRow - 1)) * kColumnSpacing;
+        const float x =
+            (static_cast<float>(i) + 0.5f - 0.5f * (kColumnsPerRow - 1)) * kColumnSpacing;
         const float span = 0.5f * kColumnSpacing - kColumnRadius;
-        add_arch(arches, x, slab - span - 0.25f, span, 0.5f * kColumnSpacing, slab, z - 0.2f, z + 0.2f, 32);
+        add_arch(arches, x, slab - span - 0.25f, span, 0.5f * kColumnSpacing, slab,
+                 z - 0.2f, z + 0.2f, 32);
       }
-      const float z_in = z + static_cast<float>(side) * 0.2f, z_out = static_cast<float>(side) * kHalfZ;
+      const float z_in = z + static_cast<float>(side) * 0.2f,
+                  z_out = static_cast<float>(side) * kHalfZ;
       add_box(b.add_object("gallery", slab_m), V3f(-kHalfX, slab, std::min(z_in, z_out)),
               V3f(kHalfX, slab + 0.3f, std::max(z_in, z_out)), 0.5f);
       Mesh& rail = b.add_object("balustrade", rail_m);
       const float zr = z + static_cast<float>(side) * 0.35f;
-      add_box(rail, V3f(-kHalfX, slab + 1.0f, zr - 0.06f), V3f(kHalfX, slab + 1.1f, zr + 0.06f), 0.5f);
+      add_box(rail, V3f(-kHalfX, slab + 1.0f, zr - 0.06f),
+              V3f(kHalfX, slab + 1.1f, zr + 0.06f), 0.5f);
       for (float x = -kHalfX + 0.25f; x < kHalfX; x += 0.5f)
-        add_box(rail, V3f(x - 0.04f, slab + 0.3f, zr - 0.04f), V3f(x + 0.04f, slab + 1.0f, zr + 0.04f));
+        add_box(rail, V3f(x - 0.04f, slab + 0.3f, zr - 0.04f),
+                V3f(x + 0.04f, slab + 1.0f, zr + 0.04f));
     }
     // Lamps under the first gallery light the aisles.
     for (float x : {-9.0f, -3.0f, 3.0f, 9.0f}) {
       const float zc = static_cast<float>(side) * 6.25f, y = kStorey - 0.02f;
-      add_quad(b.add_object("aisle lamp", lamp_m), V3f(x - 0.5f, y, zc - 0.5f), V3f(x + 0.5f, y, zc - 0.5f),
-               V3f(x + 0.5f, y, zc + 0.5f), V3f(x - 0.5f, y, zc + 0.5f));
+      add_quad(b.add_object("aisle lamp", lamp_m), V3f(x - 0.5f, y, zc - 0.5f),
+               V3f(x + 0.5f, y, zc - 0.5f), V3f(x + 0.5f, y, zc + 0.5f),
+               V3f(x - 0.5f, y, zc + 0.5f));
     }
   }
 
   // Skylights in the ceiling over the nave.
   for (float x : {-8.0f, 0.0f, 8.0f}) {
     const float y = kHeight - 0.02f;
-    add_quad(b.add_object("skylight", sky_m), V3f(x - 2.0f, y, -1.5f), V3f(x + 2.0f, y, -1.5f), V3f(x + 2.0f, y, 1.5f),
-             V3f(x - 2.0f, y, 1.5f));
+    add_quad(b.add_object("skylight", sky_m), V3f(x - 2.0f, y, -1.5f),
+             V3f(x + 2.0f, y, -1.5f), V3f(x + 2.0f, y, 1.5f), V3f(x - 2.0f, y, 1.5f));
   }
 
   // The view-dependent pieces: a mirror on the west wall, a glass sphere and a glossy
   // torus on pedestals in the nave.
   Mesh& frame = b.add_object("mirror frame", rail_m);
   add_box(frame, V3f(-kHalfX, 0.35f, -2.2f), V3f(-kHalfX + 0.08f, 3.7f, 2.2f));
-  add_quad(b.add_object("mirror", mirror_m), V3f(-kHalfX + 0.1f, 0.5f, 2.0f), V3f(-kHalfX + 0.1f, 0.5f, -2.0f),
-           V3f(-kHalfX + 0.1f, 3.5f, -2.0f), V3f(-kHalfX + 0.1f, 3.5f, 2.0f));
-  add_box(b.add_object("pedestal", stone_m), V3f(2.4f, 0, -0.6f), V3f(3.6f, 0.4f, 0.6f), 0.3f);
+  add_quad(b.add_object("mirror", mirror_m), V3f(-kHalfX + 0.1f, 0.5f, 2.0f),
+           V3f(-kHalfX + 0.1f, 0.5f, -2.0f), V3f(-kHalfX + 0.1f, 3.5f, -2.0f),
+           V3f(-kHalfX + 0.1f, 3.5f, 2.0f));
+  add_box(b.add_object("pedestal", stone_m), V3f(2.4f, 0, -0.6f), V3f(3.6f, 0.4f, 0.6f),
+          0.3f);
   add_sphere(b.add_object("glass sphere", glass_m), V3f(3.0f, 1.3f, 0.0f), 0.9f, 96, 48);
-  add_box(b.add_object("pedestal", stone_m), V3f(-4.6f, 0, -0.6f), V3f(-3.4f, 0.7f, 0.6f), 0.3f);
-  add_torus(b.add_object("glossy torus", glossy_m), V3f(-4.0f, 1.45f, 0.0f), 0.55f, 0.22f, 96, 32);
+  add_box(b.add_object("pedestal", stone_m), V3f(-4.6f, 0, -0.6f), V3f(-3.4f, 0.7f, 0.6f),
+          0.3f);
+  add_torus(b.add_object("glossy torus", glossy_m), V3f(-4.0f, 1.45f, 0.0f), 0.55f, 0.22f,
+            96, 32);
   return b.finish();
 }
 

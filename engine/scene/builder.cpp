@@ -26,13 +26,15 @@ void add_grid(Mesh& m, int nu, int nv, F&& at) {
   for (int j = 0; j <= nv; ++j)
     for (int i = 0; i <= nu; ++i) {
       V3f p, n;
-      at(static_cast<float>(i) / static_cast<float>(nu), static_cast<float>(j) / static_cast<float>(nv), p, n);
+      at(static_cast<float>(i) / static_cast<float>(nu),
+         static_cast<float>(j) / static_cast<float>(nv), p, n);
       push_vertex(m, p, n);
     }
   const auto row = static_cast<std::uint32_t>(nu + 1);
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
-      const std::uint32_t a = first + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
+      const std::uint32_t a =
+          first + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
       push_triangle(m, a, a + 1, a + row + 1);
       push_triangle(m, a, a + row + 1, a + row);
     }
@@ -70,9 +72,13 @@ void add_quad(Mesh& m, V3f p0, V3f p1, V3f p2, V3f p3, int nu, int nv) {
 
 void add_box(Mesh& m, V3f lo, V3f hi, float cell) {
   const V3f s = hi - lo;
-  auto cells = [&](float len) { return std::max(1, static_cast<int>(std::ceil(len / cell))); };
-  const V3f c000 = lo, c100{hi.x, lo.y, lo.z}, c010{lo.x, hi.y, lo.z}, c110{hi.x, hi.y, lo.z};
-  const V3f c001{lo.x, lo.y, hi.z}, c101{hi.x, lo.y, hi.z}, c011{lo.x, hi.y, hi.z}, c111 = hi;
+  auto cells = [&](float len) {
+    return std::max(1, static_cast<int>(std::ceil(len / cell)));
+  };
+  const V3f c000 = lo, c100{hi.x, lo.y, lo.z}, c010{lo.x, hi.y, lo.z},
+            c110{hi.x, hi.y, lo.z};
+  const V3f c001{lo.x, lo.y, hi.z}, c101{hi.x, lo.y, hi.z}, c011{lo.x, hi.y, hi.z},
+      c111 = hi;
   add_quad(m, c001, c101, c111, c011, cells(s.x), cells(s.y));  // +z
   add_quad(m, c100, c000, c010, c110, cells(s.x), cells(s.y));  // -z
   add_quad(m, c101, c100, c110, c111, cells(s.z), cells(s.y));  // +x
@@ -81,7 +87,8 @@ void add_box(Mesh& m, V3f lo, V3f hi, float cell) {
   add_quad(m, c000, c100, c101, c001, cells(s.x), cells(s.z));  // -y
 }
 
-void add_cylinder(Mesh& m, V3f base, float radius, float height, int segments, int rings) {
+void add_cylinder(Mesh& m, V3f base, float radius, float height, int segments,
+                  int rings) {
   add_grid(m, segments, rings, [&](float s, float t, V3f& p, V3f& n) {
     const float a = -2.0f * kPi * s;  // clockwise in x-z seen from +y: outward winding
     n = V3f(std::cos(a), 0.0f, std::sin(a));
@@ -92,7 +99,8 @@ void add_cylinder(Mesh& m, V3f base, float radius, float height, int segments, i
 void add_sphere(Mesh& m, V3f centre, float radius, int segments, int rings) {
   add_grid(m, segments, rings, [&](float s, float t, V3f& p, V3f& n) {
     const float phi = -2.0f * kPi * s, theta = kPi * (1.0f - t);
-    n = V3f(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+    n = V3f(std::sin(theta) * std::cos(phi), std::cos(theta),
+            std::sin(theta) * std::sin(phi));
     p = centre + n * radius;
   });
 }
@@ -106,7 +114,8 @@ void add_torus(Mesh& m, V3f centre, float major, float minor, int segments, int 
   });
 }
 
-void add_arch(Mesh& m, float cx, float cy, float r_in, float r_out, float top, float z0, float z1, int segments) {
+void add_arch(Mesh& m, float cx, float cy, float r_in, float r_out, float top, float z0,
+              float z1, int segments) {
   auto arc = [&](float r, float s) {
     const float a = kPi * s;
     return V3f(cx + r * std::cos(a), cy + r * std::sin(a), 0.0f);
@@ -136,7 +145,8 @@ void add_arch(Mesh& m, float cx, float cy, float r_in, float r_out, float top, f
     });
     if (z == z1) {  // the grid winds towards -z; turn the +z face around
       const std::size_t tris = static_cast<std::size_t>(segments) * 2;
-      for (std::size_t k = m.indices.size() - tris * 3; k < m.indices.size(); k += 3) std::swap(m.indices[k + 1], m.indices[k + 2]);
+      for (std::size_t k = m.indices.size() - tris * 3; k < m.indices.size(); k += 3)
+        std::swap(m.indices[k + 1], m.indices[k + 2]);
     }
   }
 }

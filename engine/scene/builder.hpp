@@ -1,6 +1,7 @@
 #pragma once
 // Tessellated primitives for the scenes made in code. Surfaces are subdivided finely
-// enough that the per-vertex indirect light (trace/indirect_light) has vertices to live on.
+// enough that the per-vertex indirect light (trace/indirect_light) has vertices to live
+// on.
 #include "engine/scene/scene.hpp"
 
 #include <string>
@@ -32,6 +33,7 @@ void add_sphere(Mesh& m, V3f centre, float radius, int segments, int rings);
 void add_torus(Mesh& m, V3f centre, float major, float minor, int segments, int sides);
 // A semicircular arch in the x-y plane at depth z in [z0, z1]: the band between radii
 // r_in and r_out around (cx, cy), plus the spandrels that square it off up to `top`.
-void add_arch(Mesh& m, float cx, float cy, float r_in, float r_out, float top, float z0, float z1, int segments);
+void add_arch(Mesh& m, float cx, float cy, float r_in, float r_out, float top, float z0,
+              float z1, int segments);
 
 }  // namespace wt

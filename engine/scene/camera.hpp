@@ -12,14 +12,15 @@ struct Camera {
   int width = 0;
   int height = 0;
   Imath::V3d eye{0, 0, 0};
-  Imath::M33d rotation;  // world to camera: rows are right, down, forward
-  double focal = 1;      // pixels (fx = fy)
-  double cx = 0, cy = 0; // principal point in pixels
+  Imath::M33d rotation;   // world to camera: rows are right, down, forward
+  double focal = 1;       // pixels (fx = fy)
+  double cx = 0, cy = 0;  // principal point in pixels
 
   // vertical_fov in degrees, 0 < fov < 180; up must not be parallel to target - eye.
   // Throws wt::Error on a degenerate camera.
-  static Camera look_at(const Imath::V3d& eye, const Imath::V3d& target, const Imath::V3d& up,
-                        double vertical_fov_deg, int width, int height);
+  static Camera look_at(const Imath::V3d& eye, const Imath::V3d& target,
+                        const Imath::V3d& up, double vertical_fov_deg, int width,
+                        int height);
 
   Imath::V3d forward() const { return {rotation[2][0], rotation[2][1], rotation[2][2]}; }
   Imath::V3d right() const { return {rotation[0][0], rotation[0][1], rotation[0][2]}; }
@@ -41,5 +42,11 @@ struct Camera {
   Imath::M33d intrinsics() const;
   Imath::M33d intrinsics_inverse() const;
 };
+
+// The same eye, orientation and focal length: a camera at rest sees exactly what it saw
+// (the hybrid reuses the keyframe then, without a warp).
+inline bool same_pose(const Camera& a, const Camera& b) {
+  return a.eye == b.eye && a.rotation == b.rotation && a.focal == b.focal;
+}
 
 }  // namespace wt

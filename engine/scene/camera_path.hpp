@@ -22,15 +22,17 @@ struct PathKey {
 struct CameraPose {
   Imath::V3d eye, target, up;
   double fov = 60;
-  Camera camera(int width, int height) const { return Camera::look_at(eye, target, up, fov, width, height); }
+  Camera camera(int width, int height) const {
+    return Camera::look_at(eye, target, up, fov, width, height);
+  }
 };
 
 class CameraPath {
  public:
   CameraPath() = default;
   // Keys must be at least two, strictly increasing in frame, finite, with 0 < fov < 180
-  // and eye != target; the first key may sit at any frame >= 0 (the path holds before it).
-  // Throws wt::Error naming `origin` (a file name or "built-in path") and the key.
+  // and eye != target; the first key may sit at any frame >= 0 (the path holds before
+  // it). Throws wt::Error naming `origin` (a file name or "built-in path") and the key.
   CameraPath(std::vector<PathKey> keys, double fps, std::string origin);
 
   // Pose at a (fractional) path frame, clamped to the keys' range.
@@ -54,7 +56,9 @@ class Walkthrough {
   int frame_count() const { return frames_; }
   double path_frame(int frame) const;
   CameraPose pose(int frame) const { return path_.pose(path_frame(frame)); }
-  Camera camera(int frame, int width, int height) const { return pose(frame).camera(width, height); }
+  Camera camera(int frame, int width, int height) const {
+    return pose(frame).camera(width, height);
+  }
   const CameraPath& path() const { return path_; }
 
  private:

@@ -10,13 +10,17 @@ using Quad = std::array<V3f, 4>;
 // Cornell's measured corner coordinates, in millimetres.
 V3f mm(float x, float y, float z) { return V3f(x, y, z) * 0.001f; }
 
-void add_measured_quad(Mesh& m, const Quad& q, int cells) { add_quad(m, q[0], q[1], q[2], q[3], cells, cells); }
+void add_measured_quad(Mesh& m, const Quad& q, int cells) {
+  add_quad(m, q[0], q[1], q[2], q[3], cells, cells);
+}
 
 void add_block(Mesh& m, const Quad& top, float height, int cells) {
   add_measured_quad(m, top, cells);
   for (int i = 0; i < 4; ++i) {
-    const V3f a = top[static_cast<std::size_t>(i)], c = top[static_cast<std::size_t>((i + 1) % 4)];
-    add_quad(m, V3f(a.x, a.y - height, a.z), V3f(c.x, c.y - height, c.z), c, a, cells, cells);
+    const V3f a = top[static_cast<std::size_t>(i)],
+              c = top[static_cast<std::size_t>((i + 1) % 4)];
+    add_quad(m, V3f(a.x, a.y - height, a.z), V3f(c.x, c.y - height, c.z), c, a, cells,
+             cells);
   }
 }
 
@@ -41,22 +45,34 @@ Scene make_cornell_box() {
   const auto light_m = b.add_material(light);
 
   constexpr int kCells = 8;
-  add_measured_quad(b.add_object("floor", white),
-                    {mm(552.8f, 0, 0), mm(0, 0, 0), mm(0, 0, 559.2f), mm(549.6f, 0, 559.2f)}, kCells);
+  add_measured_quad(
+      b.add_object("floor", white),
+      {mm(552.8f, 0, 0), mm(0, 0, 0), mm(0, 0, 559.2f), mm(549.6f, 0, 559.2f)}, kCells);
   add_measured_quad(b.add_object("ceiling", white),
-                    {mm(556, 548.8f, 0), mm(556, 548.8f, 559.2f), mm(0, 548.8f, 559.2f), mm(0, 548.8f, 0)}, kCells);
+                    {mm(556, 548.8f, 0), mm(556, 548.8f, 559.2f), mm(0, 548.8f, 559.2f),
+                     mm(0, 548.8f, 0)},
+                    kCells);
   add_measured_quad(b.add_object("back wall", white),
-                    {mm(549.6f, 0, 559.2f), mm(0, 0, 559.2f), mm(0, 548.8f, 559.2f), mm(556, 548.8f, 559.2f)}, kCells);
-  add_measured_quad(b.add_object("right wall", green),
-                    {mm(0, 0, 559.2f), mm(0, 0, 0), mm(0, 548.8f, 0), mm(0, 548.8f, 559.2f)}, kCells);
+                    {mm(549.6f, 0, 559.2f), mm(0, 0, 559.2f), mm(0, 548.8f, 559.2f),
+                     mm(556, 548.8f, 559.2f)},
+                    kCells);
+  add_measured_quad(
+      b.add_object("right wall", green),
+      {mm(0, 0, 559.2f), mm(0, 0, 0), mm(0, 548.8f, 0), mm(0, 548.8f, 559.2f)}, kCells);
   add_measured_quad(b.add_object("left wall", red),
-                    {mm(552.8f, 0, 0), mm(549.6f, 0, 559.2f), mm(556, 548.8f, 559.2f), mm(556, 548.8f, 0)}, kCells);
+                    {mm(552.8f, 0, 0), mm(549.6f, 0, 559.2f), mm(556, 548.8f, 559.2f),
+                     mm(556, 548.8f, 0)},
+                    kCells);
   add_measured_quad(b.add_object("light", light_m),
-                    {mm(343, 548.7f, 227), mm(343, 548.7f, 332), mm(213, 548.7f, 332), mm(213, 548.7f, 227)}, 1);
+                    {mm(343, 548.7f, 227), mm(343, 548.7f, 332), mm(213, 548.7f, 332),
+                     mm(213, 548.7f, 227)},
+                    1);
   add_block(b.add_object("short block", white),
-            {mm(130, 165, 65), mm(82, 165, 225), mm(240, 165, 272), mm(290, 165, 114)}, 0.165f, 4);
+            {mm(130, 165, 65), mm(82, 165, 225), mm(240, 165, 272), mm(290, 165, 114)},
+            0.165f, 4);
   add_block(b.add_object("tall block", white),
-            {mm(423, 330, 247), mm(265, 330, 296), mm(314, 330, 456), mm(472, 330, 406)}, 0.330f, 4);
+            {mm(423, 330, 247), mm(265, 330, 296), mm(314, 330, 456), mm(472, 330, 406)},
+            0.330f, 4);
   return b.finish();
 }
 

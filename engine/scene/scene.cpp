@@ -1,6 +1,6 @@
 #include "engine/scene/scene.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <cmath>
 
@@ -24,10 +24,12 @@ std::size_t Scene::triangle_count() const {
 }
 
 std::size_t Scene::bytes() const {
-  std::size_t b = materials.capacity() * sizeof(Material) + objects.capacity() * sizeof(Mesh) +
+  std::size_t b = materials.capacity() * sizeof(Material) +
+                  objects.capacity() * sizeof(Mesh) +
                   point_lights.capacity() * sizeof(PointLight);
   for (const Mesh& m : objects)
-    b += (m.positions.capacity() + m.normals.capacity()) * sizeof(V3f) + m.indices.capacity() * sizeof(std::uint32_t);
+    b += (m.positions.capacity() + m.normals.capacity()) * sizeof(V3f) +
+         m.indices.capacity() * sizeof(std::uint32_t);
   return b;
 }
 
@@ -50,25 +52,34 @@ bool Scene::has_emitters() const {
   return false;
 }
 
-static bool finite(const V3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+static bool finite(const V3f& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 void Scene::validate() const {
   const std::string where = "scene '" + name + "'";
   if (triangle_count() == 0) throw Error(where + ": no triangles (empty scene)");
   for (const Mesh& m : objects) {
     const std::string obj = where + ", object '" + m.name + "'";
-    if (m.material >= materials.size()) throw Error(obj + ": material index out of range");
-    if (m.normals.size() != m.positions.size()) throw Error(obj + ": normals and positions differ in count");
-    if (m.indices.size() % 3 != 0) throw Error(obj + ": index count is not a multiple of 3");
+    if (m.material >= materials.size())
+      throw Error(obj + ": material index out of range");
+    if (m.normals.size() != m.positions.size())
+      throw Error(obj + ": normals and positions differ in count");
+    if (m.indices.size() % 3 != 0)
+      throw Error(obj + ": index count is not a multiple of 3");
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
-      if (!finite(m.positions[i])) throw Error(obj + ": vertex " + std::to_string(i) + " is not finite");
-      if (!finite(m.normals[i])) throw Error(obj + ": normal " + std::to_string(i) + " is not finite");
+      if (!finite(m.positions[i]))
+        throw Error(obj + ": vertex " + std::to_string(i) + " is not finite");
+      if (!finite(m.normals[i]))
+        throw Error(obj + ": normal " + std::to_string(i) + " is not finite");
     }
     for (std::uint32_t idx : m.indices)
-      if (idx >= m.positions.size()) throw Error(obj + ": vertex index " + std::to_string(idx) + " out of range");
+      if (idx >= m.positions.size())
+        throw Error(obj + ": vertex index " + std::to_string(idx) + " out of range");
   }
   for (const PointLight& l : point_lights)
-    if (!finite(l.position) || !finite(l.intensity)) throw Error(where + ": point light is not finite");
+    if (!finite(l.position) || !finite(l.intensity))
+      throw Error(where + ": point light is not finite");
 }
 
 void add_default_lights(Scene& scene) {
@@ -78,7 +89,8 @@ void add_default_lights(Scene& scene) {
   // Two ceiling panels over the quarter points of the longer horizontal axis, facing
   // down, bright enough for about 4 W/m^2 on the floor: an interior lit from above.
   const bool along_x = size.x >= size.z;
-  const float long_side = along_x ? size.x : size.z, short_side = along_x ? size.z : size.x;
+  const float long_side = along_x ? size.x : size.z,
+              short_side = along_x ? size.z : size.x;
   const float half_long = 0.08f * long_side, half_short = 0.12f * short_side;
   const float y = b.min.y + 0.98f * size.y;
   const float height = std::max(0.98f * size.y, 1e-3f * long_side);
@@ -95,15 +107,18 @@ void add_default_lights(Scene& scene) {
   m.material = static_cast<std::uint32_t>(scene.materials.size() - 1);
   const V3f c = b.center();
   for (const float s : {-0.25f, 0.25f}) {
-    const V3f centre = along_x ? V3f(c.x + s * size.x, y, c.z) : V3f(c.x, y, c.z + s * size.z);
+    const V3f centre =
+        along_x ? V3f(c.x + s * size.x, y, c.z) : V3f(c.x, y, c.z + s * size.z);
     const V3f du = along_x ? V3f(half_long, 0, 0) : V3f(0, 0, half_long);
     const V3f dv = along_x ? V3f(0, 0, half_short) : V3f(half_short, 0, 0);
     const auto first = static_cast<std::uint32_t>(m.positions.size());
-    for (const V3f& corner : {centre - du - dv, centre + du - dv, centre + du + dv, centre - du + dv}) {
+    for (const V3f& corner :
+         {centre - du - dv, centre + du - dv, centre + du + dv, centre - du + dv}) {
       m.positions.push_back(corner);
       m.normals.push_back(V3f(0, -1, 0));
     }
-    m.indices.insert(m.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+    m.indices.insert(m.indices.end(),
+                     {first, first + 1, first + 2, first, first + 2, first + 3});
   }
   scene.objects.push_back(std::move(m));
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The scene as the engine sees it: triangle meshes ("objects", each with a stable id),
 // materials classed by what the method needs to know about them, and lights.
+#include "engine/util/vector.hpp"
+
 #include <Imath/ImathBox.h>
-#include <Imath/ImathVec.h>
 
 #include <cstdint>
 #include <string>
@@ -10,47 +11,47 @@
 
 namespace wt {
 
-using Imath::V2d;
-using Imath::V2f;
-using Imath::V3d;
-using Imath::V3f;
-
 // Diffuse surfaces are view-independent and can be warped; glossy, mirror and glass are
 // view-dependent (candidates for re-tracing); emissive surfaces are area lights.
-enum class MaterialClass : std::uint8_t { Diffuse = 0, Glossy = 1, Mirror = 2, Glass = 3, Emissive = 4 };
+enum class MaterialClass : std::uint8_t {
+  Diffuse = 0,
+  Glossy = 1,
+  Mirror = 2,
+  Glass = 3,
+  Emissive = 4
+};
 
 const char* to_string(MaterialClass c);
 inline bool is_view_dependent(MaterialClass c) {
-  return c == MaterialClass::Glossy || c == MaterialClass::Mirror || c == MaterialClass::Glass;
+  return c == MaterialClass::Glossy || c == MaterialClass::Mirror ||
+         c == MaterialClass::Glass;
 }
 
-// A procedural albedo evaluated at the world-space hit point (view-independent).
+// A procedural albedo evaluated at the world-space hit point (view-independent;
+// engine/texture evaluates and filters it).
 enum class Pattern : std::uint8_t { None = 0, Tiles = 1 };
 
 struct Material {
   std::string name;
   MaterialClass kind = MaterialClass::Diffuse;
-  V3f diffuse{0.5f, 0.5f, 0.5f};   // Kd: Lambertian albedo
-  V3f specular{0.0f, 0.0f, 0.0f};  // Ks: glossy lobe colour / mirror reflectance
-  float exponent = 1.0f;           // Ns: Phong exponent of the glossy lobe
-  float ior = 1.5f;                // Ni: glass index of refraction
+  V3f diffuse{0.5f, 0.5f, 0.5f};       // Kd: Lambertian albedo
+  V3f specular{0.0f, 0.0f, 0.0f};      // Ks: glossy lobe colour / mirror reflectance
+  float exponent = 1.0f;               // Ns: Phong exponent of the glossy lobe
+  float ior = 1.5f;                    // Ni: glass index of refraction
   V3f transmission{1.0f, 1.0f, 1.0f};  // Tf: glass filter colour
   V3f emission{0.0f, 0.0f, 0.0f};      // Ke: emitted radiance
   Pattern pattern = Pattern::None;
-  float pattern_period = 0.05f;    // tile size in metres for Pattern::Tiles
+  float pattern_period = 0.05f;         // tile size in metres for Pattern::Tiles
   V3f pattern_color{0.1f, 0.1f, 0.1f};  // second colour of the pattern
 };
 
-// A pattern on a diffuse material: its colour is exactly albedo x shading, so a warp can
-// carry the shading alone and evaluate the pattern anew (WarpOptions::textures).
-inline bool has_separable_pattern(const Material& m) { return m.pattern != Pattern::None && m.kind == MaterialClass::Diffuse; }
-
-// One object of the scene. Its id is its index in Scene::objects plus one (0 = background).
+// One object of the scene. Its id is its index in Scene::objects plus one (0 =
+// background).
 struct Mesh {
   std::string name;
   std::uint32_t material = 0;
   std::vector<V3f> positions;
-  std::vector<V3f> normals;  // one per position, unit length (shading normals)
+  std::vector<V3f> normals;            // one per position, unit length (shading normals)
   std::vector<std::uint32_t> indices;  // three per triangle
   std::size_t triangle_count() const { return indices.size() / 3; }
 };

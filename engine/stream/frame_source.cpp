@@ -1,21 +1,20 @@
 #include "engine/stream/frame_source.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <algorithm>
+#include "engine/util/timing.hpp"
+
 #include <chrono>
 #include <limits>
 
 namespace wt {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 // `out` as Frame(index, camera) makes it, reusing its planes when they have the size.
 void reset_frame(Frame& out, int index, const Camera& camera) {
-  if (out.width() != camera.width || out.height() != camera.height || out.color.size() == 0) {
+  if (out.width() != camera.width || out.height() != camera.height ||
+      out.color.size() == 0) {
     out = Frame(index, camera);
     return;
   }
@@ -48,21 +47,26 @@ const char* mode_name(RenderMode mode) {
   return "?";
 }
 
-FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width, int height, int key_every,
-                         const PlanOptions& plan, const ViewingConditions& viewing, MemoryAccount* account)
+FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer,
+                         int width, int height, int key_every,
+                         const PlacementOptions& plan, const ViewingConditions& viewing,
+                         MemoryAccount* account)
     : mode_(mode),
       walk_(walk),
       tracer_(tracer),
       width_(width),
       height_(height),
       spacing_(walk.frame_count(), key_every),
-      plan_options_(plan),
+      placement_(plan),
       viewing_(viewing),
       account_(account) {
-  plan_options_.warp = retexturing_warp(tracer_, plan_options_.warp);  // the analysis warps as derive does
+  placement_.warp =
+      retexturing_warp(tracer_, placement_.warp);  // the analysis warps as derive does
   if (mode_ == RenderMode::Fixed || mode_ == RenderMode::Hybrid) {
     keys_ = std::make_unique<KeyframeStage>(walk_, tracer_, width_, height_, account_);
-    workspace_bytes_ = AccountedBytes(account_, static_cast<std::int64_t>(derive_working_set_bytes(width_, height_)), "the derive workspace");
+    workspace_bytes_ = AccountedBytes(
+        account_, static_cast<std::int64_t>(derive_working_set_bytes(width_, height_)),
+        "the derive workspace");
   }
 }
 
@@ -82,7 +86,8 @@ void FrameSource::emit_keyframe(int frame, Frame& out, FrameStats& stats) {
   stats.primary_rays += key.primary_rays;
 }
 
-void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& seg, Frame& out, FrameStats& stats) {
+void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& seg,
+                         Frame& out, FrameStats& stats) {
   stats.key = false;
   const Frame& a = keys_->get(seg.a).frame;
   if (leaf && leaf->camera_at_rest) {
@@ -97,7 +102,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   if (leaf) options.retrace_objects = leaf->retrace_objects;
   DeriveStats ds;
   reset_frame(out, frame, walk_.camera(frame, width_, height_));
-  derive_frame(a, b, tracer_, out, options, nullptr, &ds, &workspace_);
+  derive_frame(a, b, tracer_, out, options, &ds, &workspace_);
   stats.traced = ds.traced;
   stats.holes = ds.holes;
   stats.objects = ds.objects;
@@ -118,23 +123,28 @@ void FrameSource::render_fixed(int frame, Frame& out, FrameStats& stats) {
 
 void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
   const Segment initial = spacing_.segment_of(frame);
-  if (!recursion_ || recursion_->initial().a != initial.a || recursion_->initial().b != initial.b) {
+  if (!recursion_ || recursion_->initial().a != initial.a ||
+      recursion_->initial().b != initial.b) {
     keys_->request(initial.a);
     keys_->request(initial.b);
     prefetch_after(initial);
     if (!metric_ && initial.b - initial.a >= 2) {
-      metric_bytes_ = AccountedBytes(account_,
-                                     static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(width_, height_) +
-                                                               analysis_working_set_bytes(width_, height_)),
-                                     "the metric and the segment analysis");
+      metric_bytes_ =
+          AccountedBytes(account_,
+                         static_cast<std::int64_t>(
+                             AnimationQualityMetric::working_set_bytes(width_, height_) +
+                             analysis_working_set_bytes(width_, height_)),
+                         "the metric and the segment analysis");
       metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_);
     }
     recursion_ = std::make_unique<SegmentRecursion>(
         initial, [this](int f) -> const Frame& { return keys_->get(f).frame; },
-        [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(), metric_.get(), plan_options_);
+        [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(),
+        metric_.get(), placement_);
     leaf_.reset();
   }
-  // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the next.
+  // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the
+  // next.
   while (!leaf_ || frame >= leaf_->segment.b) {
     const std::size_t before = stats.decisions.size();
     std::optional<SegmentAnalysis> next = recursion_->next_leaf(&stats.decisions);
@@ -146,7 +156,8 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
     leaf_ = std::move(next);
     keys_->drop_before(leaf_->segment.a);
   }
-  if (frame == leaf_->segment.a || frame == leaf_->segment.b) return emit_keyframe(frame, out, stats);
+  if (frame == leaf_->segment.a || frame == leaf_->segment.b)
+    return emit_keyframe(frame, out, stats);
   stats.segment = *leaf_;
   derive(frame, &*leaf_, leaf_->segment, out, stats);
 }
@@ -158,7 +169,9 @@ void FrameSource::render(int frame, Frame& out, FrameStats& stats) {
   if (mode_ == RenderMode::Fixed) return render_fixed(frame, out, stats);
   reset_frame(out, frame, walk_.camera(frame, width_, height_));
   const auto t0 = std::chrono::steady_clock::now();
-  stats.primary_rays = (mode_ == RenderMode::Reference ? tracer_.trace_reference(out) : tracer_.trace(out)).primary_rays;
+  stats.primary_rays =
+      (mode_ == RenderMode::Reference ? tracer_.trace_reference(out) : tracer_.trace(out))
+          .primary_rays;
   stats.trace_seconds = seconds_since(t0);
   stats.traced = stats.pixels;
 }

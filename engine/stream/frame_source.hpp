@@ -1,6 +1,6 @@
 #pragma once
-// The source stage: renders frame i of a walkthrough, in frame order, in one of the modes:
-// `trace` (one sample per pixel), `reference` (adaptive supersampling), `fixed`
+// The source stage: renders frame i of a walkthrough, in frame order, in one of the
+// modes: `trace` (one sample per pixel), `reference` (adaptive supersampling), `fixed`
 // (keyframes every N frames, the frames between derived by warping, blending and tracing
 // the holes) or `hybrid` (the AQM-guided segment recursion decides the keyframes and the
 // objects to re-trace). Keyframes come from the keyframe stage, which traces the next one
@@ -9,9 +9,9 @@
 #include "engine/plan/key_spacing.hpp"
 #include "engine/plan/segment_recursion.hpp"
 #include "engine/scene/camera_path.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/stream/keyframe_stage.hpp"
 #include "engine/trace/tracer.hpp"
-#include "engine/warp/derive_frame.hpp"
 
 #include <memory>
 #include <optional>
@@ -28,8 +28,8 @@ struct FrameStats {
   bool reused = false;  // the camera rests: the keyframe itself, no warp
   std::size_t traced = 0, holes = 0, objects = 0, pixels = 0;
   double aqm_seconds = 0;
-  std::optional<SegmentAnalysis> segment;    // the derived segment that holds the frame
-  std::vector<SegmentAnalysis> decisions;    // the analyses made while this frame was due
+  std::optional<SegmentAnalysis> segment;  // the derived segment that holds the frame
+  std::vector<SegmentAnalysis> decisions;  // the analyses made while this frame was due
   std::uint64_t primary_rays = 0;
   double trace_seconds = 0, warp_seconds = 0, blend_seconds = 0;
 };
@@ -37,8 +37,9 @@ struct FrameStats {
 class FrameSource {
  public:
   // account (may be null) receives the keyframes, the derive workspace and the metric.
-  FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width, int height, int key_every,
-              const PlanOptions& plan = {}, const ViewingConditions& viewing = {}, MemoryAccount* account = nullptr);
+  FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer& tracer, int width,
+              int height, int key_every, const PlacementOptions& plan = {},
+              const ViewingConditions& viewing = {}, MemoryAccount* account = nullptr);
   ~FrameSource();
   // Frames must come in increasing order (a new run of frames may start anywhere).
   void render(int frame, Frame& out, FrameStats& stats);
@@ -49,7 +50,8 @@ class FrameSource {
   void render_fixed(int frame, Frame& out, FrameStats& stats);
   void render_hybrid(int frame, Frame& out, FrameStats& stats);
   void emit_keyframe(int frame, Frame& out, FrameStats& stats);
-  void derive(int frame, const SegmentAnalysis* leaf, const Segment& seg, Frame& out, FrameStats& stats);
+  void derive(int frame, const SegmentAnalysis* leaf, const Segment& seg, Frame& out,
+              FrameStats& stats);
   // Starts the trace of the keyframe that ends the initial segment after `seg`.
   void prefetch_after(const Segment& seg);
 
@@ -58,7 +60,7 @@ class FrameSource {
   const Tracer& tracer_;
   int width_, height_;
   KeySpacing spacing_;
-  PlanOptions plan_options_;
+  PlacementOptions placement_;
   ViewingConditions viewing_;
   MemoryAccount* account_;
   std::unique_ptr<KeyframeStage> keys_;
@@ -66,8 +68,8 @@ class FrameSource {
   AccountedBytes workspace_bytes_;
   std::unique_ptr<AnimationQualityMetric> metric_;  // built on first use (FFT plans)
   AccountedBytes metric_bytes_;
-  std::unique_ptr<SegmentRecursion> recursion_;     // of the current initial segment
-  std::optional<SegmentAnalysis> leaf_;             // the current segment to derive
+  std::unique_ptr<SegmentRecursion> recursion_;  // of the current initial segment
+  std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
 };
 
 }  // namespace wt

@@ -1,9 +1,11 @@
 #include "engine/stream/frame_stream.hpp"
 
-#include "engine/scene/error.hpp"
 #include "engine/stream/stage_queue.hpp"
+#include "engine/util/error.hpp"
 
 #include <atomic>
+#include "engine/util/timing.hpp"
+
 #include <chrono>
 #include <deque>
 #include <exception>
@@ -13,8 +15,7 @@
 namespace wt {
 
 namespace {
-using clock_type = std::chrono::steady_clock;
-double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+using clock_type = Clock;
 
 // The first failure of any stage; the others see failed() and stop.
 class Failure {
@@ -37,27 +38,41 @@ class Failure {
 }  // namespace
 
 std::size_t output_buffer_bytes(int width, int height, bool filter, bool flow) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return (filter ? n * sizeof(V3f) : 0) + (flow ? 2 * n * (sizeof(V2f) + sizeof(std::uint8_t)) : 0);
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return (filter ? n * sizeof(V3f) : 0) +
+         (flow ? 2 * n * (sizeof(V2f) + sizeof(std::uint8_t)) : 0);
 }
 
-FrameStream::FrameStream(const StreamConfig& config, int width, int height, MemoryAccount& account)
+FrameStream::FrameStream(const StreamConfig& config, int width, int height,
+                         MemoryAccount& account)
     : config_(config), width_(width), height_(height), account_(account) {
-  if (config_.pool_frames < 2 * config_.halo + 2) throw Error("stream: a pool of " + std::to_string(config_.pool_frames) + " frames cannot hold the window");
+  if (config_.pool_frames < 2 * config_.halo + 2)
+    throw Error("stream: a pool of " + std::to_string(config_.pool_frames) +
+                " frames cannot hold the window");
   if (config_.output_jobs < 1) throw Error("stream: no output buffer");
 }
 
 StreamReport FrameStream::run(const Render& render, const Write& write) {
   const auto start = clock_type::now();
-  FramePool frames(config_.pool_frames, static_cast<std::int64_t>(frame_bytes(width_, height_)), account_);
+  FramePool frames(config_.pool_frames,
+                   static_cast<std::int64_t>(frame_bytes(width_, height_)), account_);
   OutputPool outputs(config_.output_jobs,
-                     static_cast<std::int64_t>(output_buffer_bytes(width_, height_, config_.filter, config_.flow)), account_);
+                     static_cast<std::int64_t>(output_buffer_bytes(
+                         width_, height_, config_.filter, config_.flow)),
+                     account_);
   if (!frames.reserved() || !outputs.reserved())
-    throw Error("memory budget: the frame pool (" + std::to_string(config_.pool_frames) + " frames) does not fit");
-  const AccountedBytes filter_bytes(&account_, config_.filter ? static_cast<std::int64_t>(filter_working_set_bytes(width_, height_)) : 0,
-                                    "the filter workspace");
-  StageQueue<FramePool::Handle> rendered;  // source -> filter; an empty handle ends the stream
-  StageQueue<OutputJob> jobs;              // filter -> output
+    throw Error("memory budget: the frame pool (" + std::to_string(config_.pool_frames) +
+                " frames) does not fit");
+  const AccountedBytes filter_bytes(
+      &account_,
+      config_.filter
+          ? static_cast<std::int64_t>(filter_working_set_bytes(width_, height_))
+          : 0,
+      "the filter workspace");
+  StageQueue<FramePool::Handle>
+      rendered;                // source -> filter; an empty handle ends the stream
+  StageQueue<OutputJob> jobs;  // filter -> output
   Failure failure;
   const auto stopping = [&] { return config_.stop && config_.stop(); };
   const auto give_up = [&] { return failure.failed() || stopping(); };
@@ -71,7 +86,9 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
         if (!slot) break;
         const auto t0 = clock_type::now();
         render(i, *slot);
-        source_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(clock_type::now() - t0).count();
+        source_ns +=
+            std::chrono::duration_cast<std::chrono::nanoseconds>(clock_type::now() - t0)
+                .count();
         rendered.push(std::move(slot));
       }
     } catch (...) {
@@ -107,8 +124,10 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
         if (config_.flow) {
           const Frame* before = find(c - 1);
           const Frame* after = find(c + 1);
-          job.buffer->flow = frame_flow(f.camera, f.depth, before ? &before->camera : nullptr, before ? &before->depth : nullptr,
-                                        after ? &after->camera : nullptr, after ? &after->depth : nullptr);
+          job.buffer->flow = frame_flow(
+              f.camera, f.depth, before ? &before->camera : nullptr,
+              before ? &before->depth : nullptr, after ? &after->camera : nullptr,
+              after ? &after->depth : nullptr);
           job.has_flow = true;
           job.flow_seconds = seconds_since(t0);
         }
@@ -116,22 +135,29 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
           const auto tf = clock_type::now();
           std::vector<const Frame*> taps;
           for (int k = -config_.halo; k <= config_.halo; ++k) taps.push_back(find(c + k));
-          filter_frame(taps, config_.halo, config_.filter_options, job.buffer->filtered, &workspace);
+          filter_frame(taps, config_.halo, config_.filter_options, job.buffer->filtered,
+                       &workspace);
           job.filtered = true;
           job.filter_seconds = seconds_since(tf);
         }
-        filter_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(clock_type::now() - t0).count();
+        filter_ns +=
+            std::chrono::duration_cast<std::chrono::nanoseconds>(clock_type::now() - t0)
+                .count();
         jobs.push(std::move(job));
         return true;
       };
       // Frame c is due once the frames up to c + halo (those the run renders) are here.
       const auto emit_due = [&](bool all_rendered) {
         while (next <= config_.emit_last && !window.empty() &&
-               (all_rendered || window.back()->frame.index >= std::min(next + config_.halo, config_.render_last))) {
-          if (!find(next)) throw Error("stream: frame " + std::to_string(next) + " missing from the window");
+               (all_rendered || window.back()->frame.index >=
+                                    std::min(next + config_.halo, config_.render_last))) {
+          if (!find(next))
+            throw Error("stream: frame " + std::to_string(next) +
+                        " missing from the window");
           if (!emit(next)) return;
           ++next;
-          while (!window.empty() && window.front()->frame.index < next - config_.halo) window.pop_front();
+          while (!window.empty() && window.front()->frame.index < next - config_.halo)
+            window.pop_front();
         }
       };
       for (;;) {

@@ -36,14 +36,16 @@ using OutputPool = SlotPool<OutputBuffer>;
 
 struct OutputJob {
   int index = -1;
-  bool end = false;        // the stream's end (no frame)
-  bool skip = false;       // a frame not written (complete already); no frame
+  bool end = false;   // the stream's end (no frame)
+  bool skip = false;  // a frame not written (complete already); no frame
   FramePool::Handle frame;
   OutputPool::Handle buffer;
-  bool filtered = false;   // buffer->filtered holds the colour, else frame->frame.color
+  bool filtered = false;  // buffer->filtered holds the colour, else frame->frame.color
   bool has_flow = false;
   double filter_seconds = 0, flow_seconds = 0;
-  const Plane<V3f>& color() const { return filtered ? buffer->filtered : frame->frame.color; }
+  const Plane<V3f>& color() const {
+    return filtered ? buffer->filtered : frame->frame.color;
+  }
 };
 
 struct StreamConfig {
@@ -52,18 +54,19 @@ struct StreamConfig {
   int halo = 0;                            // frames needed on each side of a written one
   bool filter = false;
   FilterOptions filter_options;
-  bool flow = false;                       // compute the pixel flow for the writer
-  int pool_frames = 3;                     // from the memory plan (budgets/)
+  bool flow = false;    // compute the pixel flow for the writer
+  int pool_frames = 3;  // from the memory plan (budgets/)
   int output_jobs = 2;
-  std::function<bool(int)> skip;           // frames not to write (complete already); may be empty
-  std::function<bool()> stop;              // a signal asked to stop; may be empty
+  std::function<bool(int)> skip;  // frames not to write (complete already); may be empty
+  std::function<bool()> stop;     // a signal asked to stop; may be empty
 };
 
 struct StreamReport {
   int written = 0, skipped = 0;
   bool stopped = false;
   // Seconds each stage spent working (not waiting), and the source's wait for a slot.
-  double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0, source_waited = 0;
+  double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0,
+         source_waited = 0;
   double wall = 0;
 };
 

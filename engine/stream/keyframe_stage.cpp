@@ -1,13 +1,19 @@
 #include "engine/stream/keyframe_stage.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <chrono>
 
 namespace wt {
 
-KeyframeStage::KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width, int height, MemoryAccount* account)
-    : walk_(walk), tracer_(tracer), width_(width), height_(height), account_(account), thread_([this] { run(); }) {}
+KeyframeStage::KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width,
+                             int height, MemoryAccount* account)
+    : walk_(walk),
+      tracer_(tracer),
+      width_(width),
+      height_(height),
+      account_(account),
+      thread_([this] { run(); }) {}
 
 KeyframeStage::~KeyframeStage() {
   quit_ = true;
@@ -22,15 +28,20 @@ void KeyframeStage::run() {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       auto key = std::make_unique<TracedKeyframe>();
-      key->bytes = AccountedBytes(account_, static_cast<std::int64_t>(frame_bytes(width_, height_)), "a keyframe");
+      key->bytes = AccountedBytes(account_,
+                                  static_cast<std::int64_t>(frame_bytes(width_, height_)),
+                                  "a keyframe");
       key->frame = Frame(*frame, walk_.camera(*frame, width_, height_));
       key->primary_rays = tracer_.trace(key->frame).primary_rays;
-      key->trace_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      key->trace_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       r.key = std::move(key);
     } catch (...) {
       r.error = std::current_exception();
     }
-    busy_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
+    busy_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::steady_clock::now() - t0)
+                    .count();
     results_.push(std::move(r));
   }
 }
@@ -55,7 +66,8 @@ const TracedKeyframe& KeyframeStage::get(int frame) {
 }
 
 void KeyframeStage::drop_before(int frame) {
-  for (auto it = held_.begin(); it != held_.end();) it = it->first < frame ? held_.erase(it) : std::next(it);
+  for (auto it = held_.begin(); it != held_.end();)
+    it = it->first < frame ? held_.erase(it) : std::next(it);
 }
 
 }  // namespace wt

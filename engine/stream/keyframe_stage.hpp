@@ -1,7 +1,7 @@
 #pragma once
-// The keyframe trace stage: a thread that ray traces the keyframes the source asks for, so
-// that the trace of the next keyframe overlaps the warps, the metric and the filter of the
-// current segment. Requests and results travel on stage queues; the source keeps the
+// The keyframe trace stage: a thread that ray traces the keyframes the source asks for,
+// so that the trace of the next keyframe overlaps the warps, the metric and the filter of
+// the current segment. Requests and results travel on stage queues; the source keeps the
 // traced keyframes it still needs and drops them as its segments pass. Each held keyframe
 // is accounted in the run's MemoryAccount.
 #include "budgets/frame_pool.hpp"
@@ -28,19 +28,19 @@ struct TracedKeyframe {
 class KeyframeStage {
  public:
   // width x height frames of `walk` traced by `tracer`; account may be null.
-  KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width, int height, MemoryAccount* account);
+  KeyframeStage(const Walkthrough& walk, const Tracer& tracer, int width, int height,
+                MemoryAccount* account);
   ~KeyframeStage();
   KeyframeStage(const KeyframeStage&) = delete;
   KeyframeStage& operator=(const KeyframeStage&) = delete;
 
   // Asks for keyframe f (once; later requests of a held or requested frame do nothing).
   void request(int frame);
-  // Keyframe f, waiting for its trace (requesting it first when needed). Rethrows what the
-  // trace threw.
+  // Keyframe f, waiting for its trace (requesting it first when needed). Rethrows what
+  // the trace threw.
   const TracedKeyframe& get(int frame);
   // Frees the held keyframes before `frame`.
   void drop_before(int frame);
-  int held() const { return static_cast<int>(held_.size()); }
   double busy_seconds() const { return static_cast<double>(busy_ns_.load()) * 1e-9; }
 
  private:

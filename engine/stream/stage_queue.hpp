@@ -25,7 +25,6 @@ class StageQueue {
       if (give_up()) return std::nullopt;
     return item;
   }
-  std::size_t size_approx() const { return queue_.size_approx(); }
 
  private:
   moodycamel::BlockingConcurrentQueue<T> queue_;

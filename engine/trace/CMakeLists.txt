@@ -5,4 +5,4 @@ wt_library(wt_trace
   indirect_light.cpp
   integrator.cpp
   tracer.cpp)
-target_link_libraries(wt_trace PUBLIC wt_scene wt_budgets embree Threads::Threads)
+target_link_libraries(wt_trace PUBLIC wt_texture wt_budgets embree)

@@ -14,13 +14,16 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kCullShare = 0.002f;
 }  // namespace
 
-DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget) : scene_(scene), rtc_(rtc) {
+DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
+    : scene_(scene), rtc_(rtc) {
   float total_power = 0;
   for (const Mesh& m : scene.objects) {
     const Material& mat = scene.materials[m.material];
     if (mat.kind != MaterialClass::Emissive) continue;
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-      const V3f &a = m.positions[m.indices[3 * t]], &b = m.positions[m.indices[3 * t + 1]], &c = m.positions[m.indices[3 * t + 2]];
+      const V3f &a = m.positions[m.indices[3 * t]],
+                &b = m.positions[m.indices[3 * t + 1]],
+                &c = m.positions[m.indices[3 * t + 2]];
       const V3f cr = (b - a).cross(c - a);
       const float area = 0.5f * cr.length();
       if (!(area > 0)) continue;
@@ -36,8 +39,11 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget) : 
     }
   }
   for (Emitter& e : emitters_) {
-    const float share = total_power > 0 ? e.area * luminance(e.emission) / total_power : 0.0f;
-    const auto n = static_cast<std::uint32_t>(std::clamp(std::lround(share * static_cast<float>(sample_budget)), 1l, static_cast<long>(sample_budget)));
+    const float share =
+        total_power > 0 ? e.area * luminance(e.emission) / total_power : 0.0f;
+    const auto n = static_cast<std::uint32_t>(
+        std::clamp(std::lround(share * static_cast<float>(sample_budget)), 1l,
+                   static_cast<long>(sample_budget)));
     const V3f a = e.samples[0], b = e.samples[1], c = e.samples[2];
     e.samples.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -50,10 +56,13 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget) : 
 std::size_t DirectLight::bytes_upper_bound(const Scene& scene, int sample_budget) {
   std::size_t emitters = 0;
   for (const Mesh& m : scene.objects)
-    if (scene.materials[m.material].kind == MaterialClass::Emissive) emitters += m.triangle_count();
-  // Each emitter gets at least one of the budget's samples; vectors grow to twice their size.
+    if (scene.materials[m.material].kind == MaterialClass::Emissive)
+      emitters += m.triangle_count();
+  // Each emitter gets at least one of the budget's samples; vectors grow to twice their
+  // size.
   return emitters * (2 * sizeof(Emitter) + 6 * sizeof(V3f)) +
-         2 * (static_cast<std::size_t>(std::max(sample_budget, 0)) + emitters) * sizeof(V3f);
+         2 * (static_cast<std::size_t>(std::max(sample_budget, 0)) + emitters) *
+             sizeof(V3f);
 }
 
 int DirectLight::sample_count() const {
@@ -62,12 +71,13 @@ int DirectLight::sample_count() const {
   return static_cast<int>(n);
 }
 
-void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Material* glossy, const V3f* wo,
-                           V3f* highlight) const {
+void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
+                           const Material* glossy, const V3f* wo, V3f* highlight) const {
   irradiance = V3f(0, 0, 0);
   if (highlight) *highlight = V3f(0, 0, 0);
   const V3f origin = offset_origin(p, n);
-  const bool want_highlight = glossy && wo && highlight && glossy->kind == MaterialClass::Glossy;
+  const bool want_highlight =
+      glossy && wo && highlight && glossy->kind == MaterialClass::Glossy;
   const float exponent = want_highlight ? glossy->exponent : 0.0f;
   const float lobe_norm = (exponent + 8.0f) / (8.0f * kPi);
   auto add = [&](const V3f& dir_unit, const V3f& e) {
@@ -89,8 +99,11 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Ma
     const float d2 = std::max(d.length2(), 1e-8f);
     const float cos_p = n.dot(d) / std::sqrt(d2);
     const float cos_l = std::abs(e.normal.dot(d)) / std::sqrt(d2);
-    const float near = std::max(cos_p, 0.0f) + 0.5f * std::sqrt(e.area / d2);  // emitters near the horizon still count
-    estimate[i] = luminance(e.emission) * e.area * near * std::max(cos_l, 0.05f) / (d2 + e.area);
+    const float near =
+        std::max(cos_p, 0.0f) +
+        0.5f * std::sqrt(e.area / d2);  // emitters near the horizon still count
+    estimate[i] =
+        luminance(e.emission) * e.area * near * std::max(cos_l, 0.05f) / (d2 + e.area);
     total += estimate[i];
   }
   // Shadow rays leave from one point toward nearby samples: a coherent bundle, traced

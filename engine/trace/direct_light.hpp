@@ -17,8 +17,9 @@ class DirectLight {
 
   // Irradiance (W/m^2) at p with unit normal n; with a glossy material, also the
   // radiance of its highlight toward the viewer direction wo (unit, pointing away).
-  void evaluate(const V3f& p, const V3f& n, V3f& irradiance, const Material* glossy = nullptr,
-                const V3f* wo = nullptr, V3f* highlight = nullptr) const;
+  void evaluate(const V3f& p, const V3f& n, V3f& irradiance,
+                const Material* glossy = nullptr, const V3f* wo = nullptr,
+                V3f* highlight = nullptr) const;
   V3f irradiance(const V3f& p, const V3f& n) const {
     V3f e;
     evaluate(p, n, e);

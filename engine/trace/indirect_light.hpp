@@ -6,8 +6,8 @@
 //
 // The points are the mesh's vertices, and on triangles larger than a cell (files with
 // walls of two triangles, like the Cornell box) a lattice of points inside the triangle,
-// so that large surfaces still get a smoothly varying indirect light. The geometry that is
-// traced is left as it is (no T-junction cracks).
+// so that large surfaces still get a smoothly varying indirect light. The geometry that
+// is traced is left as it is (no T-junction cracks).
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/surface.hpp"
 
@@ -31,7 +31,8 @@ class IndirectLight {
   // The bytes of the stored values and lattices.
   std::size_t bytes() const {
     std::size_t b = 0;
-    for (const Store& s : stores_) b += (s.cells.capacity() + s.offset.capacity()) * sizeof(std::uint32_t);
+    for (const Store& s : stores_)
+      b += (s.cells.capacity() + s.offset.capacity()) * sizeof(std::uint32_t);
     for (const auto& v : values_) b += v.capacity() * sizeof(V3f);
     return b;
   }
@@ -40,9 +41,12 @@ class IndirectLight {
   // its vertex normals point to, [2 k + 1] on the other (a wall of a room is lit on the
   // inside, and normals made from a file's winding do not say which side is in).
   struct Store {
-    std::vector<std::uint32_t> cells;   // per triangle: lattice cells per edge (1 = vertices only)
-    std::vector<std::uint32_t> offset;  // per triangle: first lattice point (when cells > 1)
-    std::size_t lattice_points = 0;     // points [vertex count, vertex count + lattice_points)
+    std::vector<std::uint32_t>
+        cells;  // per triangle: lattice cells per edge (1 = vertices only)
+    std::vector<std::uint32_t>
+        offset;  // per triangle: first lattice point (when cells > 1)
+    std::size_t lattice_points =
+        0;  // points [vertex count, vertex count + lattice_points)
   };
 
  private:

@@ -1,5 +1,7 @@
 #include "engine/trace/integrator.hpp"
 
+#include "engine/texture/pattern.hpp"
+
 #include "engine/trace/single_ray.hpp"
 
 #include <cmath>
@@ -26,21 +28,30 @@ float fresnel_dielectric(float cos_i, float eta) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
-Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth,
-                       bool prefilter)
-    : scene_(scene), rtc_(rtc), direct_(direct), indirect_(indirect), max_depth_(max_depth), prefilter_(prefilter) {}
+Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
+                       const IndirectLight& indirect, int max_depth, bool prefilter)
+    : scene_(scene),
+      rtc_(rtc),
+      direct_(direct),
+      indirect_(indirect),
+      max_depth_(max_depth),
+      prefilter_(prefilter) {}
 
-V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight, const RayCone& cone) const {
+V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight,
+                         const RayCone& cone) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
-  SurfacePoint s = surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
+  SurfacePoint s =
+      surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
   s.cone_width = cone.width + rh.ray.tfar * cone.spread;  // wi is unit: tfar is metres
   s.cone_spread = cone.spread;
-  if (prefilter_ && s.material->pattern != Pattern::None) s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
+  if (prefilter_ && s.material->pattern != Pattern::None)
+    s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
   return shade(s, wi, depth, weight);
 }
 
-V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const {
+V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
+                      float weight) const {
   const Material& m = *s.material;
   const V3f& n = s.shading_normal;
   const V3f wo = -wi;
@@ -48,7 +59,8 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   if (m.kind == MaterialClass::Emissive) return m.emission;
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
-  const V3f albedo = albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
+  const V3f albedo =
+      albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
@@ -63,14 +75,17 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
     if (w >= kMinWeight) {
       const V3f r = reflect(wi, n);
-      result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r, depth + 1, w, cone);
+      result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r,
+                                      depth + 1, w, cone);
     }
   } else if (m.kind == MaterialClass::Glass) {
     const float eta = s.entering ? 1.0f / m.ior : m.ior;
     const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
     const float f = fresnel_dielectric(cos_i, eta);
     if (weight * f >= kMinWeight) {
-      result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n), depth + 1, weight * f, cone) * f;
+      result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n),
+                         depth + 1, weight * f, cone) *
+                f;
     }
     const float t = 1.0f - f;
     if (t > 0.0f && weight * t >= kMinWeight) {
@@ -79,7 +94,10 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
       const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
-      result += filter * radiance(offset_origin(s.position, -s.geometric_normal), refracted, depth + 1, weight * t, cone) * t;
+      result += filter *
+                radiance(offset_origin(s.position, -s.geometric_normal), refracted,
+                         depth + 1, weight * t, cone) *
+                t;
     }
   }
   return result;

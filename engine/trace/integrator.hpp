@@ -21,14 +21,15 @@ struct RayCone {
 class Integrator {
  public:
   // prefilter: patterns over the ray cone's footprint (TraceOptions::prefilter_textures).
-  Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct, const IndirectLight& indirect, int max_depth,
-             bool prefilter = true);
+  Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
+             const IndirectLight& indirect, int max_depth, bool prefilter = true);
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
   // Radiance arriving at origin from direction wi (unit), the hit's pattern filtered over
   // the cone's footprint there (a zero cone: point samples).
-  V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight, const RayCone& cone = {}) const;
+  V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight,
+               const RayCone& cone = {}) const;
 
  private:
   const Scene& scene_;

@@ -17,7 +17,8 @@ inline Imath::V2f hammersley(std::uint32_t i, std::uint32_t n) {
   bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
   bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
   bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
-  return {(static_cast<float>(i) + 0.5f) / static_cast<float>(n), static_cast<float>(bits) * 2.3283064365386963e-10f};
+  return {(static_cast<float>(i) + 0.5f) / static_cast<float>(n),
+          static_cast<float>(bits) * 2.3283064365386963e-10f};
 }
 
 // Any two unit vectors t, b completing n to an orthonormal basis (Duff et al. 2017).
@@ -34,7 +35,8 @@ inline Imath::V3f cosine_hemisphere(const Imath::V2f& u, const Imath::V3f& n) {
   const float r = std::sqrt(u.x), phi = 2.0f * std::numbers::pi_v<float> * u.y;
   Imath::V3f t, b;
   orthonormal_basis(n, t, b);
-  return t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1.0f - u.x));
+  return t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
+         n * std::sqrt(std::max(0.0f, 1.0f - u.x));
 }
 
 // Uniform point on a triangle from a point of [0, 1)^2 (barycentrics b1, b2).

@@ -9,7 +9,8 @@
 namespace wt {
 
 // rh.hit.geomID is RTC_INVALID_GEOMETRY_ID when the ray hits nothing.
-inline RTCRayHit intersect_incoherent(RTCScene scene, const Imath::V3f& origin, const Imath::V3f& direction) {
+inline RTCRayHit intersect_incoherent(RTCScene scene, const Imath::V3f& origin,
+                                      const Imath::V3f& direction) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;

@@ -4,7 +4,7 @@
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/indirect_light.hpp"
 #include "engine/trace/integrator.hpp"
-#include "engine/trace/parallel.hpp"
+#include "engine/util/parallel.hpp"
 
 #include <array>
 #include <atomic>
@@ -15,8 +15,8 @@
 namespace wt {
 
 namespace {
-constexpr int kTile = 16;   // tiles handed to threads
-constexpr int kBlock = 4;   // 4 x 4 pixels per 16-wide coherent packet
+constexpr int kTile = 16;  // tiles handed to threads
+constexpr int kBlock = 4;  // 4 x 4 pixels per 16-wide coherent packet
 
 // The fixed sub-pixel positions of the reference: a 4 x 4 grid with a fixed jitter. The
 // first pass takes a rook pattern of four, one per quadrant.
@@ -24,16 +24,22 @@ struct SubpixelPattern {
   std::array<Imath::V2f, 16> pos;
   std::array<int, 16> order;  // first the four rooks, then the rest
   SubpixelPattern() {
-    static constexpr float jitter[16][2] = {{.31f, .62f}, {.77f, .14f}, {.52f, .91f}, {.08f, .43f}, {.66f, .28f}, {.19f, .84f},
-                                            {.93f, .57f}, {.40f, .05f}, {.85f, .71f}, {.24f, .36f}, {.58f, .49f}, {.02f, .97f},
-                                            {.47f, .22f}, {.71f, .66f}, {.13f, .11f}, {.89f, .80f}};
+    static constexpr float jitter[16][2] = {
+        {.31f, .62f}, {.77f, .14f}, {.52f, .91f}, {.08f, .43f},
+        {.66f, .28f}, {.19f, .84f}, {.93f, .57f}, {.40f, .05f},
+        {.85f, .71f}, {.24f, .36f}, {.58f, .49f}, {.02f, .97f},
+        {.47f, .22f}, {.71f, .66f}, {.13f, .11f}, {.89f, .80f}};
     for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i) pos[j * 4 + i] = Imath::V2f((static_cast<float>(i) + jitter[j * 4 + i][0]) / 4.0f, (static_cast<float>(j) + jitter[j * 4 + i][1]) / 4.0f);
+      for (int i = 0; i < 4; ++i)
+        pos[j * 4 + i] =
+            Imath::V2f((static_cast<float>(i) + jitter[j * 4 + i][0]) / 4.0f,
+                       (static_cast<float>(j) + jitter[j * 4 + i][1]) / 4.0f);
     const int rooks[4] = {1 * 4 + 0, 3 * 4 + 1, 0 * 4 + 2, 2 * 4 + 3};
     int k = 0;
     for (int r : rooks) order[k++] = r;
     for (int c = 0; c < 16; ++c)
-      if (c != rooks[0] && c != rooks[1] && c != rooks[2] && c != rooks[3]) order[k++] = c;
+      if (c != rooks[0] && c != rooks[1] && c != rooks[2] && c != rooks[3])
+        order[k++] = c;
   }
 };
 const SubpixelPattern& pattern() {
@@ -41,7 +47,11 @@ const SubpixelPattern& pattern() {
   return p;
 }
 
-float display(float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); }
+// The scale on which the reference compares its first samples to decide whether a pixel
+// needs more: a gamma of 2 over the clamped value, a cheap stand-in for the display's
+// perceptual scale (the sRGB encoding of engine/frame/display.hpp is close to it). It
+// only decides where to refine; it is not the display model.
+float refinement_scale(float v) { return std::sqrt(std::clamp(v, 0.0f, 1.0f)); }
 
 struct alignas(64) Packet {
   RTCRayHit16 rh;
@@ -51,7 +61,8 @@ struct alignas(64) Packet {
 // Fills a packet of up to 16 primary rays from image points; returns how many are valid.
 template <class PointAt>
 int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
-  const auto eye = V3f(static_cast<float>(cam.eye.x), static_cast<float>(cam.eye.y), static_cast<float>(cam.eye.z));
+  const auto eye = V3f(static_cast<float>(cam.eye.x), static_cast<float>(cam.eye.y),
+                       static_cast<float>(cam.eye.z));
   int n = 0;
   for (int k = 0; k < 16; ++k) {
     double u = 0, v = 0;
@@ -77,18 +88,24 @@ int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
   return n;
 }
 
-V3f lane_direction(const Packet& p, int k) { return V3f(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]); }
+V3f lane_direction(const Packet& p, int k) {
+  return V3f(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]);
+}
 
 // A lane's hit with its footprint: `spacing` is the distance in pixels between the
-// frame's sample positions (1 at one sample per pixel, 1 / sqrt(n) for n samples in a pixel).
-SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p, int k, float spacing, bool prefilter) {
+// frame's sample positions (1 at one sample per pixel, 1 / sqrt(n) for n samples in a
+// pixel).
+SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p, int k,
+                         float spacing, bool prefilter) {
   const V3f d = lane_direction(p, k);
   const float length = d.length();
   const V3f wi = d / length;
-  SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k], wi);
+  SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k],
+                              p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
   const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  if (prefilter && s.material->pattern != Pattern::None) s.footprint = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
+  if (prefilter && s.material->pattern != Pattern::None)
+    s.footprint = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
   // The cone of secondary rays: as wide across the ray as a sample spacing at this depth,
   // spreading by the angle between neighbouring primary rays.
   s.cone_width = t * step;
@@ -97,19 +114,26 @@ SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p,
 }
 }  // namespace
 
-Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account) : scene_(scene), options_(options) {
+Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account)
+    : scene_(scene), options_(options) {
   const auto start = std::chrono::steady_clock::now();
   scene.validate();
   embree_ = std::make_unique<EmbreeScene>(scene, options.threads, account);
-  direct_ = std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
-  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(), options.indirect_rays, options.threads);
-  integrator_ = std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_, options.max_depth, options.prefilter_textures);
-  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  direct_ =
+      std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
+  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(),
+                                              options.indirect_rays, options.threads);
+  integrator_ =
+      std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_,
+                                   options.max_depth, options.prefilter_textures);
+  setup_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 Tracer::~Tracer() = default;
 
-std::size_t Tracer::lighting_bytes_upper_bound(const Scene& scene, const TraceOptions& options) {
+std::size_t Tracer::lighting_bytes_upper_bound(const Scene& scene,
+                                               const TraceOptions& options) {
   return DirectLight::bytes_upper_bound(scene, options.light_samples) +
          (options.indirect_rays > 0 ? IndirectLight::setup_bytes(scene) : 0);
 }
@@ -121,9 +145,15 @@ std::size_t Tracer::lighting_bytes() const {
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
 
 TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }
-TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const { return run(frame, &mask, Pass::Shade); }
-TraceStats Tracer::trace_reference(Frame& frame) const { return run(frame, nullptr, Pass::Reference); }
-TraceStats Tracer::trace_gbuffer(Frame& frame) const { return run(frame, nullptr, Pass::GBuffer); }
+TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const {
+  return run(frame, &mask, Pass::Shade);
+}
+TraceStats Tracer::trace_reference(Frame& frame) const {
+  return run(frame, nullptr, Pass::Reference);
+}
+TraceStats Tracer::trace_gbuffer(Frame& frame) const {
+  return run(frame, nullptr, Pass::GBuffer);
+}
 
 TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const {
   const Camera& cam = frame.camera;
@@ -146,13 +176,16 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
     // The ray direction has camera-space z = 1, so the hit distance is the depth.
     frame.depth(x, y) = p.rh.ray.tfar[k];
     frame.id(x, y) = g + 1;
-    frame.material(x, y) = static_cast<std::uint8_t>(scene_.materials[scene_.objects[g].material].kind);
+    frame.material(x, y) =
+        static_cast<std::uint8_t>(scene_.materials[scene_.objects[g].material].kind);
     return true;
   };
   auto shade_lane = [&](const Packet& p, int k, float spacing) -> V3f {
     if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
     const V3f wi = lane_direction(p, k).normalized();
-    return integrator_->shade(primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures), wi, 0, 1.0f);
+    return integrator_->shade(
+        primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures), wi, 0,
+        1.0f);
   };
 
   parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
@@ -180,24 +213,29 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             ++tile_pixels;
             if (!store_gbuffer(p, k, x, y)) continue;
             const V3f wi = lane_direction(p, k).normalized();
-            const SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
+            const SurfacePoint s =
+                primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
             frame.normal(x, y) = s.shading_normal;
-            if (pass == Pass::Shade) frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
+            if (pass == Pass::Shade)
+              frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
           }
         }
     } else {
       const SubpixelPattern& sp = pattern();
       const int first = std::clamp(options_.reference_min_samples, 1, 15);
       const int all = std::clamp(options_.reference_max_samples, first, 16);
-      // Each sample's share of the pixel sets its footprint (the first samples keep theirs
-      // when the pixel is refined: the average then blurs a little more than the full set).
+      // Each sample's share of the pixel sets its footprint (the first samples keep
+      // theirs when the pixel is refined: the average then blurs a little more than the
+      // full set).
       const float first_spacing = 1.0f / std::sqrt(static_cast<float>(first));
       const float all_spacing = 1.0f / std::sqrt(static_cast<float>(all));
       for (int y = y0; y < std::min(h, y0 + kTile); ++y)
         for (int x = x0; x < std::min(w, x0 + kTile); ++x) {
           // Lane 0: the pixel centre (G-buffer only); lanes 1..first: the first samples.
           fill_packet(p, cam, first + 1, [&](int k, double& u, double& v) {
-            const Imath::V2f o = k == 0 ? Imath::V2f(0.5f, 0.5f) : sp.pos[static_cast<std::size_t>(sp.order[static_cast<std::size_t>(k - 1)])];
+            const Imath::V2f o = k == 0 ? Imath::V2f(0.5f, 0.5f)
+                                        : sp.pos[static_cast<std::size_t>(
+                                              sp.order[static_cast<std::size_t>(k - 1)])];
             u = static_cast<double>(x) + static_cast<double>(o.x);
             v = static_cast<double>(y) + static_cast<double>(o.y);
             return true;
@@ -207,22 +245,28 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
           ++tile_pixels;
           if (store_gbuffer(p, 0, x, y)) {
             const V3f wi = lane_direction(p, 0).normalized();
-            frame.normal(x, y) = surface_at(scene_, p.rh.hit.geomID[0], p.rh.hit.primID[0], p.rh.hit.u[0], p.rh.hit.v[0], wi).shading_normal;
+            frame.normal(x, y) =
+                surface_at(scene_, p.rh.hit.geomID[0], p.rh.hit.primID[0], p.rh.hit.u[0],
+                           p.rh.hit.v[0], wi)
+                    .shading_normal;
           }
           V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
           for (int k = 1; k <= first; ++k) {
             const V3f c = shade_lane(p, k, first_spacing);
             sum += c;
-            const V3f d(display(c.x), display(c.y), display(c.z));
+            const V3f d(refinement_scale(c.x), refinement_scale(c.y),
+                        refinement_scale(c.z));
             lo = V3f(std::min(lo.x, d.x), std::min(lo.y, d.y), std::min(lo.z, d.z));
             hi = V3f(std::max(hi.x, d.x), std::max(hi.y, d.y), std::max(hi.z, d.z));
           }
           int taken = first;
           const V3f range = hi - lo;
-          if (all > first && std::max({range.x, range.y, range.z}) > options_.reference_contrast) {
+          if (all > first &&
+              std::max({range.x, range.y, range.z}) > options_.reference_contrast) {
             const int more = all - first;
             fill_packet(p, cam, more, [&](int k, double& u, double& v) {
-              const Imath::V2f o = sp.pos[static_cast<std::size_t>(sp.order[static_cast<std::size_t>(first + k)])];
+              const Imath::V2f o = sp.pos[static_cast<std::size_t>(
+                  sp.order[static_cast<std::size_t>(first + k)])];
               u = static_cast<double>(x) + static_cast<double>(o.x);
               v = static_cast<double>(y) + static_cast<double>(o.y);
               return true;

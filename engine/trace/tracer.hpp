@@ -17,13 +17,14 @@ class IndirectLight;
 class Integrator;
 
 struct TraceOptions {
-  int threads = 0;            // 0 = all cores
-  int max_depth = 6;          // mirror / glass recursion
-  int light_samples = 64;     // shadow rays per shading point, over all emitters
-  int indirect_rays = 64;     // per vertex, for the precomputed indirect light; 0 = off
+  int threads = 0;         // 0 = all cores
+  int max_depth = 6;       // mirror / glass recursion
+  int light_samples = 64;  // shadow rays per shading point, over all emitters
+  int indirect_rays = 64;  // per vertex, for the precomputed indirect light; 0 = off
   int reference_min_samples = 4;   // adaptive supersampling: first pass
   int reference_max_samples = 16;  // where the first pass disagrees
-  float reference_contrast = 1.0f / 32.0f;  // disagreement on the display scale that refines
+  float reference_contrast =
+      1.0f / 32.0f;  // disagreement on the display scale that refines
   // Procedural patterns averaged over each sample's footprint (ray differentials, ray
   // cones); false: point-sampled, as a renderer without texture filtering (they alias).
   bool prefilter_textures = true;
@@ -36,7 +37,8 @@ struct TraceStats {
 
 class Tracer {
  public:
-  Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* account = nullptr);
+  Tracer(const Scene& scene, const TraceOptions& options,
+         MemoryAccount* account = nullptr);
   ~Tracer();
 
   // One sample per pixel through its centre, every pixel.
@@ -57,7 +59,8 @@ class Tracer {
   // through Embree's memory monitor).
   std::size_t lighting_bytes() const;
   // What the lighting set-up may hold at its peak for `scene`, known before the build.
-  static std::size_t lighting_bytes_upper_bound(const Scene& scene, const TraceOptions& options);
+  static std::size_t lighting_bytes_upper_bound(const Scene& scene,
+                                                const TraceOptions& options);
 
  private:
   enum class Pass { Shade, Reference, GBuffer };

@@ -3,6 +3,5 @@ wt_library(wt_warp
   warp_order.cpp
   forward_warp.cpp
   blend.cpp
-  pixel_flow.cpp
-  derive_frame.cpp)
-target_link_libraries(wt_warp PUBLIC wt_trace)
+  pixel_flow.cpp)
+target_link_libraries(wt_warp PUBLIC wt_texture)

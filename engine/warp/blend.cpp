@@ -1,6 +1,6 @@
 #include "engine/warp/blend.hpp"
 
-#include "engine/trace/parallel.hpp"
+#include "engine/util/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +10,16 @@
 namespace wt {
 
 namespace {
-float inverse(float z) { return z > 0.0f && z < std::numeric_limits<float>::infinity() ? 1.0f / z : 0.0f; }
+float inverse(float z) {
+  return z > 0.0f && z < std::numeric_limits<float>::infinity() ? 1.0f / z : 0.0f;
+}
 }  // namespace
 
-Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time, Frame& out, const BlendOptions& options) {
+Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
+                          Frame& out, const BlendOptions& options) {
   const int w = a.color.width(), h = a.color.height();
-  if (b.color.width() != w || b.color.height() != h || out.color.width() != w || out.color.height() != h)
+  if (b.color.width() != w || b.color.height() != h || out.color.width() != w ||
+      out.color.height() != h)
     throw std::invalid_argument("blend: the warps and the frame differ in size");
   Plane<std::uint8_t> hole(w, h, 0);
   const float t = static_cast<float>(std::clamp(time, 0.0, 1.0));

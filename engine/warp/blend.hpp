@@ -20,7 +20,7 @@ struct BlendOptions {
 // depth, id, material and normal of `out` (sized like the warps; traced is left alone)
 // and returns the hole mask: 1 where neither warp covers the pixel (there `out` holds
 // black, +inf depth, id 0).
-Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time, Frame& out,
-                          const BlendOptions& options = {});
+Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
+                          Frame& out, const BlendOptions& options = {});
 
 }  // namespace wt

@@ -13,13 +13,14 @@
 namespace wt {
 
 struct DepthTolerance {
-  float relative = 0.01f;     // of the depth
-  float slope_pixels = 0.25f; // times the depth change per pixel (|dz/du| + |dz/dv|)
+  float relative = 0.01f;      // of the depth
+  float slope_pixels = 0.25f;  // times the depth change per pixel (|dz/du| + |dz/dv|)
 };
 
 // In inverse depth (delta = 1 / z, 0 = background): equal backgrounds match, a surface
 // never matches the background.
-inline bool same_surface_inverse(float delta_a, float slope_a, float delta_b, float slope_b, const DepthTolerance& t) {
+inline bool same_surface_inverse(float delta_a, float slope_a, float delta_b,
+                                 float slope_b, const DepthTolerance& t) {
   if ((delta_a == 0.0f) != (delta_b == 0.0f)) return false;
   const float diff = delta_a > delta_b ? delta_a - delta_b : delta_b - delta_a;
   const float hi = delta_a > delta_b ? delta_a : delta_b;

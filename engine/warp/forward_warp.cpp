@@ -1,7 +1,7 @@
 #include "engine/warp/forward_warp.hpp"
 
-#include "engine/trace/parallel.hpp"
-#include "engine/trace/surface.hpp"
+#include "engine/texture/retexture.hpp"
+#include "engine/util/parallel.hpp"
 #include "engine/warp/warp_equation.hpp"
 
 #include <algorithm>
@@ -15,9 +15,6 @@ namespace wt {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-// q.z = z2 / z1: points this close to the destination's eye plane, or behind it, are not
-// seen by the destination.
-constexpr double kMinQz = 1e-6;
 // Neighbours of the same object whose inverse depths differ by more than this share are
 // taken to lie on different surfaces (an occlusion edge): the stretch and the colour
 // interpolation never reach across.
@@ -34,13 +31,14 @@ constexpr int kMaxFootprint = 8;
 
 // What the scatter needs of a source sample.
 struct ScatterSample {
-  float u, v;       // destination position
-  float delta;      // destination inverse depth there (0: background)
-  float gu, gv;     // its gradient per destination pixel (the surface's inverse-depth plane)
-  std::int16_t x0, y0;    // first pixel of the splat
-  std::int16_t fx0, fy0;  // first pixel of the footprint (the splat, or more when clamped)
-  std::uint8_t mx, my;    // splat size; mx == 0: not splatted
-  std::uint8_t fx, fy;    // footprint size (>= the splat's)
+  float u, v;    // destination position
+  float delta;   // destination inverse depth there (0: background)
+  float gu, gv;  // its gradient per destination pixel (the surface's inverse-depth plane)
+  std::int16_t x0, y0;  // first pixel of the splat
+  std::int16_t fx0,
+      fy0;              // first pixel of the footprint (the splat, or more when clamped)
+  std::uint8_t mx, my;  // splat size; mx == 0: not splatted
+  std::uint8_t fx, fy;  // footprint size (>= the splat's)
 };
 
 // What the resolve needs of the winning sample.
@@ -77,25 +75,29 @@ inline int ceil_int(double x) { return (1 << 16) - static_cast<int>(kOffset - x)
 struct WarpWorkspace::Buffers {
   std::vector<ScatterSample> scatter;
   std::vector<ResolveSample> resolve;
-  std::vector<float> delta;               // source inverse depth
-  std::vector<std::uint8_t> flags;        // kRight, kDown, kCell
-  std::vector<std::int32_t> row_lo, row_hi;  // destination rows a source row's footprints reach
+  std::vector<float> delta;         // source inverse depth
+  std::vector<std::uint8_t> flags;  // kRight, kDown, kCell
+  std::vector<std::int32_t> row_lo,
+      row_hi;  // destination rows a source row's footprints reach
   std::vector<Candidate> best;
-  std::vector<V3f> shading;               // source colour / albedo on re-textured surfaces
+  std::vector<V3f> shading;  // source colour / albedo on re-textured surfaces
 };
 
 WarpWorkspace::WarpWorkspace() : buffers(std::make_unique<Buffers>()) {}
 
 std::size_t WarpWorkspace::bytes_for(int width, int height) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) + sizeof(std::uint8_t) + sizeof(Candidate) +
-              sizeof(V3f)) +
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) +
+              sizeof(std::uint8_t) + sizeof(Candidate) + sizeof(V3f)) +
          2 * static_cast<std::size_t>(height) * sizeof(std::int32_t);
 }
 
 std::size_t warped_image_bytes(int width, int height) {
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return n * (sizeof(V3f) + 3 * sizeof(float) + sizeof(std::uint32_t) + sizeof(std::uint8_t) + sizeof(V3f) + sizeof(std::uint8_t));
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return n * (sizeof(V3f) + 3 * sizeof(float) + sizeof(std::uint32_t) +
+              sizeof(std::uint8_t) + sizeof(V3f) + sizeof(std::uint8_t));
 }
 WarpWorkspace::~WarpWorkspace() = default;
 
@@ -117,22 +119,27 @@ void continuity_row(const Frame& key, int y, WarpWorkspace::Buffers& b) {
   thread_local std::vector<float> below_buffer;
   below_buffer.resize(static_cast<std::size_t>(w));
   float* const below = below_buffer.data();
-  for (int x = 0; x < w; ++x) delta[x] = static_cast<float>(disparity(depth[row + static_cast<std::size_t>(x)]));
+  for (int x = 0; x < w; ++x)
+    delta[x] = static_cast<float>(disparity(depth[row + static_cast<std::size_t>(x)]));
   if (y + 1 < h)
-    for (int x = 0; x < w; ++x) below[x] = static_cast<float>(disparity(depth[row + static_cast<std::size_t>(w + x)]));
+    for (int x = 0; x < w; ++x)
+      below[x] =
+          static_cast<float>(disparity(depth[row + static_cast<std::size_t>(w + x)]));
   const std::uint32_t* id = key.id.data() + row;
   std::uint8_t* const flags = b.flags.data() + row;
   for (int x = 0; x < w; ++x) {
     const bool right = x + 1 < w && continuous(delta[x + 1], delta[x], id[x + 1], id[x]);
     const bool down = y + 1 < h && continuous(below[x], delta[x], id[x + w], id[x]);
-    const bool cell = right && down && continuous(below[x + 1], delta[x], id[x + w + 1], id[x]);
-    flags[x] = static_cast<std::uint8_t>((right ? kRight : 0) | (down ? kDown : 0) | (cell ? kCell : 0));
+    const bool cell =
+        right && down && continuous(below[x + 1], delta[x], id[x + w + 1], id[x]);
+    flags[x] = static_cast<std::uint8_t>((right ? kRight : 0) | (down ? kDown : 0) |
+                                         (cell ? kCell : 0));
   }
 }
 
 // Everything the splat needs, for one source row.
-void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& opt, int tw, int th, int y,
-                 WarpWorkspace::Buffers& b) {
+void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& opt, int tw,
+                 int th, int y, WarpWorkspace::Buffers& b) {
   const int w = key.width(), h = key.height();
   const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
   const float* delta = b.delta.data();
@@ -161,7 +168,8 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
   inverse.resize(static_cast<std::size_t>(w));
   float* inv_row = inverse.data();
   const double v1 = y + 0.5;
-  const double c0 = eq.h[0][1] * v1 + eq.h[0][2], c1 = eq.h[1][1] * v1 + eq.h[1][2], c2 = eq.h[2][1] * v1 + eq.h[2][2];
+  const double c0 = eq.h[0][1] * v1 + eq.h[0][2], c1 = eq.h[1][1] * v1 + eq.h[1][2],
+               c2 = eq.h[2][1] * v1 + eq.h[2][2];
   for (int x = 0; x < w; ++x) {
     const double d = delta[row + static_cast<std::size_t>(x)];
     const double u1 = x + 0.5;
@@ -178,14 +186,17 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
   // only; none (an isolated pixel, the background) means fronto-parallel.
   for (int x = 0; x < w; ++x) {
     const std::size_t i = row + static_cast<std::size_t>(x);
-    auto slope_along = [&](bool has_lo, std::size_t lo_i, bool has_hi, std::size_t hi_i, std::uint8_t bit) {
+    auto slope_along = [&](bool has_lo, std::size_t lo_i, bool has_hi, std::size_t hi_i,
+                           std::uint8_t bit) {
       bool a = has_lo && (flags[lo_i] & bit);
       bool c = has_hi && (flags[i] & bit);
       if (!(a && c) && has_lo && has_hi && id[lo_i] == id[i] && id[hi_i] == id[i]) {
         // Three in a row on one plane (1 / z is affine there): a grazing floor whose
         // rows differ by more than kContinuity is still one surface.
-        const double d_lo = static_cast<double>(delta[i]) - delta[lo_i], d_hi = static_cast<double>(delta[hi_i]) - delta[i];
-        a = c = d_lo * d_hi > 0 && std::abs(d_hi - d_lo) <= 0.1 * std::max(std::abs(d_lo), std::abs(d_hi));
+        const double d_lo = static_cast<double>(delta[i]) - delta[lo_i],
+                     d_hi = static_cast<double>(delta[hi_i]) - delta[i];
+        a = c = d_lo * d_hi > 0 &&
+                std::abs(d_hi - d_lo) <= 0.1 * std::max(std::abs(d_lo), std::abs(d_hi));
       }
       if (a && c) return 0.5 * (static_cast<double>(delta[hi_i]) - delta[lo_i]);
       if (c) return static_cast<double>(delta[hi_i]) - delta[i];
@@ -195,16 +206,20 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
     double du = 0, dv = 0;
     if (delta[i] > 0) {
       du = slope_along(x > 0, i - 1, x + 1 < w, i + 1, kRight);
-      dv = slope_along(y > 0, i - static_cast<std::size_t>(w), y + 1 < h, i + static_cast<std::size_t>(w), kDown);
+      dv = slope_along(y > 0, i - static_cast<std::size_t>(w), y + 1 < h,
+                       i + static_cast<std::size_t>(w), kDown);
     }
     du_row[x] = du;
     dv_row[x] = dv;
   }
   // The Jacobian of (u2, v2) along the surface: d q / d u1 = H e_u + (d delta / d u1) e.
   for (int x = 0; x < w; ++x) {
-    const double iz = iz_row[x], u2 = u_row[x], v2 = v_row[x], du = du_row[x], dv = dv_row[x];
-    const double qu0 = eq.h[0][0] + du * eq.e[0], qu1 = eq.h[1][0] + du * eq.e[1], qu2 = eq.h[2][0] + du * eq.e[2];
-    const double qv0 = eq.h[0][1] + dv * eq.e[0], qv1 = eq.h[1][1] + dv * eq.e[1], qv2 = eq.h[2][1] + dv * eq.e[2];
+    const double iz = iz_row[x], u2 = u_row[x], v2 = v_row[x], du = du_row[x],
+                 dv = dv_row[x];
+    const double qu0 = eq.h[0][0] + du * eq.e[0], qu1 = eq.h[1][0] + du * eq.e[1],
+                 qu2 = eq.h[2][0] + du * eq.e[2];
+    const double qv0 = eq.h[0][1] + dv * eq.e[0], qv1 = eq.h[1][1] + dv * eq.e[1],
+                 qv2 = eq.h[2][1] + dv * eq.e[2];
     double* j = jac_row + 4 * static_cast<std::size_t>(x);
     j[0] = (qu0 - u2 * qu2) * iz;
     j[1] = (qv0 - u2 * qv2) * iz;
@@ -242,9 +257,14 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
     int x0, y0, mx, my, fx0, fy0, fx, fy;
     const int ui = floor_int(u2), vi = floor_int(v2);
     if (opt.splat == SplatSize::Adaptive) {
-      const double hx = 0.5 * std::min(std::abs(j00) + std::abs(j01), 2.0 * kMaxFootprint) + kFootprintSlack;
-      const double hy = 0.5 * std::min(std::abs(j10) + std::abs(j11), 2.0 * kMaxFootprint) + kFootprintSlack;
-      auto axis = [&](double c, int ci, double half, int& first, int& count, int& ffirst, int& fcount) {
+      const double hx =
+          0.5 * std::min(std::abs(j00) + std::abs(j01), 2.0 * kMaxFootprint) +
+          kFootprintSlack;
+      const double hy =
+          0.5 * std::min(std::abs(j10) + std::abs(j11), 2.0 * kMaxFootprint) +
+          kFootprintSlack;
+      auto axis = [&](double c, int ci, double half, int& first, int& count, int& ffirst,
+                      int& fcount) {
         ffirst = std::min(ceil_int(c - half - 0.5), ci);
         const int last = std::max(floor_int(c + half - 0.5), ci);
         fcount = last - ffirst + 1;
@@ -259,7 +279,8 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
           first = floor_int(c - 0.5 * max_splat + 0.5);
           count = max_splat;
         }
-        if (!opt.depth_test) {  // without a depth test a footprint could not hold back anything
+        if (!opt.depth_test) {  // without a depth test a footprint could not hold back
+                                // anything
           ffirst = first;
           fcount = count;
         }
@@ -297,7 +318,8 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
     r.ji[1] = i01;
     r.ji[2] = i10;
     r.ji[3] = i11;
-    r.depth = d > 0 ? static_cast<float>(qz_row[x] * static_cast<double>(key_depth[i])) : kInf;  // z2 = q.z z1
+    r.depth = d > 0 ? static_cast<float>(qz_row[x] * static_cast<double>(key_depth[i]))
+                    : kInf;  // z2 = q.z z1
   }
   b.row_lo[static_cast<std::size_t>(y)] = lo;
   b.row_hi[static_cast<std::size_t>(y)] = hi;
@@ -306,18 +328,22 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
 // Visits the source in order and keeps, per destination pixel of rows [y_lo, y_hi), the
 // winning sample. Each band sees every sample in the same order, so the result does not
 // depend on how the rows are shared among threads.
-void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi, const WarpOptions& opt,
-                  WarpWorkspace::Buffers& b) {
+void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi,
+                  const WarpOptions& opt, WarpWorkspace::Buffers& b) {
   const ScatterSample* samples = b.scatter.data();
   Candidate* best = b.best.data();
   const bool depth_test = opt.depth_test;
-  const DepthTolerance tolerance = opt.tolerance;  // locals: the candidates' float stores could alias them
+  const DepthTolerance tolerance =
+      opt.tolerance;  // locals: the candidates' float stores could alias them
   for (int k = 0; k < order.count; ++k) {
     const Sheet& sheet = order.sheets[static_cast<std::size_t>(k)];
     for (int y = sheet.y_begin; y != sheet.y_end; y += sheet.y_step) {
       // Rows whose footprints all miss the band are skipped whole.
-      if (b.row_lo[static_cast<std::size_t>(y)] >= y_hi || b.row_hi[static_cast<std::size_t>(y)] <= y_lo) continue;
-      const ScatterSample* row = samples + static_cast<std::size_t>(y) * static_cast<std::size_t>(sw);
+      if (b.row_lo[static_cast<std::size_t>(y)] >= y_hi ||
+          b.row_hi[static_cast<std::size_t>(y)] <= y_lo)
+        continue;
+      const ScatterSample* row =
+          samples + static_cast<std::size_t>(y) * static_cast<std::size_t>(sw);
       for (int x = sheet.x_begin; x != sheet.x_end; x += sheet.x_step) {
         if (row[x].mx == 0) continue;
         const ScatterSample s = row[x];
@@ -328,7 +354,8 @@ void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi, co
         for (int py = ya; py < yb; ++py) {
           const float dy = static_cast<float>(py) + 0.5f - s.v;
           const bool row_in_splat = py >= s.y0 && py < s.y0 + s.my;
-          Candidate* line = best + static_cast<std::size_t>(py) * static_cast<std::size_t>(tw);
+          Candidate* line =
+              best + static_cast<std::size_t>(py) * static_cast<std::size_t>(tw);
           for (int px = xa; px < xb; ++px) {
             const float dx = static_cast<float>(px) + 0.5f - s.u;
             const bool footprint = !(row_in_splat && px >= s.x0 && px < s.x0 + s.mx);
@@ -342,13 +369,19 @@ void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi, co
                 // The same surface: a real sample over a mere footprint, else the sample
                 // nearest the centre.
                 const bool c_footprint = c.sy < 0;
-                take = footprint == c_footprint ? dx * dx + dy * dy <= c.dx * c.dx + c.dy * c.dy : !footprint;
+                take = footprint == c_footprint
+                           ? dx * dx + dy * dy <= c.dx * c.dx + c.dy * c.dy
+                           : !footprint;
               } else {
                 take = delta > c.delta;  // the nearer surface
               }
             }
             if (take)
-              c = Candidate{delta, slope, dx, dy, static_cast<std::int16_t>(x),
+              c = Candidate{delta,
+                            slope,
+                            dx,
+                            dy,
+                            static_cast<std::int16_t>(x),
                             static_cast<std::int16_t>(footprint ? -1 - y : y)};
           }
         }
@@ -357,10 +390,11 @@ void scatter_band(const Traversal& order, int sw, int tw, int y_lo, int y_hi, co
   }
 }
 
-V3f interpolate_color(const Frame& key, const V3f* color, const float* delta, const std::uint8_t* flags, int x, int y, float ox,
-                      float oy) {
+V3f interpolate_color(const Frame& key, const V3f* color, const float* delta,
+                      const std::uint8_t* flags, int x, int y, float ox, float oy) {
   const int w = key.width(), h = key.height();
-  const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+  const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                        static_cast<std::size_t>(x);
   // Offsets below a thousandth of a pixel are rounding (no motion): keep the sample
   // itself, bit for bit.
   if (std::abs(ox) < 1e-3f) ox = 0.0f;
@@ -369,13 +403,17 @@ V3f interpolate_color(const Frame& key, const V3f* color, const float* delta, co
   ox = std::clamp(ox, -2.0f, 2.0f);
   oy = std::clamp(oy, -2.0f, 2.0f);
   // In pixel-index units (centres at integers); the cell's corner and the weights.
-  const int cx = static_cast<int>(ox + 3.0f) - 3, cy = static_cast<int>(oy + 3.0f) - 3;  // floor for |o| <= 2
+  const int cx = static_cast<int>(ox + 3.0f) - 3,
+            cy = static_cast<int>(oy + 3.0f) - 3;  // floor for |o| <= 2
   const float fx = ox - static_cast<float>(cx), fy = oy - static_cast<float>(cy);
   const int x0 = x + cx, y0 = y + cy;
   if (cx >= -1 && cy >= -1 && cx <= 0 && cy <= 0 && x0 >= 0 && y0 >= 0 &&
-      (flags[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x0)] & kCell)) {
+      (flags[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) +
+             static_cast<std::size_t>(x0)] &
+       kCell)) {
     // The cell holds the sample and lies on its surface: plain bilinear.
-    const V3f* c = color + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x0);
+    const V3f* c = color + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) +
+                   static_cast<std::size_t>(x0);
     const V3f top = c[0] + (c[1] - c[0]) * fx;
     const V3f bottom = c[w] + (c[w + 1] - c[w]) * fx;
     return top + (bottom - top) * fy;
@@ -393,7 +431,8 @@ V3f interpolate_color(const Frame& key, const V3f* color, const float* delta, co
       if (xx < 0 || xx >= w) continue;
       const float wgt = wy * (k ? fx : 1.0f - fx);
       if (wgt <= 0.0f) continue;
-      const std::size_t n = static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(xx);
+      const std::size_t n = static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) +
+                            static_cast<std::size_t>(xx);
       if (!continuous(delta[n], own_delta, key.id[n], own)) continue;
       sum += color[n] * wgt;
       weight += wgt;
@@ -401,34 +440,6 @@ V3f interpolate_color(const Frame& key, const V3f* color, const float* delta, co
   }
   if (!(weight > 1e-4f)) return color[i];
   return sum * (1.0f / weight);
-}
-
-// The re-textured material of each object id (null: its colour is warped as it is): a
-// pattern on a diffuse surface, whose colour is exactly albedo x shading.
-std::vector<const Material*> retextured_materials(const Scene* scene) {
-  std::vector<const Material*> by_id;
-  if (!scene) return by_id;
-  by_id.assign(scene->objects.size() + 1, nullptr);
-  bool any = false;
-  for (std::size_t k = 0; k < scene->objects.size(); ++k) {
-    const Material& m = scene->materials[scene->objects[k].material];
-    if (has_separable_pattern(m)) {
-      by_id[k + 1] = &m;
-      any = true;
-    }
-  }
-  if (!any) by_id.clear();
-  return by_id;
-}
-
-const Material* retextured(const std::vector<const Material*>& by_id, std::uint32_t id) {
-  return id < by_id.size() ? by_id[id] : nullptr;
-}
-
-// colour / albedo per channel; a channel without albedo has no shading to carry.
-V3f demodulate(const V3f& c, const V3f& albedo) {
-  const auto div = [](float x, float a) { return a > 1e-6f ? x / a : 0.0f; };
-  return V3f(div(c.x, albedo.x), div(c.y, albedo.y), div(c.z, albedo.z));
 }
 
 }  // namespace
@@ -439,14 +450,17 @@ WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& opti
   return out;
 }
 
-void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOptions& options, WarpWorkspace* workspace) {
+void warp(const Frame& key, const Camera& target, WarpedImage& out,
+          const WarpOptions& options, WarpWorkspace* workspace) {
   const int sw = key.width(), sh = key.height();
   const int tw = target.width, th = target.height;
   // Pixel coordinates travel as 16-bit integers.
-  if (sw > 30000 || sh > 30000 || tw > 30000 || th > 30000) throw std::invalid_argument("warp: image larger than 30000 pixels");
-  if (key.depth.width() != sw || key.depth.height() != sh || key.color.width() != sw || key.id.width() != sw ||
-      key.material.width() != sw || key.normal.width() != sw)
-    throw std::invalid_argument("warp: the keyframe's planes differ from its camera's size");
+  if (sw > 30000 || sh > 30000 || tw > 30000 || th > 30000)
+    throw std::invalid_argument("warp: image larger than 30000 pixels");
+  if (key.depth.width() != sw || key.depth.height() != sh || key.color.width() != sw ||
+      key.id.width() != sw || key.material.width() != sw || key.normal.width() != sw)
+    throw std::invalid_argument(
+        "warp: the keyframe's planes differ from its camera's size");
   WarpWorkspace local;
   WarpWorkspace::Buffers& b = *(workspace ? workspace : &local)->buffers;
   const std::size_t sn = static_cast<std::size_t>(sw) * static_cast<std::size_t>(sh);
@@ -468,24 +482,28 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
   const int bands = std::min(threads, th);
   parallel_for(bands, bands, [&](int band) {
     const int lo = th * band / bands, hi = th * (band + 1) / bands;
-    std::fill(b.best.begin() + static_cast<std::ptrdiff_t>(lo) * tw, b.best.begin() + static_cast<std::ptrdiff_t>(hi) * tw,
+    std::fill(b.best.begin() + static_cast<std::ptrdiff_t>(lo) * tw,
+              b.best.begin() + static_cast<std::ptrdiff_t>(hi) * tw,
               Candidate{0, 0, 0, 0, -1, 0});
     scatter_band(order, sw, tw, lo, hi, options, b);
   });
 
   // Re-textured surfaces warp their shading: the source colour divided by the albedo the
   // tracer gave each sample (recomputed from the keyframe's G-buffer).
-  const std::vector<const Material*> retex = retextured_materials(options.textures);
+  const RetexturedObjects retex(options.textures);
   const V3f* source_color = key.color.data();
   if (!retex.empty()) {
     b.shading.resize(sn);
     parallel_for(sh, threads, [&](int y) {
       for (int x = 0; x < sw; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) + static_cast<std::size_t>(x);
-        const Material* m = retextured(retex, key.id[i]);
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) +
+                              static_cast<std::size_t>(x);
+        const Material* m = retex[key.id[i]];
         b.shading[i] = m && std::isfinite(key.depth[i])
-                           ? demodulate(key.color[i], primary_albedo(*m, key.camera, x + 0.5, y + 0.5, key.depth[i], key.normal[i],
-                                                                     options.prefilter_textures))
+                           ? demodulate(key.color[i],
+                                        primary_albedo(*m, key.camera, x + 0.5, y + 0.5,
+                                                       key.depth[i], key.normal[i],
+                                                       options.prefilter_textures))
                            : key.color[i];
       }
     });
@@ -510,8 +528,9 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
     std::uint32_t* id;
     std::uint8_t *material, *covered;
     V3f* normal;
-  } const o{out.color.data(), out.depth.data(), out.depth_slope.data(), out.confidence.data(),
-            out.id.data(),    out.material.data(), out.covered.data(), out.normal.data()};
+  } const o{out.color.data(),      out.depth.data(), out.depth_slope.data(),
+            out.confidence.data(), out.id.data(),    out.material.data(),
+            out.covered.data(),    out.normal.data()};
   struct In {
     const V3f* color;
     const std::uint32_t* id;
@@ -521,9 +540,8 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
     const ResolveSample* resolve;
     const float* delta;
     const std::uint8_t* flags;
-  } const in{source_color, key.id.data(), key.material.data(), key.normal.data(),
-             b.best.data(),    b.resolve.data(), b.delta.data(),  b.flags.data()};
-  const bool resample = options.resample;
+  } const in{source_color,  key.id.data(),    key.material.data(), key.normal.data(),
+             b.best.data(), b.resolve.data(), b.delta.data(),      b.flags.data()};
   parallel_for(th, threads, [&](int py) {
     std::size_t count = 0;
     const std::size_t row = static_cast<std::size_t>(py) * static_cast<std::size_t>(tw);
@@ -536,14 +554,17 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
       ResolveSample sample;
       const ResolveSample* r = &sample;
       if (!hole) {
-        i = static_cast<std::size_t>(c.sy) * static_cast<std::size_t>(sw) + static_cast<std::size_t>(c.sx);
+        i = static_cast<std::size_t>(c.sy) * static_cast<std::size_t>(sw) +
+            static_cast<std::size_t>(c.sx);
         sample = in.resolve[i];
         // Where the pixel centre lies in the source; a splat reaching past the source's
         // border would only extrapolate there: leave it to the tracer.
         ox = r->ji[0] * c.dx + r->ji[1] * c.dy;
         oy = r->ji[2] * c.dx + r->ji[3] * c.dy;
-        const float sx = static_cast<float>(c.sx) + 0.5f + ox, sy = static_cast<float>(c.sy) + 0.5f + oy;
-        hole = !(sx >= 0.0f && sy >= 0.0f && sx <= static_cast<float>(sw) && sy <= static_cast<float>(sh));
+        const float sx = static_cast<float>(c.sx) + 0.5f + ox,
+                    sy = static_cast<float>(c.sy) + 0.5f + oy;
+        hole = !(sx >= 0.0f && sy >= 0.0f && sx <= static_cast<float>(sw) &&
+                 sy <= static_cast<float>(sh));
       }
       if (hole) {
         o.color[t] = V3f(0, 0, 0);
@@ -567,10 +588,12 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOp
         o.depth[t] = kInf;
         o.slope[t] = 0;
       }
-      o.color[t] = resample ? interpolate_color(key, in.color, in.delta, in.flags, c.sx, c.sy, ox, oy) : in.color[i];
+      o.color[t] =
+          interpolate_color(key, in.color, in.delta, in.flags, c.sx, c.sy, ox, oy);
       if (!retex.empty())
-        if (const Material* m = retextured(retex, in.id[i]); m && std::isfinite(o.depth[t]))
-          o.color[t] *= primary_albedo(*m, target, px + 0.5, py + 0.5, o.depth[t], in.normal[i], options.prefilter_textures);
+        if (const Material* m = retex[in.id[i]]; m && std::isfinite(o.depth[t]))
+          o.color[t] *= primary_albedo(*m, target, px + 0.5, py + 0.5, o.depth[t],
+                                       in.normal[i], options.prefilter_textures);
       o.id[t] = in.id[i];
       o.material[t] = in.material[i];
       o.normal[t] = in.normal[i];

@@ -23,7 +23,8 @@
 namespace wt {
 
 enum class SplatSize : std::uint8_t {
-  Adaptive = 0,  // the footprint from the warp's Jacobian on the sample's surface, 1..max_splat a side
+  Adaptive = 0,  // the footprint from the warp's Jacobian on the sample's
+                 // surface, 1..max_splat a side
   Fixed = 1,     // fixed_splat x fixed_splat pixels
 };
 
@@ -35,29 +36,29 @@ struct WarpOptions {
   // Off: later writes win everywhere (the order alone resolves occlusion; for tests).
   bool depth_test = true;
   DepthTolerance tolerance;
-  // On: colour is interpolated (bilinearly, on the sample's surface only) at the source
-  // point that lands exactly on the pixel centre, instead of the nearest sample's value.
-  bool resample = true;
   // The scene whose procedural patterns on diffuse surfaces are evaluated anew at each
-  // destination pixel, over that pixel's own footprint, as the tracer evaluates them: only
-  // the shading (colour / albedo) is warped there. A pattern near a pixel's size cannot be
-  // resampled from another view (it comes out blurred, or as another moire), while its
-  // value is a closed form of the point and the footprint. Null: colour warped as it is.
+  // destination pixel, over that pixel's own footprint, as the tracer evaluates them:
+  // only the shading (colour / albedo) is warped there. A pattern near a pixel's size
+  // cannot be resampled from another view (it comes out blurred, or as another moire),
+  // while its value is a closed form of the point and the footprint. Null: colour warped
+  // as it is.
   const Scene* textures = nullptr;
   bool prefilter_textures = true;  // as TraceOptions::prefilter_textures of the keyframes
-  int threads = 2;  // results are bit-identical for any count
+  int threads = 2;                 // results are bit-identical for any count
 };
 
 // A keyframe seen from another camera. Where covered == 0 no sample landed (a hole).
 struct WarpedImage {
-  Camera camera;                  // the destination
+  Camera camera;  // the destination
   Plane<V3f> color;
-  Plane<float> depth;             // destination camera z at the pixel centre; +inf: background or hole
-  Plane<float> depth_slope;       // |dz/du| + |dz/dv| of the sample's surface (depth per pixel)
+  Plane<float>
+      depth;  // destination camera z at the pixel centre; +inf: background or hole
+  Plane<float>
+      depth_slope;  // |dz/du| + |dz/dv| of the sample's surface (depth per pixel)
   Plane<std::uint32_t> id;
-  Plane<std::uint8_t> material;   // from the keyframe
-  Plane<V3f> normal;              // world-space shading normal, from the keyframe
-  Plane<float> confidence;        // 1 / footprint area, area >= 1 (0 where not covered)
+  Plane<std::uint8_t> material;  // from the keyframe
+  Plane<V3f> normal;             // world-space shading normal, from the keyframe
+  Plane<float> confidence;       // 1 / footprint area, area >= 1 (0 where not covered)
   Plane<std::uint8_t> covered;
   std::size_t covered_count = 0;
 };
@@ -81,7 +82,7 @@ std::size_t warped_image_bytes(int width, int height);
 // key needs color, depth, id, material and normal planes of key.camera's size.
 WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options = {});
 // The same into `out`, whose planes are reused when they have the target's size.
-void warp(const Frame& key, const Camera& target, WarpedImage& out, const WarpOptions& options = {},
-          WarpWorkspace* workspace = nullptr);
+void warp(const Frame& key, const Camera& target, WarpedImage& out,
+          const WarpOptions& options = {}, WarpWorkspace* workspace = nullptr);
 
 }  // namespace wt

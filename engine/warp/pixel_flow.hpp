@@ -7,16 +7,16 @@
 // image and, given the other frame's depth, is visible there; elsewhere the offset is 0.
 //
 // Visibility: the other frame's inverse depth at the pixel containing the point, carried
-// to the point's sub-pixel position along the local inverse-depth plane (its gradient from
-// the smaller one-sided difference per axis, so that an edge next door does not tilt it),
-// must match the point's own within `relative` of it plus the size of that carry (the
-// gradient is only a guess at creases and silhouettes, so any carry between none and
+// to the point's sub-pixel position along the local inverse-depth plane (its gradient
+// from the smaller one-sided difference per axis, so that an edge next door does not tilt
+// it), must match the point's own within `relative` of it plus the size of that carry
+// (the gradient is only a guess at creases and silhouettes, so any carry between none and
 // twice the estimate is accepted). A slanted floor thus stays valid at grazing angles,
 // while an occluder in front (or a surface the other frame does not show) fails.
 // Background matches only background.
 #include "engine/frame/plane.hpp"
 #include "engine/scene/camera.hpp"
-#include "engine/scene/scene.hpp"
+#include "engine/util/vector.hpp"
 
 #include <cstdint>
 
@@ -35,13 +35,15 @@ struct FlowOptions {
 
 // to_depth: the other frame's depth plane (to's size) for the visibility test, or null
 // for none (in front and inside the image only).
-PixelFlow pixel_flow(const Camera& from, const Plane<float>& depth, const Camera& to, const Plane<float>* to_depth,
-                     const FlowOptions& options = {});
+PixelFlow pixel_flow(const Camera& from, const Plane<float>& depth, const Camera& to,
+                     const Plane<float>* to_depth, const FlowOptions& options = {});
 // The same into `flow`, whose planes are reused when they have from's size.
-void pixel_flow(const Camera& from, const Plane<float>& depth, const Camera& to, const Plane<float>* to_depth,
-                PixelFlow& flow, const FlowOptions& options = {});
+void pixel_flow(const Camera& from, const Plane<float>& depth, const Camera& to,
+                const Plane<float>* to_depth, PixelFlow& flow,
+                const FlowOptions& options = {});
 
-// A frame's flow to its neighbours, as the EXR channels forward.* and backward.* carry it.
+// A frame's flow to its neighbours, as the EXR channels forward.* and backward.* carry
+// it.
 struct FrameFlow {
   PixelFlow forward;   // to the next frame
   PixelFlow backward;  // to the previous frame
@@ -49,12 +51,12 @@ struct FrameFlow {
 
 // previous / next may be null (the ends of the walkthrough): that flow is all invalid.
 // Their depths may be null as in pixel_flow.
-FrameFlow frame_flow(const Camera& camera, const Plane<float>& depth, const Camera* previous,
-                     const Plane<float>* previous_depth, const Camera* next, const Plane<float>* next_depth,
+FrameFlow frame_flow(const Camera& camera, const Plane<float>& depth,
+                     const Camera* previous, const Plane<float>* previous_depth,
+                     const Camera* next, const Plane<float>* next_depth,
                      const FlowOptions& options = {});
 
-// Image velocity in pixels per frame: (forward - backward) / 2 where both are valid, else
-// the valid one (forward, or minus backward), else 0.
+// Image velocity in pixels per frame of every pixel (engine/frame/image_velocity.hpp).
 Plane<V2f> image_velocity(const FrameFlow& flow);
 
 }  // namespace wt

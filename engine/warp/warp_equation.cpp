@@ -9,7 +9,8 @@ WarpEquation warp_equation(const Camera& from, const Camera& to) {
   const Imath::M33d& r2 = to.rotation;
   double r[3][3];  // R2 R1^T
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r[i][j] = r2[i][0] * r1[j][0] + r2[i][1] * r1[j][1] + r2[i][2] * r1[j][2];
+    for (int j = 0; j < 3; ++j)
+      r[i][j] = r2[i][0] * r1[j][0] + r2[i][1] * r1[j][1] + r2[i][2] * r1[j][2];
   // K1^-1 = [[1/f, 0, -cx/f], [0, 1/f, -cy/f], [0, 0, 1]].
   const double f1 = from.focal;
   double rk[3][3];  // R2 R1^T K1^-1

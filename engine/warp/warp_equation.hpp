@@ -20,6 +20,11 @@ struct WarpEquation {
   }
 };
 
+// q.z = z2 / z1: a point whose q.z is not above this lies on or behind the destination's
+// eye plane and is not seen there (the warp, the flow and the filter's trajectories
+// alike).
+inline constexpr double kMinQz = 1e-6;
+
 // The equation that carries points seen by `from` into `to`, in double.
 WarpEquation warp_equation(const Camera& from, const Camera& to);
 

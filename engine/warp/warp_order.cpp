@@ -8,11 +8,13 @@ namespace wt {
 Epipole epipole(const Camera& from, const Camera& to) {
   Epipole ep;
   const Imath::V3d d = to.eye - from.eye;
-  const Imath::V3d c(from.rotation[0][0] * d.x + from.rotation[0][1] * d.y + from.rotation[0][2] * d.z,
-                     from.rotation[1][0] * d.x + from.rotation[1][1] * d.y + from.rotation[1][2] * d.z,
-                     from.rotation[2][0] * d.x + from.rotation[2][1] * d.y + from.rotation[2][2] * d.z);
+  const Imath::V3d c(
+      from.rotation[0][0] * d.x + from.rotation[0][1] * d.y + from.rotation[0][2] * d.z,
+      from.rotation[1][0] * d.x + from.rotation[1][1] * d.y + from.rotation[1][2] * d.z,
+      from.rotation[2][0] * d.x + from.rotation[2][1] * d.y + from.rotation[2][2] * d.z);
   ep.w = c.z;
-  const double scale = std::max({1.0, std::abs(from.eye.x), std::abs(from.eye.y), std::abs(from.eye.z)});
+  const double scale =
+      std::max({1.0, std::abs(from.eye.x), std::abs(from.eye.y), std::abs(from.eye.z)});
   if (c.length() <= 1e-13 * scale) {
     ep.coincident = true;
     return ep;
@@ -71,8 +73,12 @@ Traversal traversal(const Epipole& ep, int width, int height, WarpOrder order) {
   struct Range {
     int begin, end, step;
   };
-  auto toward_hi = [&](int lo, int hi) { return toward ? Range{lo, hi, 1} : Range{hi - 1, lo - 1, -1}; };
-  auto toward_lo = [&](int lo, int hi) { return toward ? Range{hi - 1, lo - 1, -1} : Range{lo, hi, 1}; };
+  auto toward_hi = [&](int lo, int hi) {
+    return toward ? Range{lo, hi, 1} : Range{hi - 1, lo - 1, -1};
+  };
+  auto toward_lo = [&](int lo, int hi) {
+    return toward ? Range{hi - 1, lo - 1, -1} : Range{lo, hi, 1};
+  };
   const Range xs[2] = {toward_hi(0, kx), toward_lo(kx, width)};
   const Range ys[2] = {toward_hi(0, ky), toward_lo(ky, height)};
   for (const Range& yr : ys)

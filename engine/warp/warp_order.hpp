@@ -15,16 +15,16 @@ namespace wt {
 
 enum class WarpOrder : std::uint8_t {
   OcclusionCompatible = 0,  // McMillan's order
-  Reversed = 1,             // every sheet the wrong way round (for tests: wrong occlusions)
-  Raster = 2,               // rows top to bottom, columns left to right
+  Reversed = 1,  // every sheet the wrong way round (for tests: wrong occlusions)
+  Raster = 2,    // rows top to bottom, columns left to right
 };
 
 struct Epipole {
-  double x = 0, y = 0;      // the destination eye in source pixels (when finite)
-  double w = 0;             // its camera-space z in the source: > 0 in front
+  double x = 0, y = 0;         // the destination eye in source pixels (when finite)
+  double w = 0;                // its camera-space z in the source: > 0 in front
   Imath::V2d direction{0, 0};  // unit (c.x, c.y): the visiting direction at infinity
-  bool at_infinity = false; // w too small for a finite image position
-  bool coincident = false;  // the eyes coincide: no parallax
+  bool at_infinity = false;    // w too small for a finite image position
+  bool coincident = false;     // the eyes coincide: no parallax
 };
 
 // c = R1 (C2 - C1), epipole = K1 c / c.z.

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "tests/aqm/test_images.hpp"
 
 namespace wt {
@@ -18,14 +18,16 @@ using test::textured;
 using test::with_grating;
 
 bool same_bits(const Plane<float>& a, const Plane<float>& b) {
-  return a.width() == b.width() && a.height() == b.height() && std::memcmp(a.data(), b.data(), a.bytes()) == 0;
+  return a.width() == b.width() && a.height() == b.height() &&
+         std::memcmp(a.data(), b.data(), a.bytes()) == 0;
 }
 
 // Some noise in the middle of the frame: a warping error's kind of difference.
 Plane<V3f> with_noise(const Plane<V3f>& base, float amplitude) {
   Plane<V3f> p = base;
   for (int y = p.height() / 4; y < 3 * p.height() / 4; ++y)
-    for (int x = p.width() / 4; x < 3 * p.width() / 4; ++x) p(x, y) += V3f(amplitude * (test::hash01(x, y, 9) - 0.5f));
+    for (int x = p.width() / 4; x < 3 * p.width() / 4; ++x)
+      p(x, y) += V3f(amplitude * (test::hash01(x, y, 9) - 0.5f));
   return p;
 }
 
@@ -39,7 +41,7 @@ TEST(AnimationQualityMetric, IdenticalFramesGiveZeroEverywhere) {
   }
   EXPECT_EQ(r.max_probability, 0.0);
   EXPECT_EQ(r.mean_probability, 0.0);
-  EXPECT_EQ(r.share_above_75, 0.0);
+  EXPECT_EQ(r.share_above_1jnd, 0.0);
 }
 
 TEST(AnimationQualityMetric, IsSymmetricInItsTwoFrames) {
@@ -47,7 +49,8 @@ TEST(AnimationQualityMetric, IsSymmetricInItsTwoFrames) {
   const Plane<V3f> a = textured(80, 60), b = with_noise(a, 0.08f);
   Plane<V2f> flow(80, 60, V2f(0, 0));
   for (int y = 0; y < 60; ++y)
-    for (int x = 0; x < 80; ++x) flow(x, y) = V2f(0.05f * static_cast<float>(x), -0.03f * static_cast<float>(y));
+    for (int x = 0; x < 80; ++x)
+      flow(x, y) = V2f(0.05f * static_cast<float>(x), -0.03f * static_cast<float>(y));
   AnimationQualityMetric metric(80, 60);
   const AqmResult ab = metric.compare(a, b, flow), ba = metric.compare(b, a, flow);
   EXPECT_TRUE(same_bits(ab.probability, ba.probability));
@@ -62,7 +65,7 @@ TEST(AnimationQualityMetric, SeesAnObviousChangeAndNotAnInvisibleOne) {
   AnimationQualityMetric metric(64, 64);
   const AqmResult r = metric.compare(a, b, V2f(0, 0));
   EXPECT_GT(r.max_probability, 0.999);
-  EXPECT_GT(r.share_above_9375, 0.02);
+  EXPECT_GT(r.share_above_2jnd, 0.02);
   EXPECT_LT(r.probability(2, 2), 0.5);  // far from the square
   // 1e-4 contrast is far below any threshold (1/CSF >= 1/245).
   Plane<V3f> c = a;
@@ -75,9 +78,13 @@ TEST(AnimationQualityMetric, SeesAUniformChangeOfBrightness) {
   // uniform step is seen and a uniform field does not mask itself.
   AnimationQualityMetric metric(64, 64);
   const AqmResult r = metric.compare(grey(64, 64, 0.5f), grey(64, 64, 0.525f), V2f(0, 0));
-  EXPECT_GT(r.share_above_75, 0.99);
-  EXPECT_EQ(metric.compare(grey(64, 64, 0.5f), grey(64, 64, 0.5f), V2f(0, 0)).max_probability, 0.0);
-  EXPECT_LT(metric.compare(grey(64, 64, 0.5f), grey(64, 64, 0.5005f), V2f(0, 0)).max_probability, 0.01);
+  EXPECT_GT(r.share_above_1jnd, 0.99);
+  EXPECT_EQ(
+      metric.compare(grey(64, 64, 0.5f), grey(64, 64, 0.5f), V2f(0, 0)).max_probability,
+      0.0);
+  EXPECT_LT(metric.compare(grey(64, 64, 0.5f), grey(64, 64, 0.5005f), V2f(0, 0))
+                .max_probability,
+            0.01);
 }
 
 TEST(AnimationQualityMetric, IsBitIdenticalAcrossRunsInstancesAndThreads) {
@@ -127,7 +134,8 @@ TEST(AnimationQualityMetric, RefusesNaNInfAndMismatchedSizes) {
   Plane<V2f> flow(8, 8, V2f(0, 0));
   flow(0, 0).y = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(metric.compare(a, a, flow), Error);
-  EXPECT_THROW(metric.compare(a, a, V2f(std::numeric_limits<float>::infinity(), 0)), Error);
+  EXPECT_THROW(metric.compare(a, a, V2f(std::numeric_limits<float>::infinity(), 0)),
+               Error);
   EXPECT_THROW(metric.compare(a, grey(8, 9, 0.5f), V2f(0, 0)), Error);
   EXPECT_THROW(metric.compare(grey(9, 8, 0.5f), grey(9, 8, 0.5f), V2f(0, 0)), Error);
   EXPECT_THROW(metric.compare(a, a, Plane<V2f>(4, 4, V2f(0, 0))), Error);
@@ -154,16 +162,20 @@ TEST(AnimationQualityMetric, DisplayModelAppliesExposureAndClamp) {
   ViewingConditions half;
   half.exposure = 0.5;
   AnimationQualityMetric plain(48, 40), exposed(48, 40, half);
-  EXPECT_TRUE(same_bits(plain.compare(a, b, V2f(0, 0)).probability, exposed.compare(a2, b2, V2f(0, 0)).probability));
+  EXPECT_TRUE(same_bits(plain.compare(a, b, V2f(0, 0)).probability,
+                        exposed.compare(a2, b2, V2f(0, 0)).probability));
   // Differences above white are not displayed.
-  EXPECT_EQ(plain.compare(grey(48, 40, 1.5f), grey(48, 40, 3.0f), V2f(0, 0)).max_probability, 0.0);
+  EXPECT_EQ(
+      plain.compare(grey(48, 40, 1.5f), grey(48, 40, 3.0f), V2f(0, 0)).max_probability,
+      0.0);
 }
 
 TEST(AnimationQualityMetric, UniformVelocityEqualsAConstantField) {
   const Plane<V3f> a = textured(40, 30), b = with_noise(a, 0.06f);
   AnimationQualityMetric metric(40, 30);
-  EXPECT_TRUE(same_bits(metric.compare(a, b, V2f(1.5f, -2)).probability,
-                        metric.compare(a, b, Plane<V2f>(40, 30, V2f(1.5f, -2))).probability));
+  EXPECT_TRUE(
+      same_bits(metric.compare(a, b, V2f(1.5f, -2)).probability,
+                metric.compare(a, b, Plane<V2f>(40, 30, V2f(1.5f, -2))).probability));
 }
 
 TEST(AnimationQualityMetric, JndMapReadsTheProbabilityMap) {
@@ -174,8 +186,8 @@ TEST(AnimationQualityMetric, JndMapReadsTheProbabilityMap) {
     if (r.probability[i] < 0.999f) {
       ASSERT_NEAR(r.jnd[i], jnd(r.probability[i]), 1e-3 + 1e-3 * r.jnd[i]);
     }
-  EXPECT_DOUBLE_EQ(r.share_above_75, share_above(r.probability, 0.75));
-  EXPECT_DOUBLE_EQ(r.share_above_9375, share_above(r.probability, 0.9375));
+  EXPECT_DOUBLE_EQ(r.share_above_1jnd, share_above(r.probability, 0.75));
+  EXPECT_DOUBLE_EQ(r.share_above_2jnd, share_above(r.probability, 0.9375));
 }
 
 // Pair differing in fine detail (a 10 cpd grating at 30 ppd, band 2) on a plain field, so
@@ -194,7 +206,8 @@ TEST(AnimationQualityMetric, FasterMotionHidesFineDetailWithoutTracking) {
   AnimationQualityMetric metric(128, 96, none);
   std::vector<double> share;
   for (float v : {0.0f, 1.0f, 2.0f, 4.0f, 8.0f})
-    share.push_back(metric.compare(pair.reference, pair.test, V2f(v, 0)).share_above_75);
+    share.push_back(
+        metric.compare(pair.reference, pair.test, V2f(v, 0)).share_above_1jnd);
   EXPECT_GT(share[0], 0.3);
   EXPECT_LT(share[1], share[0]);
   EXPECT_LT(share[2], share[1]);
@@ -207,9 +220,12 @@ TEST(AnimationQualityMetric, MotionAlongTheStripesDoesNotBlurThem) {
   ViewingConditions none;
   none.tracking = Tracking::None;
   AnimationQualityMetric metric(128, 96, none);
-  const double still = metric.compare(pair.reference, pair.test, V2f(0, 0)).share_above_75;
-  const double along = metric.compare(pair.reference, pair.test, V2f(0, 4)).share_above_75;  // stripes are vertical
-  const double across = metric.compare(pair.reference, pair.test, V2f(4, 0)).share_above_75;
+  const double still =
+      metric.compare(pair.reference, pair.test, V2f(0, 0)).share_above_1jnd;
+  const double along = metric.compare(pair.reference, pair.test, V2f(0, 4))
+                           .share_above_1jnd;  // stripes are vertical
+  const double across =
+      metric.compare(pair.reference, pair.test, V2f(4, 0)).share_above_1jnd;
   EXPECT_NEAR(along, still, 0.05);
   EXPECT_LT(across, 0.5 * still);
 }
@@ -221,10 +237,10 @@ TEST(AnimationQualityMetric, SmoothPursuitKeepsMovingDetailVisible) {
   conservative.tracking = Tracking::Conservative;
   AnimationQualityMetric p(128, 96, pursuit), n(128, 96, none), c(128, 96, conservative);
   const V2f fast(3, 0);
-  const double tracked = p.compare(pair.reference, pair.test, fast).share_above_75;
-  const double untracked = n.compare(pair.reference, pair.test, fast).share_above_75;
+  const double tracked = p.compare(pair.reference, pair.test, fast).share_above_1jnd;
+  const double untracked = n.compare(pair.reference, pair.test, fast).share_above_1jnd;
   EXPECT_GT(tracked, untracked + 0.2);
-  EXPECT_GE(c.compare(pair.reference, pair.test, fast).share_above_75, tracked);
+  EXPECT_GE(c.compare(pair.reference, pair.test, fast).share_above_1jnd, tracked);
 }
 
 }  // namespace

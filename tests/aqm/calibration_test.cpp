@@ -1,6 +1,6 @@
 // The metric's detection thresholds for drifting Gabors against 1/CSF: after the one
-// calibration (global_contrast.hpp) at the calibration stimulus exactly, within 0.15 log10
-// at the other band peaks and velocities (TARGETS.md). Between bands they are only
+// calibration (global_contrast.hpp) at the calibration stimulus exactly, within 0.15
+// log10 at the other band peaks and velocities (TARGETS.md). Between bands they are only
 // reported (the bench prints the full table).
 #include <gtest/gtest.h>
 
@@ -36,8 +36,9 @@ TEST(Calibration, TheCalibrationStimulusIsDetectedWith75PercentAtOneOverCsf) {
   const double contrast = 1.0 / csf_for_image_velocity(5, 0, viewing.tracking);
   const int size = gabor_image_size(s, viewing.ppd);
   AnimationQualityMetric metric(size, size, viewing);
-  const AqmResult r = metric.compare(uniform_image(s.background, size), gabor_image(s, contrast, viewing.ppd, size),
-                                     V2f(0, 0));
+  const AqmResult r =
+      metric.compare(uniform_image(s.background, size),
+                     gabor_image(s, contrast, viewing.ppd, size), V2f(0, 0));
   EXPECT_NEAR(r.max_probability, 0.75, 0.002);
 }
 
@@ -47,14 +48,18 @@ TEST(Calibration, ThresholdsAtTheBandPeaksFollowOneOverCsf) {
     double f, v;
     Tracking tracking;
   };
-  const Case cases[] = {{1.25, 0, Tracking::Pursuit}, {1.25, 8, Tracking::None},   {1.25, 8, Tracking::Pursuit},
-                        {2.5, 0, Tracking::Pursuit},  {2.5, 4, Tracking::None},    {2.5, 8, Tracking::Pursuit},
-                        {5, 2, Tracking::None},       {5, 4, Tracking::None},      {5, 8, Tracking::Pursuit},
-                        {10, 0, Tracking::Pursuit},   {10, 1, Tracking::None},     {10, 8, Tracking::Pursuit}};
+  const Case cases[] = {{1.25, 0, Tracking::Pursuit}, {1.25, 8, Tracking::None},
+                        {1.25, 8, Tracking::Pursuit}, {2.5, 0, Tracking::Pursuit},
+                        {2.5, 4, Tracking::None},     {2.5, 8, Tracking::Pursuit},
+                        {5, 2, Tracking::None},       {5, 4, Tracking::None},
+                        {5, 8, Tracking::Pursuit},    {10, 0, Tracking::Pursuit},
+                        {10, 1, Tracking::None},      {10, 8, Tracking::Pursuit}};
   for (const Case& c : cases) {
     const double e = log_error(c.f, c.v, c.tracking);
-    std::printf("  %5.2f cpd %2.0f deg/s %-8s threshold x CSF: %+.3f log10\n", c.f, c.v, to_string(c.tracking), e);
-    EXPECT_LT(std::abs(e), 0.15) << c.f << " cpd " << c.v << " deg/s " << to_string(c.tracking);
+    std::printf("  %5.2f cpd %2.0f deg/s %-8s threshold x CSF: %+.3f log10\n", c.f, c.v,
+                to_string(c.tracking), e);
+    EXPECT_LT(std::abs(e), 0.15)
+        << c.f << " cpd " << c.v << " deg/s " << to_string(c.tracking);
   }
 }
 

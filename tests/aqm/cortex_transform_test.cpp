@@ -33,7 +33,8 @@ TEST(CortexTransform, FanWrapsModulo180Degrees) {
   EXPECT_NEAR(fan_filter(1, deg(89)), fan_filter(1, deg(-91)), 1e-12);
   EXPECT_GT(fan_filter(1, deg(89)), 0.99);
   EXPECT_EQ(fan_filter(1, deg(-90)), 1.0);
-  EXPECT_NEAR(fan_filter(4, deg(180)), 1.0, 1e-12);  // 0 deg and 180 deg are one orientation
+  EXPECT_NEAR(fan_filter(4, deg(180)), 1.0,
+              1e-12);  // 0 deg and 180 deg are one orientation
   EXPECT_EQ(fan_filter(4, deg(30)), 0.0);
 }
 
@@ -42,7 +43,8 @@ TEST(CortexTransform, BankSumsToOneInsideTheNyquistDisc) {
     for (double t = -90; t < 90; t += 7.3) {
       double sum = base_filter(rho);
       for (int k = 1; k <= kCortexBands; ++k)
-        for (int l = 1; l <= kCortexOrientations; ++l) sum += dom_filter(k, rho) * fan_filter(l, deg(t));
+        for (int l = 1; l <= kCortexOrientations; ++l)
+          sum += dom_filter(k, rho) * fan_filter(l, deg(t));
       ASSERT_NEAR(sum, 1.0, 1e-5) << "rho " << rho << " theta " << t;
     }
   // Beyond, it is mesa(rho; 1): the corners of the spectrum roll off.
@@ -107,7 +109,8 @@ void check_bank(int w, int h) {
       const double fy = (2 * y <= h ? y : y - h) / static_cast<double>(h);
       const double rho = std::hypot(x / static_cast<double>(w), fy);
       if (rho <= 0.5) {
-        ASSERT_NEAR(sum[y * half + x], 1.0, 1e-5) << w << "x" << h << " bin " << x << "," << y;
+        ASSERT_NEAR(sum[y * half + x], 1.0, 1e-5)
+            << w << "x" << h << " bin " << x << "," << y;
       }
     }
   EXPECT_EQ(bank.bytes(), CortexFilterBank::bytes_for(w, h));
@@ -121,7 +124,8 @@ TEST(CortexTransform, SparseBankSumsToOneOverTheSpectrum) {
 
 TEST(CortexTransform, ApplyMultipliesTheSpectrumByTheChannelsFilter) {
   const CortexFilterBank bank(16, 12);
-  std::vector<std::complex<float>> spectrum(bank.bin_count(), {2.0f, -1.0f}), out(bank.bin_count(), {9.0f, 9.0f});
+  std::vector<std::complex<float>> spectrum(bank.bin_count(), {2.0f, -1.0f}),
+      out(bank.bin_count(), {9.0f, 9.0f});
   std::vector<std::complex<float>> total(bank.bin_count(), {0.0f, 0.0f});
   for (int c = 0; c < kCortexChannels; ++c) {
     bank.apply(c, spectrum.data(), out.data());

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "engine/aqm/spatio_velocity_csf.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
@@ -31,13 +31,16 @@ TEST(HumanThresholds, ModelWithPublishedConstantsAgainstHumanData) {
   double squares = 0;
   for (const HumanThreshold& r : rows) {
     ASSERT_GT(r.frequency_cpd, 0);
-    const double model = 1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
+    const double model =
+        1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
     const double e = std::log10(model * r.sensitivity);
     squares += e * e;
   }
   const double rms = std::sqrt(squares / static_cast<double>(rows.size()));
-  std::printf("  RMS log10 error of 1/CSF against %zu human thresholds: %.3f\n", rows.size(), rms);
-  // Not fitted: the figure is what Kelly-Daly's constants give (README.md); this guards it.
+  std::printf("  RMS log10 error of 1/CSF against %zu human thresholds: %.3f\n",
+              rows.size(), rms);
+  // Not fitted: the figure is what Kelly-Daly's constants give (README.md); this guards
+  // it.
   EXPECT_NEAR(rms, 0.501, 0.01);
 }
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
@@ -27,8 +27,10 @@ TEST(ProbabilitySummation, PsychometricFunctionGives63PercentAtThreshold) {
 
 TEST(ProbabilitySummation, SummedTermsEqualTheProductOfMisses) {
   const double a = 0.6, b = 1.3;  // |dC| / Te of two channels
-  const double product = 1.0 - (1.0 - psychometric_probability(a, 1)) * (1.0 - psychometric_probability(b, 1));
-  EXPECT_NEAR(probability_from_sum(psychometric_term(static_cast<float>(a)) + psychometric_term(static_cast<float>(b))),
+  const double product = 1.0 - (1.0 - psychometric_probability(a, 1)) *
+                                   (1.0 - psychometric_probability(b, 1));
+  EXPECT_NEAR(probability_from_sum(psychometric_term(static_cast<float>(a)) +
+                                   psychometric_term(static_cast<float>(b))),
               product, 1e-6);
 }
 

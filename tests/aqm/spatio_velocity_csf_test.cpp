@@ -16,9 +16,10 @@ struct Vector {
 };
 
 TEST(SpatioVelocityCsf, MatchesTheDesignVectorsTo1e4Relative) {
-  for (const Vector& v : {Vector{4, 0.15, 237.2818, 237.28}, Vector{1, 1, 108.1861, 108.19},
-                          Vector{2, 3, 188.5711, 188.57}, Vector{0.5, 10, 138.6043, 138.60},
-                          Vector{0.5, 50, 4.184895, 4.18}}) {
+  for (const Vector& v :
+       {Vector{4, 0.15, 237.2818, 237.28}, Vector{1, 1, 108.1861, 108.19},
+        Vector{2, 3, 188.5711, 188.57}, Vector{0.5, 10, 138.6043, 138.60},
+        Vector{0.5, 50, 4.184895, 4.18}}) {
     const double csf = spatio_velocity_csf(v.rho, v.r);
     EXPECT_NEAR(csf, v.exact, 1e-4 * v.exact) << "rho " << v.rho << " r " << v.r;
     EXPECT_NEAR(csf, v.printed, 0.005) << "rho " << v.rho << " r " << v.r;
@@ -58,8 +59,10 @@ TEST(SpatioVelocityCsf, ConservativeTrackingKeepsTheLargerSensitivity) {
       EXPECT_EQ(csf_for_image_velocity(rho, v, Tracking::Conservative), std::max(p, n));
     }
   // At low frequency the untracked (faster) retinal image is seen better (paper, 5.2).
-  EXPECT_GT(csf_for_image_velocity(0.5, 5, Tracking::None), csf_for_image_velocity(0.5, 5, Tracking::Pursuit));
-  EXPECT_LT(csf_for_image_velocity(8, 5, Tracking::None), csf_for_image_velocity(8, 5, Tracking::Pursuit));
+  EXPECT_GT(csf_for_image_velocity(0.5, 5, Tracking::None),
+            csf_for_image_velocity(0.5, 5, Tracking::Pursuit));
+  EXPECT_LT(csf_for_image_velocity(8, 5, Tracking::None),
+            csf_for_image_velocity(8, 5, Tracking::Pursuit));
 }
 
 TEST(SpatioVelocityCsf, TableFollowsTheClosedForm) {

@@ -10,8 +10,8 @@
 namespace wt::test {
 
 inline float hash01(int x, int y, std::uint32_t seed) {
-  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^ static_cast<std::uint32_t>(y) * 0xd8163841u ^
-                    seed * 0xcb1ab31fu;
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^
+                    static_cast<std::uint32_t>(y) * 0xd8163841u ^ seed * 0xcb1ab31fu;
   h ^= h >> 13;
   h *= 0x5bd1e995u;
   h ^= h >> 15;
@@ -23,8 +23,8 @@ inline Plane<V3f> textured(int w, int h, std::uint32_t seed = 1) {
   Plane<V3f> p(w, h, V3f(0, 0, 0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float v = 0.3f + 0.2f * static_cast<float>(x) / static_cast<float>(w) + (((x / 8 + y / 8) % 2) ? 0.1f : 0.0f) +
-                      0.05f * hash01(x, y, seed);
+      const float v = 0.3f + 0.2f * static_cast<float>(x) / static_cast<float>(w) +
+                      (((x / 8 + y / 8) % 2) ? 0.1f : 0.0f) + 0.05f * hash01(x, y, seed);
       p(x, y) = V3f(v, 0.9f * v, 1.1f * v);
     }
   return p;
@@ -35,7 +35,8 @@ inline Plane<V3f> with_grating(const Plane<V3f>& base, double cpp, double amplit
   Plane<V3f> p = base;
   for (int y = 0; y < p.height(); ++y)
     for (int x = 0; x < p.width(); ++x)
-      p(x, y) *= static_cast<float>(1.0 + amplitude * std::cos(2.0 * std::numbers::pi * cpp * x));
+      p(x, y) *= static_cast<float>(1.0 + amplitude *
+                                              std::cos(2.0 * std::numbers::pi * cpp * x));
   return p;
 }
 

@@ -4,22 +4,25 @@
 
 #include <cmath>
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 namespace {
 
 TEST(ViewingConditions, DefaultsArePrinted) {
-  EXPECT_EQ(describe(ViewingConditions{}), "ppd 30, fps 30, peak 100 cd/m^2, exposure 1, tracking pursuit");
+  EXPECT_EQ(describe(ViewingConditions{}),
+            "ppd 30, fps 30, peak 100 cd/m^2, exposure 1, tracking pursuit");
 }
 
 TEST(ViewingConditions, TrackingNamesRoundTrip) {
-  for (Tracking t : {Tracking::Pursuit, Tracking::None, Tracking::Conservative}) EXPECT_EQ(parse_tracking(to_string(t)), t);
+  for (Tracking t : {Tracking::Pursuit, Tracking::None, Tracking::Conservative})
+    EXPECT_EQ(parse_tracking(to_string(t)), t);
   try {
     parse_tracking("smooth");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("pursuit, none, conservative"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("pursuit, none, conservative"),
+              std::string::npos);
   }
 }
 

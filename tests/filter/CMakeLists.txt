@@ -1,4 +1,4 @@
 wt_test(filter_cases_test filter_cases_test.cpp)
-target_link_libraries(filter_cases_test PRIVATE wt_filter wt_aqm)
+target_link_libraries(filter_cases_test PRIVATE wt_filter wt_aqm wt_trace)
 wt_test(filter_atrium_test atrium_floor_test.cpp)
-target_link_libraries(filter_atrium_test PRIVATE wt_filter wt_aqm)
+target_link_libraries(filter_atrium_test PRIVATE wt_filter wt_aqm wt_trace)

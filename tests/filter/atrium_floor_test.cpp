@@ -27,7 +27,9 @@ using Variant = FilterOptions::Variant;
 // 320x240: at 160x120 the path moves the floor by well under a pixel a frame, so the
 // time axis and the trajectory coincide and the comparison says little.
 constexpr int kWidth = 320, kHeight = 240;
-constexpr int kCentre = 100;  // down the nave: the floor fills a quarter of the view  // a stretch of the built-in path with the floor in view and motion
+constexpr int kCentre =
+    100;  // down the nave: the floor fills a quarter of the view  // a stretch of the
+          // built-in path with the floor in view and motion
 
 TEST(AtriumFloor, FilteredFramesAreCloserToTheReferenceAndFlickerLess) {
   const Scene scene = make_atrium();
@@ -48,14 +50,16 @@ TEST(AtriumFloor, FilteredFramesAreCloserToTheReferenceAndFlickerLess) {
 
   std::vector<const Frame*> window;
   for (const Frame& f : frames) window.push_back(&f);
-  const std::span<const Frame* const> w0(window.data(), 9), w1(window.data() + 1, 9);
+  const std::span<const Frame*const> w0(window.data(), 9), w1(window.data() + 1, 9);
   auto run = [&](Variant v, std::span<const Frame* const> w) {
     FilterOptions o;
     o.variant = v;
     return filter_frame(w, 4, o);
   };
-  const Plane<V3f> mc = run(Variant::MotionCompensated, w0), spatial = run(Variant::SpatialOnly, w0),
-                   axis = run(Variant::TimeAxis, w0), mc_next = run(Variant::MotionCompensated, w1);
+  const Plane<V3f> mc = run(Variant::MotionCompensated, w0),
+                   spatial = run(Variant::SpatialOnly, w0),
+                   axis = run(Variant::TimeAxis, w0),
+                   mc_next = run(Variant::MotionCompensated, w1);
 
   Plane<std::uint8_t> floor(kWidth, kHeight, 0);
   std::size_t floor_pixels = 0;
@@ -63,15 +67,17 @@ TEST(AtriumFloor, FilteredFramesAreCloserToTheReferenceAndFlickerLess) {
     floor[i] = centre.id[i] == 1 && reference.id[i] == 1;
     floor_pixels += floor[i];
   }
-  ASSERT_GT(floor_pixels, floor.size() / 5) << "the floor should fill a good part of the view";
+  ASSERT_GT(floor_pixels, floor.size() / 5)
+      << "the floor should fill a good part of the view";
 
-  const FrameFlow flow = frame_flow(centre.camera, centre.depth, &frames[3].camera, &frames[3].depth,
-                                    &frames[5].camera, &frames[5].depth);
+  const FrameFlow flow =
+      frame_flow(centre.camera, centre.depth, &frames[3].camera, &frames[3].depth,
+                 &frames[5].camera, &frames[5].depth);
   const Plane<V2f> velocity = image_velocity(flow);
   AnimationQualityMetric aqm(kWidth, kHeight);
   auto share = [&](const Plane<V3f>& test) {
     const AqmResult r = aqm.compare(reference.color, test, velocity);
-    return std::pair{r.share_above_75, share_at_least(r.probability, 0.75f, &floor)};
+    return std::pair{r.share_above_1jnd, share_at_least(r.probability, 0.75f, &floor)};
   };
   struct Row {
     const char* name;
@@ -85,14 +91,17 @@ TEST(AtriumFloor, FilteredFramesAreCloserToTheReferenceAndFlickerLess) {
   for (Row& r : rows) {
     r.psnr = display_psnr(reference.color, *r.image, &floor);
     std::tie(r.share, r.floor_share) = share(*r.image);
-    std::printf("  %-20s floor PSNR %6.2f dB, share above 1 JND %6.2f %% (on the floor %6.2f %%)\n", r.name, r.psnr,
-                100 * r.share, 100 * r.floor_share);
+    std::printf(
+        "  %-20s floor PSNR %6.2f dB, share above 1 JND %6.2f %% (on the floor %6.2f "
+        "%%)\n",
+        r.name, r.psnr, 100 * r.share, 100 * r.floor_share);
   }
-  const PixelFlow to_next = pixel_flow(centre.camera, centre.depth, frames[5].camera, &frames[5].depth);
+  const PixelFlow to_next =
+      pixel_flow(centre.camera, centre.depth, frames[5].camera, &frames[5].depth);
   const double flicker_raw = flicker(centre.color, frames[5].color, to_next, &floor);
   const double flicker_mc = flicker(mc, mc_next, to_next, &floor);
-  std::printf("  floor flicker: unfiltered %.4f, filtered %.4f (%.1f %% less)\n", flicker_raw, flicker_mc,
-              100 * (1 - flicker_mc / flicker_raw));
+  std::printf("  floor flicker: unfiltered %.4f, filtered %.4f (%.1f %% less)\n",
+              flicker_raw, flicker_mc, 100 * (1 - flicker_mc / flicker_raw));
 
   // The share above 1 JND is taken over the whole frame: on the floor itself it saturates
   // near 100 % for every variant (the reference keeps a high-contrast moire of the 3 cm

@@ -2,7 +2,7 @@
 // no smearing of reflections, the ends of the walkthrough, invalid flow, odd sizes, HDR,
 // the background at infinity, and determinism across thread counts.
 #include "engine/filter/motion_compensated_filter.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "tests/filter/synthetic_frames.hpp"
 
 #include <gtest/gtest.h>
@@ -27,15 +27,20 @@ V3f constant(float v) { return V3f(v, v, v); }
 // about 3 px per frame, the wall under 1.
 PanelScene edge_scene(std::uint32_t square_id) {
   PanelScene s;
-  s.panels.push_back(Panel{3.0, -0.6, 0.6, -0.6, 0.6, square_id, 0, [](double, double) { return constant(1.0f); }});
-  s.panels.push_back(Panel{10.0, -50, 50, -50, 50, 1, 0, [](double, double) { return constant(0.05f); }});
+  s.panels.push_back(Panel{3.0, -0.6, 0.6, -0.6, 0.6, square_id, 0,
+                           [](double, double) { return constant(1.0f); }});
+  s.panels.push_back(Panel{10.0, -50, 50, -50, 50, 1, 0,
+                           [](double, double) { return constant(0.05f); }});
   return s;
 }
 
-std::vector<Frame> sliding(const PanelScene& s, int width, int height, double step, int count = 9, double yaw_step = 0) {
+std::vector<Frame> sliding(const PanelScene& s, int width, int height, double step,
+                           int count = 9, double yaw_step = 0) {
   std::vector<Frame> frames;
   for (int k = 0; k < count; ++k)
-    frames.push_back(s.render(forward_camera(V3d(step * (k - count / 2), 0, 0), width, height, yaw_step * (k - count / 2)), k));
+    frames.push_back(s.render(forward_camera(V3d(step * (k - count / 2), 0, 0), width,
+                                             height, yaw_step * (k - count / 2)),
+                              k));
   return frames;
 }
 
@@ -47,7 +52,8 @@ Plane<int> edge_distance(const Frame& f) {
     for (int x = 0; x < w; ++x)
       for (int yy = std::max(0, y - 6); yy <= std::min(h - 1, y + 6); ++yy)
         for (int xx = std::max(0, x - 6); xx <= std::min(w - 1, x + 6); ++xx)
-          if (f.id(xx, yy) != f.id(x, y) || std::abs(f.depth(xx, yy) - f.depth(x, y)) > 0.5f)
+          if (f.id(xx, yy) != f.id(x, y) ||
+              std::abs(f.depth(xx, yy) - f.depth(x, y)) > 0.5f)
             d(x, y) = std::min(d(x, y), std::max(std::abs(xx - x), std::abs(yy - y)));
   return d;
 }
@@ -63,15 +69,20 @@ void expect_no_trail(std::uint32_t square_id) {
     for (int x = 0; x < out.width(); ++x) {
       if (dist(x, y) <= 2) continue;  // within the spatial support (5 taps) of an edge
       ++checked;
-      worst = std::max(worst, static_cast<double>(std::abs(out(x, y).x - frames[4].color(x, y).x)));
+      worst = std::max(
+          worst, static_cast<double>(std::abs(out(x, y).x - frames[4].color(x, y).x)));
     }
   EXPECT_GT(checked, 5000);
   EXPECT_LT(worst, 1e-5) << "a trail of another surface beyond the spatial support";
 }
 
-TEST(MotionCompensatedFilter, MovingEdgeLeavesNoTrailBeyondTheSpatialSupport) { expect_no_trail(2); }
+TEST(MotionCompensatedFilter, MovingEdgeLeavesNoTrailBeyondTheSpatialSupport) {
+  expect_no_trail(2);
+}
 
-TEST(MotionCompensatedFilter, MovingEdgeOfTheSameObjectIsSeparatedByDepth) { expect_no_trail(1); }
+TEST(MotionCompensatedFilter, MovingEdgeOfTheSameObjectIsSeparatedByDepth) {
+  expect_no_trail(1);
+}
 
 TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
   // A band-limited texture on a wall: the filter along the trajectory reproduces the
@@ -79,7 +90,8 @@ TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
   PanelScene s;
   s.panels.push_back(Panel{4.0, -50, 50, -50, 50, 1, 0, [](double x, double y) {
                              return V3f(static_cast<float>(0.5 + 0.4 * std::sin(6.0 * x)),
-                                        static_cast<float>(0.5 + 0.4 * std::cos(5.0 * y)), 0.5f);
+                                        static_cast<float>(0.5 + 0.4 * std::cos(5.0 * y)),
+                                        0.5f);
                            }});
   const std::vector<Frame> frames = sliding(s, 80, 60, 0.05);
   const std::vector<const Frame*> win = window_of(frames);
@@ -87,7 +99,8 @@ TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
   spatial.variant = Variant::SpatialOnly;
   FilterOptions axis;
   axis.variant = Variant::TimeAxis;
-  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4), ta = filter_frame(win, 4, axis);
+  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4),
+                   ta = filter_frame(win, 4, axis);
   double e_mc = 0, e_ta = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     e_mc = std::max(e_mc, static_cast<double>(std::abs(mc[i].x - truth[i].x)));
@@ -98,13 +111,14 @@ TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
 }
 
 TEST(MotionCompensatedFilter, AntialiasedObjectsPassThroughAwayFromTheirSilhouettes) {
-  // The near square (id 2) over the far wall (id 1), both carrying texture: with the square
-  // marked antialiased, its interior pixels are the centre frame's own; its silhouette and
-  // the wall are filtered exactly as without the mark.
+  // The near square (id 2) over the far wall (id 1), both carrying texture: with the
+  // square marked antialiased, its interior pixels are the centre frame's own; its
+  // silhouette and the wall are filtered exactly as without the mark.
   PanelScene s = edge_scene(2);
   for (Panel& p : s.panels)
     p.color = [](double x, double y) {
-      return V3f(static_cast<float>(0.5 + 0.4 * std::sin(40.0 * x)), static_cast<float>(0.5 + 0.4 * std::cos(37.0 * y)), 0.5f);
+      return V3f(static_cast<float>(0.5 + 0.4 * std::sin(40.0 * x)),
+                 static_cast<float>(0.5 + 0.4 * std::cos(37.0 * y)), 0.5f);
     };
   const std::vector<Frame> frames = sliding(s, 120, 90, 0.15);
   const std::vector<const Frame*> win = window_of(frames);
@@ -118,7 +132,8 @@ TEST(MotionCompensatedFilter, AntialiasedObjectsPassThroughAwayFromTheirSilhouet
       bool inside = c.id(x, y) == 2;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          inside = inside && c.id(std::clamp(x + dx, 0, c.width() - 1), std::clamp(y + dy, 0, c.height() - 1)) == 2;
+          inside = inside && c.id(std::clamp(x + dx, 0, c.width() - 1),
+                                  std::clamp(y + dy, 0, c.height() - 1)) == 2;
       if (inside) {
         ++interior;
         ASSERT_EQ(kept(x, y), c.color(x, y)) << x << "," << y;
@@ -137,38 +152,45 @@ TEST(MotionCompensatedFilter, AntialiasedObjectsPassThroughAwayFromTheirSilhouet
 // reduced support its pixels are the spatial filter of the centre frame alone.
 std::vector<Frame> mirror_frames(std::uint8_t material) {
   PanelScene s;
-  s.panels.push_back(Panel{4.0, -50, 50, -50, 50, 1, material, [](double, double) { return constant(0.5f); }});
+  s.panels.push_back(Panel{4.0, -50, 50, -50, 50, 1, material,
+                           [](double, double) { return constant(0.5f); }});
   std::vector<Frame> frames = sliding(s, 64, 48, 0.1);
   for (std::size_t k = 0; k < frames.size(); ++k)
     for (int y = 0; y < 48; ++y)
       for (int x = 0; x < 64; ++x) {
-        const double phase = (x + 4.0 * static_cast<double>(k)) * 0.7;  // 4 px per frame, in the image
+        const double phase =
+            (x + 4.0 * static_cast<double>(k)) * 0.7;  // 4 px per frame, in the image
         frames[k].color(x, y) = constant(static_cast<float>(0.5 + 0.4 * std::sin(phase)));
       }
   return frames;
 }
 
 TEST(MotionCompensatedFilter, ReflectionsOnAMirrorAreNotSmeared) {
-  const std::vector<Frame> frames = mirror_frames(static_cast<std::uint8_t>(MaterialClass::Mirror));
+  const std::vector<Frame> frames =
+      mirror_frames(static_cast<std::uint8_t>(MaterialClass::Mirror));
   const std::vector<const Frame*> win = window_of(frames);
   FilterOptions spatial;
   spatial.variant = Variant::SpatialOnly;
   const Plane<V3f> truth = filter_frame(win, 4, spatial);
   const Plane<V3f> out = filter_frame(win, 4);
-  for (std::size_t i = 0; i < truth.size(); ++i) ASSERT_EQ(out[i].x, truth[i].x) << "pixel " << i;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    ASSERT_EQ(out[i].x, truth[i].x) << "pixel " << i;
   // The control: with the full support the reflection would smear.
   FilterOptions full;
   full.specular_temporal_taps = 9;
   const Plane<V3f> smeared = filter_frame(win, 4, full);
   double diff = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) diff = std::max(diff, static_cast<double>(std::abs(smeared[i].x - truth[i].x)));
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    diff = std::max(diff, static_cast<double>(std::abs(smeared[i].x - truth[i].x)));
   EXPECT_GT(diff, 0.1);
 }
 
 TEST(MotionCompensatedFilter, GlossyPixelsUseOnlyTheNearestFrames) {
-  std::vector<Frame> frames = mirror_frames(static_cast<std::uint8_t>(MaterialClass::Glossy));
+  std::vector<Frame> frames =
+      mirror_frames(static_cast<std::uint8_t>(MaterialClass::Glossy));
   const Plane<V3f> a = filter_frame(window_of(frames), 4);
-  for (int k : {0, 1, 2, 6, 7, 8}) frames[static_cast<std::size_t>(k)].color.fill(constant(100.0f));
+  for (int k : {0, 1, 2, 6, 7, 8})
+    frames[static_cast<std::size_t>(k)].color.fill(constant(100.0f));
   const Plane<V3f> b = filter_frame(window_of(frames), 4);
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].x, b[i].x) << "pixel " << i;
 }
@@ -198,14 +220,17 @@ TEST(MotionCompensatedFilter, EndsOfTheWalkthroughUseTheTapsThatExist) {
   win[1] = nullptr;
   win[6] = nullptr;
   expect_sane(filter_frame(win, 4), 0.05f, 1.0f);
-  expect_sane(filter_frame(std::span<const Frame* const>(win.data() + 3, 3), 1), 0.05f, 1.0f);
+  expect_sane(filter_frame(std::span<const Frame* const>(win.data() + 3, 3), 1), 0.05f,
+              1.0f);
 }
 
 TEST(MotionCompensatedFilter, InvalidFlowGivesFiniteValues) {
   // The camera turns 40 degrees a frame: far neighbours see none of the centre's points
   // (outside the image or behind the camera).
   PanelScene s = edge_scene(2);
-  s.sky = [](const V3d& d) { return V3f(0.2f + 0.1f * static_cast<float>(d.x), 0.3f, 0.4f); };
+  s.sky = [](const V3d& d) {
+    return V3f(0.2f + 0.1f * static_cast<float>(d.x), 0.3f, 0.4f);
+  };
   const std::vector<Frame> frames = sliding(s, 40, 30, 0.2, 9, 40.0);
   expect_sane(filter_frame(window_of(frames), 4), 0.05f, 1.0f);
 }
@@ -213,9 +238,11 @@ TEST(MotionCompensatedFilter, InvalidFlowGivesFiniteValues) {
 TEST(MotionCompensatedFilter, OddSizesAndHdrValues) {
   PanelScene s = edge_scene(2);
   s.panels[0].color = [](double x, double) { return constant(x > 0 ? 5.0e4f : 1.0f); };
-  for (auto [w, h] : {std::pair{1, 1}, std::pair{3, 2}, std::pair{2, 3}, std::pair{7, 5}}) {
+  for (auto [w, h] :
+       {std::pair{1, 1}, std::pair{3, 2}, std::pair{2, 3}, std::pair{7, 5}}) {
     const std::vector<Frame> frames = sliding(s, w, h, 0.05);
-    for (Variant v : {Variant::MotionCompensated, Variant::SpatialOnly, Variant::TimeAxis}) {
+    for (Variant v :
+         {Variant::MotionCompensated, Variant::SpatialOnly, Variant::TimeAxis}) {
       FilterOptions o;
       o.variant = v;
       const Plane<V3f> out = filter_frame(window_of(frames), 4, o);
@@ -231,8 +258,8 @@ TEST(MotionCompensatedFilter, BackgroundAtInfinityFollowsTheRotation) {
   // follows the rotation; at fixed pixels the pattern would blur.
   PanelScene s;
   s.sky = [](const V3d& d) {
-    return V3f(static_cast<float>(0.5 + 0.4 * std::sin(40.0 * d.x)), static_cast<float>(0.5 + 0.4 * std::cos(30.0 * d.y)),
-               0.5f);
+    return V3f(static_cast<float>(0.5 + 0.4 * std::sin(40.0 * d.x)),
+               static_cast<float>(0.5 + 0.4 * std::cos(30.0 * d.y)), 0.5f);
   };
   const std::vector<Frame> frames = sliding(s, 96, 72, 0.0, 9, 1.0);
   const std::vector<const Frame*> win = window_of(frames);
@@ -240,7 +267,8 @@ TEST(MotionCompensatedFilter, BackgroundAtInfinityFollowsTheRotation) {
   spatial.variant = Variant::SpatialOnly;
   FilterOptions axis;
   axis.variant = Variant::TimeAxis;
-  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4), ta = filter_frame(win, 4, axis);
+  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4),
+                   ta = filter_frame(win, 4, axis);
   double e_mc = 0, e_ta = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     e_mc += std::abs(mc[i].x - truth[i].x);
@@ -253,16 +281,20 @@ TEST(MotionCompensatedFilter, BackgroundAtInfinityFollowsTheRotation) {
 TEST(MotionCompensatedFilter, OneAndTwoThreadsAreBitIdentical) {
   PanelScene s = edge_scene(2);
   s.panels[1].color = [](double x, double y) {
-    return V3f(static_cast<float>(0.5 + 0.4 * std::sin(9.0 * x)), static_cast<float>(0.5 + 0.4 * std::sin(7.0 * y)), 0.3f);
+    return V3f(static_cast<float>(0.5 + 0.4 * std::sin(9.0 * x)),
+               static_cast<float>(0.5 + 0.4 * std::sin(7.0 * y)), 0.3f);
   };
-  s.sky = [](const V3d& d) { return V3f(0.3f, 0.3f, 0.3f + 0.2f * static_cast<float>(d.y)); };
+  s.sky = [](const V3d& d) {
+    return V3f(0.3f, 0.3f, 0.3f + 0.2f * static_cast<float>(d.y));
+  };
   const std::vector<Frame> frames = sliding(s, 641, 479, 0.1, 9, 0.5);
   for (Variant v : {Variant::MotionCompensated, Variant::TimeAxis}) {
     FilterOptions one, two;
     one.variant = two.variant = v;
     one.threads = 1;
     two.threads = 2;
-    const Plane<V3f> a = filter_frame(window_of(frames), 4, one), b = filter_frame(window_of(frames), 4, two);
+    const Plane<V3f> a = filter_frame(window_of(frames), 4, one),
+                     b = filter_frame(window_of(frames), 4, two);
     ASSERT_EQ(a.size(), b.size());
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.bytes()), 0);
   }

@@ -15,8 +15,8 @@
 namespace wt::testing {
 
 struct Panel {
-  double z;                       // world z of the plane
-  double x0, x1, y0, y1;          // world extent
+  double z;               // world z of the plane
+  double x0, x1, y0, y1;  // world extent
   std::uint32_t id;
   std::uint8_t material = 0;
   std::function<V3f(double x, double y)> color;  // of the world point
@@ -64,7 +64,8 @@ struct PanelScene {
 // A camera at eye looking along +z (world y up, image y down), 60 degrees vertical fov.
 inline Camera forward_camera(const V3d& eye, int width, int height, double yaw_deg = 0) {
   const double a = yaw_deg * 3.14159265358979323846 / 180.0;
-  return Camera::look_at(eye, eye + V3d(std::sin(a), 0, std::cos(a)), V3d(0, 1, 0), 60.0, width, height);
+  return Camera::look_at(eye, eye + V3d(std::sin(a), 0, std::cos(a)), V3d(0, 1, 0), 60.0,
+                         width, height);
 }
 
 // Pointers of a window, with nulls where `present` says so.

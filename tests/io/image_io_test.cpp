@@ -1,6 +1,6 @@
 // EXR and PNG round trips, output patterns, and files that appear only when whole.
 #include "engine/frame/display.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/exr_io.hpp"
 #include "io/output_pattern.hpp"
@@ -30,8 +30,10 @@ class ImageIo : public wt::testing::TempDirTest {
       for (int xi = 0; xi < w; ++xi) {
         const int x = xi;
         const float fx = static_cast<float>(x), fy = static_cast<float>(y);
-        f.color(x, y) = V3f(0.01f * fx, 0.02f * fy, x == y ? 1000.0f : 0.25f);  // HDR included
-        f.depth(x, y) = (x + y) % 4 == 0 ? std::numeric_limits<float>::infinity() : 0.5f + 0.1f * fx + 1e-3f * fy;
+        f.color(x, y) =
+            V3f(0.01f * fx, 0.02f * fy, x == y ? 1000.0f : 0.25f);  // HDR included
+        f.depth(x, y) = (x + y) % 4 == 0 ? std::numeric_limits<float>::infinity()
+                                         : 0.5f + 0.1f * fx + 1e-3f * fy;
         f.id(x, y) = (x + y) % 4 == 0 ? 0u : 4000000000u - static_cast<unsigned>(x);
       }
     return f;
@@ -48,7 +50,8 @@ TEST_F(ImageIo, ExrRoundTripKeepsDepthIdExtraChannelsAndCamera) {
   ASSERT_EQ(img.color.width(), 13);
   ASSERT_TRUE(img.depth && img.id && img.camera);
   for (std::size_t i = 0; i < f.color.size(); ++i) {
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(img.color[i][c], static_cast<float>(half(f.color[i][c])));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(img.color[i][c], static_cast<float>(half(f.color[i][c])));
     EXPECT_EQ((*img.depth)[i], f.depth[i]);  // float, exact, +inf kept
     EXPECT_EQ((*img.id)[i], f.id[i]);
   }
@@ -110,13 +113,15 @@ TEST_F(ImageIo, CorruptPngIsRefused) {
 }
 
 TEST_F(ImageIo, FailedWriteLeavesNoFileUnderTheFinalName) {
-  EXPECT_THROW(write_atomically(file("half.exr"), [](const std::string& tmp) {
-                 std::ofstream(tmp) << "partial";
-                 throw std::runtime_error("disk full");
-               }),
+  EXPECT_THROW(write_atomically(file("half.exr"),
+                                [](const std::string& tmp) {
+                                  std::ofstream(tmp) << "partial";
+                                  throw std::runtime_error("disk full");
+                                }),
                Error);
   EXPECT_FALSE(fs::exists(file("half.exr")));
-  for (const auto& entry : fs::directory_iterator(dir_)) ADD_FAILURE() << "left behind: " << entry.path();
+  for (const auto& entry : fs::directory_iterator(dir_))
+    ADD_FAILURE() << "left behind: " << entry.path();
 }
 
 TEST(OutputPattern, ExpandsPrintfAndHashFields) {

@@ -1,16 +1,16 @@
 #include "io/obj_reader.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
 #include "tests/temp_dir.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace wt {
 namespace {
@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 class ObjReader : public wt::testing::TempDirTest {
  protected:
-  Scene load(const std::string& obj, const ObjOptions& options = {}) { return read_obj(write("model.obj", obj), options); }
+  Scene load(const std::string& obj, const ObjOptions& options = {}) {
+    return read_obj(write("model.obj", obj), options);
+  }
   // The message of read_obj's wt::Error, checked to name the OBJ file.
   std::string error_for(const std::string& obj, const ObjOptions& options = {}) {
     const std::string file = write("bad.obj", obj);
@@ -33,7 +35,6 @@ class ObjReader : public wt::testing::TempDirTest {
     ADD_FAILURE() << "no error for:\n" << obj;
     return "";
   }
-
 };
 
 const Mesh* find(const Scene& s, const std::string& name) {
@@ -42,12 +43,15 @@ const Mesh* find(const Scene& s, const std::string& name) {
   return nullptr;
 }
 
-bool contains(const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; }
+bool contains(const std::string& msg, const std::string& part) {
+  return msg.find(part) != std::string::npos;
+}
 
 const char* const kSquare = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
 
 TEST_F(ObjReader, TriangulatesQuadsAndNgons) {
-  const Scene s = load(std::string(kSquare) + "v 2 0 0\nv 3 0 0\nv 3.5 1 0\nv 2.5 2 0\nv 1.5 1 0\n"
+  const Scene s = load(std::string(kSquare) +
+                       "v 2 0 0\nv 3 0 0\nv 3.5 1 0\nv 2.5 2 0\nv 1.5 1 0\n"
                        "g quad\nf 1 2 3 4\ng pentagon\nf 5 6 7 8 9\n");
   ASSERT_EQ(s.objects.size(), 2u);
   EXPECT_EQ(s.objects[0].name, "quad");
@@ -75,7 +79,9 @@ TEST_F(ObjReader, FlatNormalsShareCoplanarCornersAndSplitCreases) {
       EXPECT_NEAR(m.normals[i].length(), 1.0f, 1e-6f);
       // Outward: the normal points away from the centre, and is an axis.
       EXPECT_GT(m.normals[i].dot(m.positions[i] - centre), 0.0f);
-      EXPECT_NEAR(std::abs(m.normals[i].x) + std::abs(m.normals[i].y) + std::abs(m.normals[i].z), 1.0f, 1e-6f);
+      EXPECT_NEAR(
+          std::abs(m.normals[i].x) + std::abs(m.normals[i].y) + std::abs(m.normals[i].z),
+          1.0f, 1e-6f);
     }
   }
 }
@@ -90,13 +96,16 @@ TEST_F(ObjReader, FileNormalsKeyVerticesByPositionAndNormalIndex) {
   ASSERT_TRUE(shared && split);
   EXPECT_EQ(shared->positions.size(), 4u);
   EXPECT_EQ(split->positions.size(), 6u);
-  EXPECT_NEAR((shared->normals[0] - Imath::V3f(0, 0, 1)).length(), 0.0f, 1e-6f);  // normalised
+  EXPECT_NEAR((shared->normals[0] - Imath::V3f(0, 0, 1)).length(), 0.0f,
+              1e-6f);  // normalised
   EXPECT_NEAR((split->normals.back() - Imath::V3f(0, 0.6f, 0.8f)).length(), 0.0f, 1e-6f);
 }
 
 TEST_F(ObjReader, ReadsCrlfLineEndings) {
   write("crlf.mtl", "newmtl red\r\nKd 0.8 0.1 0.1\r\n");
-  const Scene s = load("mtllib crlf.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\ng tri\r\nusemtl red\r\nf 1 2 3\r\n");
+  const Scene s = load(
+      "mtllib crlf.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\ng tri\r\nusemtl red\r\nf 1 2 "
+      "3\r\n");
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_EQ(s.objects[0].name, "tri");
   const Material& m = s.materials[s.objects[0].material];
@@ -105,7 +114,9 @@ TEST_F(ObjReader, ReadsCrlfLineEndings) {
 }
 
 TEST_F(ObjReader, ResolvesNegativeIndices) {
-  const Scene s = load("v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 -2 -1\n");
+  const Scene s = load(
+      "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 "
+      "-2 -1\n");
   ASSERT_EQ(s.triangle_count(), 2u);
   const Mesh& m = s.objects[0];
   EXPECT_EQ(m.positions[m.indices[0]], Imath::V3f(0, 0, 0));
@@ -115,7 +126,8 @@ TEST_F(ObjReader, ResolvesNegativeIndices) {
 TEST_F(ObjReader, SplitsAGroupByMaterialInOrderOfFirstUse) {
   write("two.mtl", "newmtl a\nKd 0.1 0.1 0.1\nnewmtl b\nKd 0.9 0.9 0.9\n");
   const Scene s = load(std::string("mtllib two.mtl\n") + kSquare +
-                       "g wall\nusemtl b\nf 1 2 3\nusemtl a\nf 1 3 4\nusemtl b\nf 1 3 2\ng floor\nusemtl a\nf 1 2 4\n");
+                       "g wall\nusemtl b\nf 1 2 3\nusemtl a\nf 1 3 4\nusemtl b\nf 1 3 "
+                       "2\ng floor\nusemtl a\nf 1 2 4\n");
   ASSERT_EQ(s.objects.size(), 3u);
   EXPECT_EQ(s.objects[0].name, "wall/b");
   EXPECT_EQ(s.objects[0].triangle_count(), 2u);
@@ -127,26 +139,32 @@ TEST_F(ObjReader, SplitsAGroupByMaterialInOrderOfFirstUse) {
 }
 
 TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
-  write("classes.mtl",
-        "newmtl lamp\nKe 5 5 4\nillum 7\n"                      // Ke wins over everything
-        "newmtl glass4\nillum 4\n"
-        "newmtl glass6\nillum 6\n"
-        "newmtl glass7\nillum 7\nNi 2.5\nTf 0.1 0.2 0.3\n"
-        "newmtl dissolve\nd 0.25\nillum 2\n"
-        "newmtl tinted\nTf 0.8 0.9 1\nNi 1.3\nillum 2\n"
-        "newmtl opaque_tf\nTf 1 1 1\nNi 1.5\nillum 2\nKd 0.5 0.5 0.5\n"  // the usual exporter default
-        "newmtl mirror3\nillum 3\nKs 0.9 0.9 0.9\n"
-        "newmtl mirror5\nillum 5\n"
-        "newmtl glossy\nKd 0.2 0.2 0.2\nKs 0.5 0.4 0.3\nNs 50\nillum 2\n"
-        "newmtl weak_lobe\nKd 0.5 0.4 0.3\nKs 0.1 0.1 0.1\nNs 50\nillum 2\n"
-        "newmtl broad_lobe\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 5\nillum 2\n"
-        "newmtl matte\nKd 0.7 0.6 0.5\n");
+  write(
+      "classes.mtl",
+      "newmtl lamp\nKe 5 5 4\nillum 7\n"  // Ke wins over everything
+      "newmtl glass4\nillum 4\n"
+      "newmtl glass6\nillum 6\n"
+      "newmtl glass7\nillum 7\nNi 2.5\nTf 0.1 0.2 0.3\n"
+      "newmtl dissolve\nd 0.25\nillum 2\n"
+      "newmtl tinted\nTf 0.8 0.9 1\nNi 1.3\nillum 2\n"
+      "newmtl opaque_tf\nTf 1 1 1\nNi 1.5\nillum 2\nKd 0.5 0.5 0.5\n"  // the usual
+                                                                       // exporter default
+      "newmtl mirror3\nillum 3\nKs 0.9 0.9 0.9\n"
+      "newmtl mirror5\nillum 5\n"
+      "newmtl glossy\nKd 0.2 0.2 0.2\nKs 0.5 0.4 0.3\nNs 50\nillum 2\n"
+      "newmtl weak_lobe\nKd 0.5 0.4 0.3\nKs 0.1 0.1 0.1\nNs 50\nillum 2\n"
+      "newmtl broad_lobe\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 5\nillum 2\n"
+      "newmtl matte\nKd 0.7 0.6 0.5\n");
   std::string obj = std::string("mtllib classes.mtl\n") + kSquare;
-  const char* names[] = {"lamp",      "glass4", "glass6", "glass7",    "dissolve",   "tinted", "opaque_tf",
-                         "mirror3",   "mirror5", "glossy", "weak_lobe", "broad_lobe", "matte"};
-  for (const char* n : names) obj += std::string("g ") + n + "\nusemtl " + n + "\nf 1 2 3\n";
+  const char* names[] = {"lamp",      "glass4",     "glass6",  "glass7",  "dissolve",
+                         "tinted",    "opaque_tf",  "mirror3", "mirror5", "glossy",
+                         "weak_lobe", "broad_lobe", "matte"};
+  for (const char* n : names)
+    obj += std::string("g ") + n + "\nusemtl " + n + "\nf 1 2 3\n";
   const Scene s = load(obj);
-  auto mat = [&](const std::string& n) -> const Material& { return s.materials[find(s, n)->material]; };
+  auto mat = [&](const std::string& n) -> const Material& {
+    return s.materials[find(s, n)->material];
+  };
   EXPECT_EQ(mat("lamp").kind, MaterialClass::Emissive);
   EXPECT_EQ(mat("lamp").emission, Imath::V3f(5, 5, 4));
   EXPECT_EQ(mat("glass4").kind, MaterialClass::Glass);
@@ -155,7 +173,8 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
   EXPECT_EQ(mat("glass6").kind, MaterialClass::Glass);
   EXPECT_EQ(mat("glass7").kind, MaterialClass::Glass);
   EXPECT_FLOAT_EQ(mat("glass7").ior, 2.5f);
-  EXPECT_NEAR((mat("glass7").transmission - Imath::V3f(0.1f, 0.2f, 0.3f)).length(), 0.0f, 1e-6f);
+  EXPECT_NEAR((mat("glass7").transmission - Imath::V3f(0.1f, 0.2f, 0.3f)).length(), 0.0f,
+              1e-6f);
   EXPECT_EQ(mat("dissolve").kind, MaterialClass::Glass);
   EXPECT_EQ(mat("dissolve").transmission, Imath::V3f(0.75f, 0.75f, 0.75f));
   EXPECT_EQ(mat("tinted").kind, MaterialClass::Glass);
@@ -170,7 +189,8 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
   EXPECT_FLOAT_EQ(mat("glossy").specular.y, 0.4f);
   EXPECT_FLOAT_EQ(mat("glossy").diffuse.x, 0.2f);
   EXPECT_EQ(mat("weak_lobe").kind, MaterialClass::Diffuse);
-  EXPECT_NEAR(mat("weak_lobe").diffuse.x, 0.6f, 1e-6f);  // the lobe folded into the albedo
+  EXPECT_NEAR(mat("weak_lobe").diffuse.x, 0.6f,
+              1e-6f);  // the lobe folded into the albedo
   EXPECT_EQ(mat("weak_lobe").specular, Imath::V3f(0, 0, 0));
   EXPECT_EQ(mat("broad_lobe").kind, MaterialClass::Diffuse);
   EXPECT_LE(mat("broad_lobe").diffuse.x, 0.95f);  // capped below 1
@@ -182,7 +202,8 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
 
 TEST_F(ObjReader, FacesWithoutMaterialGetADefaultGrey) {
   write("one.mtl", "newmtl known\nKd 1 0 0\n");
-  const Scene s = load(std::string("mtllib one.mtl\n") + kSquare + "g bare\nf 1 2 3\ng unknown\nusemtl nosuch\nf 1 3 4\n");
+  const Scene s = load(std::string("mtllib one.mtl\n") + kSquare +
+                       "g bare\nf 1 2 3\ng unknown\nusemtl nosuch\nf 1 3 4\n");
   ASSERT_EQ(s.objects.size(), 2u);
   for (const Mesh& m : s.objects) {
     const Material& mat = s.materials[m.material];
@@ -197,20 +218,27 @@ TEST_F(ObjReader, ScalesAndRotatesAZUpFileIntoYUp) {
   ObjOptions o;
   o.scale = 2;
   o.up = UpAxis::Z;
-  // A floor triangle of a z-up file, counter-clockwise seen from above (+z), and one with a file normal.
-  const Scene s = read_obj(write("zup.obj", "v 1 2 3\nv 2 2 3\nv 1 3 3\nvn 0 0 1\ng flat\nf 1 2 3\ng normal\nf 1//1 2//1 3//1\n"), o);
+  // A floor triangle of a z-up file, counter-clockwise seen from above (+z), and one with
+  // a file normal.
+  const Scene s = read_obj(write("zup.obj",
+                                 "v 1 2 3\nv 2 2 3\nv 1 3 3\nvn 0 0 1\ng flat\nf 1 2 "
+                                 "3\ng normal\nf 1//1 2//1 3//1\n"),
+                           o);
   const Mesh& flat = s.objects[0];
   EXPECT_EQ(flat.positions[flat.indices[0]], Imath::V3f(2, 6, -4));  // (x, z, -y) * 2
   EXPECT_EQ(flat.positions[flat.indices[1]], Imath::V3f(4, 6, -4));
-  EXPECT_NEAR((flat.normals[0] - Imath::V3f(0, 1, 0)).length(), 0.0f, 1e-6f);  // up stays up
+  EXPECT_NEAR((flat.normals[0] - Imath::V3f(0, 1, 0)).length(), 0.0f,
+              1e-6f);  // up stays up
   EXPECT_NEAR((s.objects[1].normals[0] - Imath::V3f(0, 1, 0)).length(), 0.0f, 1e-6f);
   // y-up keeps the coordinates, scaled.
-  const Scene y = read_obj(write("yup.obj", "v 1 2 3\nv 2 2 3\nv 1 3 3\nf 1 2 3\n"), {0.5, UpAxis::Y});
+  const Scene y = read_obj(write("yup.obj", "v 1 2 3\nv 2 2 3\nv 1 3 3\nf 1 2 3\n"),
+                           {0.5, UpAxis::Y});
   EXPECT_EQ(y.objects[0].positions[0], Imath::V3f(0.5f, 1, 1.5f));
 }
 
 TEST_F(ObjReader, DropsDegenerateTrianglesAndKeepsTheRest) {
-  const Scene s = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\ng g\nf 1 2 3\nf 1 1 2\nf 1 2 4\n");
+  const Scene s =
+      load("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\ng g\nf 1 2 3\nf 1 1 2\nf 1 2 4\n");
   EXPECT_EQ(s.triangle_count(), 1u);
 }
 
@@ -224,7 +252,8 @@ TEST_F(ObjReader, RefusesAMissingFile) {
 }
 
 TEST_F(ObjReader, RefusesAMissingMtlNamingIt) {
-  const std::string msg = error_for(std::string("mtllib gone.mtl\n") + kSquare + "usemtl x\nf 1 2 3\n");
+  const std::string msg =
+      error_for(std::string("mtllib gone.mtl\n") + kSquare + "usemtl x\nf 1 2 3\n");
   EXPECT_TRUE(contains(msg, "gone.mtl")) << msg;
 }
 
@@ -234,34 +263,45 @@ TEST_F(ObjReader, RefusesAMalformedFaceWithItsLine) {
 }
 
 TEST_F(ObjReader, RefusesNonFiniteOrMissingCoordinatesWithTheirLine) {
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "bad.obj:3:"));
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "bad.obj:3:"));
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n"), "bad.obj:2:"));
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 x\nv 0 1 0\nf 1 2 3\n"), "'x' is not a finite number"));
+  EXPECT_TRUE(
+      contains(error_for("v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "bad.obj:3:"));
+  EXPECT_TRUE(
+      contains(error_for("v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "bad.obj:3:"));
+  EXPECT_TRUE(
+      contains(error_for("v 0 0 0\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n"), "bad.obj:2:"));
+  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 x\nv 0 1 0\nf 1 2 3\n"),
+                       "'x' is not a finite number"));
   EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"), "bad.obj:2:"));
-  EXPECT_TRUE(contains(error_for(std::string(kSquare) + "vn 0 nan 1\nf 1//1 2//1 3//1\n"), "bad.obj:5:"));
+  EXPECT_TRUE(contains(error_for(std::string(kSquare) + "vn 0 nan 1\nf 1//1 2//1 3//1\n"),
+                       "bad.obj:5:"));
 }
 
 TEST_F(ObjReader, RefusesIndicesOutOfRangeWithTheirLine) {
-  const std::string positive = error_for(std::string(kSquare) + "f 1 2 3\nf 1 2 9\nf 1 3 4\n");
-  EXPECT_TRUE(contains(positive, "bad.obj:6:") && contains(positive, "vertex index 9")) << positive;
+  const std::string positive =
+      error_for(std::string(kSquare) + "f 1 2 3\nf 1 2 9\nf 1 3 4\n");
+  EXPECT_TRUE(contains(positive, "bad.obj:6:") && contains(positive, "vertex index 9"))
+      << positive;
   const std::string quad = error_for(std::string(kSquare) + "f 1 2 3 7\n");
   EXPECT_TRUE(contains(quad, "bad.obj:5:")) << quad;
   const std::string negative = error_for(std::string(kSquare) + "f -1 -2 -5\n");
   EXPECT_TRUE(contains(negative, "bad.obj:5:") && contains(negative, "-5")) << negative;
-  const std::string normal = error_for(std::string(kSquare) + "vn 0 0 1\nf 1//1 2//2 3//1\n");
+  const std::string normal =
+      error_for(std::string(kSquare) + "vn 0 0 1\nf 1//1 2//2 3//1\n");
   EXPECT_TRUE(contains(normal, "normal index 2")) << normal;
 }
 
 TEST_F(ObjReader, RefusesAnEmptyScene) {
   EXPECT_TRUE(contains(error_for(kSquare), "empty scene"));
   EXPECT_TRUE(contains(error_for(""), "empty scene"));
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n"), "empty scene"));  // all degenerate
+  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n"),
+                       "empty scene"));  // all degenerate
 }
 
 TEST_F(ObjReader, RefusesANonPositiveScale) {
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {0.0, UpAxis::Y}), "scale"));
-  EXPECT_TRUE(contains(error_for("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {-1.0, UpAxis::Y}), "scale"));
+  EXPECT_TRUE(contains(
+      error_for("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {0.0, UpAxis::Y}), "scale"));
+  EXPECT_TRUE(contains(
+      error_for("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {-1.0, UpAxis::Y}), "scale"));
 }
 
 TEST(ObjReaderShared, ClassesTheCornellSpheresAsMirrorAndGlassAndTheLightAsEmissive) {

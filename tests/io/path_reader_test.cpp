@@ -1,14 +1,14 @@
 #include "io/path_reader.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
 #include "tests/temp_dir.hpp"
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace wt {
 namespace {
@@ -31,7 +31,6 @@ class PathReader : public wt::testing::TempDirTest {
     ADD_FAILURE() << "no error for: " << text;
     return "";
   }
-
 };
 
 const char* const kTwoKeys = R"({"fps": 24, "keys": [
@@ -108,9 +107,12 @@ TEST_F(PathReader, RefusesBadStructure) {
   EXPECT_NE(error_for("[1, 2]").find("JSON object"), std::string::npos);
   EXPECT_NE(error_for(R"({"fps": 30})").find("'keys'"), std::string::npos);
   EXPECT_NE(error_for(R"({"keys": {}})").find("'keys'"), std::string::npos);
-  EXPECT_NE(error_for(R"({"keys": [], "name": "x"})").find("unknown field 'name'"), std::string::npos);
+  EXPECT_NE(error_for(R"({"keys": [], "name": "x"})").find("unknown field 'name'"),
+            std::string::npos);
   EXPECT_NE(error_for(with_key("7")).find("key 1: must be an object"), std::string::npos);
-  EXPECT_NE(error_for(R"({"keys": [)" + std::string(kSecond) + "]}").find("at least 2 keys"), std::string::npos);
+  EXPECT_NE(
+      error_for(R"({"keys": [)" + std::string(kSecond) + "]}").find("at least 2 keys"),
+      std::string::npos);
 }
 
 TEST_F(PathReader, RefusesBadFieldsNamingTheKey) {
@@ -118,46 +120,68 @@ TEST_F(PathReader, RefusesBadFieldsNamingTheKey) {
     std::string key, expect;
   };
   const std::vector<Case> cases = {
-      {R"({"eye": [0, 0, 0], "target": [0, 0, 1]})", "key 1: give exactly one of 'frame' and 'time'"},
-      {R"({"frame": 1, "time": 1, "eye": [0, 0, 0], "target": [0, 0, 1]})", "key 1: give exactly one"},
-      {R"({"frame": "20", "eye": [0, 0, 0], "target": [0, 0, 1]})", "key 1: 'frame' must be a number"},
-      {R"({"frame": true, "eye": [0, 0, 0], "target": [0, 0, 1]})", "key 1: 'frame' must be a number"},
+      {R"({"eye": [0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: give exactly one of 'frame' and 'time'"},
+      {R"({"frame": 1, "time": 1, "eye": [0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: give exactly one"},
+      {R"({"frame": "20", "eye": [0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: 'frame' must be a number"},
+      {R"({"frame": true, "eye": [0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: 'frame' must be a number"},
       {R"({"frame": 20, "target": [0, 0, 1]})", "key 1: missing 'eye'"},
       {R"({"frame": 20, "eye": [0, 0, 0]})", "key 1: missing 'target'"},
-      {R"({"frame": 20, "eye": [0, 0], "target": [0, 0, 1]})", "key 1: 'eye' must be an array of 3 numbers"},
-      {R"({"frame": 20, "eye": [0, 0, 0, 0], "target": [0, 0, 1]})", "key 1: 'eye' must be an array"},
-      {R"({"frame": 20, "eye": [0, "a", 0], "target": [0, 0, 1]})", "key 1: 'eye' must be a number"},
-      {R"({"frame": 20, "eye": [0, 0, 0], "target": 5})", "key 1: 'target' must be an array"},
-      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "up": [0, 1]})", "key 1: 'up' must be an array"},
-      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fov": null})", "key 1: 'fov' must be a number"},
-      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fov": 180})", "key 1: fov 180 is outside"},
-      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fvo": 50})", "key 1: unknown field 'fvo'"},
-      {R"({"frame": 20, "eye": [0, 0, 1], "target": [0, 0, 1]})", "key 1: eye and target coincide"},
-      {R"({"frame": 3, "eye": [0, 0, 0], "target": [0, 0, 1]})", "key 1: frame 3 comes before"},
+      {R"({"frame": 20, "eye": [0, 0], "target": [0, 0, 1]})",
+       "key 1: 'eye' must be an array of 3 numbers"},
+      {R"({"frame": 20, "eye": [0, 0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: 'eye' must be an array"},
+      {R"({"frame": 20, "eye": [0, "a", 0], "target": [0, 0, 1]})",
+       "key 1: 'eye' must be a number"},
+      {R"({"frame": 20, "eye": [0, 0, 0], "target": 5})",
+       "key 1: 'target' must be an array"},
+      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "up": [0, 1]})",
+       "key 1: 'up' must be an array"},
+      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fov": null})",
+       "key 1: 'fov' must be a number"},
+      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fov": 180})",
+       "key 1: fov 180 is outside"},
+      {R"({"frame": 20, "eye": [0, 0, 0], "target": [0, 0, 1], "fvo": 50})",
+       "key 1: unknown field 'fvo'"},
+      {R"({"frame": 20, "eye": [0, 0, 1], "target": [0, 0, 1]})",
+       "key 1: eye and target coincide"},
+      {R"({"frame": 3, "eye": [0, 0, 0], "target": [0, 0, 1]})",
+       "key 1: frame 3 comes before"},
       {R"({"time": -1, "eye": [0, 0, 0], "target": [0, 0, 1]})", "negative"},
   };
   for (const Case& c : cases) {
     const std::string msg = error_for(with_key(c.key));
-    EXPECT_NE(msg.find(c.expect), std::string::npos) << "got '" << msg << "', expected '" << c.expect << "'";
+    EXPECT_NE(msg.find(c.expect), std::string::npos)
+        << "got '" << msg << "', expected '" << c.expect << "'";
   }
 }
 
 TEST_F(PathReader, RefusesBadFps) {
-  const std::string keys = std::string(R"("keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 1]}, )") + kSecond + "]";
-  EXPECT_NE(error_for("{\"fps\": 0, " + keys + "}").find("'fps' must be > 0"), std::string::npos);
-  EXPECT_NE(error_for("{\"fps\": -24, " + keys + "}").find("'fps' must be > 0"), std::string::npos);
-  EXPECT_NE(error_for("{\"fps\": \"30\", " + keys + "}").find("'fps' must be a number"), std::string::npos);
+  const std::string keys =
+      std::string(R"("keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 1]}, )") +
+      kSecond + "]";
+  EXPECT_NE(error_for("{\"fps\": 0, " + keys + "}").find("'fps' must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error_for("{\"fps\": -24, " + keys + "}").find("'fps' must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error_for("{\"fps\": \"30\", " + keys + "}").find("'fps' must be a number"),
+            std::string::npos);
 }
 
 TEST_F(PathReader, RefusesDuplicateFrames) {
-  const std::string msg = error_for(R"({"keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 1]}, )" +
-                                    std::string(kSecond) + ", " + kSecond + "]}");
+  const std::string msg =
+      error_for(R"({"keys": [{"frame": 0, "eye": [0, 0, 0], "target": [0, 0, 1]}, )" +
+                std::string(kSecond) + ", " + kSecond + "]}");
   EXPECT_NE(msg.find("key 2: duplicate key frame 9"), std::string::npos) << msg;
 }
 
 TEST_F(PathReader, RefusesAZeroLengthPath) {
-  const std::string msg = error_for(R"({"keys": [{"frame": 9, "eye": [0, 0, 0], "target": [0, 0, 1]}, )" +
-                                    std::string(kSecond) + "]}");
+  const std::string msg =
+      error_for(R"({"keys": [{"frame": 9, "eye": [0, 0, 0], "target": [0, 0, 1]}, )" +
+                std::string(kSecond) + "]}");
   EXPECT_NE(msg.find("zero-length"), std::string::npos) << msg;
 }
 

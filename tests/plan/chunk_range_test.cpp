@@ -1,5 +1,5 @@
 #include "engine/plan/chunk_range.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -41,9 +41,9 @@ TEST(ChunkRange, OneChunkIsTheWholeWalkthroughAndOneFrameHasOneSegment) {
   EXPECT_EQ(segment_count(KeySpacing(62, 10)), 7);
 }
 
-// Every frame exactly once, in order; every chunk starts on a keyframe and is whole initial
-// segments; the chunks differ by at most one segment (K + 1 frames: the last segment also
-// holds the last frame).
+// Every frame exactly once, in order; every chunk starts on a keyframe and is whole
+// initial segments; the chunks differ by at most one segment (K + 1 frames: the last
+// segment also holds the last frame).
 TEST(ChunkRange, CoversEveryFrameOnceAlignedToSegmentsAndEven) {
   for (int frames = 1; frames <= 130; ++frames)
     for (int k = 1; k <= 27; ++k) {
@@ -56,7 +56,8 @@ TEST(ChunkRange, CoversEveryFrameOnceAlignedToSegmentsAndEven) {
           ASSERT_EQ(r.first, next) << frames << " frames, K " << k << ", N " << n;
           ASSERT_LE(r.first, r.last);
           ASSERT_TRUE(s.is_keyframe(r.first));
-          // Whole segments: the chunk's frames after its first keyframe lie in segments that start inside it.
+          // Whole segments: the chunk's frames after its first keyframe lie in segments
+          // that start inside it.
           ASSERT_GE(s.segment_of(r.last).a, r.first);
           if (r.last != frames - 1) {
             ASSERT_TRUE(s.is_keyframe(r.last + 1));
@@ -66,7 +67,8 @@ TEST(ChunkRange, CoversEveryFrameOnceAlignedToSegmentsAndEven) {
           next = r.last + 1;
         }
         ASSERT_EQ(next, frames);
-        ASSERT_LE(largest - smallest, k + 1) << frames << " frames, K " << k << ", N " << n;
+        ASSERT_LE(largest - smallest, k + 1)
+            << frames << " frames, K " << k << ", N " << n;
       }
     }
 }
@@ -105,7 +107,8 @@ TEST(ChunkRange, ParsesIOfN) {
   EXPECT_EQ(parse_chunk("2/3").count, 3);
   EXPECT_EQ(parse_chunk(" 10 / 12 ").index, 10);
   EXPECT_EQ(parse_chunk("1/1").count, 1);
-  for (const char* bad : {"", "3", "0/3", "4/3", "1/0", "-1/3", "1/-3", "a/b", "1/3/5", "1.5/3", "1234567890/3"})
+  for (const char* bad : {"", "3", "0/3", "4/3", "1/0", "-1/3", "1/-3", "a/b", "1/3/5",
+                          "1.5/3", "1234567890/3"})
     EXPECT_THROW(parse_chunk(bad), Error) << "'" << bad << "'";
   try {
     parse_chunk("0/3");

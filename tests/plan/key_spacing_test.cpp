@@ -1,5 +1,5 @@
 #include "engine/plan/key_spacing.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,8 @@ namespace wt {
 namespace {
 
 TEST(KeySpacing, KeyframesEveryNAndTheLastFrame) {
-  EXPECT_EQ(KeySpacing(200, 25).keyframes(), (std::vector<int>{0, 25, 50, 75, 100, 125, 150, 175, 199}));
+  EXPECT_EQ(KeySpacing(200, 25).keyframes(),
+            (std::vector<int>{0, 25, 50, 75, 100, 125, 150, 175, 199}));
   EXPECT_EQ(KeySpacing(51, 25).keyframes(), (std::vector<int>{0, 25, 50}));
   EXPECT_EQ(KeySpacing(1, 25).keyframes(), (std::vector<int>{0}));
   EXPECT_EQ(KeySpacing(5, 1).keyframes(), (std::vector<int>{0, 1, 2, 3, 4}));

@@ -1,9 +1,9 @@
 // The hybrid's decisions: which objects are re-traced, when a segment splits, and what a
 // camera at rest skips.
-#include "engine/plan/segment_plan.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/trace/tracer.hpp"
 #include "tests/keyframe_cache.hpp"
+#include "tests/plan/whole_segment_plan.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,8 @@ struct Maps {
 };
 
 // A w x h block of object `obj` with probability `prob` at (x0, y0).
-void block(Maps& m, int x0, int y0, int w, int h, std::uint32_t obj, std::uint8_t cls, float prob) {
+void block(Maps& m, int x0, int y0, int w, int h, std::uint32_t obj, std::uint8_t cls,
+           float prob) {
   for (int y = y0; y < y0 + h; ++y)
     for (int x = x0; x < x0 + w; ++x) {
       m.id(x, y) = obj;
@@ -33,32 +34,36 @@ void block(Maps& m, int x0, int y0, int w, int h, std::uint32_t obj, std::uint8_
 }
 
 TEST(SelectObjects, AGroupOfMinGroupPixelsAboveTwoJndSelectsAViewDependentObject) {
-  PlanOptions o;
+  PlacementOptions o;
   Maps m;
-  block(m, 0, 0, 40, 30, 7, kMirror, 0.0f);     // a large mirror, mostly invisible error
-  block(m, 5, 5, 4, 4, 7, kMirror, 0.95f);      // 16 pixels above 2 JND, 8-connected
-  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o), (std::vector<std::uint32_t>{7}));
+  block(m, 0, 0, 40, 30, 7, kMirror, 0.0f);  // a large mirror, mostly invisible error
+  block(m, 5, 5, 4, 4, 7, kMirror, 0.95f);   // 16 pixels above 2 JND, 8-connected
+  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o),
+            (std::vector<std::uint32_t>{7}));
   block(m, 5, 5, 4, 4, 7, kMirror, 0.0f);
-  block(m, 5, 5, 5, 3, 7, kMirror, 0.95f);      // 15 pixels: not enough
+  block(m, 5, 5, 5, 3, 7, kMirror, 0.95f);  // 15 pixels: not enough
   EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
   // Diagonal neighbours join a group (8-connectivity): 15 + 1 touching at a corner.
   m.p(10, 8) = 0.95f;
-  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o), (std::vector<std::uint32_t>{7}));
+  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o),
+            (std::vector<std::uint32_t>{7}));
 }
 
 TEST(SelectObjects, MoreThanObjectShareAboveOneJndSelects) {
-  PlanOptions o;
+  PlacementOptions o;
   Maps m;
   block(m, 0, 0, 10, 10, 3, kMirror, 0.0f);
-  for (int x = 0; x < 10; ++x) m.p(x, 0) = m.p(x, 2) = m.p(x, 4) = 0.8f;  // 30 %, in thin rows
+  for (int x = 0; x < 10; ++x)
+    m.p(x, 0) = m.p(x, 2) = m.p(x, 4) = 0.8f;  // 30 %, in thin rows
   for (int x = 0; x < 10; x += 2) m.p(x, 0) = 0.8f;
-  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o), (std::vector<std::uint32_t>{3}));
+  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o),
+            (std::vector<std::uint32_t>{3}));
   o.object_share = 0.35;
   EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
 }
 
 TEST(SelectObjects, DiffuseObjectsAndMaskedPixelsAreNeverSelected) {
-  PlanOptions o;
+  PlacementOptions o;
   Maps m;
   block(m, 0, 0, 20, 20, 2, kDiffuse, 1.0f);
   block(m, 20, 0, 20, 20, 5, kMirror, 1.0f);
@@ -77,9 +82,10 @@ class CornellPlan : public ::testing::Test {
   }
   const Frame& key(int f) { return keys_.get(f, camera(f), *tracer_); }
   Camera camera(int f) const { return walk_->camera(f, 64, 48); }
-  SegmentPlan plan(const Segment& s, const PlanOptions& o) {
+  SegmentPlan plan(const Segment& s, const PlacementOptions& o) {
     return plan_segment(
-        s, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return camera(f); }, walk_->frame_count(), *metric_, o);
+        s, [&](int f) -> const Frame& { return key(f); },
+        [&](int f) { return camera(f); }, walk_->frame_count(), *metric_, o);
   }
   Scene scene_;
   std::unique_ptr<Tracer> tracer_;
@@ -89,17 +95,19 @@ class CornellPlan : public ::testing::Test {
 };
 
 TEST_F(CornellPlan, SplitShareDecidesTheRecursion) {
-  PlanOptions never;
+  PlacementOptions never;
   never.split_share = 1.0;
   const SegmentPlan one = plan({0, 25}, never);
   ASSERT_EQ(one.leaves.size(), 1u);
   EXPECT_EQ(one.keyframes, (std::vector<int>{0, 25}));
-  EXPECT_FALSE(one.analyses.front().specular_analysis) << "the Cornell box has no view-dependent material";
+  EXPECT_FALSE(one.analyses.front().specular_analysis)
+      << "the Cornell box has no view-dependent material";
   EXPECT_TRUE(one.analyses.front().retrace_objects.empty());
-  PlanOptions always;
+  PlacementOptions always;
   always.split_share = -1.0;  // any share splits: down to segments of length 2
   const SegmentPlan all = plan({0, 25}, always);
-  for (const SegmentAnalysis& leaf : all.leaves) EXPECT_LE(leaf.segment.b - leaf.segment.a, 2) << leaf.segment.a;
+  for (const SegmentAnalysis& leaf : all.leaves)
+    EXPECT_LE(leaf.segment.b - leaf.segment.a, 2) << leaf.segment.a;
   EXPECT_EQ(all.leaf_of(13).segment.a <= 13, true);
   // Leaves tile the segment in order.
   int at = 0;
@@ -112,10 +120,11 @@ TEST_F(CornellPlan, SplitShareDecidesTheRecursion) {
 
 TEST_F(CornellPlan, ACameraAtRestSkipsTheWarpAndTheMetric) {
   // A path that holds still: every frame is the keyframe.
-  std::vector<PathKey> keys = {{0, {0.278, 0.273, -0.8}, {0.278, 0.273, 0}, {0, 1, 0}, 39.3},
-                               {30, {0.278, 0.273, -0.8}, {0.278, 0.273, 0}, {0, 1, 0}, 39.3}};
+  std::vector<PathKey> keys = {
+      {0, {0.278, 0.273, -0.8}, {0.278, 0.273, 0}, {0, 1, 0}, 39.3},
+      {30, {0.278, 0.273, -0.8}, {0.278, 0.273, 0}, {0, 1, 0}, 39.3}};
   walk_ = std::make_unique<Walkthrough>(CameraPath(keys, 30, "rest"), 0, 1);
-  const SegmentPlan p = plan({0, 25}, PlanOptions{});
+  const SegmentPlan p = plan({0, 25}, PlacementOptions{});
   ASSERT_EQ(p.leaves.size(), 1u);
   EXPECT_TRUE(p.leaves.front().camera_at_rest);
   EXPECT_FALSE(p.leaves.front().split);

@@ -31,7 +31,8 @@ TEST_P(FuzzInputs, AreAcceptedOrRefusedWithWtError) {
   for (const char* kind : {"corpus", "regressions"}) {
     const fs::path dir = fs::path("tests/fuzz") / kind / name;
     if (!fs::is_directory(dir)) {
-      EXPECT_STRNE(kind, "corpus") << dir << " is missing (tests run from the project root)";
+      EXPECT_STRNE(kind, "corpus")
+          << dir << " is missing (tests run from the project root)";
       continue;
     }
     for (const auto& e : fs::directory_iterator(dir)) {
@@ -39,15 +40,21 @@ TEST_P(FuzzInputs, AreAcceptedOrRefusedWithWtError) {
       const std::vector<std::uint8_t> data = bytes_of(e.path());
       const auto start = std::chrono::steady_clock::now();
       EXPECT_NO_THROW(call(data.data(), data.size())) << e.path();
-      EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0) << e.path();
+      EXPECT_LT(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          5.0)
+          << e.path();
       ++files;
     }
   }
   EXPECT_GE(files, 3) << "the seed corpus of " << name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzInputs, ::testing::Values("obj", "path", "exr", "png"),
-                         [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzInputs,
+                         ::testing::Values("obj", "path", "exr", "png"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           return std::string(p.param);
+                         });
 
 }  // namespace
 }  // namespace wt

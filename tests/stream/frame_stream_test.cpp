@@ -2,7 +2,7 @@
 // pool that is the only bound on memory, frames leaving in order, exactly once; stops
 // and failures in any stage end the run without a hang.
 #include "engine/stream/frame_stream.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,8 @@ namespace {
 constexpr int kW = 6, kH = 4;
 
 Camera camera_of(int frame) {
-  return Camera::look_at({0.01 * frame, 0, 0}, {0.01 * frame, 0, 1}, {0, 1, 0}, 60.0, kW, kH);
+  return Camera::look_at({0.01 * frame, 0, 0}, {0.01 * frame, 0, 1}, {0, 1, 0}, 60.0, kW,
+                         kH);
 }
 
 // A frame whose colour is its index (so the writer can check what it got).
@@ -28,7 +29,8 @@ void render_stamp(int i, StreamFrame& slot) {
 }
 
 void sleep_random(std::mt19937& rng, int max_us) {
-  std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, max_us)(rng)));
+  std::this_thread::sleep_for(
+      std::chrono::microseconds(std::uniform_int_distribution<int>(0, max_us)(rng)));
 }
 
 StreamConfig config_for(int first, int last, int halo) {
@@ -64,12 +66,14 @@ TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
           written.push_back(job.index);
         });
     ASSERT_EQ(written.size(), 118u) << "seed " << seed;
-    for (std::size_t k = 0; k < written.size(); ++k) EXPECT_EQ(written[k], 3 + static_cast<int>(k));
+    for (std::size_t k = 0; k < written.size(); ++k)
+      EXPECT_EQ(written[k], 3 + static_cast<int>(k));
     EXPECT_EQ(r.written, 118);
     EXPECT_FALSE(r.stopped);
     // The pools are the only memory: reserved once, never more.
-    const auto pool_bytes = static_cast<std::int64_t>(c.pool_frames * frame_bytes(kW, kH) +
-                                                       c.output_jobs * output_buffer_bytes(kW, kH, false, false));
+    const auto pool_bytes = static_cast<std::int64_t>(
+        c.pool_frames * frame_bytes(kW, kH) +
+        c.output_jobs * output_buffer_bytes(kW, kH, false, false));
     EXPECT_EQ(account.peak(), pool_bytes);
     EXPECT_EQ(account.current(), 0);
     (void)alive;
@@ -103,7 +107,9 @@ TEST(FrameStream, WalkthroughEndsEmitWithTheNeighboursThatExist) {
   StreamConfig c = config_for(0, 9, 4);
   c.render_last = 9;  // the walkthrough has 10 frames
   std::vector<int> written;
-  FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob& j) { written.push_back(j.index); });
+  FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob& j) {
+    written.push_back(j.index);
+  });
   ASSERT_EQ(written.size(), 10u);
   EXPECT_EQ(written.front(), 0);
   EXPECT_EQ(written.back(), 9);
@@ -115,12 +121,13 @@ TEST(FrameStream, SkippedFramesAreNotWrittenButStillServeAsNeighbours) {
   c.flow = true;
   c.skip = [](int i) { return i % 3 == 0; };
   std::vector<int> written;
-  const StreamReport r = FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob& j) {
-    written.push_back(j.index);
-    EXPECT_TRUE(j.has_flow);
-    // The neighbours exist (skipped or not), so the flow to them is valid.
-    EXPECT_TRUE(j.buffer->flow.forward.valid[0] != 0);
-  });
+  const StreamReport r =
+      FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob& j) {
+        written.push_back(j.index);
+        EXPECT_TRUE(j.has_flow);
+        // The neighbours exist (skipped or not), so the flow to them is valid.
+        EXPECT_TRUE(j.buffer->flow.forward.valid[0] != 0);
+      });
   EXPECT_EQ(r.skipped, 7);
   EXPECT_EQ(static_cast<int>(written.size()), 13);
   for (int i : written) EXPECT_NE(i % 3, 0);
@@ -131,7 +138,10 @@ TEST(FrameStream, AStopEndsTheRunWithWholeFramesOnly) {
   StreamConfig c = config_for(0, 1000, 4);
   std::atomic<int> written{0};
   c.stop = [&] { return written.load() >= 5; };
-  const StreamReport r = FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob&) { ++written; });
+  const StreamReport r =
+      FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob&) {
+        ++written;
+      });
   EXPECT_TRUE(r.stopped);
   EXPECT_EQ(written.load(), 5);
   EXPECT_EQ(account.current(), 0);
@@ -180,7 +190,8 @@ TEST(FrameStream, TheFilterStageFiltersTheRightWindow) {
     }
     const Plane<V3f> expected = filter_frame(taps, 4, c.filter_options);
     ASSERT_TRUE(j.filtered);
-    for (std::size_t p = 0; p < expected.size(); ++p) EXPECT_EQ(j.color()[p], expected[p]) << "frame " << j.index;
+    for (std::size_t p = 0; p < expected.size(); ++p)
+      EXPECT_EQ(j.color()[p], expected[p]) << "frame " << j.index;
     ++checked;
   });
   EXPECT_EQ(checked, 13);

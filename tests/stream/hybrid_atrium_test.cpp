@@ -3,8 +3,7 @@
 // on average, and the mean share of pixels traced per frame is below the paper's 43.9 %.
 // Frames 100-199 at 320x240: four initial segments, two of which split (the figures at
 // 640x480 over all 200 frames are in the closing note).
-#include "engine/scene/builtin_scenes.hpp"
-#include "engine/stream/hybrid_evaluation.hpp"
+#include "engine/run/hybrid_evaluation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,16 +13,21 @@ namespace wt {
 namespace {
 
 TEST(HybridAtrium, WithinFivePercentOfTheTraceTracingFewerPixelsThanThePaper) {
-  const Scene scene = make_atrium();
-  TraceOptions options;
+  RunOptions options;
+  options.scene = "atrium";
+  options.width = 320;
+  options.height = 240;
+  options.first_frame = 100;
+  options.last_frame = 199;
   options.threads = 2;
-  const Tracer tracer(scene, options);
-  const Walkthrough walk(atrium_path(), 0, 1);
-  const HybridEvaluation e = evaluate_hybrid(walk, tracer, 320, 240, 100, 199, 25);
+  options.filter = false;  // the frames before antialiasing
+  const HybridEvaluation e = evaluate_hybrid(options);
   ASSERT_EQ(e.frames.size(), 100u);
-  std::printf("  %d keyframes of 100; traced per frame %.2f %% (max %.2f %%); above 1 JND vs trace %.2f %% (derived %.2f %%)\n",
-              e.keyframes(), 100 * e.mean_traced_share(), 100 * e.max_traced_share(), 100 * e.mean_above_1jnd(),
-              100 * e.mean_above_1jnd_derived());
+  std::printf(
+      "  %d keyframes of 100; traced per frame %.2f %% (max %.2f %%); above 1 JND vs "
+      "trace %.2f %% (derived %.2f %%)\n",
+      e.keyframes(), 100 * e.mean_traced_share(), 100 * e.max_traced_share(),
+      100 * e.mean_above_1jnd(), 100 * e.mean_above_1jnd_derived());
   EXPECT_LE(e.mean_above_1jnd(), 0.05);
   EXPECT_LT(e.mean_traced_share(), 0.439);
   // The hybrid derives most frames (and a derived frame is not a trace in disguise).

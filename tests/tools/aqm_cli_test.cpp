@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace wt {
 namespace {
@@ -44,14 +44,16 @@ CommandResult run(const std::string& args, const fs::path& dir) {
 class AqmCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wt_aqm_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("wt_aqm_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A grating and the same grating with a bright square added.
     Frame a(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60, 64, 48));
     for (int y = 0; y < 48; ++y)
-      for (int x = 0; x < 64; ++x) a.color(x, y) = V3f(0.3f + 0.1f * std::sin(0.5f * static_cast<float>(x)));
+      for (int x = 0; x < 64; ++x)
+        a.color(x, y) = V3f(0.3f + 0.1f * std::sin(0.5f * static_cast<float>(x)));
     Frame b = a;
     for (int y = 20; y < 28; ++y)
       for (int x = 28; x < 36; ++x) b.color(x, y) = V3f(0.9f);
@@ -68,7 +70,9 @@ TEST_F(AqmCli, JsonHasTheFiguresAndIdenticalFramesGiveZero) {
   CommandResult r = run("aqm " + path("a.exr") + " " + path("b.exr") + " --json", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* key : {"max_probability", "mean_probability", "share_above_75", "share_above_9375"}) ASSERT_TRUE(j.contains(key)) << key;
+  for (const char* key :
+       {"max_probability", "mean_probability", "share_above_75", "share_above_9375"})
+    ASSERT_TRUE(j.contains(key)) << key;
   EXPECT_GT(j["max_probability"].get<double>(), 0.9) << "a bright square is visible";
   EXPECT_GT(j["share_above_75"].get<double>(), 0.0);
   EXPECT_EQ(j["viewing"]["ppd"].get<double>(), 30.0);
@@ -79,11 +83,19 @@ TEST_F(AqmCli, JsonHasTheFiguresAndIdenticalFramesGiveZero) {
 }
 
 TEST_F(AqmCli, WritesAFloatMapAndAHeatMap) {
-  ASSERT_EQ(run("aqm " + path("a.exr") + " " + path("b.exr") + " --velocity 2,0 --out " + path("map.exr"), dir_).status, 0);
+  ASSERT_EQ(run("aqm " + path("a.exr") + " " + path("b.exr") + " --velocity 2,0 --out " +
+                    path("map.exr"),
+                dir_)
+                .status,
+            0);
   const ExrImage map = read_exr(path("map.exr"));
   ASSERT_TRUE(map.channels.count("P"));
   EXPECT_GT(map.channels.at("P")(32, 24), 0.9f);
-  ASSERT_EQ(run("aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("heat.png"), dir_).status, 0);
+  ASSERT_EQ(
+      run("aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("heat.png"),
+          dir_)
+          .status,
+      0);
   EXPECT_EQ(read_png(path("heat.png")).width(), 64);
 }
 
@@ -95,7 +107,11 @@ TEST_F(AqmCli, RefusesMismatchedMissingCorruptAndNonFiniteInputs) {
   ExrWriteOptions fo;
   fo.float_color = true;
   write_exr(path("nan.exr"), nan, fo);
-  { std::FILE* f = std::fopen(path("junk.exr").c_str(), "w"); std::fputs("junk", f); std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(path("junk.exr").c_str(), "w");
+    std::fputs("junk", f);
+    std::fclose(f);
+  }
   const struct {
     std::string args, message;
   } cases[] = {
@@ -106,8 +122,10 @@ TEST_F(AqmCli, RefusesMismatchedMissingCorruptAndNonFiniteInputs) {
       {"aqm " + path("a.exr") + " " + path("b.exr") + " --velocity fast", "--velocity"},
       {"aqm " + path("a.exr") + " " + path("b.exr") + " --tracking sometimes", "pursuit"},
       {"aqm " + path("a.exr") + " " + path("b.exr") + " --ppd 0", "ppd"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --flow " + path("a.exr"), "no channel"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("map.tif"), "--out"},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --flow " + path("a.exr"),
+       "no channel"},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("map.tif"),
+       "--out"},
       {"aqm " + path("a.exr"), "TEST"},
   };
   for (const auto& c : cases) {
@@ -120,7 +138,8 @@ TEST_F(AqmCli, RefusesMismatchedMissingCorruptAndNonFiniteInputs) {
 TEST_F(AqmCli, PngInputsAreDecodedFromSrgb) {
   // The PNG holds the sRGB encoding of a.exr; decoded to linear it is a's image to within
   // 8-bit quantisation, which the metric does not see.
-  const CommandResult r = run("aqm " + path("a.exr") + " " + path("a.png") + " --json", dir_);
+  const CommandResult r =
+      run("aqm " + path("a.exr") + " " + path("a.png") + " --json", dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_LT(nlohmann::json::parse(r.out)["share_above_75"].get<double>(), 0.01);
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,7 +15,6 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace wt {
@@ -61,7 +61,8 @@ Csv read_csv(const std::string& path) {
     const std::vector<std::string> cells = split(line, ',');
     EXPECT_EQ(cells.size(), csv.columns.size()) << line;
     std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < cells.size() && i < csv.columns.size(); ++i) row[csv.columns[i]] = cells[i];
+    for (std::size_t i = 0; i < cells.size() && i < csv.columns.size(); ++i)
+      row[csv.columns[i]] = cells[i];
     csv.rows.push_back(row);
   }
   return csv;
@@ -95,25 +96,32 @@ int lines_in(const std::string& path) {
 
 using BenchCli = wt::testing::TempDirTest;
 
-const std::vector<std::string> modes = {"reference", "trace", "trace+filter", "fixed", "hybrid", "hybrid-nofilter", "hybrid-s0.05", "hybrid-s0.2", "hybrid-s0.4"};
+const std::vector<std::string> modes = {"reference",    "trace",       "trace+filter",
+                                        "fixed",        "hybrid",      "hybrid-nofilter",
+                                        "hybrid-s0.05", "hybrid-s0.2", "hybrid-s0.4"};
 
-// The quick run on the Cornell box (its setup is cheap; the atrium's would triple the time).
+// The quick run on the Cornell box (its setup is cheap; the atrium's would triple the
+// time).
 TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
   const std::string out = file("bench");
   const CommandResult r = run("bench --quick --scene cornell --threads 2 --out " + out);
   ASSERT_EQ(r.status, 0) << r.output;
 
   const Csv csv = read_csv(out + "/bench.csv");
-  for (const char* column : {"mode", "seconds_per_frame", "speedup_vs_reference", "traced_share", "psnr_db", "share_above_1jnd",
-                             "max_share_above_1jnd", "peak_rss_mb"})
-    EXPECT_NE(std::find(csv.columns.begin(), csv.columns.end(), column), csv.columns.end()) << column;
+  for (const char* column :
+       {"mode", "seconds_per_frame", "speedup_vs_reference", "traced_share", "psnr_db",
+        "share_above_1jnd", "max_share_above_1jnd", "peak_rss_mb"})
+    EXPECT_NE(std::find(csv.columns.begin(), csv.columns.end(), column),
+              csv.columns.end())
+        << column;
   ASSERT_EQ(csv.rows.size(), modes.size());
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const auto& row = csv.rows[i];
     EXPECT_EQ(row.at("mode"), modes[i]);
     for (const std::string& column : csv.columns) {
       if (column == "mode") continue;
-      EXPECT_TRUE(std::isfinite(number(row, column))) << modes[i] << " " << column << " = '" << row.at(column) << "'";
+      EXPECT_TRUE(std::isfinite(number(row, column)))
+          << modes[i] << " " << column << " = '" << row.at(column) << "'";
     }
     EXPECT_EQ(number(row, "frames"), 12);
     EXPECT_EQ(number(row, "width"), 96);
@@ -124,10 +132,12 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
     EXPECT_GT(number(row, "traced_share"), 0) << modes[i];
     EXPECT_LE(number(row, "traced_share"), 1) << modes[i];
     EXPECT_GE(number(row, "share_above_1jnd"), 0) << modes[i];
-    EXPECT_LE(number(row, "share_above_1jnd"), number(row, "max_share_above_1jnd")) << modes[i];
+    EXPECT_LE(number(row, "share_above_1jnd"), number(row, "max_share_above_1jnd"))
+        << modes[i];
     EXPECT_LE(number(row, "max_share_above_1jnd"), 1) << modes[i];
     EXPECT_EQ(lines_in(out + "/" + modes[i] + "/stats.jsonl"), 12) << modes[i];
-    EXPECT_FALSE(fs::exists(out + "/" + modes[i] + "/0000.exr")) << "frames are removed without --keep-frames";
+    EXPECT_FALSE(fs::exists(out + "/" + modes[i] + "/0000.exr"))
+        << "frames are removed without --keep-frames";
   }
   // The reference is the yardstick; every other mode differs from it (1 sample per pixel,
   // warped frames), so a bench that compared the reference with itself would fail here.
@@ -144,11 +154,14 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
   EXPECT_LT(number(csv.rows[3], "traced_share"), 0.5);
 
   std::ifstream md_file(out + "/bench.md");
-  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
-  for (const std::string& mode : modes) EXPECT_NE(md.find("| " + mode + " |"), std::string::npos) << mode;
+  const std::string md((std::istreambuf_iterator<char>(md_file)),
+                       std::istreambuf_iterator<char>());
+  for (const std::string& mode : modes)
+    EXPECT_NE(md.find("| " + mode + " |"), std::string::npos) << mode;
   EXPECT_NE(md.find("## Stages"), std::string::npos);
   EXPECT_NE(md.find("## Goals"), std::string::npos);
-  EXPECT_NE(r.output.find("| reference |"), std::string::npos) << "the table goes to stdout too";
+  EXPECT_NE(r.output.find("| reference |"), std::string::npos)
+      << "the table goes to stdout too";
   EXPECT_TRUE(is_png(out + "/bench.png"));
   EXPECT_FALSE(fs::exists(out + "/bench.png.tmp"));
 }
@@ -156,16 +169,23 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
 // Without gnuplot the table is still written, and the status says the plot is missing.
 TEST_F(BenchCli, MissingGnuplotIsReportedAfterTheTable) {
   const std::string out = file("bench");
-  const CommandResult r = run("bench --scene cornell --frames 0-2 --size 48x36 --split-shares 0.3 --threads 2 --out " + out,
-                              "PATH=/nonexistent");
+  const CommandResult r =
+      run("bench --scene cornell --frames 0-2 --size 48x36 --split-shares 0.3 --threads "
+          "2 --out " +
+              out,
+          "PATH=/nonexistent");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("gnuplot was not found"), std::string::npos) << r.output;
-  EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(), 7u);  // 6 modes and one --split-shares
+  EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(),
+            7u);  // 6 modes and one --split-shares
   EXPECT_TRUE(fs::exists(out + "/bench.md"));
   EXPECT_FALSE(fs::exists(out + "/bench.png"));
 
-  const CommandResult skipped = run("bench --scene cornell --frames 0-2 --size 48x36 --split-shares 0.3 --threads 2 --no-plot --out " + out,
-                                    "PATH=/nonexistent");
+  const CommandResult skipped =
+      run("bench --scene cornell --frames 0-2 --size 48x36 --split-shares 0.3 --threads "
+          "2 --no-plot --out " +
+              out,
+          "PATH=/nonexistent");
   EXPECT_EQ(skipped.status, 0) << skipped.output;
 }
 
@@ -181,8 +201,10 @@ TEST_F(BenchCli, RefusesBadInput) {
   EXPECT_EQ(share.status, 2);
   EXPECT_NE(share.output.find("1.5"), std::string::npos) << share.output;
   EXPECT_FALSE(fs::exists(file("b") + "/bench.csv"));
-  // A refused input (status 1): the first child's failure, with the file it could not read.
-  const CommandResult scene = run("bench --quick --scene " + file("missing.obj") + " --out " + file("b"));
+  // A refused input (status 1): the first child's failure, with the file it could not
+  // read.
+  const CommandResult scene =
+      run("bench --quick --scene " + file("missing.obj") + " --out " + file("b"));
   EXPECT_EQ(scene.status, 1);
   EXPECT_NE(scene.output.find("missing.obj"), std::string::npos) << scene.output;
   EXPECT_FALSE(fs::exists(file("b") + "/bench.csv"));

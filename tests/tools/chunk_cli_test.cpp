@@ -5,19 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <chrono>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
-#include <spawn.h>
 #include <ostream>
+#include <regex>
 #include <sstream>
 #include <string>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <vector>
 
 extern char** environ;
@@ -44,19 +44,24 @@ Child spawn(const std::vector<std::string>& args, const std::string& log) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   Child c;
   c.log = log;
-  if (posix_spawn(&c.pid, WT_BINARY, &actions, nullptr, argv.data(), environ) != 0) c.pid = -1;
+  if (posix_spawn(&c.pid, WT_BINARY, &actions, nullptr, argv.data(), environ) != 0)
+    c.pid = -1;
   posix_spawn_file_actions_destroy(&actions);
   return c;
 }
 
-double seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); }
+double seconds(const timeval& t) {
+  return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+}
 
 // Waits for every child in the order they end: each one's status, CPU time and wall time.
-void wait_all(std::vector<Child>& children, std::chrono::steady_clock::time_point started) {
+void wait_all(std::vector<Child>& children,
+              std::chrono::steady_clock::time_point started) {
   for (std::size_t left = children.size(); left > 0; --left) {
     int st = 0;
     rusage use{};
@@ -66,7 +71,9 @@ void wait_all(std::vector<Child>& children, std::chrono::steady_clock::time_poin
       if (c.pid == pid) {
         c.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
         c.cpu_seconds = seconds(use.ru_utime) + seconds(use.ru_stime);
-        c.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        c.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                .count();
       }
   }
 }
@@ -86,11 +93,13 @@ struct RangeLine {
   double rays = 0;
 };
 RangeLine range_line(const std::string& log) {
-  static const std::regex re(R"(range (\d+)-(\d+): (\d+) frames rendered for (\d+) of the range, (\d+) primary rays)");
+  static const std::regex re(
+      R"(range (\d+)-(\d+): (\d+) frames rendered for (\d+) of the range, (\d+) primary rays)");
   std::smatch m;
   RangeLine r;
   if (std::regex_search(log, m, re))
-    r = {std::stoi(m[1].str()), std::stoi(m[2].str()), std::stoi(m[3].str()), std::stoi(m[4].str()), std::stod(m[5].str())};
+    r = {std::stoi(m[1].str()), std::stoi(m[2].str()), std::stoi(m[3].str()),
+         std::stoi(m[4].str()), std::stod(m[5].str())};
   return r;
 }
 
@@ -100,15 +109,18 @@ std::string frame_name(int f) {
   return name;
 }
 
-// Where two EXR files of one frame differ, in words (the bytes differ; the pixels may not).
+// Where two EXR files of one frame differ, in words (the bytes differ; the pixels may
+// not).
 std::string pixel_difference(const fs::path& a_file, const fs::path& b_file) {
   const ExrImage a = read_exr(a_file.string()), b = read_exr(b_file.string());
   int colour = 0;
-  for (std::size_t i = 0; i < a.color.size(); ++i) colour += a.color[i] == b.color[i] ? 0 : 1;
+  for (std::size_t i = 0; i < a.color.size(); ++i)
+    colour += a.color[i] == b.color[i] ? 0 : 1;
   std::string words = std::to_string(colour) + " colour pixels differ";
   for (const auto& [name, plane] : a.channels) {
     int n = 0;
-    for (std::size_t i = 0; i < plane.size(); ++i) n += plane[i] == b.channels.at(name)[i] ? 0 : 1;
+    for (std::size_t i = 0; i < plane.size(); ++i)
+      n += plane[i] == b.channels.at(name)[i] ? 0 : 1;
     if (n) words += ", " + name + " in " + std::to_string(n);
   }
   return words;
@@ -119,19 +131,32 @@ constexpr int kFrames = 60;
 struct Case {
   const char* mode;
   const char* scene;
-  std::vector<FrameRange> ranges;  // --frames A-B per process; empty: --chunk 1/3, 2/3, 3/3
+  std::vector<FrameRange>
+      ranges;  // --frames A-B per process; empty: --chunk 1/3, 2/3, 3/3
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.mode << " on " << c.scene << (c.ranges.empty() ? ", --chunk" : ", --frames"); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.mode << " on " << c.scene << (c.ranges.empty() ? ", --chunk" : ", --frames");
+}
 
-class ChunkCli : public testing::TempDirTest, public ::testing::WithParamInterface<Case> {};
+class ChunkCli : public testing::TempDirTest,
+                 public ::testing::WithParamInterface<Case> {};
 
 // Hybrid with the filter on is the default, on the atrium (mirror, glass and gloss: the
 // specular analysis and re-traced objects); the other modes on the cheaper Cornell box.
 TEST_P(ChunkCli, RangesRenderedAtTheSameTimeEqualOneWholeRunByteForByte) {
   const std::string mode = GetParam().mode;
-  std::vector<std::string> common{"render", "--scene", GetParam().scene, "--length", std::to_string(kFrames), "--key-every", "10",
-                                  "--size", "64x48", "--threads", "1"};
+  std::vector<std::string> common{"render",
+                                  "--scene",
+                                  GetParam().scene,
+                                  "--length",
+                                  std::to_string(kFrames),
+                                  "--key-every",
+                                  "10",
+                                  "--size",
+                                  "64x48",
+                                  "--threads",
+                                  "1"};
   if (mode == "hybrid-no-filter") {
     common.insert(common.end(), {"--mode", "hybrid", "--no-filter"});
   } else {
@@ -146,27 +171,34 @@ TEST_P(ChunkCli, RangesRenderedAtTheSameTimeEqualOneWholeRunByteForByte) {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
-  // The whole run and the parts run at the same time, as on a farm, the parts into one folder.
+  // The whole run and the parts run at the same time, as on a farm, the parts into one
+  // folder.
   const auto started = std::chrono::steady_clock::now();
   std::vector<Child> children;
   children.push_back(spawn(args({"--out", file("whole/%04d.exr")}), file("whole.log")));
   for (std::size_t i = 0; i < ranges.size(); ++i) {
-    const std::string which = chunks ? std::to_string(i + 1) + "/" + std::to_string(ranges.size())
-                                     : std::to_string(ranges[i].first) + "-" + std::to_string(ranges[i].last);
-    children.push_back(spawn(args({chunks ? "--chunk" : "--frames", which, "--out", file("farm/%04d.exr")}),
-                             file("part" + std::to_string(i + 1) + ".log")));
+    const std::string which =
+        chunks ? std::to_string(i + 1) + "/" + std::to_string(ranges.size())
+               : std::to_string(ranges[i].first) + "-" + std::to_string(ranges[i].last);
+    children.push_back(spawn(
+        args({chunks ? "--chunk" : "--frames", which, "--out", file("farm/%04d.exr")}),
+        file("part" + std::to_string(i + 1) + ".log")));
   }
   for (Child& c : children) ASSERT_GT(c.pid, 0) << "posix_spawn " << WT_BINARY;
   wait_all(children, started);
-  for (const Child& c : children) ASSERT_EQ(c.status, 0) << c.log << ":\n" << slurp(c.log);
+  for (const Child& c : children)
+    ASSERT_EQ(c.status, 0) << c.log << ":\n" << slurp(c.log);
 
   int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir_ / "farm")) files += entry.path().extension() == ".exr" ? 1 : 0;
+  for (const auto& entry : fs::directory_iterator(dir_ / "farm"))
+    files += entry.path().extension() == ".exr" ? 1 : 0;
   EXPECT_EQ(files, kFrames) << "every frame once, no leftovers";
   for (int f = 0; f < kFrames; ++f) {
-    const fs::path whole = dir_ / "whole" / frame_name(f), farm = dir_ / "farm" / frame_name(f);
+    const fs::path whole = dir_ / "whole" / frame_name(f),
+                   farm = dir_ / "farm" / frame_name(f);
     ASSERT_TRUE(fs::exists(farm)) << farm;
-    ASSERT_TRUE(slurp(whole) == slurp(farm)) << mode << " frame " << f << ": " << pixel_difference(whole, farm);
+    ASSERT_TRUE(slurp(whole) == slurp(farm))
+        << mode << " frame " << f << ": " << pixel_difference(whole, farm);
   }
 
   // Each part's range, and what the parts cost beyond the whole run.
@@ -175,8 +207,11 @@ TEST_P(ChunkCli, RangesRenderedAtTheSameTimeEqualOneWholeRunByteForByte) {
   int rendered = 0;
   double rays = 0, cpu = 0;
   const std::string tag = mode + (chunks ? " --chunk" : " --frames");
-  std::printf("[ %s ] whole run: %d frames rendered, %.0f primary rays, %.2f s CPU, %.2f s wall\n", tag.c_str(), all.rendered,
-              all.rays, children[0].cpu_seconds, children[0].wall_seconds);
+  std::printf(
+      "[ %s ] whole run: %d frames rendered, %.0f primary rays, %.2f s CPU, %.2f s "
+      "wall\n",
+      tag.c_str(), all.rendered, all.rays, children[0].cpu_seconds,
+      children[0].wall_seconds);
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const Child& c = children[i + 1];
     const RangeLine r = range_line(slurp(c.log));
@@ -186,29 +221,38 @@ TEST_P(ChunkCli, RangesRenderedAtTheSameTimeEqualOneWholeRunByteForByte) {
     rendered += r.rendered;
     rays += r.rays;
     cpu += c.cpu_seconds;
-    std::printf("[ %s ] part %zu: frames %d-%d, %d rendered (%d outside), %.0f primary rays, %.2f s CPU, %.2f s wall\n",
-                tag.c_str(), i + 1, r.first, r.last, r.rendered, r.rendered - r.written, r.rays, c.cpu_seconds, c.wall_seconds);
+    std::printf(
+        "[ %s ] part %zu: frames %d-%d, %d rendered (%d outside), %.0f primary rays, "
+        "%.2f s CPU, %.2f s wall\n",
+        tag.c_str(), i + 1, r.first, r.last, r.rendered, r.rendered - r.written, r.rays,
+        c.cpu_seconds, c.wall_seconds);
   }
   EXPECT_GE(rendered, all.rendered);
-  std::printf("[ %s ] overhead of the parts: %d extra frames rendered (%.1f %%), %.1f %% more whole-frame primary rays, "
-              "%.1f %% more CPU time (process start and BVH build included)\n",
-              tag.c_str(), rendered - all.rendered, 100.0 * (rendered - all.rendered) / all.rendered,
-              all.rays > 0 ? 100.0 * (rays - all.rays) / all.rays : 0.0,
-              100.0 * (cpu - children[0].cpu_seconds) / children[0].cpu_seconds);
+  std::printf(
+      "[ %s ] overhead of the parts: %d extra frames rendered (%.1f %%), %.1f %% more "
+      "whole-frame primary rays, "
+      "%.1f %% more CPU time (process start and BVH build included)\n",
+      tag.c_str(), rendered - all.rendered,
+      100.0 * (rendered - all.rendered) / all.rendered,
+      all.rays > 0 ? 100.0 * (rays - all.rays) / all.rays : 0.0,
+      100.0 * (cpu - children[0].cpu_seconds) / children[0].cpu_seconds);
 }
 
-INSTANTIATE_TEST_SUITE_P(Modes, ChunkCli,
-                         ::testing::Values(Case{"hybrid", "atrium", {}}, Case{"hybrid-no-filter", "cornell", {}},
-                                           Case{"fixed", "cornell", {}}, Case{"trace", "cornell", {}},
-                                           Case{"reference", "cornell", {}},
-                                           // Ranges that cut segments: the halo reaches into split segments.
-                                           Case{"hybrid", "cornell", {{0, 12}, {13, 36}, {37, 59}}}),
-                         [](const ::testing::TestParamInfo<Case>& p) {
-                           std::string name = p.param.mode + std::string(p.param.ranges.empty() ? "_chunks" : "_frames");
-                           for (char& ch : name)
-                             if (ch == '-') ch = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Modes, ChunkCli,
+    ::testing::Values(Case{"hybrid", "atrium", {}},
+                      Case{"hybrid-no-filter", "cornell", {}},
+                      Case{"fixed", "cornell", {}}, Case{"trace", "cornell", {}},
+                      Case{"reference", "cornell", {}},
+                      // Ranges that cut segments: the halo reaches into split segments.
+                      Case{"hybrid", "cornell", {{0, 12}, {13, 36}, {37, 59}}}),
+    [](const ::testing::TestParamInfo<Case>& p) {
+      std::string name =
+          p.param.mode + std::string(p.param.ranges.empty() ? "_chunks" : "_frames");
+      for (char& ch : name)
+        if (ch == '-') ch = '_';
+      return name;
+    });
 
 struct Refusal {
   std::string args;
@@ -218,11 +262,13 @@ struct Refusal {
 
 void PrintTo(const Refusal& r, std::ostream* os) { *os << r.args; }
 
-class ChunkCliRefuses : public testing::TempDirTest, public ::testing::WithParamInterface<Refusal> {};
+class ChunkCliRefuses : public testing::TempDirTest,
+                        public ::testing::WithParamInterface<Refusal> {};
 
 TEST_P(ChunkCliRefuses, WithAMessage) {
-  std::vector<std::string> args{"render", "--scene", "cornell", "--length", "60", "--key-every", "10", "--size", "8x6",
-                                "--out", file("%04d.exr")};
+  std::vector<std::string> args{
+      "render", "--scene", "cornell", "--length",      "60", "--key-every", "10",
+      "--size", "8x6",     "--out",   file("%04d.exr")};
   std::string word;
   for (std::istringstream in(GetParam().args); in >> word;) args.push_back(word);
   std::vector<Child> c{spawn(args, file("log"))};
@@ -234,12 +280,17 @@ TEST_P(ChunkCliRefuses, WithAMessage) {
   EXPECT_FALSE(fs::exists(file("0000.exr")));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, ChunkCliRefuses,
-    ::testing::Values(Refusal{"--chunk 1/3 --frames 0-9", 2, "excludes"}, Refusal{"--chunk 0/3", 1, "between 1 and N"},
-                      Refusal{"--chunk 4/3", 1, "between 1 and N"}, Refusal{"--chunk 1/0", 1, "at least 1"},
-                      Refusal{"--chunk 1/7", 1, "6 segments"}, Refusal{"--chunk two/3", 1, "expected i/N"}),
-    [](const ::testing::TestParamInfo<Refusal>& p) { return "Case" + std::to_string(p.index); });
+INSTANTIATE_TEST_SUITE_P(Cases, ChunkCliRefuses,
+                         ::testing::Values(Refusal{"--chunk 1/3 --frames 0-9", 2,
+                                                   "excludes"},
+                                           Refusal{"--chunk 0/3", 1, "between 1 and N"},
+                                           Refusal{"--chunk 4/3", 1, "between 1 and N"},
+                                           Refusal{"--chunk 1/0", 1, "at least 1"},
+                                           Refusal{"--chunk 1/7", 1, "6 segments"},
+                                           Refusal{"--chunk two/3", 1, "expected i/N"}),
+                         [](const ::testing::TestParamInfo<Refusal>& p) {
+                           return "Case" + std::to_string(p.index);
+                         });
 
 }  // namespace
 }  // namespace wt

@@ -34,8 +34,9 @@ class HybridCli : public wt::testing::TempDirTest {
 };
 
 TEST_F(HybridCli, ADiffuseOnlySceneRunsNoSpecularAnalysisAndSaysSo) {
-  const ProcessResult r = render({"--scene", "cornell", "--frames", "0-30", "--size", "48x36", "--stats", file("s.jsonl"),
-                                  "--out", file("%04d.png")});
+  const ProcessResult r =
+      render({"--scene", "cornell", "--frames", "0-30", "--size", "48x36", "--stats",
+              file("s.jsonl"), "--out", file("%04d.png")});
   ASSERT_TRUE(r.exited(0)) << r.describe();
   int analyses = 0;
   for (const nlohmann::json& j : stats("s.jsonl"))
@@ -46,15 +47,18 @@ TEST_F(HybridCli, ADiffuseOnlySceneRunsNoSpecularAnalysisAndSaysSo) {
         EXPECT_TRUE(a["retrace_objects"].empty());
       }
   EXPECT_GT(analyses, 0);
-  EXPECT_NE(r.err.find("specular analysis skipped in " + std::to_string(analyses)), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("specular analysis skipped in " + std::to_string(analyses)),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(HybridCli, ACameraAtRestDerivesWithoutWarping) {
   std::ofstream(file("rest.json")) << R"({"fps": 30, "keys": [
       {"frame": 0, "eye": [0.278, 0.273, -0.8], "target": [0.278, 0.273, 0], "up": [0, 1, 0], "fov": 39.3},
       {"frame": 40, "eye": [0.278, 0.273, -0.8], "target": [0.278, 0.273, 0], "up": [0, 1, 0], "fov": 39.3}]})";
-  const ProcessResult r = render({"--scene", "cornell", "--path", file("rest.json"), "--size", "48x36", "--stats",
-                                  file("s.jsonl"), "--out", file("%04d.png")});
+  const ProcessResult r =
+      render({"--scene", "cornell", "--path", file("rest.json"), "--size", "48x36",
+              "--stats", file("s.jsonl"), "--out", file("%04d.png")});
   ASSERT_TRUE(r.exited(0)) << r.describe();
   int reused = 0, keys = 0;
   for (const nlohmann::json& j : stats("s.jsonl")) {
@@ -74,8 +78,9 @@ TEST_F(HybridCli, ACameraAtRestDerivesWithoutWarping) {
 
 TEST_F(HybridCli, OneAndTwoThreadsGiveTheSameFrames) {
   for (const char* threads : {"1", "2"})
-    ASSERT_TRUE(render({"--scene", "cornell", "--frames", "0-14", "--size", "40x30", "--key-every", "8", "--threads", threads,
-                        "--quiet", "--out", file(std::string("t") + threads + "_%04d.exr")})
+    ASSERT_TRUE(render({"--scene", "cornell", "--frames", "0-14", "--size", "40x30",
+                        "--key-every", "8", "--threads", threads, "--quiet", "--out",
+                        file(std::string("t") + threads + "_%04d.exr")})
                     .exited(0));
   for (int f = 0; f <= 14; ++f) {
     char a[32], b[32];

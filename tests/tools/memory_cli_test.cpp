@@ -1,6 +1,6 @@
-// The memory budget as users meet it: a budget below a run's minimum is refused before any
-// work with the minimum in the message, a run at exactly that minimum succeeds, and a long
-// walkthrough stays inside its budget without growing.
+// The memory budget as users meet it: a budget below a run's minimum is refused before
+// any work with the minimum in the message, a run at exactly that minimum succeeds, and a
+// long walkthrough stays inside its budget without growing.
 #include "tests/run_process.hpp"
 #include "tests/temp_dir.hpp"
 
@@ -24,12 +24,14 @@ class MemoryCli : public wt::testing::TempDirTest {
   }
   int frames_written() const {
     int n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir_)) n += e.path().extension() == ".png" ? 1 : 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir_))
+      n += e.path().extension() == ".png" ? 1 : 0;
     return n;
   }
-  // Renders frames 0-499 and 0-9999 of `args` (whose --memory is `budget`): both succeed, the
-  // long run peaks below the budget and at most `growth` above the short one.
-  void expect_flat_peak_rss(const std::vector<std::string>& args, long long budget, long long growth) {
+  // Renders frames 0-499 and 0-9999 of `args` (whose --memory is `budget`): both succeed,
+  // the long run peaks below the budget and at most `growth` above the short one.
+  void expect_flat_peak_rss(const std::vector<std::string>& args, long long budget,
+                            long long growth) {
     ProcessOptions o;
     o.discard_stdout = true;
     o.timeout_seconds = 1200;
@@ -40,9 +42,12 @@ class MemoryCli : public wt::testing::TempDirTest {
     ASSERT_TRUE(a.exited(0)) << a.describe();
     const ProcessResult b = render(long_run, o);
     ASSERT_TRUE(b.exited(0)) << b.describe();
-    std::printf("peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget %.0f MiB, growth bound %.2f MiB\n",
-                static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds, static_cast<double>(b.peak_rss_bytes) / (1 << 20),
-                b.seconds, static_cast<double>(budget) / (1 << 20), static_cast<double>(growth) / (1 << 20));
+    std::printf(
+        "peak RSS: 500 frames %.1f MiB (%.1f s), 10000 frames %.1f MiB (%.1f s); budget "
+        "%.0f MiB, growth bound %.2f MiB\n",
+        static_cast<double>(a.peak_rss_bytes) / (1 << 20), a.seconds,
+        static_cast<double>(b.peak_rss_bytes) / (1 << 20), b.seconds,
+        static_cast<double>(budget) / (1 << 20), static_cast<double>(growth) / (1 << 20));
     EXPECT_LT(b.peak_rss_bytes, budget);
     EXPECT_LT(b.peak_rss_bytes - a.peak_rss_bytes, growth);
   }
@@ -59,14 +64,17 @@ constexpr bool kRssIsTheProgramsOwn = true;
 
 long long minimum_in(const std::string& message) {
   std::smatch m;
-  if (!std::regex_search(message, m, std::regex("below the minimum of this run, ([0-9]+) bytes"))) return -1;
+  if (!std::regex_search(message, m,
+                         std::regex("below the minimum of this run, ([0-9]+) bytes")))
+    return -1;
   return std::stoll(m[1]);
 }
 
 TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRuns) {
   for (const char* mode : {"hybrid", "trace"}) {
-    const std::vector<std::string> args = {"--scene", "cornell", "--size", "64x48", "--frames", "0-11", "--mode", mode,
-                                           "--out", file("%04d.png")};
+    const std::vector<std::string> args = {"--scene",  "cornell",       "--size", "64x48",
+                                           "--frames", "0-11",          "--mode", mode,
+                                           "--out",    file("%04d.png")};
     std::vector<std::string> small = args;
     small.insert(small.end(), {"--memory", "20M"});
     const ProcessResult refused = render(small);
@@ -98,28 +106,32 @@ TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRu
 
 TEST_F(MemoryCli, NonsenseBudgetsAreRefusedNamingTheOption) {
   for (const char* bad : {"0", "-5M", "lots", "12Q"}) {
-    const ProcessResult r = render({"--scene", "cornell", "--size", "32x24", "--memory", bad, "--out", file("%04d.png")});
+    const ProcessResult r = render({"--scene", "cornell", "--size", "32x24", "--memory",
+                                    bad, "--out", file("%04d.png")});
     EXPECT_TRUE(r.exited(2)) << bad << ": " << r.describe();  // a usage error
     EXPECT_NE(r.err.find("--memory"), std::string::npos) << r.err;
   }
 }
 
-// 10,000 frames at 320x240 (the camera keeps its speed: --repeat) inside a 256 MiB budget;
-// peak RSS grows from a 500-frame run by less than one frame's planes.
+// 10,000 frames at 320x240 (the camera keeps its speed: --repeat) inside a 256 MiB
+// budget; peak RSS grows from a 500-frame run by less than one frame's planes.
 TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
-  expect_flat_peak_rss({"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200", "--memory", "256M", "--pipe",
-                        "rgb24", "--quiet", "--threads", "2"},
-                       256ll << 20, 320ll * 240 * (2 * 12 + 4 + 4 + 2));
+  expect_flat_peak_rss(
+      {"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200",
+       "--memory", "256M", "--pipe", "rgb24", "--quiet", "--threads", "2"},
+      256ll << 20, 320ll * 240 * (2 * 12 + 4 + 4 + 2));
 }
 
-// The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 96x72 keeps the
-// test short) inside a 128 MiB budget: the recursion's pending keyframes, the metric and
-// the analysis are planned, and nothing grows with the frame count (a 500-frame run peaks
-// within 2 MiB of it, about 8 frames' planes at this size: RSS moves by allocator noise).
+// The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 96x72
+// keeps the test short) inside a 128 MiB budget: the recursion's pending keyframes, the
+// metric and the analysis are planned, and nothing grows with the frame count (a
+// 500-frame run peaks within 2 MiB of it, about 8 frames' planes at this size: RSS moves
+// by allocator noise).
 TEST_F(MemoryCli, TenThousandFramesOfTheHybridStayInsideTheBudget) {
-  expect_flat_peak_rss({"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51", "--memory", "128M", "--pipe",
-                        "rgb24", "--quiet", "--threads", "2"},
-                       128ll << 20, 2ll << 20);
+  expect_flat_peak_rss(
+      {"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51",
+       "--memory", "128M", "--pipe", "rgb24", "--quiet", "--threads", "2"},
+      128ll << 20, 2ll << 20);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <chrono>
 #include <csignal>
@@ -11,9 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace wt {
 namespace {
@@ -39,8 +39,9 @@ CommandResult run(const std::string& args) {
 class RenderCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wt_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("wt_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -50,7 +51,9 @@ class RenderCli : public ::testing::Test {
 };
 
 TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
-  const CommandResult r = run("render --scene cornell --frames 3-4 --size 33x17 --quiet --out " + out("f_%04d.exr"));
+  const CommandResult r =
+      run("render --scene cornell --frames 3-4 --size 33x17 --quiet --out " +
+          out("f_%04d.exr"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(fs::exists(out("f_0002.exr")));
   for (const char* name : {"f_0003.exr", "f_0004.exr"}) {
@@ -63,7 +66,10 @@ TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
 }
 
 TEST_F(RenderCli, Renders16BitPngAndPerFrameStats) {
-  const CommandResult r = run("render --scene cornell --mode trace --frames 0-1 --size 16x12 --png16 --quiet --stats " + out("s.jsonl") + " --out " + out("####.png"));
+  const CommandResult r =
+      run("render --scene cornell --mode trace --frames 0-1 --size 16x12 --png16 --quiet "
+          "--stats " +
+          out("s.jsonl") + " --out " + out("####.png"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(read_png(out("0001.png")).width(), 16);
   std::FILE* f = std::fopen(out("s.jsonl").c_str(), "r");
@@ -84,17 +90,26 @@ TEST_F(RenderCli, ARangeGivesTheSameFramesAndFlowAsTheWholeRun) {
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "whole");
     fs::create_directories(dir_ / "part");
-    const std::string common = std::string(" --scene cornell --size 40x30 --quiet --key-every 4 --mode ") + mode;
-    ASSERT_EQ(run("render --frames 0-9" + common + " --out " + out("whole/%04d.exr")).status, 0);
-    ASSERT_EQ(run("render --frames 5-6" + common + " --out " + out("part/%04d.exr")).status, 0);
+    const std::string common =
+        std::string(" --scene cornell --size 40x30 --quiet --key-every 4 --mode ") + mode;
+    ASSERT_EQ(
+        run("render --frames 0-9" + common + " --out " + out("whole/%04d.exr")).status,
+        0);
+    ASSERT_EQ(
+        run("render --frames 5-6" + common + " --out " + out("part/%04d.exr")).status, 0);
     for (const char* name : {"0005.exr", "0006.exr"}) {
-      const ExrImage a = read_exr(out(std::string("whole/") + name)), b = read_exr(out(std::string("part/") + name));
+      const ExrImage a = read_exr(out(std::string("whole/") + name)),
+                     b = read_exr(out(std::string("part/") + name));
       ASSERT_EQ(a.channels.size(), 6u) << "forward/backward u, v, valid";
       for (const auto& [channel, plane] : a.channels)
-        for (std::size_t i = 0; i < plane.size(); ++i) ASSERT_EQ(plane[i], b.channels.at(channel)[i]) << mode << " " << name << " " << channel;
-      for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << mode << " " << name;
+        for (std::size_t i = 0; i < plane.size(); ++i)
+          ASSERT_EQ(plane[i], b.channels.at(channel)[i])
+              << mode << " " << name << " " << channel;
+      for (std::size_t i = 0; i < a.color.size(); ++i)
+        ASSERT_EQ(a.color[i], b.color[i]) << mode << " " << name;
     }
-    // The flow is valid somewhere (the camera moves within the box) and only where it may be.
+    // The flow is valid somewhere (the camera moves within the box) and only where it may
+    // be.
     const ExrImage first = read_exr(out("whole/0000.exr"));
     float backward_valid = 0, forward_valid = 0;
     for (std::size_t i = 0; i < first.color.size(); ++i) {
@@ -107,57 +122,73 @@ TEST_F(RenderCli, ARangeGivesTheSameFramesAndFlowAsTheWholeRun) {
 }
 
 TEST_F(RenderCli, ResumeAfterSigtermGivesTheFramesOfAnUninterruptedRun) {
-  const std::string common = " --scene cornell --mode fixed --key-every 6 --size 48x36 --quiet --frames 0-19";
+  const std::string common =
+      " --scene cornell --mode fixed --key-every 6 --size 48x36 --quiet --frames 0-19";
   fs::create_directories(dir_ / "whole");
   ASSERT_EQ(run("render" + common + " --out " + out("whole/%04d.exr")).status, 0);
   // An interrupted run: the frames before a gap exist, the rest do not.
   fs::create_directories(dir_ / "cut");
   ASSERT_EQ(run("render" + common + " --out " + out("cut/%04d.exr")).status, 0);
-  for (int f = 9; f < 20; ++f) fs::remove(dir_ / "cut" / (std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr"));
+  for (int f = 9; f < 20; ++f)
+    fs::remove(dir_ / "cut" /
+               (std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr"));
   const auto kept = fs::last_write_time(dir_ / "cut" / "0004.exr");
   ASSERT_EQ(run("render --resume" + common + " --out " + out("cut/%04d.exr")).status, 0);
-  EXPECT_EQ(fs::last_write_time(dir_ / "cut" / "0004.exr"), kept) << "complete frames are kept";
+  EXPECT_EQ(fs::last_write_time(dir_ / "cut" / "0004.exr"), kept)
+      << "complete frames are kept";
   for (int f = 0; f < 20; ++f) {
-    const std::string name = std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
+    const std::string name =
+        std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
     const ExrImage a = read_exr(out("whole/" + name)), b = read_exr(out("cut/" + name));
-    for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << name;
+    for (std::size_t i = 0; i < a.color.size(); ++i)
+      ASSERT_EQ(a.color[i], b.color[i]) << name;
     for (const auto& [channel, plane] : a.channels)
-      for (std::size_t i = 0; i < plane.size(); ++i) ASSERT_EQ(plane[i], b.channels.at(channel)[i]) << name << " " << channel;
+      for (std::size_t i = 0; i < plane.size(); ++i)
+        ASSERT_EQ(plane[i], b.channels.at(channel)[i]) << name << " " << channel;
   }
 }
 
 TEST_F(RenderCli, ResumeAfterARealSigtermWithTheFilterOnEqualsAnUninterruptedRun) {
-  const std::string common = " --scene cornell --mode fixed --key-every 10 --size 120x90 --threads 1 --quiet --frames 0-39";
+  const std::string common =
+      " --scene cornell --mode fixed --key-every 10 --size 120x90 --threads 1 --quiet "
+      "--frames 0-39";
   fs::create_directories(dir_ / "whole");
   fs::create_directories(dir_ / "cut");
   ASSERT_EQ(run("render" + common + " --out " + out("whole/%04d.exr")).status, 0);
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    const std::string cmd = "exec " + std::string(WT_BINARY) + " render" + common + " --out " + out("cut/%04d.exr");
+    const std::string cmd = "exec " + std::string(WT_BINARY) + " render" + common +
+                            " --out " + out("cut/%04d.exr");
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(dir_ / "cut" / "0003.exr") && std::chrono::steady_clock::now() < deadline)
+  while (!fs::exists(dir_ / "cut" / "0003.exr") &&
+         std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ::kill(pid, SIGTERM);
   int st = 0;
   ::waitpid(pid, &st, 0);
   ASSERT_TRUE(WIFEXITED(st));
-  ASSERT_EQ(WEXITSTATUS(st), 128 + SIGTERM) << "the run ended before the signal: make it longer";
+  ASSERT_EQ(WEXITSTATUS(st), 128 + SIGTERM)
+      << "the run ended before the signal: make it longer";
   ASSERT_FALSE(fs::exists(dir_ / "cut" / "0039.exr"));
   ASSERT_EQ(run("render --resume" + common + " --out " + out("cut/%04d.exr")).status, 0);
   for (int f = 0; f < 40; ++f) {
-    const std::string name = std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
+    const std::string name =
+        std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
     const ExrImage a = read_exr(out("whole/" + name)), b = read_exr(out("cut/" + name));
-    for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << name;
+    for (std::size_t i = 0; i < a.color.size(); ++i)
+      ASSERT_EQ(a.color[i], b.color[i]) << name;
   }
 }
 
 TEST_F(RenderCli, HybridWritesItsDecisionsAndDerivesFrames) {
-  const CommandResult r = run("render --scene cornell --mode hybrid --frames 0-12 --size 48x36 --quiet --split-share 1 --stats " +
-                              out("s.jsonl") + " --out " + out("%04d.png"));
+  const CommandResult r =
+      run("render --scene cornell --mode hybrid --frames 0-12 --size 48x36 --quiet "
+          "--split-share 1 --stats " +
+          out("s.jsonl") + " --out " + out("%04d.png"));
   ASSERT_EQ(r.status, 0) << r.output;
   std::FILE* f = std::fopen(out("s.jsonl").c_str(), "r");
   ASSERT_TRUE(f);
@@ -167,17 +198,20 @@ TEST_F(RenderCli, HybridWritesItsDecisionsAndDerivesFrames) {
   while (std::fgets(line, sizeof line, f)) {
     const std::string l = line;
     ++frames;
-    decisions |= l.find("\"decisions\"") != std::string::npos && l.find("\"share_above_1jnd\"") != std::string::npos;
+    decisions |= l.find("\"decisions\"") != std::string::npos &&
+                 l.find("\"share_above_1jnd\"") != std::string::npos;
     if (l.find("\"kind\":\"derived\"") != std::string::npos) {
       ++derived;
       EXPECT_NE(l.find("\"segment\""), std::string::npos) << l;
-      EXPECT_EQ(l.find("\"traced_share\":1.0"), std::string::npos) << "a derived frame traces only holes: " << l;
+      EXPECT_EQ(l.find("\"traced_share\":1.0"), std::string::npos)
+          << "a derived frame traces only holes: " << l;
     }
   }
   std::fclose(f);
   EXPECT_EQ(frames, 13);
   EXPECT_TRUE(decisions);
-  EXPECT_EQ(derived, 12) << "--split-share 1 never splits: only frame 0 and 25 are keyframes";
+  EXPECT_EQ(derived, 12)
+      << "--split-share 1 never splits: only frame 0 and 25 are keyframes";
 }
 
 // ffmpeg is the real client of the stream (installed by tools/setup.sh).
@@ -185,25 +219,35 @@ bool have_ffmpeg() { return std::system("command -v ffprobe > /dev/null 2>&1") =
 
 TEST_F(RenderCli, PipesY4mThatFfprobeReadsAndEncodesAnMp4) {
   if (!have_ffmpeg()) {
-    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true") FAIL() << "ffprobe is missing";
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true")
+      FAIL() << "ffprobe is missing";
     GTEST_SKIP() << "ffprobe is not installed";
   }
-  const std::string common = " --scene cornell --mode fixed --frames 0-11 --size 64x48 --quiet";
+  const std::string common =
+      " --scene cornell --mode fixed --frames 0-11 --size 64x48 --quiet";
   CommandResult r;
   {
-    const std::string cmd = std::string(WT_BINARY) + " render" + common +
-                            " --pipe y4m | ffprobe -v error -count_frames -show_entries stream=width,height,pix_fmt,nb_read_frames -of compact - 2>&1";
+    const std::string cmd =
+        std::string(WT_BINARY) + " render" + common +
+        " --pipe y4m | ffprobe -v error -count_frames -show_entries "
+        "stream=width,height,pix_fmt,nb_read_frames -of compact - 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     std::array<char, 4096> buf{};
     while (p && std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
     ASSERT_EQ(::pclose(p), 0) << r.output;
   }
-  EXPECT_NE(r.output.find("width=64|height=48|pix_fmt=yuv444p|nb_read_frames=12"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("width=64|height=48|pix_fmt=yuv444p|nb_read_frames=12"),
+            std::string::npos)
+      << r.output;
   EXPECT_TRUE(fs::is_empty(dir_)) << "--pipe alone writes no image files";
   ASSERT_EQ(run("render" + common + " --encode " + out("walk.mp4")).status, 0);
   const CommandResult probe = [&] {
     CommandResult c;
-    FILE* p = ::popen(("ffprobe -v error -count_frames -show_entries stream=nb_read_frames -of compact " + out("walk.mp4") + " 2>&1").c_str(), "r");
+    FILE* p = ::popen(("ffprobe -v error -count_frames -show_entries "
+                       "stream=nb_read_frames -of compact " +
+                       out("walk.mp4") + " 2>&1")
+                          .c_str(),
+                      "r");
     std::array<char, 4096> buf{};
     while (p && std::fgets(buf.data(), buf.size(), p)) c.output += buf.data();
     c.status = ::pclose(p);
@@ -213,8 +257,10 @@ TEST_F(RenderCli, PipesY4mThatFfprobeReadsAndEncodesAnMp4) {
 }
 
 TEST_F(RenderCli, AClosedPipeIsAClearErrorAndNonZeroExit) {
-  const std::string cmd = std::string(WT_BINARY) + " render --scene cornell --mode trace --size 64x48 --quiet --pipe rgb24 2>" +
-                          out("err.txt") + " | head -c 100 > /dev/null; echo ${PIPESTATUS[0]}";
+  const std::string cmd =
+      std::string(WT_BINARY) +
+      " render --scene cornell --mode trace --size 64x48 --quiet --pipe rgb24 2>" +
+      out("err.txt") + " | head -c 100 > /dev/null; echo ${PIPESTATUS[0]}";
   FILE* p = ::popen(("bash -c '" + cmd + "'").c_str(), "r");
   std::array<char, 256> buf{};
   std::string status;
@@ -233,21 +279,27 @@ TEST_F(RenderCli, InfoSaysWhatARunWillSkip) {
   CommandResult r = run("info --scene cornell");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("962 triangles"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("skipped: no view-dependent material"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("skipped: no view-dependent material"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("warps carry colour as it is"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("MiB  in all"), std::string::npos) << r.output;
   // The plan info prints is the one render enforces.
   const std::size_t at = r.output.find("hybrid ");
   ASSERT_NE(at, std::string::npos) << r.output;
-  const std::string mib = r.output.substr(at + 7, r.output.find(" MiB minimum", at) - at - 7);
-  const CommandResult refused = run("render --scene cornell --memory 1M --out " + out("%04d.png"));
+  const std::string mib =
+      r.output.substr(at + 7, r.output.find(" MiB minimum", at) - at - 7);
+  const CommandResult refused =
+      run("render --scene cornell --memory 1M --out " + out("%04d.png"));
   EXPECT_EQ(refused.status, 1);
-  EXPECT_NE(refused.output.find("(" + mib.substr(mib.find_first_not_of(' ')) + " MiB)"), std::string::npos)
+  EXPECT_NE(refused.output.find("(" + mib.substr(mib.find_first_not_of(' ')) + " MiB)"),
+            std::string::npos)
       << "info says " << mib << "; render says " << refused.output;
   r = run("info --scene atrium --size 320x240");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("specular analysis and re-tracing: yes"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("warps re-texture 1 object with a pattern"), std::string::npos) << r.output;  // the floor
+  EXPECT_NE(r.output.find("specular analysis and re-tracing: yes"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("warps re-texture 1 object with a pattern"), std::string::npos)
+      << r.output;  // the floor
   EXPECT_NE(r.output.find("200 frames"), std::string::npos) << r.output;
   EXPECT_NE(run("info --scene /no/such.obj").status, 0);
 }
@@ -258,38 +310,58 @@ struct BadInput {
   const char* message;  // part of what stderr must say
 };
 
-class RenderCliRefuses : public RenderCli, public ::testing::WithParamInterface<BadInput> {};
+class RenderCliRefuses : public RenderCli,
+                         public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(RenderCliRefuses, WithAMessageAndNonZeroExit) {
   const std::string given = GetParam().args;
-  const std::string args = "render --quiet " + std::string(given.find("--scene") == std::string::npos ? "--scene cornell " : "") + given;
-  const CommandResult r = run(args + (std::string(GetParam().args).find("--out") == std::string::npos ? " --out " + out("%04d.png") : ""));
+  const std::string args =
+      "render --quiet " +
+      std::string(given.find("--scene") == std::string::npos ? "--scene cornell " : "") +
+      given;
+  const CommandResult r =
+      run(args + (std::string(GetParam().args).find("--out") == std::string::npos
+                      ? " --out " + out("%04d.png")
+                      : ""));
   EXPECT_NE(r.status, 0) << args;
-  EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << args << "\n" << r.output;
-  for (const auto& e : fs::directory_iterator(dir_)) ADD_FAILURE() << "left a file: " << e.path();
+  EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << args << "\n"
+                                                                  << r.output;
+  for (const auto& e : fs::directory_iterator(dir_))
+    ADD_FAILURE() << "left a file: " << e.path();
 }
 
 INSTANTIATE_TEST_SUITE_P(
     BadInputs, RenderCliRefuses,
-    ::testing::Values(BadInput{"SizeZero", "--size 0x10", "--size"}, BadInput{"SizeHuge", "--size 100000x100000", "too large"},
-                      BadInput{"SizeOneNumber", "--size 64", "--size"}, BadInput{"SizeNegative", "--size -4x3", "--size"},
-                      BadInput{"FramesOutOfOrder", "--frames 5-2", "out of order"},
-                      BadInput{"FramesPastTheEnd", "--frames 0-500", "0-59"}, BadInput{"FramesNotANumber", "--frames x", "--frames"},
-                      BadInput{"OutputUnwritable", "--out /proc/self/none/%04d.png", "output folder"},
-                      BadInput{"OutputWithoutFrameNumber", "--out frame.png", "frame number"},
-                      BadInput{"OutputUnknownExtension", "--out %04d.jpg", "extension"},
-                      BadInput{"SceneMissing", "--scene /no/such/scene.obj", "/no/such/scene.obj"},
-                      BadInput{"PathMissing", "--path /no/such/path.json", "/no/such/path.json"},
-                      BadInput{"ModeUnknown", "--mode fast", "--mode"}, BadInput{"ThreadsNegative", "--threads -1", "--threads"},
-                      BadInput{"LengthZero", "--length 0", "--length"}, BadInput{"RepeatZero", "--repeat 0", "--repeat"},
-                      BadInput{"UnknownOption", "--no-such-option", "no-such-option"},
-                      BadInput{"SplitShareAboveOne", "--split-share 1.5", "--split-share"},
-                      BadInput{"TrackingUnknown", "--tracking sometimes", "--tracking"},
-                      BadInput{"PpdZero", "--ppd 0", "--ppd"}, BadInput{"KeyEveryZero", "--key-every 0", "--key-every"}),
-    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
+    ::testing::Values(
+        BadInput{"SizeZero", "--size 0x10", "--size"},
+        BadInput{"SizeHuge", "--size 100000x100000", "too large"},
+        BadInput{"SizeOneNumber", "--size 64", "--size"},
+        BadInput{"SizeNegative", "--size -4x3", "--size"},
+        BadInput{"FramesOutOfOrder", "--frames 5-2", "out of order"},
+        BadInput{"FramesPastTheEnd", "--frames 0-500", "0-59"},
+        BadInput{"FramesNotANumber", "--frames x", "--frames"},
+        BadInput{"OutputUnwritable", "--out /proc/self/none/%04d.png", "output folder"},
+        BadInput{"OutputWithoutFrameNumber", "--out frame.png", "frame number"},
+        BadInput{"OutputUnknownExtension", "--out %04d.jpg", "extension"},
+        BadInput{"SceneMissing", "--scene /no/such/scene.obj", "/no/such/scene.obj"},
+        BadInput{"PathMissing", "--path /no/such/path.json", "/no/such/path.json"},
+        BadInput{"ModeUnknown", "--mode fast", "--mode"},
+        BadInput{"ThreadsNegative", "--threads -1", "--threads"},
+        BadInput{"LengthZero", "--length 0", "--length"},
+        BadInput{"RepeatZero", "--repeat 0", "--repeat"},
+        BadInput{"UnknownOption", "--no-such-option", "no-such-option"},
+        BadInput{"SplitShareAboveOne", "--split-share 1.5", "--split-share"},
+        BadInput{"TrackingUnknown", "--tracking sometimes", "--tracking"},
+        BadInput{"PpdZero", "--ppd 0", "--ppd"},
+        BadInput{"KeyEveryZero", "--key-every 0", "--key-every"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) {
+      return std::string(p.param.name);
+    });
 
 TEST_F(RenderCli, SigtermFinishesTheFrameInProgressAndLeavesOnlyWholeFiles) {
-  const std::string cmd = std::string(WT_BINARY) + " render --scene cornell --size 160x120 --quiet --out " + out("%04d.exr");
+  const std::string cmd = std::string(WT_BINARY) +
+                          " render --scene cornell --size 160x120 --quiet --out " +
+                          out("%04d.exr");
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

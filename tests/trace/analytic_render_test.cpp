@@ -18,7 +18,8 @@ Scene plane_under_point_light(float albedo, V3f light, float intensity) {
   Material m;
   m.name = "grey";
   m.diffuse = V3f(albedo, albedo, albedo);
-  add_quad(b.add_object("plane", b.add_material(m)), V3f(-50, 0, 50), V3f(50, 0, 50), V3f(50, 0, -50), V3f(-50, 0, -50), 8, 8);
+  add_quad(b.add_object("plane", b.add_material(m)), V3f(-50, 0, 50), V3f(50, 0, 50),
+           V3f(50, 0, -50), V3f(-50, 0, -50), 8, 8);
   b.scene().point_lights.push_back({light, V3f(intensity, intensity, intensity)});
   return b.finish();
 }
@@ -35,11 +36,13 @@ TEST(AnalyticRender, DiffusePlaneUnderPointLightMatchesIrradiance) {
     for (int x = 0; x < f.width(); x += 3) {
       ASSERT_TRUE(std::isfinite(f.depth(x, y)));
       const Imath::V3d p = f.camera.unproject(x + 0.5, y + 0.5, f.depth(x, y));
-      const V3f d = light - V3f(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+      const V3f d = light - V3f(static_cast<float>(p.x), static_cast<float>(p.y),
+                                static_cast<float>(p.z));
       const float d2 = d.length2();
       const float cos_theta = d.y / std::sqrt(d2);
       const float expected = albedo / kPi * intensity * cos_theta / d2;
-      EXPECT_NEAR(f.color(x, y).x, expected, 2e-3f * expected) << "pixel " << x << "," << y;
+      EXPECT_NEAR(f.color(x, y).x, expected, 2e-3f * expected)
+          << "pixel " << x << "," << y;
       ++checked;
     }
   EXPECT_GT(checked, 300);
@@ -55,7 +58,8 @@ TEST(AnalyticRender, DepthIsEyeSpaceZOfATiltedPlane) {
   t = n.cross(V3f(0, 1, 0)).normalized();
   s = n.cross(t);
   const V3f c(0, 0, 5);
-  add_quad(b.add_object("plane", mat), c - t * 20 - s * 20, c + t * 20 - s * 20, c + t * 20 + s * 20, c - t * 20 + s * 20);
+  add_quad(b.add_object("plane", mat), c - t * 20 - s * 20, c + t * 20 - s * 20,
+           c + t * 20 + s * 20, c - t * 20 + s * 20);
   const Scene scene = b.finish();
   const Tracer tracer(scene, TraceOptions{});
   Frame f(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60, 41, 31));
@@ -72,7 +76,8 @@ TEST(AnalyticRender, DepthIsEyeSpaceZOfATiltedPlane) {
 TEST(AnalyticRender, BackgroundHasInfiniteDepthAndIdZero) {
   SceneBuilder b("small");
   Material m;
-  add_quad(b.add_object("quad", b.add_material(m)), V3f(-1, -1, 5), V3f(1, -1, 5), V3f(1, 1, 5), V3f(-1, 1, 5));
+  add_quad(b.add_object("quad", b.add_material(m)), V3f(-1, -1, 5), V3f(1, -1, 5),
+           V3f(1, 1, 5), V3f(-1, 1, 5));
   const Scene scene = b.finish();
   const Tracer tracer(scene, TraceOptions{});
   Frame f(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 90, 32, 32));
@@ -97,10 +102,12 @@ TEST(AnalyticRender, MirrorShowsTheReflectedObjectWhereGeometrySays) {
   red.name = "red light";
   red.kind = MaterialClass::Emissive;
   red.emission = V3f(1, 0, 0);
-  add_quad(b.add_object("mirror", b.add_material(mirror)), V3f(0, -10, -10), V3f(0, -10, 10), V3f(0, 10, 10), V3f(0, 10, -10));
+  add_quad(b.add_object("mirror", b.add_material(mirror)), V3f(0, -10, -10),
+           V3f(0, -10, 10), V3f(0, 10, 10), V3f(0, 10, -10));
   const auto red_m = b.add_material(red);
   const V3f e(2, 0, 4);
-  add_quad(b.add_object("red", red_m), e + V3f(0, -0.2f, -0.2f), e + V3f(0, 0.2f, -0.2f), e + V3f(0, 0.2f, 0.2f), e + V3f(0, -0.2f, 0.2f));
+  add_quad(b.add_object("red", red_m), e + V3f(0, -0.2f, -0.2f), e + V3f(0, 0.2f, -0.2f),
+           e + V3f(0, 0.2f, 0.2f), e + V3f(0, -0.2f, 0.2f));
   const Scene scene = b.finish();
   TraceOptions opt;
   opt.indirect_rays = 0;
@@ -114,7 +121,8 @@ TEST(AnalyticRender, MirrorShowsTheReflectedObjectWhereGeometrySays) {
   const int x = static_cast<int>(image.x), y = static_cast<int>(image.y);
   ASSERT_TRUE(x >= 0 && y >= 0 && x < 96 && y < 64);
   EXPECT_EQ(f.id(x, y), 1u) << "the pixel sees the mirror";
-  EXPECT_NEAR(f.color(x, y).x, 0.9f, 1e-4f) << "and in it the red emitter, times the mirror's reflectance";
+  EXPECT_NEAR(f.color(x, y).x, 0.9f, 1e-4f)
+      << "and in it the red emitter, times the mirror's reflectance";
   EXPECT_NEAR(f.color(x, y).y, 0.0f, 1e-6f);
   // Far from the image of the emitter the mirror reflects only darkness.
   EXPECT_NEAR(f.color(2, 2).x, 0.0f, 1e-6f);

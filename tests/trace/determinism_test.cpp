@@ -77,14 +77,16 @@ TEST_F(AtriumTrace, ReferenceSupersamplesWhereOneSampleAliases) {
   Frame one(0, camera(0)), ref(0, camera(0));
   tracer.trace(one);
   const TraceStats stats = tracer.trace_reference(ref);
-  EXPECT_GT(stats.primary_rays, 5ull * 80 * 60) << "more than the first pass of 4 + centre per pixel";
+  EXPECT_GT(stats.primary_rays, 5ull * 80 * 60)
+      << "more than the first pass of 4 + centre per pixel";
   EXPECT_LT(stats.primary_rays, 17ull * 80 * 60);
   double edge_diff = 0, floor_diff = 0;
   int edge_pixels = 0, floor_pixels = 0;
   for (int y = 1; y < 59; ++y)
     for (int x = 1; x < 79; ++x) {
       const std::uint32_t id = one.id(x, y);
-      const bool edge = one.id(x - 1, y) != id || one.id(x + 1, y) != id || one.id(x, y - 1) != id || one.id(x, y + 1) != id;
+      const bool edge = one.id(x - 1, y) != id || one.id(x + 1, y) != id ||
+                        one.id(x, y - 1) != id || one.id(x, y + 1) != id;
       const double d = std::abs(ref.color(x, y).x - one.color(x, y).x);
       if (edge) {
         edge_diff += d;

@@ -27,13 +27,16 @@ FrameSummary summarise(const Frame& f) {
   s.pixels = f.color.size();
   for (std::size_t i = 0; i < f.color.size(); ++i) {
     const V3f c = f.color[i];
-    s.finite &= std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && c.x >= 0 && c.y >= 0 && c.z >= 0;
-    s.finite &= std::isfinite(f.depth[i]) || (std::isinf(f.depth[i]) && f.depth[i] > 0 && f.id[i] == 0);
+    s.finite &= std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
+                c.x >= 0 && c.y >= 0 && c.z >= 0;
+    s.finite &= std::isfinite(f.depth[i]) ||
+                (std::isinf(f.depth[i]) && f.depth[i] > 0 && f.id[i] == 0);
     if (f.id[i] != 0) {
       ++s.geometry;
       ++s.by_class[f.material[i]];
     }
-    s.mean_luminance += (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) / static_cast<double>(f.color.size());
+    s.mean_luminance += (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) /
+                        static_cast<double>(f.color.size());
   }
   return s;
 }
@@ -49,22 +52,27 @@ TEST(SharedScenes, CornellBoxWithMirrorAndGlassSpheresRenders) {
   const FrameSummary s = summarise(f);
   EXPECT_TRUE(s.finite);
   EXPECT_GT(s.geometry, s.pixels * 9 / 10) << "the default path looks into the box";
-  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Mirror)], 50u) << "the mirror sphere is in view";
-  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Glass)], 50u) << "the glass sphere is in view";
+  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Mirror)], 50u)
+      << "the mirror sphere is in view";
+  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Glass)], 50u)
+      << "the glass sphere is in view";
   EXPECT_GT(s.mean_luminance, 0.02);
   EXPECT_LT(s.mean_luminance, 2.0);
   // Reflections: the mirror sphere's pixels are not black (it reflects the lit box).
   double mirror_light = 0;
   for (std::size_t i = 0; i < f.color.size(); ++i)
-    if (f.material[i] == static_cast<std::uint8_t>(MaterialClass::Mirror)) mirror_light += f.color[i].x + f.color[i].y;
+    if (f.material[i] == static_cast<std::uint8_t>(MaterialClass::Mirror))
+      mirror_light += f.color[i].x + f.color[i].y;
   EXPECT_GT(mirror_light, 1.0);
 }
 
 TEST(SharedScenes, ConferenceRoomRendersAtScale0003) {
   WT_REQUIRE_SHARED(zip, "scenes/conference.zip");
-  const fs::path dir = fs::temp_directory_path() / ("wt_conference_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("wt_conference_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string unzip = "cd '" + dir.string() + "' && cmake -E tar xf '" + fs::absolute(zip).string() + "'";
+  const std::string unzip =
+      "cd '" + dir.string() + "' && cmake -E tar xf '" + fs::absolute(zip).string() + "'";
   ASSERT_EQ(std::system(unzip.c_str()), 0);
   Scene scene = read_obj((dir / "conference.obj").string(), ObjOptions{0.003, UpAxis::Y});
   fs::remove_all(dir);
@@ -79,7 +87,8 @@ TEST(SharedScenes, ConferenceRoomRendersAtScale0003) {
   const FrameSummary s = summarise(f);
   EXPECT_TRUE(s.finite);
   EXPECT_EQ(s.geometry, s.pixels) << "inside a closed room every pixel sees geometry";
-  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Diffuse)], s.pixels / 2) << "a mostly diffuse scene";
+  EXPECT_GT(s.by_class[static_cast<int>(MaterialClass::Diffuse)], s.pixels / 2)
+      << "a mostly diffuse scene";
   EXPECT_GT(s.mean_luminance, 0.02);
   EXPECT_LT(s.mean_luminance, 2.0);
 }

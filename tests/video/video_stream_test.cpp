@@ -1,12 +1,16 @@
 // Video streams: y4m headers, frame sizes and colours, raw RGB bytes, and ffmpeg as the
 // real client (decoding our y4m, encoding an mp4 through EncoderProcess), plus readers
 // that close the pipe early and encoders that fail.
-#include "engine/frame/display.hpp"
-#include "engine/scene/error.hpp"
 #include "io/video_stream.hpp"
+#include "engine/frame/display.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,10 +20,6 @@
 #include <fstream>
 #include <memory>
 #include <string>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 namespace wt {
@@ -28,17 +28,19 @@ namespace {
 namespace fs = std::filesystem;
 
 bool have_ffmpeg() {
-  static const bool found = std::system("command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") == 0;
+  static const bool found =
+      std::system(
+          "command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") == 0;
   return found;
 }
 
-#define REQUIRE_FFMPEG()                                                                 \
-  do {                                                                                   \
-    if (!have_ffmpeg()) {                                                                \
-      const char* ci = std::getenv("CI");                                                \
-      if (ci && std::string(ci) == "true") FAIL() << "ffmpeg/ffprobe not on PATH (CI)";  \
-      GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (tools/setup.sh installs them)";       \
-    }                                                                                    \
+#define REQUIRE_FFMPEG()                                                                \
+  do {                                                                                  \
+    if (!have_ffmpeg()) {                                                               \
+      const char* ci = std::getenv("CI");                                               \
+      if (ci && std::string(ci) == "true") FAIL() << "ffmpeg/ffprobe not on PATH (CI)"; \
+      GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (tools/setup.sh installs them)";      \
+    }                                                                                   \
   } while (0)
 
 // Collects everything written to a pipe's write end (the read end is drained on demand).
@@ -63,7 +65,8 @@ class PipeCapture {
     std::string out;
     char buf[4096];
     ssize_t n;
-    while ((n = ::read(read_, buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    while ((n = ::read(read_, buf, sizeof buf)) > 0)
+      out.append(buf, static_cast<std::size_t>(n));
     return out;
   }
 
@@ -87,19 +90,23 @@ Plane<V3f> pattern(int w, int h, int frame) {
   return p;
 }
 
-std::uint8_t q8(float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
+std::uint8_t q8(float v) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+}
 
 class VideoStream : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wt_video_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("wt_video_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override {
     std::error_code ec;
     fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
-    for (auto& e : fs::recursive_directory_iterator(dir_, ec)) fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ec);
+    for (auto& e : fs::recursive_directory_iterator(dir_, ec))
+      fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ec);
     fs::remove_all(dir_, ec);
   }
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
@@ -110,7 +117,8 @@ class VideoStream : public ::testing::Test {
   // Runs `cmd` with stdin from the bytes given; returns its stdout.
   std::string run_filter(const std::string& cmd, const std::string& input) {
     const std::string in = file("in.bin"), out = file("out.bin");
-    std::ofstream(in, std::ios::binary).write(input.data(), static_cast<std::streamsize>(input.size()));
+    std::ofstream(in, std::ios::binary)
+        .write(input.data(), static_cast<std::streamsize>(input.size()));
     const int rc = std::system((cmd + " < '" + in + "' > '" + out + "'").c_str());
     EXPECT_EQ(rc, 0) << cmd;
     return slurp(out);
@@ -170,7 +178,8 @@ TEST_F(VideoStream, Y4mHeaderAndFrameSizes444) {
   w.write_frame(solid(6, 4, V3f(0, 0, 0)));
   w.finish();
   const std::string s = pipe.take();
-  const std::string header = "YUV4MPEG2 W6 H4 F30000:1001 Ip A1:1 C444 XYSCSS=444 XCOLORRANGE=FULL\n";
+  const std::string header =
+      "YUV4MPEG2 W6 H4 F30000:1001 Ip A1:1 C444 XYSCSS=444 XCOLORRANGE=FULL\n";
   EXPECT_EQ(w.header(), header);
   ASSERT_EQ(s.size(), header.size() + 2 * (6 + 3 * 24));
   EXPECT_EQ(s.substr(0, header.size()), header);
@@ -194,18 +203,20 @@ TEST_F(VideoStream, Y4mColoursUseDisplayModel) {
   Plane<V3f> p(4, 1);
   p(0, 0) = V3f(0.5f, 0.5f, 0.5f);
   p(1, 0) = V3f(0.25f, 0.25f, 0.25f);
-  p(2, 0) = V3f(5.0f, 0, 0);  // clamped to display red
+  p(2, 0) = V3f(5.0f, 0, 0);               // clamped to display red
   p(3, 0) = V3f(-1.0f, std::nanf(""), 0);  // black
   w.write_frame(p);
   const std::string s = pipe.take();
   const std::size_t f = w.header().size() + 6;
-  auto at = [&](std::size_t i) { return static_cast<int>(static_cast<std::uint8_t>(s[f + i])); };
+  auto at = [&](std::size_t i) {
+    return static_cast<int>(static_cast<std::uint8_t>(s[f + i]));
+  };
   EXPECT_EQ(at(0), 255);
   EXPECT_EQ(at(1), q8(srgb_encode(0.5f)));
   EXPECT_EQ(at(2), 54);
   EXPECT_EQ(at(3), 0);
-  EXPECT_EQ(at(4 + 2), 99);    // Cb of red
-  EXPECT_EQ(at(8 + 2), 255);   // Cr of red
+  EXPECT_EQ(at(4 + 2), 99);   // Cb of red
+  EXPECT_EQ(at(8 + 2), 255);  // Cr of red
   EXPECT_EQ(at(4 + 1), 128);
   EXPECT_EQ(at(8 + 3), 128);
 }
@@ -219,12 +230,15 @@ TEST_F(VideoStream, Y4m420HeaderSizesAndAveragedChroma) {
   w.write_frame(p);
   w.finish();
   const std::string s = pipe.take();
-  const std::string header = "YUV4MPEG2 W4 H2 F25:1 Ip A1:1 C420jpeg XYSCSS=420JPEG XCOLORRANGE=FULL\n";
+  const std::string header =
+      "YUV4MPEG2 W4 H2 F25:1 Ip A1:1 C420jpeg XYSCSS=420JPEG XCOLORRANGE=FULL\n";
   EXPECT_EQ(w.header(), header);
   ASSERT_EQ(s.size(), header.size() + 6 + 8 + 2 + 2);
   EXPECT_EQ(w.frame_bytes(), 6u + 8 + 2 + 2);
   const std::size_t f = header.size() + 6;
-  auto at = [&](std::size_t i) { return static_cast<int>(static_cast<std::uint8_t>(s[f + i])); };
+  auto at = [&](std::size_t i) {
+    return static_cast<int>(static_cast<std::uint8_t>(s[f + i]));
+  };
   EXPECT_EQ(at(0), 54);
   EXPECT_EQ(at(1), 0);
   EXPECT_EQ(at(5), 54);
@@ -260,7 +274,8 @@ TEST_F(VideoStream, RawRgb24AndRgb48le) {
     w.finish();
     const std::string s = pipe.take();
     ASSERT_EQ(s.size(), 6u);
-    const std::uint8_t want[6] = {255, 0, q8(srgb_encode(0.5f)), q8(srgb_encode(0.2f)), 255, 0};
+    const std::uint8_t want[6] = {255, 0, q8(srgb_encode(0.5f)), q8(srgb_encode(0.2f)),
+                                  255, 0};
     for (int i = 0; i < 6; ++i) EXPECT_EQ(static_cast<std::uint8_t>(s[i]), want[i]) << i;
   }
   {
@@ -270,7 +285,8 @@ TEST_F(VideoStream, RawRgb24AndRgb48le) {
     const std::string s = pipe.take();
     ASSERT_EQ(s.size(), 12u);
     auto at = [&](int i) {
-      return static_cast<int>(static_cast<std::uint8_t>(s[2 * i])) | (static_cast<int>(static_cast<std::uint8_t>(s[2 * i + 1])) << 8);
+      return static_cast<int>(static_cast<std::uint8_t>(s[2 * i])) |
+             (static_cast<int>(static_cast<std::uint8_t>(s[2 * i + 1])) << 8);
     };
     EXPECT_EQ(at(0), 65535);
     EXPECT_EQ(at(1), 0);
@@ -278,7 +294,8 @@ TEST_F(VideoStream, RawRgb24AndRgb48le) {
     EXPECT_EQ(at(3), std::lround(srgb_encode(0.2f) * 65535.0f));
     EXPECT_EQ(at(4), 65535);
     EXPECT_EQ(at(5), 0);
-    EXPECT_EQ(static_cast<std::uint8_t>(s[4]), std::lround(srgb_encode(0.5f) * 65535.0f) & 0xff);  // low byte first
+    EXPECT_EQ(static_cast<std::uint8_t>(s[4]),
+              std::lround(srgb_encode(0.5f) * 65535.0f) & 0xff);  // low byte first
   }
 }
 
@@ -295,7 +312,9 @@ TEST_F(VideoStream, FfmpegDecodesOurY4m444WithinTwoLevels) {
     std::fclose(f);
   }
   const std::string rgb = run_filter(
-      "ffmpeg -v error -f yuv4mpegpipe -i - -vf scale=in_color_matrix=bt709:in_range=pc -f rawvideo -pix_fmt rgb24 -", slurp(y4m));
+      "ffmpeg -v error -f yuv4mpegpipe -i - -vf scale=in_color_matrix=bt709:in_range=pc "
+      "-f rawvideo -pix_fmt rgb24 -",
+      slurp(y4m));
   ASSERT_EQ(rgb.size(), static_cast<std::size_t>(w * h * 3 * frames));
   int worst = 0;
   for (int i = 0; i < frames; ++i) {
@@ -304,14 +323,18 @@ TEST_F(VideoStream, FfmpegDecodesOurY4m444WithinTwoLevels) {
       for (int c = 0; c < 3; ++c) {
         const float lin = c == 0 ? p[k].x : c == 1 ? p[k].y : p[k].z;
         const int want = q8(srgb_encode(display_value(lin, 1.0f)));
-        const int got = static_cast<std::uint8_t>(rgb[(static_cast<std::size_t>(i) * p.size() + k) * 3 + static_cast<std::size_t>(c)]);
+        const int got = static_cast<std::uint8_t>(
+            rgb[(static_cast<std::size_t>(i) * p.size() + k) * 3 +
+                static_cast<std::size_t>(c)]);
         worst = std::max(worst, std::abs(want - got));
       }
   }
   EXPECT_LE(worst, 2);
   // ffprobe reads the header the way we mean it.
   const std::string probe = run_filter(
-      "ffprobe -v error -show_entries stream=width,height,pix_fmt,color_range,r_frame_rate -of default=nw=1 -", slurp(y4m));
+      "ffprobe -v error -show_entries "
+      "stream=width,height,pix_fmt,color_range,r_frame_rate -of default=nw=1 -",
+      slurp(y4m));
   EXPECT_NE(probe.find("width=16"), std::string::npos) << probe;
   EXPECT_NE(probe.find("pix_fmt=yuv444p"), std::string::npos) << probe;
   EXPECT_NE(probe.find("color_range=pc"), std::string::npos) << probe;
@@ -325,19 +348,22 @@ TEST_F(VideoStream, FfmpegReads420AndRaw) {
     std::FILE* f = std::fopen(y4m.c_str(), "wb");
     ASSERT_NE(f, nullptr);
     Y4mWriter writer(::fileno(f), 8, 4, 29.97, 1.0f, Chroma::C420);
-    writer.write_frame(solid(8, 4, V3f(linear_of(0.5f), linear_of(0.5f), linear_of(0.5f))));
+    writer.write_frame(
+        solid(8, 4, V3f(linear_of(0.5f), linear_of(0.5f), linear_of(0.5f))));
     writer.write_frame(solid(8, 4, V3f(1, 1, 1)));
     std::fclose(f);
   }
   const std::string probe = run_filter(
-      "ffprobe -v error -count_frames -show_entries stream=pix_fmt,color_range,r_frame_rate,nb_read_frames -of default=nw=1 -",
+      "ffprobe -v error -count_frames -show_entries "
+      "stream=pix_fmt,color_range,r_frame_rate,nb_read_frames -of default=nw=1 -",
       slurp(y4m));
   EXPECT_NE(probe.find("pix_fmt=yuv420p"), std::string::npos) << probe;
   EXPECT_NE(probe.find("color_range=pc"), std::string::npos) << probe;
   EXPECT_NE(probe.find("r_frame_rate=30000/1001"), std::string::npos) << probe;
   EXPECT_NE(probe.find("nb_read_frames=2"), std::string::npos) << probe;
   const std::string rgb = run_filter(
-      "ffmpeg -v error -f yuv4mpegpipe -i - -vf scale=in_color_matrix=bt709:in_range=pc -f rawvideo -pix_fmt rgb24 -",
+      "ffmpeg -v error -f yuv4mpegpipe -i - -vf scale=in_color_matrix=bt709:in_range=pc "
+      "-f rawvideo -pix_fmt rgb24 -",
       slurp(y4m));
   ASSERT_EQ(rgb.size(), 2u * 8 * 4 * 3);
   EXPECT_NEAR(static_cast<std::uint8_t>(rgb[0]), 128, 1);
@@ -359,13 +385,17 @@ TEST_F(VideoStream, EncoderWritesMp4AndNoTemporaryFile) {
   }
   ASSERT_TRUE(fs::exists(out));
   std::vector<std::string> names;
-  for (auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+  for (auto& e : fs::directory_iterator(dir_))
+    names.push_back(e.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"walk.mp4"});
   const std::string probe = file("probe.txt");
-  ASSERT_EQ(std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                         "stream=codec_name,width,height,nb_read_frames,pix_fmt -of default=nw=1 '" + out +
-                         "' > '" + probe + "'").c_str()),
-            0);
+  ASSERT_EQ(
+      std::system(
+          ("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+           "stream=codec_name,width,height,nb_read_frames,pix_fmt -of default=nw=1 '" +
+           out + "' > '" + probe + "'")
+              .c_str()),
+      0);
   const std::string p = slurp(probe);
   EXPECT_NE(p.find("codec_name=h264"), std::string::npos) << p;
   EXPECT_NE(p.find("width=34"), std::string::npos) << p;
@@ -405,7 +435,9 @@ TEST_F(VideoStream, ReaderClosingThePipeEarlyIsAnError) {
     for (int i = 0; i < 1000; ++i) w.write_frame(pattern(64, 64, i % 5));
     FAIL() << "no error after 1000 frames";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the reader of stdout closed the pipe after"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the reader of stdout closed the pipe after"),
+              std::string::npos)
+        << e.what();
   }
   ::close(fds[1]);
   int status = 0;
@@ -418,7 +450,9 @@ TEST_F(VideoStream, ReaderClosingThePipeEarlyIsAnError) {
     raw.write_frame(pattern(8, 8, 0));
     FAIL() << "write to a pipe with no reader succeeded";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("closed the pipe after 0 frames"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("closed the pipe after 0 frames"),
+              std::string::npos)
+        << e.what();
   }
   ::close(fds[1]);
 }
@@ -429,7 +463,8 @@ TEST_F(VideoStream, MissingEncoderIsAnError) {
     EncoderProcess enc(out, 16, 16, 30, 1.0f, "wt-no-such-ffmpeg");
     FAIL() << "spawned a missing program";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("wt-no-such-ffmpeg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("wt-no-such-ffmpeg"), std::string::npos)
+        << e.what();
   }
   EXPECT_TRUE(fs::is_empty(dir_));
 }

@@ -14,7 +14,8 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-WarpedImage one_pixel(const V3f& color, float depth, float slope, float confidence, std::uint32_t id) {
+WarpedImage one_pixel(const V3f& color, float depth, float slope, float confidence,
+                      std::uint32_t id) {
   WarpedImage w;
   w.camera = testing::look(V3d(0, 0, 0), V3d(0, 0, 1), 1, 1);
   w.color = Plane<V3f>(1, 1, color);
@@ -68,9 +69,11 @@ TEST(Blend, TheNearerSurfaceWinsWhateverTheWeights) {
 TEST(Blend, TheSlopeTermKeepsASlantedSurfaceOneSurface) {
   // 3 % apart: beyond the relative 1 %, within a quarter pixel of a surface whose depth
   // changes by 0.8 per pixel.
-  const WarpedImage a = one_pixel(V3f(1, 0, 0), 6.0f, 0.8f, 1.0f, 1), b = one_pixel(V3f(0, 1, 0), 6.18f, 0.8f, 1.0f, 1);
+  const WarpedImage a = one_pixel(V3f(1, 0, 0), 6.0f, 0.8f, 1.0f, 1),
+                    b = one_pixel(V3f(0, 1, 0), 6.18f, 0.8f, 1.0f, 1);
   EXPECT_NEAR(run(a, b, 0.5).frame.color[0].y, 0.5f, 1e-6);
-  const WarpedImage c = one_pixel(V3f(1, 0, 0), 6.0f, 0, 1.0f, 1), d = one_pixel(V3f(0, 1, 0), 6.18f, 0, 1.0f, 1);
+  const WarpedImage c = one_pixel(V3f(1, 0, 0), 6.0f, 0, 1.0f, 1),
+                    d = one_pixel(V3f(0, 1, 0), 6.18f, 0, 1.0f, 1);
   EXPECT_EQ(run(c, d, 0.5).frame.color[0], V3f(1, 0, 0));
 }
 

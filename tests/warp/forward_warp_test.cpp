@@ -25,7 +25,8 @@ struct Accuracy {
 
 // Whether the point a destination pixel shows was visible to the source, away from the
 // source's edges: only then could a warp know it.
-bool seen_by_source(const Frame& key, const Plane<std::uint8_t>& key_edge, const Frame& truth, int x, int y) {
+bool seen_by_source(const Frame& key, const Plane<std::uint8_t>& key_edge,
+                    const Frame& truth, int x, int y) {
   const std::size_t i = static_cast<std::size_t>(y * truth.width() + x);
   double z = 0;
   V2d s;
@@ -35,14 +36,16 @@ bool seen_by_source(const Frame& key, const Plane<std::uint8_t>& key_edge, const
     const V3d dir = truth.camera.ray_direction(x + 0.5, y + 0.5);
     s = key.camera.project(key.camera.eye + dir, &z);
   }
-  if (!(z > 0 && s.x >= 0 && s.y >= 0 && s.x < key.width() && s.y < key.height())) return false;
+  if (!(z > 0 && s.x >= 0 && s.y >= 0 && s.x < key.width() && s.y < key.height()))
+    return false;
   const int sx = static_cast<int>(s.x), sy = static_cast<int>(s.y);
   if (key_edge(sx, sy) || key.id(sx, sy) != truth.id[i]) return false;
   return truth.id[i] == 0 || std::abs(key.depth(sx, sy) - z) < 0.01 * z;
 }
 
 // Compares a warp with the destination's truth, away from its edges.
-Accuracy compare_with_truth(const SyntheticScene& scene, const Frame& key, const WarpedImage& wi) {
+Accuracy compare_with_truth(const SyntheticScene& scene, const Frame& key,
+                            const WarpedImage& wi) {
   const Frame truth = scene.render(wi.camera);
   const Plane<std::uint8_t> edge = testing::near_edges(truth.depth, truth.id, 2);
   const Plane<std::uint8_t> key_edge = testing::near_edges(key.depth, key.id, 2);
@@ -50,7 +53,8 @@ Accuracy compare_with_truth(const SyntheticScene& scene, const Frame& key, const
   for (int y = 0; y < truth.height(); ++y)
     for (int x = 0; x < truth.width(); ++x) {
       const std::size_t i = static_cast<std::size_t>(y * truth.width() + x);
-      EXPECT_TRUE(std::isfinite(wi.color[i].x) && std::isfinite(wi.color[i].y) && std::isfinite(wi.color[i].z));
+      EXPECT_TRUE(std::isfinite(wi.color[i].x) && std::isfinite(wi.color[i].y) &&
+                  std::isfinite(wi.color[i].z));
       EXPECT_FALSE(std::isnan(wi.depth[i]));
       EXPECT_GT(wi.depth[i], 0.0f);
       if (!wi.covered[i]) {
@@ -66,15 +70,24 @@ Accuracy compare_with_truth(const SyntheticScene& scene, const Frame& key, const
         continue;
       }
       const V3f d = wi.color[i] - truth.color[i];
-      a.max_color = std::max({a.max_color, std::abs(double(d.x)), std::abs(double(d.y)), std::abs(double(d.z))});
+      a.max_color = std::max({a.max_color, std::abs(double(d.x)), std::abs(double(d.y)),
+                              std::abs(double(d.z))});
       a.rms_color += double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
-      if (truth.id[i]) a.max_depth = std::max(a.max_depth, std::abs(double(wi.depth[i]) / truth.depth[i] - 1.0));
-      else EXPECT_TRUE(std::isinf(wi.depth[i]));
+      if (truth.id[i])
+        a.max_depth =
+            std::max(a.max_depth, std::abs(double(wi.depth[i]) / truth.depth[i] - 1.0));
+      else
+        EXPECT_TRUE(std::isinf(wi.depth[i]));
     }
-  a.rms_color = std::sqrt(a.rms_color / (3.0 * std::max<double>(1.0, static_cast<double>(a.compared - a.wrong_surface))));
-  std::printf("  compared %zu, wrong surface %zu (%zu seen by the source), holes %zu (%zu seen), colour error max "
-              "%.2e rms %.2e, max depth error %.2e\n",
-              a.compared, a.wrong_surface, a.wrong_seen, a.holes, a.holes_seen, a.max_color, a.rms_color, a.max_depth);
+  a.rms_color = std::sqrt(
+      a.rms_color /
+      (3.0 * std::max<double>(1.0, static_cast<double>(a.compared - a.wrong_surface))));
+  std::printf(
+      "  compared %zu, wrong surface %zu (%zu seen by the source), holes %zu (%zu seen), "
+      "colour error max "
+      "%.2e rms %.2e, max depth error %.2e\n",
+      a.compared, a.wrong_surface, a.wrong_seen, a.holes, a.holes_seen, a.max_color,
+      a.rms_color, a.max_depth);
   return a;
 }
 
@@ -90,8 +103,10 @@ TEST(ForwardWarp, NoMotionIsTheIdentity) {
     ASSERT_EQ(wi.id[i], key.id[i]);
     ASSERT_EQ(wi.normal[i], key.normal[i]);
     ASSERT_EQ(wi.confidence[i], 1.0f);
-    if (std::isinf(key.depth[i])) ASSERT_TRUE(std::isinf(wi.depth[i]));
-    else ASSERT_NEAR(wi.depth[i], key.depth[i], 1e-6f * key.depth[i]);
+    if (std::isinf(key.depth[i]))
+      ASSERT_TRUE(std::isinf(wi.depth[i]));
+    else
+      ASSERT_NEAR(wi.depth[i], key.depth[i], 1e-6f * key.depth[i]);
   }
 }
 
@@ -107,12 +122,15 @@ TEST(ForwardWarp, PureRotationHasNoParallax) {
   EXPECT_LT(a.max_depth, 1e-5);
 }
 
-void expect_accurate_warp(const Camera& to, const SyntheticScene& scene = testing::overlapping_boards(),
+void expect_accurate_warp(const Camera& to,
+                          const SyntheticScene& scene = testing::overlapping_boards(),
                           const Camera& from = kFrom) {
   const Frame key = scene.render(from);
   const Accuracy a = compare_with_truth(scene, key, warp(key, to));
-  EXPECT_EQ(a.wrong_seen, 0u) << "a surface the source saw resolved wrongly, away from edges";
-  EXPECT_LE(a.holes_seen, a.compared / 500 + 2) << "holes where the source saw the surface";
+  EXPECT_EQ(a.wrong_seen, 0u)
+      << "a surface the source saw resolved wrongly, away from edges";
+  EXPECT_LE(a.holes_seen, a.compared / 500 + 2)
+      << "holes where the source saw the surface";
   EXPECT_LT(a.rms_color, 2e-3);
   EXPECT_LT(a.max_color, 0.03);
   EXPECT_LT(a.max_depth, 1e-5);
@@ -136,9 +154,11 @@ TEST(ForwardWarp, SidewaysMotionAndTurn) {
 
 TEST(ForwardWarp, OddSizes641x479) {
   const Camera from = look(V3d(0, 0, 0), V3d(0, 0.05, 1), 641, 479);
-  expect_accurate_warp(look(V3d(0.2, -0.1, 0.3), V3d(0.1, 0.0, 1.3), 641, 479), testing::overlapping_boards(), from);
+  expect_accurate_warp(look(V3d(0.2, -0.1, 0.3), V3d(0.1, 0.0, 1.3), 641, 479),
+                       testing::overlapping_boards(), from);
   // Source and destination sizes may differ as well.
-  expect_accurate_warp(look(V3d(0.2, -0.1, 0.3), V3d(0.1, 0.0, 1.3), 317, 239), testing::overlapping_boards(), from);
+  expect_accurate_warp(look(V3d(0.2, -0.1, 0.3), V3d(0.1, 0.0, 1.3), 317, 239),
+                       testing::overlapping_boards(), from);
 }
 
 TEST(ForwardWarp, PointsBehindTheDestinationAreDropped) {
@@ -175,7 +195,8 @@ TEST(ForwardWarp, BackgroundMovesByTheRotationAlone) {
     EXPECT_EQ(wi.id[i], 0u);
     EXPECT_TRUE(std::isinf(wi.depth[i]));
   }
-  const Accuracy a = compare_with_truth(scene, key, warp(key, look(V3d(0.4, 0.1, -0.3), V3d(0.6, 0.1, 0.7), 160, 120)));
+  const Accuracy a = compare_with_truth(
+      scene, key, warp(key, look(V3d(0.4, 0.1, -0.3), V3d(0.6, 0.1, 0.7), 160, 120)));
   EXPECT_EQ(a.wrong_surface, 0u);
 }
 
@@ -203,7 +224,8 @@ TEST(ForwardWarp, AdaptiveSplatsCloseTheHolesOfForwardMotion) {
   one.splat = SplatSize::Fixed;
   const WarpedImage fixed = warp(key, to, one), adaptive = warp(key, to);
   const std::size_t n = key.color.size();
-  std::printf("  holes: %zu with 1x1 splats, %zu adaptive (of %zu)\n", n - fixed.covered_count, n - adaptive.covered_count, n);
+  std::printf("  holes: %zu with 1x1 splats, %zu adaptive (of %zu)\n",
+              n - fixed.covered_count, n - adaptive.covered_count, n);
   EXPECT_GT(n - fixed.covered_count, 5 * (n - adaptive.covered_count));
   const Accuracy a = compare_with_truth(scene, key, adaptive);
   EXPECT_LE(a.holes_seen, a.compared / 500 + 2);
@@ -232,12 +254,14 @@ TEST(ForwardWarp, ThreadCountDoesNotChangeABit) {
   one.threads = 1;
   two.threads = 2;
   three.threads = 3;
-  const WarpedImage a = warp(key, to, one), b = warp(key, to, two), c = warp(key, to, three);
+  const WarpedImage a = warp(key, to, one), b = warp(key, to, two),
+                    c = warp(key, to, three);
   for (const WarpedImage* x : {&b, &c}) {
     EXPECT_EQ(std::memcmp(a.color.data(), x->color.data(), a.color.bytes()), 0);
     EXPECT_EQ(std::memcmp(a.depth.data(), x->depth.data(), a.depth.bytes()), 0);
     EXPECT_EQ(std::memcmp(a.id.data(), x->id.data(), a.id.bytes()), 0);
-    EXPECT_EQ(std::memcmp(a.confidence.data(), x->confidence.data(), a.confidence.bytes()), 0);
+    EXPECT_EQ(
+        std::memcmp(a.confidence.data(), x->confidence.data(), a.confidence.bytes()), 0);
     EXPECT_EQ(std::memcmp(a.covered.data(), x->covered.data(), a.covered.bytes()), 0);
   }
 }

@@ -12,7 +12,8 @@ namespace wt::testing {
 
 // 1 where a pixel lies within `radius` pixels (Chebyshev) of a depth or id edge of the
 // frame: a 4-neighbour with another id, or an inverse depth differing by more than 3 %.
-inline Plane<std::uint8_t> near_edges(const Plane<float>& depth, const Plane<std::uint32_t>& id, int radius) {
+inline Plane<std::uint8_t> near_edges(const Plane<float>& depth,
+                                      const Plane<std::uint32_t>& id, int radius) {
   const int w = depth.width(), h = depth.height();
   Plane<std::uint8_t> edge(w, h, 0);
   auto inv = [&](int x, int y) {
@@ -26,10 +27,14 @@ inline Plane<std::uint8_t> near_edges(const Plane<float>& depth, const Plane<std
   };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if ((x + 1 < w && differs(x, y, x + 1, y)) || (y + 1 < h && differs(x, y, x, y + 1))) {
+      if ((x + 1 < w && differs(x, y, x + 1, y)) ||
+          (y + 1 < h && differs(x, y, x, y + 1))) {
         // Both pixels of the pair are on the edge.
-        for (int yy = std::max(0, y - radius); yy <= std::min(h - 1, y + 1 + radius); ++yy)
-          for (int xx = std::max(0, x - radius); xx <= std::min(w - 1, x + 1 + radius); ++xx) edge(xx, yy) = 1;
+        for (int yy = std::max(0, y - radius); yy <= std::min(h - 1, y + 1 + radius);
+             ++yy)
+          for (int xx = std::max(0, x - radius); xx <= std::min(w - 1, x + 1 + radius);
+               ++xx)
+            edge(xx, yy) = 1;
       }
   return edge;
 }
@@ -40,7 +45,8 @@ struct Psnr {
   double db = 0;
   std::size_t pixels = 0;
 };
-inline Psnr display_psnr(const Plane<V3f>& a, const Plane<V3f>& b, const Plane<std::uint8_t>* use = nullptr) {
+inline Psnr display_psnr(const Plane<V3f>& a, const Plane<V3f>& b,
+                         const Plane<std::uint8_t>* use = nullptr) {
   double sum = 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -54,7 +60,9 @@ inline Psnr display_psnr(const Plane<V3f>& a, const Plane<V3f>& b, const Plane<s
   }
   if (n == 0) return {0, 0};
   const double mse = sum / (3.0 * static_cast<double>(n));
-  return {mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity(), n};
+  return {
+      mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity(),
+      n};
 }
 
 }  // namespace wt::testing

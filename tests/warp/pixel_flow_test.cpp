@@ -2,9 +2,9 @@
 // px, also 10 km from the origin), and its validity against analytic visibility: in
 // front, inside the image, not occluded; forward and backward motion with the epipole
 // inside the image, pure rotation, no motion, background, a grazing floor, odd sizes.
+#include "engine/warp/pixel_flow.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/trace/tracer.hpp"
-#include "engine/warp/pixel_flow.hpp"
 #include "engine/warp/warp_order.hpp"
 #include "tests/warp/image_checks.hpp"
 #include "tests/warp/synthetic_scene.hpp"
@@ -28,11 +28,13 @@ struct FlowCheck {
 
 // The flow of `from` (its depth plane) into `to`, against project(unproject) in double
 // world coordinates; visibility from an analytic ray cast in `scene` (when given).
-FlowCheck check_flow(const Camera& from, const Plane<float>& depth, const Camera& to, const PixelFlow& flow,
-                     const SyntheticScene* scene = nullptr, const Frame* to_truth = nullptr) {
+FlowCheck check_flow(const Camera& from, const Plane<float>& depth, const Camera& to,
+                     const PixelFlow& flow, const SyntheticScene* scene = nullptr,
+                     const Frame* to_truth = nullptr) {
   FlowCheck c;
   const Plane<std::uint8_t> to_edge =
-      to_truth ? testing::near_edges(to_truth->depth, to_truth->id, 1) : Plane<std::uint8_t>(to.width, to.height, 0);
+      to_truth ? testing::near_edges(to_truth->depth, to_truth->id, 1)
+               : Plane<std::uint8_t>(to.width, to.height, 0);
   for (int y = 0; y < from.height; ++y)
     for (int x = 0; x < from.width; ++x) {
       const double u = x + 0.5, v = y + 0.5;
@@ -48,7 +50,8 @@ FlowCheck check_flow(const Camera& from, const Plane<float>& depth, const Camera
         p = to.project(point, &z2);
       }
       const bool in_front = z2 > 1e-6 * (std::isinf(z) ? 1.0 : z);
-      const bool inside = in_front && p.x >= 0 && p.y >= 0 && p.x < to.width && p.y < to.height;
+      const bool inside =
+          in_front && p.x >= 0 && p.y >= 0 && p.x < to.width && p.y < to.height;
       c.behind += !in_front;
       c.outside += in_front && !inside;
       const bool valid = flow.valid(x, y) != 0;
@@ -59,8 +62,9 @@ FlowCheck check_flow(const Camera& from, const Plane<float>& depth, const Camera
         continue;
       }
       if (valid) {
-        c.max_error = std::max({c.max_error, std::abs(double(flow.offset(x, y).x) - (p.x - u)),
-                                std::abs(double(flow.offset(x, y).y) - (p.y - v))});
+        c.max_error =
+            std::max({c.max_error, std::abs(double(flow.offset(x, y).x) - (p.x - u)),
+                      std::abs(double(flow.offset(x, y).y) - (p.y - v))});
       }
       if (!scene) continue;
       // Visible: the first hit from the other eye toward the point is the point.
@@ -76,18 +80,22 @@ FlowCheck check_flow(const Camera& from, const Plane<float>& depth, const Camera
       // Where the point lands next to an edge of the other frame, its nearest sample may
       // belong to the other side: the discrete test cannot be exact there.
       if (visible != valid && !to_edge(px, py)) {
-        if (c.disagree < 5) std::printf("  disagree at %d %d: valid %d visible %d\n", x, y, valid, visible);
+        if (c.disagree < 5)
+          std::printf("  disagree at %d %d: valid %d visible %d\n", x, y, valid, visible);
         ++c.disagree;
       }
     }
-  std::printf("  valid %zu, visible %zu, disagree %zu (away from edges), behind %zu, outside %zu, max error %.3g px\n",
-              c.valid, c.visible, c.disagree, c.behind, c.outside, c.max_error);
+  std::printf(
+      "  valid %zu, visible %zu, disagree %zu (away from edges), behind %zu, outside "
+      "%zu, max error %.3g px\n",
+      c.valid, c.visible, c.disagree, c.behind, c.outside, c.max_error);
   return c;
 }
 
 const Camera kFrom = look(V3d(0, 0, 0), V3d(0, 0.05, 1), 160, 120);
 
-void expect_exact_flow(const Camera& from, const Camera& to, const SyntheticScene& scene = testing::overlapping_boards()) {
+void expect_exact_flow(const Camera& from, const Camera& to,
+                       const SyntheticScene& scene = testing::overlapping_boards()) {
   const Frame key = scene.render(from);
   const Frame other = scene.render(to);
   const PixelFlow visible_only = pixel_flow(from, key.depth, to, &other.depth);
@@ -128,7 +136,8 @@ TEST(PixelFlow, PureRotation) {
   // No parallax: the flow does not depend on depth at all.
   const Frame key = testing::overlapping_boards().render(kFrom);
   const PixelFlow f = pixel_flow(kFrom, key.depth, to, nullptr);
-  const PixelFlow g = pixel_flow(kFrom, Plane<float>(160, 120, std::numeric_limits<float>::infinity()), to, nullptr);
+  const PixelFlow g = pixel_flow(
+      kFrom, Plane<float>(160, 120, std::numeric_limits<float>::infinity()), to, nullptr);
   for (std::size_t i = 0; i < f.offset.size(); ++i) {
     ASSERT_EQ(f.valid[i], g.valid[i]);
     ASSERT_NEAR(f.offset[i].x, g.offset[i].x, 1e-4);
@@ -173,19 +182,24 @@ TEST(PixelFlow, BackgroundMovesByTheRotationAlone) {
     ASSERT_EQ(f.valid[i], 1);
     ASSERT_LT(std::abs(f.offset[i].x) + std::abs(f.offset[i].y), 1e-4f);
   }
-  expect_exact_flow(kFrom, look(V3d(0.4, 0.1, -0.3), V3d(0.6, 0.1, 0.7), 160, 120), scene);
+  expect_exact_flow(kFrom, look(V3d(0.4, 0.1, -0.3), V3d(0.6, 0.1, 0.7), 160, 120),
+                    scene);
 }
 
 TEST(PixelFlow, AGrazingFloorStaysVisible) {
-  // Half a metre above an endless floor, looking along it: one pixel spans metres of depth
-  // near the horizon, where a purely relative tolerance would call the floor occluded.
+  // Half a metre above an endless floor, looking along it: one pixel spans metres of
+  // depth near the horizon, where a purely relative tolerance would call the floor
+  // occluded.
   SyntheticScene scene;
   scene.add(V3d(0, 0.5, 0), V3d(1, 0, 0), V3d(0, 0, 1), 1e4, 1e4);
   const Camera from = look(V3d(0, 0, 0), V3d(0, 0.08, 1), 160, 120);
-  for (const Camera& to : {look(V3d(0.05, 0, 0.3), V3d(0.1, 0.07, 1.3), 160, 120),
-                           look(V3d(-0.2, 0.02, -0.4), V3d(-0.25, 0.09, 0.6), 160, 120)}) {
+  for (const Camera& to :
+       {look(V3d(0.05, 0, 0.3), V3d(0.1, 0.07, 1.3), 160, 120),
+        look(V3d(-0.2, 0.02, -0.4), V3d(-0.25, 0.09, 0.6), 160, 120)}) {
     const Frame key = scene.render(from), other = scene.render(to);
-    const FlowCheck c = check_flow(from, key.depth, to, pixel_flow(from, key.depth, to, &other.depth), &scene, &other);
+    const FlowCheck c =
+        check_flow(from, key.depth, to, pixel_flow(from, key.depth, to, &other.depth),
+                   &scene, &other);
     EXPECT_EQ(c.disagree, 0u);
     EXPECT_LE(c.max_error, 1e-3);
   }
@@ -211,11 +225,15 @@ TEST(PixelFlow, StaysExactTenKilometresFromTheOrigin) {
   for (int y = 0; y < 120; y += 3)
     for (int x = 0; x < 160; x += 3) {
       const V3d p = from.unproject(x + 0.5, y + 0.5, key.depth(x, y));
-      const V3f pf(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
-      const V3f ef(static_cast<float>(to.eye.x), static_cast<float>(to.eye.y), static_cast<float>(to.eye.z));
+      const V3f pf(static_cast<float>(p.x), static_cast<float>(p.y),
+                   static_cast<float>(p.z));
+      const V3f ef(static_cast<float>(to.eye.x), static_cast<float>(to.eye.y),
+                   static_cast<float>(to.eye.z));
       const V3f d = pf - ef;
-      const V3f r(static_cast<float>(to.right().x), static_cast<float>(to.right().y), static_cast<float>(to.right().z));
-      const V3f f(static_cast<float>(to.forward().x), static_cast<float>(to.forward().y), static_cast<float>(to.forward().z));
+      const V3f r(static_cast<float>(to.right().x), static_cast<float>(to.right().y),
+                  static_cast<float>(to.right().z));
+      const V3f f(static_cast<float>(to.forward().x), static_cast<float>(to.forward().y),
+                  static_cast<float>(to.forward().z));
       const double uf = to.cx + to.focal * double(d.dot(r)) / double(d.dot(f));
       worst = std::max(worst, std::abs(uf - to.project(p).x));
     }
@@ -235,8 +253,9 @@ TEST(PixelFlow, RayTracedDepthNearTheOriginAndMovedTenKilometres) {
   Frame frame(20, path.pose(20).camera(96, 72)), next(21, path.pose(21).camera(96, 72));
   tracer.trace(frame);
   tracer.trace(next);
-  const FlowCheck near = check_flow(frame.camera, frame.depth, next.camera,
-                                    pixel_flow(frame.camera, frame.depth, next.camera, &next.depth));
+  const FlowCheck near =
+      check_flow(frame.camera, frame.depth, next.camera,
+                 pixel_flow(frame.camera, frame.depth, next.camera, &next.depth));
   EXPECT_LE(near.max_error, 1e-3);
   EXPECT_GT(near.valid, frame.depth.size() * 9 / 10);
   const V3d far(-8000, 1500, 5800);
@@ -258,10 +277,11 @@ TEST(PixelFlow, FrameFlowAndImageVelocity) {
   const Plane<V2f> vel = image_velocity(flow);
   for (std::size_t i = 0; i < vel.size(); ++i) {
     const bool fv = flow.forward.valid[i], bv = flow.backward.valid[i];
-    const V2f expected = fv && bv ? (flow.forward.offset[i] - flow.backward.offset[i]) * 0.5f
-                         : fv     ? flow.forward.offset[i]
-                         : bv     ? -flow.backward.offset[i]
-                                  : V2f(0, 0);
+    const V2f expected = fv && bv
+                             ? (flow.forward.offset[i] - flow.backward.offset[i]) * 0.5f
+                         : fv ? flow.forward.offset[i]
+                         : bv ? -flow.backward.offset[i]
+                              : V2f(0, 0);
     ASSERT_EQ(vel[i], expected);
   }
   // Moving right, the scene moves left in the image.

@@ -1,11 +1,12 @@
 // The warp's re-texturing (WarpOptions::textures): a diffuse surface's procedural pattern
 // is evaluated at each destination pixel over that pixel's footprint, and only the
 // shading is carried from the keyframe. Checked against a trace of the destination
-// camera, against the plain warp, at the identity, without patterns, and with black tiles.
+// camera, against the plain warp, at the identity, without patterns, and with black
+// tiles.
 #include "engine/filter/filter_quality.hpp"
 #include "engine/scene/builder.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
-#include "engine/warp/derive_frame.hpp"
 #include "engine/warp/forward_warp.hpp"
 
 #include <gtest/gtest.h>
@@ -30,7 +31,8 @@ Material tiles(V3f dark = V3f(0.1f, 0.09f, 0.09f)) {
 // error is then the pattern's, not a hard shadow's edge).
 Scene floor_scene(const Material& floor) {
   SceneBuilder b("tiled floor");
-  add_quad(b.add_object("floor", b.add_material(floor)), V3f(-50, 0, 50), V3f(50, 0, 50), V3f(50, 0, -50), V3f(-50, 0, -50), 8, 8);
+  add_quad(b.add_object("floor", b.add_material(floor)), V3f(-50, 0, 50), V3f(50, 0, 50),
+           V3f(50, 0, -50), V3f(-50, 0, -50), 8, 8);
   b.scene().point_lights.push_back({V3f(1, 6, -2), V3f(300, 300, 300)});
   return b.finish();
 }
@@ -42,8 +44,8 @@ TraceOptions options() {
   return o;
 }
 
-// 1.6 m above the floor looking 20 degrees down: the tiles go from several pixels a period
-// near the bottom to far below a pixel toward the horizon.
+// 1.6 m above the floor looking 20 degrees down: the tiles go from several pixels a
+// period near the bottom to far below a pixel toward the horizon.
 Camera camera_at(double x, double z) {
   return Camera::look_at({x, 1.6, z}, {x + 0.1, 0.2, z - 4}, {0, 1, 0}, 50, 160, 120);
 }
@@ -55,7 +57,8 @@ Frame traced(const Tracer& tracer, const Camera& cam) {
 }
 
 // The warp of `key` into `cam`, uncovered pixels taken from `fill`.
-Plane<V3f> warped(const Frame& key, const Frame& fill, const WarpOptions& w, Plane<std::uint8_t>* floor_mask) {
+Plane<V3f> warped(const Frame& key, const Frame& fill, const WarpOptions& w,
+                  Plane<std::uint8_t>* floor_mask) {
   const WarpedImage out = warp(key, fill.camera, w);
   Plane<V3f> c = fill.color;
   if (floor_mask) *floor_mask = Plane<std::uint8_t>(fill.width(), fill.height(), 0);
@@ -81,7 +84,8 @@ TEST(Retexture, WarpedTilesMatchTheTraceOfTheDestination) {
   ASSERT_GT(floor_pixels, floor.size() / 2);
   const double db_retextured = display_psnr(truth.color, retextured, &floor);
   const double db_plain = display_psnr(truth.color, plain, &floor);
-  std::printf("  floor PSNR against the trace: re-textured %.2f dB, plain warp %.2f dB\n", db_retextured, db_plain);
+  std::printf("  floor PSNR against the trace: re-textured %.2f dB, plain warp %.2f dB\n",
+              db_retextured, db_plain);
   EXPECT_GT(db_retextured, 40.0);
   EXPECT_GT(db_retextured, db_plain + 10.0);
 }
@@ -104,7 +108,8 @@ TEST(Retexture, PointSampledTilesMatchToo) {
     off += std::abs(retextured[i].x - truth.color[i].x) > 0.02f * truth.color[i].x;
   }
   ASSERT_GT(pixels, floor.size() / 2);
-  EXPECT_LT(off, pixels / 200) << off << " of " << pixels << " floor pixels differ by more than 2 %";
+  EXPECT_LT(off, pixels / 200) << off << " of " << pixels
+                               << " floor pixels differ by more than 2 %";
 }
 
 TEST(Retexture, IdentityWarpKeepsTheKeyframe) {
@@ -114,7 +119,9 @@ TEST(Retexture, IdentityWarpKeepsTheKeyframe) {
   const WarpedImage same = warp(key, key.camera, retexturing_warp(tracer));
   for (std::size_t i = 0; i < key.color.size(); ++i) {
     ASSERT_TRUE(same.covered[i]);
-    for (int c = 0; c < 3; ++c) ASSERT_NEAR(same.color[i][c], key.color[i][c], 1e-4f * key.color[i][c] + 1e-7f) << "pixel " << i;
+    for (int c = 0; c < 3; ++c)
+      ASSERT_NEAR(same.color[i][c], key.color[i][c], 1e-4f * key.color[i][c] + 1e-7f)
+          << "pixel " << i;
   }
 }
 
@@ -125,8 +132,10 @@ TEST(Retexture, WithoutPatternsTheWarpIsThePlainOne) {
   const Tracer tracer(scene, options());
   const Frame key = traced(tracer, camera_at(0, 0));
   const Camera to = camera_at(0.04, -0.06);
-  const WarpedImage a = warp(key, to, retexturing_warp(tracer)), b = warp(key, to, WarpOptions{});
-  for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << "pixel " << i;
+  const WarpedImage a = warp(key, to, retexturing_warp(tracer)),
+                    b = warp(key, to, WarpOptions{});
+  for (std::size_t i = 0; i < a.color.size(); ++i)
+    ASSERT_EQ(a.color[i], b.color[i]) << "pixel " << i;
 }
 
 TEST(Retexture, BlackTilesStayFinite) {
@@ -138,7 +147,8 @@ TEST(Retexture, BlackTilesStayFinite) {
   Plane<std::uint8_t> floor;
   const Plane<V3f> retextured = warped(key, truth, retexturing_warp(tracer), &floor);
   for (std::size_t i = 0; i < retextured.size(); ++i)
-    for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(retextured[i][c])) << "pixel " << i;
+    for (int c = 0; c < 3; ++c)
+      ASSERT_TRUE(std::isfinite(retextured[i][c])) << "pixel " << i;
   EXPECT_GT(display_psnr(truth.color, retextured, &floor), 35.0);
 }
 

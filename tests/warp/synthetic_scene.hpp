@@ -12,9 +12,9 @@
 namespace wt::testing {
 
 struct Rect {
-  V3d origin;      // centre
-  V3d a, b;        // unit, orthogonal in-plane axes
-  double ha, hb;   // half extents (infinity: an unbounded plane)
+  V3d origin;     // centre
+  V3d a, b;       // unit, orthogonal in-plane axes
+  double ha, hb;  // half extents (infinity: an unbounded plane)
   std::uint32_t id;
 };
 
@@ -29,7 +29,8 @@ class SyntheticScene {
   std::vector<Rect> rects;
 
   void add(const V3d& origin, const V3d& a, const V3d& b, double ha, double hb) {
-    rects.push_back(Rect{origin, a.normalized(), b.normalized(), ha, hb, static_cast<std::uint32_t>(rects.size() + 1)});
+    rects.push_back(Rect{origin, a.normalized(), b.normalized(), ha, hb,
+                         static_cast<std::uint32_t>(rects.size() + 1)});
   }
   // Every rectangle moved by `offset` (the 10 km case).
   SyntheticScene moved(const V3d& offset) const {
@@ -60,7 +61,8 @@ class SyntheticScene {
     const double id = static_cast<double>(h.rect->id);
     return V3f(static_cast<float>(0.45 + 0.25 * std::sin(k * h.s + id)),
                static_cast<float>(0.45 + 0.25 * std::cos(0.8 * k * h.r + 2 * id)),
-               static_cast<float>(0.3 + 0.1 * id / (1 + id) + 0.15 * std::sin(0.6 * k * (h.s + h.r))));
+               static_cast<float>(0.3 + 0.1 * id / (1 + id) +
+                                  0.15 * std::sin(0.6 * k * (h.s + h.r))));
   }
 
   // A frame as the tracer would give it: the pixel centre's hit (depth = camera z, since
@@ -76,7 +78,8 @@ class SyntheticScene {
         f.id(x, y) = h.rect->id;
         f.color(x, y) = color_of(h);
         const V3d n = h.rect->a.cross(h.rect->b);
-        f.normal(x, y) = V3f(static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z));
+        f.normal(x, y) = V3f(static_cast<float>(n.x), static_cast<float>(n.y),
+                             static_cast<float>(n.z));
       }
     return f;
   }
@@ -87,10 +90,10 @@ class SyntheticScene {
 inline SyntheticScene overlapping_boards() {
   SyntheticScene s;
   const V3d x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-  s.add(V3d(0, 0, 12), x, y, 40, 40);              // back wall, facing -z
-  s.add(V3d(0, 1.5, 5), x, z, 40, 6);              // floor (+y is down), ending 1 m short of the wall
-  s.add(V3d(-0.6, 0, 6), x, y, 0.9, 0.8);          // board 1
-  s.add(V3d(0.4, -0.3, 4), x, y, 0.5, 0.5);        // board 2, nearer, overlapping board 1
+  s.add(V3d(0, 0, 12), x, y, 40, 40);  // back wall, facing -z
+  s.add(V3d(0, 1.5, 5), x, z, 40, 6);  // floor (+y is down), ending 1 m short of the wall
+  s.add(V3d(-0.6, 0, 6), x, y, 0.9, 0.8);    // board 1
+  s.add(V3d(0.4, -0.3, 4), x, y, 0.5, 0.5);  // board 2, nearer, overlapping board 1
   s.add(V3d(1.2, 0.4, 3), V3d(1, 0, 1), y, 0.3, 0.6);  // a slanted narrow board, nearest
   return s;
 }

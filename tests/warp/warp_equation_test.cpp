@@ -28,7 +28,8 @@ void expect_matches_projection(const Camera& a, const Camera& b, double toleranc
     eq.apply(u, v, 1.0 / z, q);
     EXPECT_NEAR(q[2], z2 / z, 1e-9 * std::max(1.0, std::abs(z2 / z)));
     if (z2 <= 0) continue;
-    worst = std::max({worst, std::abs(q[0] / q[2] - expected.x), std::abs(q[1] / q[2] - expected.y)});
+    worst = std::max(
+        {worst, std::abs(q[0] / q[2] - expected.x), std::abs(q[1] / q[2] - expected.y)});
   }
   EXPECT_LT(worst, tolerance_px);
 }

@@ -1,8 +1,8 @@
 // The occlusion-compatible order: where the epipole lands and which way w points, that
 // the sheets visit every source pixel exactly once, and that the order is real: with 1x1
 // splats and no depth test it gives the z-buffer's answer, reversed it does not.
-#include "engine/warp/forward_warp.hpp"
 #include "engine/warp/warp_order.hpp"
+#include "engine/warp/forward_warp.hpp"
 #include "tests/warp/synthetic_scene.hpp"
 
 #include <gtest/gtest.h>
@@ -59,11 +59,13 @@ TEST(Epipole, PureRotationHasCoincidentCentres) {
 }
 
 TEST(Traversal, VisitsEverySourcePixelExactlyOnce) {
-  for (const auto& [w, h] : {std::pair{16, 12}, std::pair{17, 9}, std::pair{1, 1}, std::pair{5, 1}})
+  for (const auto& [w, h] :
+       {std::pair{16, 12}, std::pair{17, 9}, std::pair{1, 1}, std::pair{5, 1}})
     for (double ex : {-30.0, 0.0, 0.5, 3.2, 8.0, 8.5, 16.0, 17.0, 50.0})
       for (double ey : {-5.0, 0.0, 4.7, 12.0, 40.0})
         for (double ew : {1.0, -1.0})
-          for (WarpOrder order : {WarpOrder::OcclusionCompatible, WarpOrder::Reversed, WarpOrder::Raster}) {
+          for (WarpOrder order :
+               {WarpOrder::OcclusionCompatible, WarpOrder::Reversed, WarpOrder::Raster}) {
             Epipole ep;
             ep.x = ex;
             ep.y = ey;
@@ -128,7 +130,8 @@ OrderOutcome compare_orders(const Camera& from, const Camera& to) {
   ordered.depth_test = false;
   WarpOptions reversed = ordered;
   reversed.order = WarpOrder::Reversed;
-  const WarpedImage z = warp(key, to, zbuffer), o = warp(key, to, ordered), r = warp(key, to, reversed);
+  const WarpedImage z = warp(key, to, zbuffer), o = warp(key, to, ordered),
+                    r = warp(key, to, reversed);
   OrderOutcome out;
   for (std::size_t i = 0; i < z.id.size(); ++i) {
     EXPECT_EQ(z.covered[i], o.covered[i]);
@@ -137,8 +140,10 @@ OrderOutcome compare_orders(const Camera& from, const Camera& to) {
     out.order_wrong += z.id[i] != o.id[i];
     out.reversed_wrong += z.id[i] != r.id[i];
   }
-  std::printf("  %d covered pixels: %d differ from the z-buffer in the implemented order, %d reversed\n", out.compared,
-              out.order_wrong, out.reversed_wrong);
+  std::printf(
+      "  %d covered pixels: %d differ from the z-buffer in the implemented order, %d "
+      "reversed\n",
+      out.compared, out.order_wrong, out.reversed_wrong);
   return out;
 }
 
@@ -149,7 +154,8 @@ TEST(WarpOrderIsReal, SidewaysMotionWithTheEpipoleAtInfinity) {
   ASSERT_TRUE(epipole(kFrom, to).at_infinity);
   const OrderOutcome o = compare_orders(kFrom, to);
   EXPECT_EQ(o.order_wrong, 0);
-  EXPECT_GT(o.reversed_wrong, o.compared / 200) << "the reversed order must show occluded surfaces";
+  EXPECT_GT(o.reversed_wrong, o.compared / 200)
+      << "the reversed order must show occluded surfaces";
 }
 
 TEST(WarpOrderIsReal, ForwardMotionWithTheEpipoleInsideTheImage) {

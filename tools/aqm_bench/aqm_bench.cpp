@@ -49,9 +49,11 @@ Plane<V3f> textured_frame(int w, int h) {
   Plane<V3f> p(w, h, V3f(0, 0, 0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float fx = static_cast<float>(x) / static_cast<float>(w), fy = static_cast<float>(y) / static_cast<float>(h);
+      const float fx = static_cast<float>(x) / static_cast<float>(w),
+                  fy = static_cast<float>(y) / static_cast<float>(h);
       const float tiles = ((x / 40 + y / 40) % 2) ? 0.15f : 0.0f;
-      const float texture = 0.1f * hash01(static_cast<std::uint32_t>(x / 2), static_cast<std::uint32_t>(y / 2), 1);
+      const float texture = 0.1f * hash01(static_cast<std::uint32_t>(x / 2),
+                                          static_cast<std::uint32_t>(y / 2), 1);
       const float base = 0.2f + 0.4f * fx + 0.2f * std::sin(6.0f * fy) + tiles + texture;
       p(x, y) = V3f(base, 0.9f * base, 0.8f * base + 0.05f);
     }
@@ -65,8 +67,11 @@ Plane<V3f> degraded_frame(const Plane<V3f>& ref) {
   for (int y = 0; y < p.height(); ++y)
     for (int x = 0; x < p.width(); ++x) {
       if (x > p.width() / 3 && x < 2 * p.width() / 3)
-        p(x, y) += V3f(0.04f * (hash01(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), 7) - 0.5f));
-      if (y > p.height() / 2 && y < p.height() / 2 + 40 && x + 2 < p.width()) p(x, y) = ref(x + 2, y);
+        p(x, y) += V3f(0.04f * (hash01(static_cast<std::uint32_t>(x),
+                                       static_cast<std::uint32_t>(y), 7) -
+                                0.5f));
+      if (y > p.height() / 2 && y < p.height() / 2 + 40 && x + 2 < p.width())
+        p(x, y) = ref(x + 2, y);
     }
   return p;
 }
@@ -76,7 +81,8 @@ Plane<V2f> zoom_flow(int w, int h) {
   Plane<V2f> v(w, h, V2f(0, 0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      v(x, y) = V2f(0.025f * static_cast<float>(x - w / 2), 0.025f * static_cast<float>(y - h / 2));
+      v(x, y) = V2f(0.025f * static_cast<float>(x - w / 2),
+                    0.025f * static_cast<float>(y - h / 2));
   return v;
 }
 
@@ -84,9 +90,11 @@ void timing(int runs, int w, int h, bool all_cases) {
   const Plane<V3f> ref = textured_frame(w, h);
   const Plane<V3f> test = degraded_frame(ref);
   const Plane<V2f> flow = zoom_flow(w, h);
-  std::printf("== cost per %dx%d pair (median of %d runs after one warm-up)\n", w, h, runs);
+  std::printf("== cost per %dx%d pair (median of %d runs after one warm-up)\n", w, h,
+              runs);
   auto mib = [](int width, int height) {
-    return static_cast<double>(AnimationQualityMetric::working_set_bytes(width, height)) / (1024.0 * 1024.0);
+    return static_cast<double>(AnimationQualityMetric::working_set_bytes(width, height)) /
+           (1024.0 * 1024.0);
   };
   std::printf("working set: %.1f MiB at %dx%d\n", mib(w, h), w, h);
   struct Case {
@@ -94,7 +102,8 @@ void timing(int runs, int w, int h, bool all_cases) {
     Tracking tracking;
     int threads;
   };
-  for (const Case c : {Case{"pursuit, 2 threads", Tracking::Pursuit, 2}, Case{"pursuit, 1 thread", Tracking::Pursuit, 1},
+  for (const Case c : {Case{"pursuit, 2 threads", Tracking::Pursuit, 2},
+                       Case{"pursuit, 1 thread", Tracking::Pursuit, 1},
                        Case{"conservative, 2 threads", Tracking::Conservative, 2}}) {
     if (!all_cases && c.threads != 2) continue;
     ViewingConditions v;
@@ -112,10 +121,13 @@ void timing(int runs, int w, int h, bool all_cases) {
       times.push_back(ms_since(t1));
     }
     // CPU time too: on a machine shared with other work the wall time alone misleads.
-    std::printf("%-24s %7.1f ms per pair, %6.1f ms CPU (setup %.0f ms once; share above 1 JND %.3f)\n", c.name,
-                median(times), median(cpu), setup, r.share_above_75);
+    std::printf(
+        "%-24s %7.1f ms per pair, %6.1f ms CPU (setup %.0f ms once; share above 1 JND "
+        "%.3f)\n",
+        c.name, median(times), median(cpu), setup, r.share_above_1jnd);
   }
-  std::printf("goal: <= %s per pair\n\n", w * h > 640 * 480 ? "1.2 s (1080p)" : "150 ms (640x480)");
+  std::printf("goal: <= %s per pair\n\n",
+              w * h > 640 * 480 ? "1.2 s (1080p)" : "150 ms (640x480)");
 }
 
 GaborStimulus stimulus(double f, double v) {
@@ -139,17 +151,23 @@ void calibration() {
   ViewingConditions viewing;
   const double csf = csf_for_image_velocity(5.0, 0.0, viewing.tracking);
   const ThresholdMeasurement m = detection_threshold(stimulus(5.0, 0.0), viewing);
-  std::printf("== calibration (30 ppd, 50 cd/m^2 background, Gabor sigma = max(1, 2/f) deg)\n");
-  std::printf("stimulus: static 5 cpd Gabor, sigma 1 deg; stored gain %.4f; the gain that puts it exactly at\n"
-              "P = 0.75 for contrast 1/CSF is %.4f (threshold error now %+.4f log10)\n\n",
-              kCalibrationGain, kCalibrationGain * m.contrast * csf, std::log10(m.contrast * csf));
+  std::printf(
+      "== calibration (30 ppd, 50 cd/m^2 background, Gabor sigma = max(1, 2/f) deg)\n");
+  std::printf(
+      "stimulus: static 5 cpd Gabor, sigma 1 deg; stored gain %.4f; the gain that puts "
+      "it exactly at\n"
+      "P = 0.75 for contrast 1/CSF is %.4f (threshold error now %+.4f log10)\n\n",
+      kCalibrationGain, kCalibrationGain * m.contrast * csf,
+      std::log10(m.contrast * csf));
 
   const std::vector<double> velocities{0, 1, 2, 4, 8};
-  auto table = [&](const char* title, const std::vector<double>& freqs, Tracking tracking) {
+  auto table = [&](const char* title, const std::vector<double>& freqs,
+                   Tracking tracking) {
     ViewingConditions v;
     v.tracking = tracking;
-    std::printf("%s, tracking %s: log10(threshold x CSF), '-' where 1/CSF > 0.5\n  cpd \\ deg/s", title,
-                to_string(tracking));
+    std::printf(
+        "%s, tracking %s: log10(threshold x CSF), '-' where 1/CSF > 0.5\n  cpd \\ deg/s",
+        title, to_string(tracking));
     for (double vel : velocities) std::printf("%8.0f", vel);
     std::printf("\n");
     double worst = 0;
@@ -169,16 +187,20 @@ void calibration() {
     std::printf("  largest |error| %.3f log10\n", worst);
   };
   const std::vector<double> peaks{1.25, 2.5, 5.0, 10.0};
-  const std::vector<double> between{1.25 * std::sqrt(2.0), 2.5 * std::sqrt(2.0), 5.0 * std::sqrt(2.0),
-                                    10.0 * std::sqrt(2.0)};
+  const std::vector<double> between{1.25 * std::sqrt(2.0), 2.5 * std::sqrt(2.0),
+                                    5.0 * std::sqrt(2.0), 10.0 * std::sqrt(2.0)};
   table("band peaks (goal |error| <= 0.15)", peaks, Tracking::Pursuit);
   table("band peaks (goal |error| <= 0.15)", peaks, Tracking::None);
   table("between bands (geometric midpoints)", between, Tracking::Pursuit);
   table("between bands (geometric midpoints)", between, Tracking::None);
-  std::printf("band 1 peaks at %.3f c/p = %.0f cpd, beyond the 0.5 c/p Nyquist limit: not measurable.\n",
-              band_peak_cycles_per_pixel(1), band_peak_cycles_per_pixel(1) * viewing.ppd);
-  std::printf("Above ~0.25 contrast the non-linearity's distortion product (a lower mean response under the\n"
-              "Gabor) reaches the base band first and caps the threshold (README.md).\n\n");
+  std::printf(
+      "band 1 peaks at %.3f c/p = %.0f cpd, beyond the 0.5 c/p Nyquist limit: not "
+      "measurable.\n",
+      band_peak_cycles_per_pixel(1), band_peak_cycles_per_pixel(1) * viewing.ppd);
+  std::printf(
+      "Above ~0.25 contrast the non-linearity's distortion product (a lower mean "
+      "response under the\n"
+      "Gabor) reaches the base band first and caps the threshold (README.md).\n\n");
 }
 
 void human_data(const std::string& path) {
@@ -189,9 +211,11 @@ void human_data(const std::string& path) {
     std::printf("== human data: skipped (%s)\n", e.what());
     return;
   }
-  std::printf("== human data: %s, %zu thresholds; observers fixate, so tracking none;\n"
-              "   published constants, no fitting; error = log10(model threshold / human threshold)\n",
-              path.c_str(), rows.size());
+  std::printf(
+      "== human data: %s, %zu thresholds; observers fixate, so tracking none;\n"
+      "   published constants, no fitting; error = log10(model threshold / human "
+      "threshold)\n",
+      path.c_str(), rows.size());
   struct Sum {
     double squares = 0, total = 0;
     int n = 0;
@@ -200,22 +224,26 @@ void human_data(const std::string& path) {
     double bias() const { return n ? total / n : std::nan(""); }
   };
   // Where walkthroughs live: up to 12 cpd and 10 Hz (slow camera motion at 30 ppd).
-  auto working_range = [](const HumanThreshold& r) { return r.frequency_cpd <= 12 && r.temporal_hz <= 10; };
+  auto working_range = [](const HumanThreshold& r) {
+    return r.frequency_cpd <= 12 && r.temporal_hz <= 10;
+  };
   // (a) The model's CSF at the stimulus' own frequency and speed.
   std::map<std::string, Sum> closed;
   Sum closed_all, closed_range;
   for (const HumanThreshold& r : rows) {
-    const double model = 1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
+    const double model =
+        1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
     const double e = std::log10(model * r.sensitivity);
     closed[r.dataset].add(e);
     closed_all.add(e);
     if (working_range(r)) closed_range.add(e);
   }
-  std::printf("(a) 1/CSF(rho, max(v, 0.15)): RMS log10 error %.3f over %d (mean %+.3f)", closed_all.rms(), closed_all.n,
-              closed_all.bias());
-  for (const auto& [name, s] : closed) std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
-  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)\n", closed_range.rms(), closed_range.n,
-              closed_range.bias());
+  std::printf("(a) 1/CSF(rho, max(v, 0.15)): RMS log10 error %.3f over %d (mean %+.3f)",
+              closed_all.rms(), closed_all.n, closed_all.bias());
+  for (const auto& [name, s] : closed)
+    std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
+  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)\n",
+              closed_range.rms(), closed_range.n, closed_range.bias());
   // (b) The whole metric on the stimulus (Gabor of the row's sigma, background at the
   // row's luminance), at 60 ppd so that up to ~25 cpd lies below Nyquist.
   ViewingConditions v;
@@ -245,13 +273,16 @@ void human_data(const std::string& path) {
     full_all.add(e);
     if (working_range(r)) full_range.add(e);
   }
-  std::printf("(b) the full metric, 60 ppd: RMS log10 error %.3f over %d (mean %+.3f)", full_all.rms(), full_all.n,
-              full_all.bias());
-  for (const auto& [name, s] : full) std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
-  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)", full_range.rms(), full_range.n,
-              full_range.bias());
-  std::printf("\n    (%d skipped: above 0.85 Nyquist, larger than 512 px or not detectable; %.0f s)\n", skipped,
-              ms_since(t0) / 1000.0);
+  std::printf("(b) the full metric, 60 ppd: RMS log10 error %.3f over %d (mean %+.3f)",
+              full_all.rms(), full_all.n, full_all.bias());
+  for (const auto& [name, s] : full)
+    std::printf("; %s %.3f (%d)", name.c_str(), s.rms(), s.n);
+  std::printf("\n    up to 12 cpd and 10 Hz: %.3f over %d (mean %+.3f)", full_range.rms(),
+              full_range.n, full_range.bias());
+  std::printf(
+      "\n    (%d skipped: above 0.85 Nyquist, larger than 512 px or not detectable; %.0f "
+      "s)\n",
+      skipped, ms_since(t0) / 1000.0);
 }
 
 }  // namespace
@@ -273,7 +304,8 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    std::printf("viewing conditions (defaults): %s\n\n", describe(ViewingConditions{}).c_str());
+    std::printf("viewing conditions (defaults): %s\n\n",
+                describe(ViewingConditions{}).c_str());
     timing(runs, 640, 480, true);
     timing(std::max(1, runs / 3), 1920, 1080, false);
     if (quick) return 0;

@@ -5,12 +5,15 @@
 // frame's own velocities) and the flicker of surface points followed along the flow, for
 // the unfiltered frames, the filter and its two ablations. --sweep adds rows for other
 // Gaussian widths (how the defaults were chosen, engine/filter/README.md).
-// Filter times are medians of wall time, with the process's CPU time (both threads) beside.
-//   filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] [--sweep] [--time-only]
+// Filter times are medians of wall time, with the process's CPU time (both threads)
+// beside.
+//   filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] [--sweep]
+//   [--time-only]
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/filter/filter_quality.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/scene/builtin_scenes.hpp"
+#include "engine/texture/retexture.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
@@ -29,7 +32,9 @@ using namespace wt;
 using Clock = std::chrono::steady_clock;
 using Variant = FilterOptions::Variant;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -37,7 +42,9 @@ double median(std::vector<double> v) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] [--sweep] [--time-only]\n");
+  std::fprintf(stderr,
+               "usage: filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] "
+               "[--sweep] [--time-only]\n");
   return 2;
 }
 
@@ -59,9 +66,13 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--size" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) return usage();
+      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 ||
+          height <= 0)
+        return usage();
     } else if (arg == "--frames" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%d-%d", &first, &last) != 2 || first < 0 || last < first) return usage();
+      if (std::sscanf(argv[++i], "%d-%d", &first, &last) != 2 || first < 0 ||
+          last < first)
+        return usage();
     } else if (arg == "--runs" && i + 1 < argc) {
       runs = std::max(1, std::atoi(argv[++i]));
     } else if (arg == "--threads" && i + 1 < argc) {
@@ -82,11 +93,13 @@ int main(int argc, char** argv) {
     TraceOptions topt;
     topt.threads = threads;
     const Tracer tracer(scene, topt);
-    std::printf("filter_bench: atrium %dx%d, frames %d-%d, %d threads (tracer setup %.2f s)\n", width, height, first, last,
-                threads, tracer.setup_seconds());
+    std::printf(
+        "filter_bench: atrium %dx%d, frames %d-%d, %d threads (tracer setup %.2f s)\n",
+        width, height, first, last, threads, tracer.setup_seconds());
 
     // The 1-sample frames of the stretch and its 4 neighbours on each side.
-    const int lo = std::max(0, first - 4), hi = std::min(path.frame_count() - 1, last + 5);
+    const int lo = std::max(0, first - 4),
+              hi = std::min(path.frame_count() - 1, last + 5);
     std::vector<Frame> frames;
     std::vector<double> trace_ms;
     for (int f = lo; f <= hi; ++f) {
@@ -98,14 +111,17 @@ int main(int argc, char** argv) {
     auto window = [&](int f) {
       std::vector<const Frame*> w(9, nullptr);
       for (int k = -4; k <= 4; ++k)
-        if (f + k >= lo && f + k <= hi) w[static_cast<std::size_t>(k + 4)] = &frames[static_cast<std::size_t>(f + k - lo)];
+        if (f + k >= lo && f + k <= hi)
+          w[static_cast<std::size_t>(k + 4)] =
+              &frames[static_cast<std::size_t>(f + k - lo)];
       return w;
     };
 
     // Time per frame: the default filter, 2 threads and 1, after one warm-up run.
     FilterOptions defaults;
     defaults.threads = threads;
-    defaults.antialiased_objects = antialiased_pattern_objects(scene, topt.prefilter_textures);  // as render sets it
+    defaults.antialiased_objects =
+        antialiased_texture_objects(scene, topt.prefilter_textures);  // as render sets it
     FilterOptions one = defaults;
     one.threads = 1;
     FilterWorkspace ws;
@@ -120,24 +136,32 @@ int main(int argc, char** argv) {
         const std::clock_t c0 = std::clock();
         filter_frame(w, 4, o, out, &ws);
         t.push_back(ms_since(t0));
-        if (cpu) cpu->push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
+        if (cpu)
+          cpu->push_back(1000.0 * static_cast<double>(std::clock() - c0) /
+                         CLOCKS_PER_SEC);
       }
       return t;
     };
     std::vector<double> cpu_t, cpu_1;
-    const std::vector<double> filter_t = time_filter(defaults, &cpu_t), filter_1 = time_filter(one, &cpu_1);
+    const std::vector<double> filter_t = time_filter(defaults, &cpu_t),
+                              filter_1 = time_filter(one, &cpu_1);
     FilterOptions spatial_only = defaults;
     spatial_only.variant = Variant::SpatialOnly;
     const std::vector<double> spatial_t = time_filter(spatial_only);
     std::printf("per frame, medians:\n");
-    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n", "motion-compensated filter", median(filter_t),
+    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n",
+                "motion-compensated filter", median(filter_t),
                 *std::min_element(filter_t.begin(), filter_t.end()), runs, median(cpu_t));
-    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n", "motion-compensated filter, 1 thread",
-                median(filter_1), *std::min_element(filter_1.begin(), filter_1.end()), runs, median(cpu_1));
-    std::printf("  %-38s %9.2f ms\n", "of which the spatial pass (spatial only)", median(spatial_t));
-    std::printf("  %-38s %9.2f ms  (%zu frames)\n", "trace a keyframe (1 sample per pixel)", median(trace_ms),
+    std::printf("  %-38s %9.2f ms  (min %.2f, %d runs; cpu %.2f ms)\n",
+                "motion-compensated filter, 1 thread", median(filter_1),
+                *std::min_element(filter_1.begin(), filter_1.end()), runs, median(cpu_1));
+    std::printf("  %-38s %9.2f ms\n", "of which the spatial pass (spatial only)",
+                median(spatial_t));
+    std::printf("  %-38s %9.2f ms  (%zu frames)\n",
+                "trace a keyframe (1 sample per pixel)", median(trace_ms),
                 trace_ms.size());
-    std::printf("  filter = 1/%.0f of a keyframe's trace; working set %.1f MiB\n", median(trace_ms) / median(filter_t),
+    std::printf("  filter = 1/%.0f of a keyframe's trace; working set %.1f MiB\n",
+                median(trace_ms) / median(filter_t),
                 static_cast<double>(filter_working_set_bytes(width, height)) / (1 << 20));
 
     if (!quality) return 0;
@@ -148,7 +172,8 @@ int main(int argc, char** argv) {
     axis.options.variant = Variant::TimeAxis;
     configs.push_back(spatial);
     configs.push_back(axis);
-    Config everything{"mc, patterns filtered too", defaults};  // before antialiased_objects
+    Config everything{"mc, patterns filtered too",
+                      defaults};  // before antialiased_objects
     everything.options.antialiased_objects.clear();
     configs.push_back(everything);
     std::vector<std::string> names;
@@ -156,7 +181,8 @@ int main(int argc, char** argv) {
       for (float ss : {0.3f, 0.4f, 0.5f, 0.65f, 0.8f, 1.0f})
         for (float st : {1.0f, 2.0f, 3.0f}) {
           if (ss == defaults.sigma_space && st == defaults.sigma_time) continue;
-          names.push_back("mc sigma " + std::to_string(ss).substr(0, 4) + " px, " + std::to_string(st).substr(0, 3) + " fr");
+          names.push_back("mc sigma " + std::to_string(ss).substr(0, 4) + " px, " +
+                          std::to_string(st).substr(0, 3) + " fr");
         }
       std::size_t k = 0;
       for (float ss : {0.3f, 0.4f, 0.5f, 0.65f, 0.8f, 1.0f})
@@ -177,43 +203,55 @@ int main(int argc, char** argv) {
       const auto t0 = Clock::now();
       tracer.trace_reference(reference);
       ref_ms += ms_since(t0);
-      const Frame* prev = f > lo ? &frames[static_cast<std::size_t>(f - 1 - lo)] : nullptr;
-      const Frame* next = f < hi ? &frames[static_cast<std::size_t>(f + 1 - lo)] : nullptr;
-      const FrameFlow flow = frame_flow(centre.camera, centre.depth, prev ? &prev->camera : nullptr,
-                                        prev ? &prev->depth : nullptr, next ? &next->camera : nullptr,
-                                        next ? &next->depth : nullptr);
+      const Frame* prev =
+          f > lo ? &frames[static_cast<std::size_t>(f - 1 - lo)] : nullptr;
+      const Frame* next =
+          f < hi ? &frames[static_cast<std::size_t>(f + 1 - lo)] : nullptr;
+      const FrameFlow flow =
+          frame_flow(centre.camera, centre.depth, prev ? &prev->camera : nullptr,
+                     prev ? &prev->depth : nullptr, next ? &next->camera : nullptr,
+                     next ? &next->depth : nullptr);
       const Plane<V2f> velocity = image_velocity(flow);
       Plane<std::uint8_t> floor(width, height, 0);
-      for (std::size_t i = 0; i < floor.size(); ++i) floor[i] = centre.id[i] == 1 && reference.id[i] == 1;
+      for (std::size_t i = 0; i < floor.size(); ++i)
+        floor[i] = centre.id[i] == 1 && reference.id[i] == 1;
       for (std::size_t c = 0; c < configs.size(); ++c) {
         const bool raw = c == 0;
-        const Plane<V3f> img = raw ? centre.color : filter_frame(window(f), 4, configs[c].options);
+        const Plane<V3f> img =
+            raw ? centre.color : filter_frame(window(f), 4, configs[c].options);
         const AqmResult r = aqm.compare(reference.color, img, velocity);
         Totals& t = totals[c];
         t.psnr += display_psnr(reference.color, img, nullptr);
         t.psnr_floor += display_psnr(reference.color, img, &floor);
-        t.share += r.share_above_75;
+        t.share += r.share_above_1jnd;
         t.share_floor += share_at_least(r.probability, 0.75f, &floor);
         ++t.n;
         if (next && f + 1 <= hi) {
-          const Plane<V3f> img_next = raw ? next->color : filter_frame(window(f + 1), 4, configs[c].options);
+          const Plane<V3f> img_next =
+              raw ? next->color : filter_frame(window(f + 1), 4, configs[c].options);
           t.flicker += flicker(img, img_next, flow.forward, &floor);
           ++t.nf;
         }
       }
     }
-    std::printf("reference (adaptive supersampling): %.0f ms per frame\n", ref_ms / (last - first + 1));
+    std::printf("reference (adaptive supersampling): %.0f ms per frame\n",
+                ref_ms / (last - first + 1));
     std::printf("quality against the reference, means over frames %d-%d:\n", first, last);
-    std::printf("  %-28s %9s %9s %9s %9s %9s\n", "variant", "psnr_db", "floor_db", "jnd_%", "floor_jnd%", "flicker");
+    std::printf("  %-28s %9s %9s %9s %9s %9s\n", "variant", "psnr_db", "floor_db",
+                "jnd_%", "floor_jnd%", "flicker");
     for (std::size_t c = 0; c < configs.size(); ++c) {
       const Totals& t = totals[c];
-      std::printf("  %-28s %9.2f %9.2f %9.2f %9.2f %9.4f\n", configs[c].name, t.psnr / t.n, t.psnr_floor / t.n,
-                  100 * t.share / t.n, 100 * t.share_floor / t.n, t.nf ? t.flicker / t.nf : 0.0);
+      std::printf("  %-28s %9.2f %9.2f %9.2f %9.2f %9.4f\n", configs[c].name,
+                  t.psnr / t.n, t.psnr_floor / t.n, 100 * t.share / t.n,
+                  100 * t.share_floor / t.n, t.nf ? t.flicker / t.nf : 0.0);
     }
     const Totals &u = totals[0], &m = totals[1];
-    std::printf("gain of the filter: PSNR %+.2f dB (floor %+.2f dB), share above 1 JND %+.2f points, flicker %.0f %% less\n",
-                (m.psnr - u.psnr) / m.n, (m.psnr_floor - u.psnr_floor) / m.n, 100 * (m.share - u.share) / m.n,
-                u.flicker > 0 ? 100 * (1 - m.flicker / u.flicker) : 0.0);
+    std::printf(
+        "gain of the filter: PSNR %+.2f dB (floor %+.2f dB), share above 1 JND %+.2f "
+        "points, flicker %.0f %% less\n",
+        (m.psnr - u.psnr) / m.n, (m.psnr_floor - u.psnr_floor) / m.n,
+        100 * (m.share - u.share) / m.n,
+        u.flicker > 0 ? 100 * (1 - m.flicker / u.flicker) : 0.0);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "filter_bench: %s\n", e.what());

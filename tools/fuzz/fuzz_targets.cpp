@@ -1,18 +1,18 @@
 #include "tools/fuzz/fuzz_targets.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "io/exr_io.hpp"
 #include "io/obj_reader.hpp"
 #include "io/path_reader.hpp"
 #include "io/png_io.hpp"
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string_view>
-#include <unistd.h>
 
 namespace wt::fuzz {
 
@@ -22,7 +22,9 @@ namespace fs = std::filesystem;
 
 // One folder per process for the files the readers open by name, removed at exit.
 struct Folder {
-  Folder() : path(fs::temp_directory_path() / ("wt_fuzz_" + std::to_string(::getpid()))) { fs::create_directories(path); }
+  Folder() : path(fs::temp_directory_path() / ("wt_fuzz_" + std::to_string(::getpid()))) {
+    fs::create_directories(path);
+  }
   ~Folder() {
     std::error_code ec;
     fs::remove_all(path, ec);
@@ -37,7 +39,8 @@ const fs::path& folder() {
 
 std::string write_file(const std::string& name, std::string_view bytes) {
   const fs::path p = folder() / name;
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(p, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return p.string();
 }
 
@@ -66,7 +69,8 @@ void obj(const std::uint8_t* data, std::size_t size) {
   const std::string_view all = view(data, size);
   const std::size_t cut = all.find(kMtlSeparator);
   fs::remove(folder() / "m.mtl");
-  if (cut != std::string_view::npos) write_file("m.mtl", all.substr(cut + std::string_view(kMtlSeparator).size()));
+  if (cut != std::string_view::npos)
+    write_file("m.mtl", all.substr(cut + std::string_view(kMtlSeparator).size()));
   const std::string file = write_file("s.obj", all.substr(0, cut));
   QuietCerr quiet;
   refused_is_fine([&] { read_obj(file, {}); });

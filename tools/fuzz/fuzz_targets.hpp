@@ -1,8 +1,8 @@
 #pragma once
 // The reader calls that the fuzzers drive (tools/fuzz/fuzz_*.cpp) and that
-// tests/reliability/fuzz_regression_test replays on the kept inputs. Each returns normally
-// when the reader accepts the bytes or refuses them with wt::Error; anything else that
-// escapes (another exception, a crash, a sanitizer report) is a finding.
+// tests/reliability/fuzz_regression_test replays on the kept inputs. Each returns
+// normally when the reader accepts the bytes or refuses them with wt::Error; anything
+// else that escapes (another exception, a crash, a sanitizer report) is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -1,7 +1,7 @@
 add_executable(segment_figure segment_figure.cpp)
 target_include_directories(segment_figure PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(segment_figure PRIVATE wt_plan wt_warp wt_aqm wt_trace wt_io)
+target_link_libraries(segment_figure PRIVATE wt_stream wt_io)
 
 add_executable(hybrid_quality hybrid_quality.cpp)
 target_include_directories(hybrid_quality PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(hybrid_quality PRIVATE wt_stream wt_io)
+target_link_libraries(hybrid_quality PRIVATE wt_run)

@@ -4,17 +4,18 @@
 // animation played 3x faster), the mean Pixel Flow speed at the middle frame in deg/s,
 // and, for the segments the pursuit decision splits, the shares of the two halves'
 // middle frames (after splitting).
-//   segment_figure [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--key-every N]
+//   segment_figure [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH]
+//   [--key-every N]
 //                  [--segments K] [--diagnose DIR] [--plain-warp 1]
 // --plain-warp 1: the warps carry colour as it is (no re-texturing), for comparison.
 // --diagnose DIR: also traces each middle frame and prints the share above 1 JND of each
-// warp against it (what the warps get wrong, not only where they disagree), and writes the
-// two warps, the trace and the probability map of the middle frame as EXR into DIR.
+// warp against it (what the warps get wrong, not only where they disagree), and writes
+// the two warps, the trace and the probability map of the middle frame as EXR into DIR.
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/plan/key_spacing.hpp"
 #include "engine/plan/segment_analysis.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
-#include "engine/warp/derive_frame.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
 #include "io/exr_io.hpp"
@@ -46,7 +47,8 @@ struct Run {
   }
   Camera camera(int f) const { return walk.camera(f, width, height); }
 
-  SegmentAnalysis analyse(const Segment& s, AnimationQualityMetric& metric, const PlanOptions& plan) {
+  SegmentAnalysis analyse(const Segment& s, AnimationQualityMetric& metric,
+                          const PlacementOptions& plan) {
     const int m = s.middle();
     const Camera before = camera(m - 1), after = camera(m + 1);
     return analyse_segment(s, key(s.a), key(s.b), camera(m), m > 0 ? &before : nullptr,
@@ -54,12 +56,14 @@ struct Run {
   }
 };
 
-// The mean image speed of frame m (its traced depth projected into m - 1 and m + 1), deg/s.
+// The mean image speed of frame m (its traced depth projected into m - 1 and m + 1),
+// deg/s.
 double mean_speed(Run& run, const Frame& traced_m, const ViewingConditions& v) {
   const int m = traced_m.index;
   const Camera before = run.camera(m - 1), after = run.camera(m + 1);
-  const FrameFlow flow = frame_flow(traced_m.camera, traced_m.depth, m > 0 ? &before : nullptr, nullptr,
-                                    m + 1 < run.walk.frame_count() ? &after : nullptr, nullptr);
+  const FrameFlow flow =
+      frame_flow(traced_m.camera, traced_m.depth, m > 0 ? &before : nullptr, nullptr,
+                 m + 1 < run.walk.frame_count() ? &after : nullptr, nullptr);
   const Plane<V2f> vel = image_velocity(flow);
   double sum = 0;
   for (std::size_t i = 0; i < vel.size(); ++i) sum += std::hypot(vel[i].x, vel[i].y);
@@ -67,10 +71,12 @@ double mean_speed(Run& run, const Frame& traced_m, const ViewingConditions& v) {
 }
 
 // A warp with its uncovered pixels taken from `fill` (as the analysis fills them).
-Frame filled_warp(const Frame& key, const Frame& target, const Frame& fill, const WarpOptions& options) {
+Frame filled_warp(const Frame& key, const Frame& target, const Frame& fill,
+                  const WarpOptions& options) {
   const WarpedImage w = warp(key, target.camera, options);
   Frame out = target;
-  for (std::size_t i = 0; i < out.color.size(); ++i) out.color[i] = w.covered[i] ? w.color[i] : fill.color[i];
+  for (std::size_t i = 0; i < out.color.size(); ++i)
+    out.color[i] = w.covered[i] ? w.color[i] : fill.color[i];
   return out;
 }
 
@@ -84,17 +90,20 @@ Plane<std::uint8_t> edge_mask(const Frame& f, int radius) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = std::clamp(x + dx, 0, w - 1), ny = std::clamp(y + dy, 0, h - 1);
           const float d0 = f.depth(x, y), d1 = f.depth(nx, ny);
-          if (f.id(nx, ny) != f.id(x, y) || std::abs(d1 - d0) > 0.05f * std::min(d0, d1)) e(x, y) = 1;
+          if (f.id(nx, ny) != f.id(x, y) || std::abs(d1 - d0) > 0.05f * std::min(d0, d1))
+            e(x, y) = 1;
         }
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (e(x, y))
         for (int dy = -radius; dy <= radius; ++dy)
-          for (int dx = -radius; dx <= radius; ++dx) out(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)) = 1;
+          for (int dx = -radius; dx <= radius; ++dx)
+            out(std::clamp(x + dx, 0, w - 1), std::clamp(y + dy, 0, h - 1)) = 1;
   return out;
 }
 
-void write_probability(const std::string& path, const Frame& like, const Plane<float>& p) {
+void write_probability(const std::string& path, const Frame& like,
+                       const Plane<float>& p) {
   Frame f = like;
   for (std::size_t i = 0; i < f.color.size(); ++i) f.color[i] = V3f(p[i], p[i], p[i]);
   write_exr(path + ".exr", f);
@@ -109,13 +118,20 @@ int main(int argc, char** argv) {
   int width = 640, height = 480, key_every = 25, segments = 1 << 30;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene") scene_name = v;
-    else if (k == "--scale") scale = std::atof(v.c_str());
-    else if (k == "--size") std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--key-every") key_every = std::atoi(v.c_str());
-    else if (k == "--segments") segments = std::atoi(v.c_str());
-    else if (k == "--diagnose") diagnose = v;
-    else if (k == "--plain-warp") plain_warp = v == "1";
+    if (k == "--scene")
+      scene_name = v;
+    else if (k == "--scale")
+      scale = std::atof(v.c_str());
+    else if (k == "--size")
+      std::sscanf(v.c_str(), "%dx%d", &width, &height);
+    else if (k == "--key-every")
+      key_every = std::atoi(v.c_str());
+    else if (k == "--segments")
+      segments = std::atoi(v.c_str());
+    else if (k == "--diagnose")
+      diagnose = v;
+    else if (k == "--plain-warp")
+      plain_warp = v == "1";
     else {
       std::fprintf(stderr, "segment_figure: unknown option %s\n", k.c_str());
       return 2;
@@ -131,20 +147,26 @@ int main(int argc, char** argv) {
     ViewingConditions pursuit, none, fast;
     none.tracking = fast.tracking = Tracking::None;
     fast.fps = 3 * none.fps;  // the flow x3 in deg/s: the animation shown 3x faster
-    AnimationQualityMetric metric_pursuit(width, height, pursuit), metric_none(width, height, none),
-        metric_fast(width, height, fast);
-    PlanOptions plan;
+    AnimationQualityMetric metric_pursuit(width, height, pursuit),
+        metric_none(width, height, none), metric_fast(width, height, fast);
+    PlacementOptions plan;
     if (!plain_warp) plan.warp = retexturing_warp(tracer);
     Run run{walk, tracer, width, height, {}};
-    std::printf("scene %s, %dx%d, --key-every %d; share of unmasked pixels above 1 JND at each middle frame, %%\n",
-                src.scene.name.c_str(), width, height, key_every);
-    std::printf("segment    middle  pursuit  no_tracking  flow_x3  speed_deg_s  holes_%%  objects  split  after_split (halves)%s\n",
-                diagnose.empty() ? "" : "  warp_a_vs_trace  warp_b_vs_trace");
+    std::printf(
+        "scene %s, %dx%d, --key-every %d; share of unmasked pixels above 1 JND at each "
+        "middle frame, %%\n",
+        src.scene.name.c_str(), width, height, key_every);
+    std::printf(
+        "segment    middle  pursuit  no_tracking  flow_x3  speed_deg_s  holes_%%  "
+        "objects  split  after_split (halves)%s\n",
+        diagnose.empty() ? "" : "  warp_a_vs_trace  warp_b_vs_trace");
     const std::vector<int> keyframes = spacing.keyframes();
-    for (std::size_t k = 0; k + 1 < keyframes.size() && static_cast<int>(k) < segments; ++k) {
+    for (std::size_t k = 0; k + 1 < keyframes.size() && static_cast<int>(k) < segments;
+         ++k) {
       const Segment s{keyframes[k], keyframes[k + 1]};
       if (s.b - s.a < 2) continue;
-      for (auto it = run.keys.begin(); it != run.keys.end();) it = it->first < s.a ? run.keys.erase(it) : std::next(it);
+      for (auto it = run.keys.begin(); it != run.keys.end();)
+        it = it->first < s.a ? run.keys.erase(it) : std::next(it);
       const SegmentAnalysis p = run.analyse(s, metric_pursuit, plan);
       const SegmentAnalysis n = run.analyse(s, metric_none, plan);
       const SegmentAnalysis f = run.analyse(s, metric_fast, plan);
@@ -152,28 +174,35 @@ int main(int argc, char** argv) {
       tracer.trace(traced_m);
       std::string after = "-";
       if (p.split) {
-        const SegmentAnalysis left = run.analyse(Segment{s.a, s.middle()}, metric_pursuit, plan);
-        const SegmentAnalysis right = run.analyse(Segment{s.middle(), s.b}, metric_pursuit, plan);
+        const SegmentAnalysis left =
+            run.analyse(Segment{s.a, s.middle()}, metric_pursuit, plan);
+        const SegmentAnalysis right =
+            run.analyse(Segment{s.middle(), s.b}, metric_pursuit, plan);
         char buf[96];
-        std::snprintf(buf, sizeof buf, "%.2f (%.2f %.2f)", 50 * (left.share_above_1jnd + right.share_above_1jnd),
+        std::snprintf(buf, sizeof buf, "%.2f (%.2f %.2f)",
+                      50 * (left.share_above_1jnd + right.share_above_1jnd),
                       100 * left.share_above_1jnd, 100 * right.share_above_1jnd);
         after = buf;
       }
-      std::printf("%3d-%-3d  %6d  %7.2f  %11.2f  %7.2f  %11.2f  %7.3f  %7zu  %5s  %s", s.a, s.b, s.middle(),
-                  100 * p.share_above_1jnd, 100 * n.share_above_1jnd, 100 * f.share_above_1jnd,
-                  mean_speed(run, traced_m, pursuit), 100 * p.hole_share, p.retrace_objects.size(), p.split ? "yes" : "no",
-                  after.c_str());
+      std::printf("%3d-%-3d  %6d  %7.2f  %11.2f  %7.2f  %11.2f  %7.3f  %7zu  %5s  %s",
+                  s.a, s.b, s.middle(), 100 * p.share_above_1jnd,
+                  100 * n.share_above_1jnd, 100 * f.share_above_1jnd,
+                  mean_speed(run, traced_m, pursuit), 100 * p.hole_share,
+                  p.retrace_objects.size(), p.split ? "yes" : "no", after.c_str());
       if (!diagnose.empty()) {
         const Frame wa = filled_warp(run.key(s.a), traced_m, traced_m, plan.warp),
                     wb = filled_warp(run.key(s.b), traced_m, traced_m, plan.warp);
         const Plane<V2f> vel = [&] {
-          const Camera before = run.camera(s.middle() - 1), after_c = run.camera(s.middle() + 1);
-          return image_velocity(frame_flow(traced_m.camera, traced_m.depth, &before, nullptr, &after_c, nullptr));
+          const Camera before = run.camera(s.middle() - 1),
+                       after_c = run.camera(s.middle() + 1);
+          return image_velocity(frame_flow(traced_m.camera, traced_m.depth, &before,
+                                           nullptr, &after_c, nullptr));
         }();
         const AqmResult ra = metric_pursuit.compare(traced_m.color, wa.color, vel);
         const AqmResult rb = metric_pursuit.compare(traced_m.color, wb.color, vel);
         const AqmResult rab = metric_pursuit.compare(wa.color, wb.color, vel);
-        std::printf("  %15.2f  %15.2f", 100 * ra.share_above_75, 100 * rb.share_above_75);
+        std::printf("  %15.2f  %15.2f", 100 * ra.share_above_1jnd,
+                    100 * rb.share_above_1jnd);
         for (int r : {0, 2, 4}) {
           const Plane<std::uint8_t> edges = edge_mask(traced_m, r);
           std::size_t count = 0, above = 0, above_ab = 0, e = 0;
@@ -186,11 +215,14 @@ int main(int argc, char** argv) {
             above += ra.probability[i] >= 0.75f;
             above_ab += rab.probability[i] >= 0.75f;
           }
-          std::printf("  [edges r%d %.1f%%: a-vs-trace off edges %.2f, a-vs-b %.2f]", r, 100.0 * double(e) / double(edges.size()),
-                      100.0 * double(above) / double(std::max<std::size_t>(count, 1)), 100.0 * double(above_ab) / double(std::max<std::size_t>(count, 1)));
+          std::printf("  [edges r%d %.1f%%: a-vs-trace off edges %.2f, a-vs-b %.2f]", r,
+                      100.0 * double(e) / double(edges.size()),
+                      100.0 * double(above) / double(std::max<std::size_t>(count, 1)),
+                      100.0 * double(above_ab) / double(std::max<std::size_t>(count, 1)));
         }
         {
-          std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> per_object;  // pixels, above 1 JND (a vs b)
+          std::map<std::uint32_t, std::pair<std::size_t, std::size_t>>
+              per_object;  // pixels, above 1 JND (a vs b)
           for (std::size_t i = 0; i < rab.probability.size(); ++i) {
             auto& c = per_object[traced_m.id[i]];
             ++c.first;
@@ -202,8 +234,10 @@ int main(int argc, char** argv) {
           std::printf("\n    objects by pixels above 1 JND (a vs b):");
           for (std::size_t j = 0; j < std::min<std::size_t>(6, order.size()); ++j) {
             const std::uint32_t id = order[j].second;
-            const std::string name = id == 0 ? "background" : tracer.scene().objects[id - 1].name;
-            std::printf(" %s %zu/%zu;", name.c_str(), per_object[id].second, per_object[id].first);
+            const std::string name =
+                id == 0 ? "background" : tracer.scene().objects[id - 1].name;
+            std::printf(" %s %zu/%zu;", name.c_str(), per_object[id].second,
+                        per_object[id].first);
           }
         }
         const std::string stem = diagnose + "/m" + std::to_string(s.middle());

@@ -29,11 +29,16 @@ int main(int argc, char** argv) {
   int width = 640, height = 480, frames = 5, reference_frames = 2;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene") scene_name = v;
-    else if (k == "--scale") scale = std::atof(v.c_str());
-    else if (k == "--size") std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--frames") frames = std::atoi(v.c_str());
-    else if (k == "--reference-frames") reference_frames = std::atoi(v.c_str());
+    if (k == "--scene")
+      scene_name = v;
+    else if (k == "--scale")
+      scale = std::atof(v.c_str());
+    else if (k == "--size")
+      std::sscanf(v.c_str(), "%dx%d", &width, &height);
+    else if (k == "--frames")
+      frames = std::atoi(v.c_str());
+    else if (k == "--reference-frames")
+      reference_frames = std::atoi(v.c_str());
     else {
       std::fprintf(stderr, "trace_bench: unknown option %s\n", k.c_str());
       return 2;
@@ -44,8 +49,9 @@ int main(int argc, char** argv) {
     obj.scale = scale;
     const wt::SceneSource src = wt::load_scene(scene_name, obj, "");
     const wt::Walkthrough walk(src.path, 0, 1);
-    std::printf("scene %s: %zu triangles, %zu objects, %dx%d, %d frames of %d\n", src.scene.name.c_str(),
-                src.scene.triangle_count(), src.scene.objects.size(), width, height, frames, walk.frame_count());
+    std::printf("scene %s: %zu triangles, %zu objects, %dx%d, %d frames of %d\n",
+                src.scene.name.c_str(), src.scene.triangle_count(),
+                src.scene.objects.size(), width, height, frames, walk.frame_count());
     for (int threads : {1, 2}) {
       wt::TraceOptions opt;
       opt.threads = threads;
@@ -65,13 +71,17 @@ int main(int argc, char** argv) {
         if (k < reference_frames) {
           t0 = clock_type::now();
           ref_rays = static_cast<double>(tracer.trace_reference(frame).primary_rays);
-          reference.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+          reference.push_back(
+              std::chrono::duration<double>(clock_type::now() - t0).count());
         }
       }
-      std::printf("threads %d: set-up %.2f s; primary rays %.1f M rays/s per thread; trace %.3f s/frame; "
-                  "reference %.3f s/frame (%.1f primary samples per pixel)\n",
-                  threads, tracer.setup_seconds(), rays / median(gbuffer) / threads * 1e-6, median(shaded),
-                  median(reference), ref_rays / (width * static_cast<double>(height)));
+      std::printf(
+          "threads %d: set-up %.2f s; primary rays %.1f M rays/s per thread; trace %.3f "
+          "s/frame; "
+          "reference %.3f s/frame (%.1f primary samples per pixel)\n",
+          threads, tracer.setup_seconds(), rays / median(gbuffer) / threads * 1e-6,
+          median(shaded), median(reference),
+          ref_rays / (width * static_cast<double>(height)));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "trace_bench: %s\n", e.what());

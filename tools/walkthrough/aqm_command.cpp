@@ -2,7 +2,7 @@
 
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/frame/display.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "io/exr_io.hpp"
 #include "io/png_io.hpp"
 #include "tools/walkthrough/exr_velocity.hpp"
@@ -31,7 +31,8 @@ struct AqmSettings {
 bool has_extension(const std::string& path, const char* ext) {
   if (path.size() < 4) return false;
   std::string tail = path.substr(path.size() - 4);
-  std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return tail == ext;
 }
 
@@ -43,32 +44,44 @@ Plane<V3f> read_image(const std::string& path) {
 
 Plane<V2f> read_flow_velocity(const std::string& path, int w, int h) {
   const ExrImage img = read_exr(path);
-  if (img.color.width() != w || img.color.height() != h) throw Error("--flow '" + path + "': its size differs from the images'");
+  if (img.color.width() != w || img.color.height() != h)
+    throw Error("--flow '" + path + "': its size differs from the images'");
   return exr_velocity(img, "--flow '" + path + "'");
 }
 
 V2f parse_velocity(const std::string& text) {
-  static const std::regex re(R"(\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*,\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*)");
+  static const std::regex re(
+      R"(\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*,\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*)");
   std::smatch m;
-  if (!std::regex_match(text, m, re)) throw Error("--velocity '" + text + "': expected vx,vy in pixels per frame, e.g. 2.5,0");
+  if (!std::regex_match(text, m, re))
+    throw Error("--velocity '" + text +
+                "': expected vx,vy in pixels per frame, e.g. 2.5,0");
   const V2f v(std::stof(m[1].str()), std::stof(m[2].str()));
-  if (!std::isfinite(v.x) || !std::isfinite(v.y)) throw Error("--velocity '" + text + "': not finite");
+  if (!std::isfinite(v.x) || !std::isfinite(v.y))
+    throw Error("--velocity '" + text + "': not finite");
   return v;
 }
 
-// False colour (blue, cyan, green, yellow, red with rising P) over the grey of the reference
-// as displayed, mixed in by P so that invisible differences leave the image as it is.
-void write_heat_map(const std::string& path, const Plane<V3f>& reference, const Plane<float>& p, float exposure) {
-  static constexpr std::array<std::array<float, 3>, 5> ramp = {{{0, 0, 1}, {0, 1, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}};
+// False colour (blue, cyan, green, yellow, red with rising P) over the grey of the
+// reference as displayed, mixed in by P so that invisible differences leave the image as
+// it is.
+void write_heat_map(const std::string& path, const Plane<V3f>& reference,
+                    const Plane<float>& p, float exposure) {
+  static constexpr std::array<std::array<float, 3>, 5> ramp = {
+      {{0, 0, 1}, {0, 1, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}};
   Plane<V3f> out(p.width(), p.height());
   for (std::size_t i = 0; i < out.size(); ++i) {
     const V3f& c = reference[i];
-    const float grey = 0.2126f * display_value(c.x, exposure) + 0.7152f * display_value(c.y, exposure) + 0.0722f * display_value(c.z, exposure);
+    const float grey = 0.2126f * display_value(c.x, exposure) +
+                       0.7152f * display_value(c.y, exposure) +
+                       0.0722f * display_value(c.z, exposure);
     const float t = std::clamp(p[i], 0.0f, 1.0f) * 4.0f;
     const auto k = static_cast<std::size_t>(std::min(t, 3.0f));
     const float f = t - static_cast<float>(k);
     V3f hot;
-    for (int ch = 0; ch < 3; ++ch) hot[ch] = ramp[k][static_cast<std::size_t>(ch)] * (1 - f) + ramp[k + 1][static_cast<std::size_t>(ch)] * f;
+    for (int ch = 0; ch < 3; ++ch)
+      hot[ch] = ramp[k][static_cast<std::size_t>(ch)] * (1 - f) +
+                ramp[k + 1][static_cast<std::size_t>(ch)] * f;
     const float a = std::clamp(p[i], 0.0f, 1.0f);
     out[i] = V3f(0.6f * grey) * (1.0f - a) + hot * a;
   }
@@ -78,23 +91,32 @@ void write_heat_map(const std::string& path, const Plane<V3f>& reference, const 
 int run_aqm(AqmSettings s) {
   s.viewing.tracking = parse_tracking(s.tracking);
   validate(s.viewing);
-  if (!s.flow.empty() && !s.velocity.empty()) throw Error("give --flow or --velocity, not both");
+  if (!s.flow.empty() && !s.velocity.empty())
+    throw Error("give --flow or --velocity, not both");
   if (!s.out.empty() && !has_extension(s.out, ".exr") && !has_extension(s.out, ".png"))
-    throw Error("--out '" + s.out + "': the map is written as .exr (probability, float) or .png (heat map)");
+    throw Error("--out '" + s.out +
+                "': the map is written as .exr (probability, float) or .png (heat map)");
   const Plane<V3f> ref = read_image(s.reference), test = read_image(s.test);
   if (ref.width() != test.width() || ref.height() != test.height())
-    throw Error("'" + s.reference + "' is " + std::to_string(ref.width()) + "x" + std::to_string(ref.height()) + " but '" + s.test +
-                "' is " + std::to_string(test.width()) + "x" + std::to_string(test.height()));
+    throw Error("'" + s.reference + "' is " + std::to_string(ref.width()) + "x" +
+                std::to_string(ref.height()) + " but '" + s.test + "' is " +
+                std::to_string(test.width()) + "x" + std::to_string(test.height()));
   const auto t0 = std::chrono::steady_clock::now();
   AnimationQualityMetric metric(ref.width(), ref.height(), s.viewing);
-  AqmResult r = s.flow.empty() ? metric.compare(ref, test, s.velocity.empty() ? V2f(0, 0) : parse_velocity(s.velocity))
-                               : metric.compare(ref, test, read_flow_velocity(s.flow, ref.width(), ref.height()));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  AqmResult r =
+      s.flow.empty()
+          ? metric.compare(ref, test,
+                           s.velocity.empty() ? V2f(0, 0) : parse_velocity(s.velocity))
+          : metric.compare(ref, test,
+                           read_flow_velocity(s.flow, ref.width(), ref.height()));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!s.out.empty()) {
     if (has_extension(s.out, ".png")) {
       write_heat_map(s.out, ref, r.probability, static_cast<float>(s.viewing.exposure));
     } else {
-      Frame f(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60, ref.width(), ref.height()));
+      Frame f(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60, ref.width(),
+                                 ref.height()));
       for (std::size_t i = 0; i < f.color.size(); ++i) f.color[i] = V3f(r.probability[i]);
       ExrWriteOptions eo;
       eo.float_color = true;
@@ -106,8 +128,8 @@ int run_aqm(AqmSettings s) {
   if (s.json) {
     const nlohmann::json j = {{"max_probability", r.max_probability},
                               {"mean_probability", r.mean_probability},
-                              {"share_above_75", r.share_above_75},
-                              {"share_above_9375", r.share_above_9375},
+                              {"share_above_75", r.share_above_1jnd},
+                              {"share_above_9375", r.share_above_2jnd},
                               {"width", ref.width()},
                               {"height", ref.height()},
                               {"seconds", seconds},
@@ -119,8 +141,11 @@ int run_aqm(AqmSettings s) {
                                 {"tracking", to_string(s.viewing.tracking)}}}};
     std::cout << j.dump() << std::endl;
   } else {
-    std::printf("viewing: %s\nmax P %.4f, mean P %.4f, share P >= 0.75 (1 JND) %.4f, share P >= 0.9375 (2 JND) %.4f  (%.3f s)\n",
-                describe(s.viewing).c_str(), r.max_probability, r.mean_probability, r.share_above_75, r.share_above_9375, seconds);
+    std::printf(
+        "viewing: %s\nmax P %.4f, mean P %.4f, share P >= 0.75 (1 JND) %.4f, share P >= "
+        "0.9375 (2 JND) %.4f  (%.3f s)\n",
+        describe(s.viewing).c_str(), r.max_probability, r.mean_probability,
+        r.share_above_1jnd, r.share_above_2jnd, seconds);
   }
   return 0;
 }
@@ -130,17 +155,27 @@ int run_aqm(AqmSettings s) {
 void add_aqm_command(CLI::App& app, int* status) {
   auto settings = std::make_shared<AqmSettings>();
   AqmSettings& s = *settings;
-  CLI::App* cmd = app.add_subcommand("aqm", "Animation Quality Metric: the probability of seeing the difference of TEST from REF");
+  CLI::App* cmd = app.add_subcommand("aqm",
+                                     "Animation Quality Metric: the probability of "
+                                     "seeing the difference of TEST from REF");
   cmd->add_option("REF", s.reference, "reference frame (.exr or .png)")->required();
   cmd->add_option("TEST", s.test, "test frame (.exr or .png)")->required();
-  cmd->add_option("--flow", s.flow, "EXR with forward/backward flow channels: per-pixel velocity");
-  cmd->add_option("--velocity", s.velocity, "one velocity vx,vy for every pixel, in pixels per frame (default 0,0)");
+  cmd->add_option("--flow", s.flow,
+                  "EXR with forward/backward flow channels: per-pixel velocity");
+  cmd->add_option(
+      "--velocity", s.velocity,
+      "one velocity vx,vy for every pixel, in pixels per frame (default 0,0)");
   cmd->add_option("--ppd", s.viewing.ppd, "pixels per degree")->capture_default_str();
-  cmd->add_option("--fps", s.viewing.fps, "frames per second of playback")->capture_default_str();
-  cmd->add_option("--peak", s.viewing.peak_luminance, "display peak luminance, cd/m^2")->capture_default_str();
-  cmd->add_option("--exposure", s.viewing.exposure, "display exposure")->capture_default_str();
-  cmd->add_option("--tracking", s.tracking, "eye tracking: pursuit, none or conservative")->capture_default_str();
-  cmd->add_option("--out", s.out, "probability map: .exr (float P, jnd) or .png (heat map)");
+  cmd->add_option("--fps", s.viewing.fps, "frames per second of playback")
+      ->capture_default_str();
+  cmd->add_option("--peak", s.viewing.peak_luminance, "display peak luminance, cd/m^2")
+      ->capture_default_str();
+  cmd->add_option("--exposure", s.viewing.exposure, "display exposure")
+      ->capture_default_str();
+  cmd->add_option("--tracking", s.tracking, "eye tracking: pursuit, none or conservative")
+      ->capture_default_str();
+  cmd->add_option("--out", s.out,
+                  "probability map: .exr (float P, jnd) or .png (heat map)");
   cmd->add_flag("--json", s.json, "print the figures as one JSON object");
   cmd->callback([settings, status] { *status = run_aqm(*settings); });
 }

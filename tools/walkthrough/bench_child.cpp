@@ -1,18 +1,18 @@
 #include "tools/walkthrough/bench_child.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <cerrno>
 #include <fcntl.h>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
 #include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 
 namespace wt {
 
@@ -25,7 +25,8 @@ ChildRun run_child(const std::string& program, const std::vector<std::string>& a
   // resident set, which the trim keeps small.
   ::malloc_trim(0);
   int ready[2];  // closed by exec; a byte on it is the errno of a failed exec
-  if (::pipe2(ready, O_CLOEXEC) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  if (::pipe2(ready, O_CLOEXEC) != 0)
+    throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -46,14 +47,20 @@ ChildRun run_child(const std::string& program, const std::vector<std::string>& a
   int status = 0;
   rusage ru{};
   while (::wait4(pid, &status, 0, &ru) < 0) {
-    if (errno != EINTR) throw Error(std::string("waiting for '") + program + "': " + std::strerror(errno));
+    if (errno != EINTR)
+      throw Error(std::string("waiting for '") + program + "': " + std::strerror(errno));
   }
   ChildRun r;
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (got == static_cast<ssize_t>(sizeof exec_errno))
-    throw Error(std::string("cannot run '") + program + "': " + std::strerror(exec_errno));
-  r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
-  r.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    throw Error(std::string("cannot run '") + program +
+                "': " + std::strerror(exec_errno));
+  r.exit_status = WIFEXITED(status)     ? WEXITSTATUS(status)
+                  : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
+                                        : -1;
+  r.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   r.peak_rss_bytes = static_cast<double>(ru.ru_maxrss) * 1024.0;  // Linux counts KiB
   return r;
 }
@@ -61,7 +68,8 @@ ChildRun run_child(const std::string& program, const std::vector<std::string>& a
 std::string self_executable() {
   std::error_code ec;
   const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("cannot find this program's own file (/proc/self/exe): " + ec.message());
+  if (ec)
+    throw Error("cannot find this program's own file (/proc/self/exe): " + ec.message());
   return p.string();
 }
 

@@ -1,7 +1,7 @@
 #include "tools/walkthrough/bench_command.hpp"
 
 #include "engine/aqm/viewing_conditions.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/output_pattern.hpp"
 #include "tools/walkthrough/bench_child.hpp"
@@ -47,15 +47,18 @@ std::string share_text(double v) {
 // measured against).
 std::vector<ModeSpec> modes(const BenchSettings& s) {
   const std::string every = std::to_string(s.key_every);
-  std::vector<ModeSpec> m = {{"reference", {"--mode", "reference"}},
-                             {"trace", {"--mode", "trace", "--no-filter"}},
-                             {"trace+filter", {"--mode", "trace"}},
-                             {"fixed", {"--mode", "fixed", "--key-every", every}},
-                             {"hybrid", {"--mode", "hybrid", "--key-every", every}},
-                             // The method's frames before the filter: what the filter adds or costs.
-                             {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--no-filter"}}};
+  std::vector<ModeSpec> m = {
+      {"reference", {"--mode", "reference"}},
+      {"trace", {"--mode", "trace", "--no-filter"}},
+      {"trace+filter", {"--mode", "trace"}},
+      {"fixed", {"--mode", "fixed", "--key-every", every}},
+      {"hybrid", {"--mode", "hybrid", "--key-every", every}},
+      // The method's frames before the filter: what the filter adds or costs.
+      {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--no-filter"}}};
   for (double share : s.split_shares)
-    m.push_back({"hybrid-s" + share_text(share), {"--mode", "hybrid", "--key-every", every, "--split-share", share_text(share)}});
+    m.push_back(
+        {"hybrid-s" + share_text(share),
+         {"--mode", "hybrid", "--key-every", every, "--split-share", share_text(share)}});
   return m;
 }
 
@@ -92,21 +95,30 @@ int run_bench(BenchSettings s) {
   if (ec) throw Error("--out '" + s.out + "': cannot create the folder: " + ec.message());
   check_writable_folder((dir / "bench.csv").string());
   const std::string self = self_executable();
-  const std::string frames_text = std::to_string(range.first) + "-" + std::to_string(range.last);
+  const std::string frames_text =
+      std::to_string(range.first) + "-" + std::to_string(range.last);
   const int frames = range.last - range.first + 1;
 
   // The options every child gets: the same walkthrough, size and threads.
   auto common = [&](const fs::path& mode_dir, bool stats) {
-    std::vector<std::string> a = {self, "render", "--scene", s.scene, "--scale", share_text(s.scale), "--up", s.up,
-                                  "--frames", frames_text, "--size", s.size, "--fps", share_text(s.fps),
-                                  "--threads", std::to_string(s.threads), "--out", (mode_dir / "%04d.exr").string(), "--quiet"};
+    std::vector<std::string> a = {self,        "render",
+                                  "--scene",   s.scene,
+                                  "--scale",   share_text(s.scale),
+                                  "--up",      s.up,
+                                  "--frames",  frames_text,
+                                  "--size",    s.size,
+                                  "--fps",     share_text(s.fps),
+                                  "--threads", std::to_string(s.threads),
+                                  "--out",     (mode_dir / "%04d.exr").string(),
+                                  "--quiet"};
     if (stats) a.insert(a.end(), {"--stats", (mode_dir / "stats.jsonl").string()});
     return a;
   };
   auto run_render = [&](const std::string& name, std::vector<std::string> args) {
     const ChildRun r = run_child(self, args);
     if (r.exit_status != 0)
-      throw Error("mode " + name + ": `render` exited with status " + std::to_string(r.exit_status) + " (" + joined(args) + ")");
+      throw Error("mode " + name + ": `render` exited with status " +
+                  std::to_string(r.exit_status) + " (" + joined(args) + ")");
     return r;
   };
 
@@ -123,9 +135,26 @@ int run_bench(BenchSettings s) {
   // not depend on the frames: one 8x8 frame of the cheapest mode.
   {
     const fs::path setup_dir = dir / "setup";
-    std::vector<std::string> a = {self, "render", "--scene", s.scene, "--scale", share_text(s.scale), "--up", s.up,
-                                  "--frames", std::to_string(range.first), "--size", "8x8", "--mode", "trace", "--no-filter",
-                                  "--threads", std::to_string(s.threads), "--out", (setup_dir / "%04d.exr").string(), "--quiet"};
+    std::vector<std::string> a = {self,
+                                  "render",
+                                  "--scene",
+                                  s.scene,
+                                  "--scale",
+                                  share_text(s.scale),
+                                  "--up",
+                                  s.up,
+                                  "--frames",
+                                  std::to_string(range.first),
+                                  "--size",
+                                  "8x8",
+                                  "--mode",
+                                  "trace",
+                                  "--no-filter",
+                                  "--threads",
+                                  std::to_string(s.threads),
+                                  "--out",
+                                  (setup_dir / "%04d.exr").string(),
+                                  "--quiet"};
     std::fprintf(stderr, "bench: scene setup (one 8x8 frame) ...");
     const ChildRun r = run_render("setup", a);
     std::fprintf(stderr, " %.2f s\n", r.wall_seconds);
@@ -138,15 +167,18 @@ int run_bench(BenchSettings s) {
   for (std::size_t m = 0; m < specs.size(); ++m) {
     const ModeSpec& spec = specs[m];
     const fs::path mode_dir = dir / spec.name;
-    fs::remove_all(mode_dir, ec);  // no frame of an earlier run may stand in for a missing one
+    fs::remove_all(mode_dir,
+                   ec);  // no frame of an earlier run may stand in for a missing one
     std::vector<std::string> args = common(mode_dir, true);
     args.insert(args.end(), spec.options.begin(), spec.options.end());
-    std::fprintf(stderr, "bench: [%zu/%zu] %s: render %s ...", m + 1, specs.size(), spec.name.c_str(), joined(spec.options).c_str());
+    std::fprintf(stderr, "bench: [%zu/%zu] %s: render %s ...", m + 1, specs.size(),
+                 spec.name.c_str(), joined(spec.options).c_str());
     BenchRow row;
     row.mode = spec.name;
     row.options = joined(spec.options);
     row.run = run_render(spec.name, args);
-    std::fprintf(stderr, " %.2f s, peak RSS %.1f MB\n", row.run.wall_seconds, row.run.peak_rss_bytes / 1e6);
+    std::fprintf(stderr, " %.2f s, peak RSS %.1f MB\n", row.run.wall_seconds,
+                 row.run.peak_rss_bytes / 1e6);
     row.stages = read_stage_figures((mode_dir / "stats.jsonl").string(), frames);
     report.rows.push_back(std::move(row));
   }
@@ -157,35 +189,45 @@ int run_bench(BenchSettings s) {
   viewing.tracking = Tracking::Pursuit;
   validate(viewing);
   report.viewing = describe(viewing);
-  std::fprintf(stderr, "bench: comparing %d frames of %zu modes with the reference (AQM: %s) ...\n", frames, specs.size() - 1,
-               report.viewing.c_str());
+  std::fprintf(
+      stderr,
+      "bench: comparing %d frames of %zu modes with the reference (AQM: %s) ...\n",
+      frames, specs.size() - 1, report.viewing.c_str());
   std::vector<OutputPattern> tests;
-  for (std::size_t m = 1; m < specs.size(); ++m) tests.emplace_back((dir / specs[m].name / "%04d.exr").string());
+  for (std::size_t m = 1; m < specs.size(); ++m)
+    tests.emplace_back((dir / specs[m].name / "%04d.exr").string());
   const int metric_threads = s.threads == 0 ? 2 : std::clamp(s.threads, 1, 2);
-  const std::vector<ModeError> errors = compare_to_reference(OutputPattern((dir / "reference" / "%04d.exr").string()), tests,
-                                                             range.first, range.last, viewing, metric_threads);
-  report.rows[0].error.psnr_db = report.rows[0].error.min_psnr_db = 99;  // identical by definition
+  const std::vector<ModeError> errors =
+      compare_to_reference(OutputPattern((dir / "reference" / "%04d.exr").string()),
+                           tests, range.first, range.last, viewing, metric_threads);
+  report.rows[0].error.psnr_db = report.rows[0].error.min_psnr_db =
+      99;  // identical by definition
   for (std::size_t m = 1; m < specs.size(); ++m) report.rows[m].error = errors[m - 1];
   finish_rows(report);
 
   if (!s.keep_frames)
     for (const ModeSpec& spec : specs)
-      for (int i = range.first; i <= range.last; ++i) fs::remove(OutputPattern((dir / spec.name / "%04d.exr").string()).path(i), ec);
+      for (int i = range.first; i <= range.last; ++i)
+        fs::remove(OutputPattern((dir / spec.name / "%04d.exr").string()).path(i), ec);
 
   write_bench_csv((dir / "bench.csv").string(), report);
   std::string plot_problem;
-  std::string plot_note = "Plot: `bench.png` (time against error), drawn by gnuplot from `bench.gp`.";
+  std::string plot_note =
+      "Plot: `bench.png` (time against error), drawn by gnuplot from `bench.gp`.";
   if (s.no_plot) {
     plot_note = "Plot: not drawn (`--no-plot`).";
   } else {
-    plot_problem = draw_bench_plot((dir / "bench.gp").string(), (dir / "bench.png").string(), report);
+    plot_problem = draw_bench_plot((dir / "bench.gp").string(),
+                                   (dir / "bench.png").string(), report);
     if (!plot_problem.empty()) plot_note = "Plot: not drawn: " + plot_problem + ".";
   }
   write_bench_markdown((dir / "bench.md").string(), report, plot_note);
   std::ifstream md(dir / "bench.md");
   std::cout << md.rdbuf() << std::flush;
   if (!plot_problem.empty()) {
-    std::fprintf(stderr, "walkthrough: error: bench.png: %s; bench.csv and bench.md are written (use --no-plot to skip the plot)\n",
+    std::fprintf(stderr,
+                 "walkthrough: error: bench.png: %s; bench.csv and bench.md are written "
+                 "(use --no-plot to skip the plot)\n",
                  plot_problem.c_str());
     return 1;
   }
@@ -197,20 +239,50 @@ int run_bench(BenchSettings s) {
 void add_bench_command(CLI::App& app, int* status) {
   auto settings = std::make_shared<BenchSettings>();
   BenchSettings& s = *settings;
-  CLI::App* cmd = app.add_subcommand(
-      "bench", "Render one walkthrough in every mode (each a child `render`) and tabulate run time against error vs the reference");
-  cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")->capture_default_str();
-  cmd->add_option("--scale", s.scale, "OBJ: scale to metres (the conference room needs 0.003)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--up", s.up, "OBJ: up axis")->capture_default_str()->check(CLI::IsMember({"y", "z"}));
-  cmd->add_option("--frames", s.frames, "frames A-B, 0-based and inclusive (--quick: 0-11)")->capture_default_str()->each([&s](const std::string&) { s.frames_given = true; });
-  cmd->add_option("--size", s.size, "image size WxH (--quick: 96x72)")->capture_default_str()->each([&s](const std::string&) { s.size_given = true; });
-  cmd->add_flag("--quick", s.quick, "a tiny run (96x72, 12 frames) that checks the pipeline, not the figures");
-  cmd->add_option("--threads", s.threads, "threads of every child (0 = all cores)")->capture_default_str()->check(CLI::Range(0, 1024));
-  cmd->add_option("--key-every", s.key_every, "keyframe spacing of fixed and the hybrid's initial segments")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--split-shares", s.split_shares, "extra hybrid runs at these --split-share values (besides the default)")->capture_default_str()->delimiter(',')->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--fps", s.fps, "playback rate: for the hybrid's metric and the evaluation's")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--out", s.out, "folder for bench.csv, bench.md, bench.png and each mode's stats")->required();
-  cmd->add_flag("--keep-frames", s.keep_frames, "keep every mode's EXR frames (by default only the stats are kept)");
+  CLI::App* cmd =
+      app.add_subcommand("bench",
+                         "Render one walkthrough in every mode (each a child `render`) "
+                         "and tabulate run time against error vs the reference");
+  cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")
+      ->capture_default_str();
+  cmd->add_option("--scale", s.scale,
+                  "OBJ: scale to metres (the conference room needs 0.003)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--up", s.up, "OBJ: up axis")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"y", "z"}));
+  cmd->add_option("--frames", s.frames,
+                  "frames A-B, 0-based and inclusive (--quick: 0-11)")
+      ->capture_default_str()
+      ->each([&s](const std::string&) { s.frames_given = true; });
+  cmd->add_option("--size", s.size, "image size WxH (--quick: 96x72)")
+      ->capture_default_str()
+      ->each([&s](const std::string&) { s.size_given = true; });
+  cmd->add_flag(
+      "--quick", s.quick,
+      "a tiny run (96x72, 12 frames) that checks the pipeline, not the figures");
+  cmd->add_option("--threads", s.threads, "threads of every child (0 = all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--key-every", s.key_every,
+                  "keyframe spacing of fixed and the hybrid's initial segments")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--split-shares", s.split_shares,
+                  "extra hybrid runs at these --split-share values (besides the default)")
+      ->capture_default_str()
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--fps", s.fps,
+                  "playback rate: for the hybrid's metric and the evaluation's")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", s.out,
+                  "folder for bench.csv, bench.md, bench.png and each mode's stats")
+      ->required();
+  cmd->add_flag("--keep-frames", s.keep_frames,
+                "keep every mode's EXR frames (by default only the stats are kept)");
   cmd->add_flag("--no-plot", s.no_plot, "do not draw bench.png (no gnuplot needed)");
   cmd->callback([settings, status] { *status = run_bench(*settings); });
 }

@@ -1,7 +1,7 @@
 #include "tools/walkthrough/bench_report.hpp"
 
+#include "engine/util/error.hpp"
 #include "io/atomic_file.hpp"
-#include "engine/scene/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -57,28 +57,36 @@ std::string goals(const BenchReport& r) {
   o << "## Goals\n\n";
   for (const BenchRow& row : r.rows) {
     if (row.mode.rfind("hybrid", 0) != 0) continue;
-    const bool fast = row.speedup_vs_reference >= 10, good = row.error.share_above_1jnd <= 0.05;
-    o << "- " << row.mode << ": >= 10x faster than reference with <= 5 % of pixels above 1 JND: "
-      << (fast && good ? "met" : "not met") << " (" << fixed(row.speedup_vs_reference, 2) << "x wall clock, "
-      << fixed(row.render_speedup_vs_reference, 2) << "x without the scene setup; "
-      << fixed(100 * row.error.share_above_1jnd, 2) << " % above 1 JND)\n";
+    const bool fast = row.speedup_vs_reference >= 10,
+               good = row.error.share_above_1jnd <= 0.05;
+    o << "- " << row.mode
+      << ": >= 10x faster than reference with <= 5 % of pixels above 1 JND: "
+      << (fast && good ? "met" : "not met") << " (" << fixed(row.speedup_vs_reference, 2)
+      << "x wall clock, " << fixed(row.render_speedup_vs_reference, 2)
+      << "x without the scene setup; " << fixed(100 * row.error.share_above_1jnd, 2)
+      << " % above 1 JND)\n";
   }
   if (fixed_row) {
     int compared = 0, worse = 0;
     for (const BenchRow& row : r.rows) {
-      if (row.mode.rfind("hybrid", 0) != 0 || row.seconds_per_frame > fixed_row->seconds_per_frame) continue;
+      if (row.mode.rfind("hybrid", 0) != 0 ||
+          row.seconds_per_frame > fixed_row->seconds_per_frame)
+        continue;
       ++compared;
       if (row.error.share_above_1jnd > fixed_row->error.share_above_1jnd) {
         ++worse;
-        o << "- " << row.mode << " is worse than fixed at equal or lower time (" << fixed(100 * row.error.share_above_1jnd, 2)
-          << " % against " << fixed(100 * fixed_row->error.share_above_1jnd, 2) << " % above 1 JND)\n";
+        o << "- " << row.mode << " is worse than fixed at equal or lower time ("
+          << fixed(100 * row.error.share_above_1jnd, 2) << " % against "
+          << fixed(100 * fixed_row->error.share_above_1jnd, 2) << " % above 1 JND)\n";
       }
     }
     o << "- hybrid never worse than fixed at equal or lower time: ";
     if (compared == 0)
-      o << "not tested: no hybrid setting ran in fixed's time (" << fixed(fixed_row->seconds_per_frame, 4) << " s/frame) or less\n";
+      o << "not tested: no hybrid setting ran in fixed's time ("
+        << fixed(fixed_row->seconds_per_frame, 4) << " s/frame) or less\n";
     else
-      o << (worse == 0 ? "met" : "not met") << " (" << compared << " hybrid setting(s) at or below fixed's "
+      o << (worse == 0 ? "met" : "not met") << " (" << compared
+        << " hybrid setting(s) at or below fixed's "
         << fixed(fixed_row->seconds_per_frame, 4) << " s/frame)\n";
   }
   return o.str();
@@ -109,13 +117,16 @@ void finish_rows(BenchReport& report) {
   const double n = report.frames;
   for (BenchRow& row : report.rows) {
     row.seconds_per_frame = row.run.wall_seconds / n;
-    row.render_seconds_per_frame = std::max(0.0, row.run.wall_seconds - report.setup_seconds) / n;
+    row.render_seconds_per_frame =
+        std::max(0.0, row.run.wall_seconds - report.setup_seconds) / n;
   }
   const BenchRow& ref = report.rows.front();
   for (BenchRow& row : report.rows) {
     row.speedup_vs_reference = ref.seconds_per_frame / row.seconds_per_frame;
     row.render_speedup_vs_reference =
-        row.render_seconds_per_frame > 0 ? ref.render_seconds_per_frame / row.render_seconds_per_frame : 0;
+        row.render_seconds_per_frame > 0
+            ? ref.render_seconds_per_frame / row.render_seconds_per_frame
+            : 0;
   }
 }
 
@@ -125,94 +136,132 @@ void write_bench_csv(const std::string& path, const BenchReport& r) {
   o << '\n';
   for (const BenchRow& row : r.rows) {
     const double n = r.frames;
-    o << row.mode << ',' << r.frames << ',' << r.width << ',' << r.height << ',' << general(row.seconds_per_frame) << ','
-      << general(row.speedup_vs_reference) << ',' << general(row.render_seconds_per_frame) << ','
-      << general(row.render_speedup_vs_reference) << ',' << general(row.run.cpu_seconds / n) << ','
-      << general(row.stages.traced_share) << ',' << general(row.error.psnr_db) << ',' << general(row.error.min_psnr_db) << ','
-      << general(row.error.share_above_1jnd) << ',' << general(row.error.max_share_above_1jnd) << ','
-      << general(mb(row.run.peak_rss_bytes)) << ',' << row.stages.keyframes << ',' << general(row.run.wall_seconds) << '\n';
+    o << row.mode << ',' << r.frames << ',' << r.width << ',' << r.height << ','
+      << general(row.seconds_per_frame) << ',' << general(row.speedup_vs_reference) << ','
+      << general(row.render_seconds_per_frame) << ','
+      << general(row.render_speedup_vs_reference) << ','
+      << general(row.run.cpu_seconds / n) << ',' << general(row.stages.traced_share)
+      << ',' << general(row.error.psnr_db) << ',' << general(row.error.min_psnr_db) << ','
+      << general(row.error.share_above_1jnd) << ','
+      << general(row.error.max_share_above_1jnd) << ','
+      << general(mb(row.run.peak_rss_bytes)) << ',' << row.stages.keyframes << ','
+      << general(row.run.wall_seconds) << '\n';
   }
   write_text(path, o.str());
 }
 
-void write_bench_markdown(const std::string& path, const BenchReport& r, const std::string& plot_note) {
+void write_bench_markdown(const std::string& path, const BenchReport& r,
+                          const std::string& plot_note) {
   std::ostringstream o;
   o << "# walkthrough bench\n\n"
-    << "Scene `" << r.scene << "`, frames " << r.frames_text << " (" << r.frames << ") at " << r.width << "x" << r.height
-    << ", `--threads " << r.threads << "`. Error against the `reference` frames; AQM: " << r.viewing << ".\n\n"
-    << "| mode | s/frame | speed-up | s/frame less setup | speed-up less setup | traced | PSNR dB (min) | above 1 JND, mean (max) | peak RSS MB |\n"
+    << "Scene `" << r.scene << "`, frames " << r.frames_text << " (" << r.frames
+    << ") at " << r.width << "x" << r.height << ", `--threads " << r.threads
+    << "`. Error against the `reference` frames; AQM: " << r.viewing << ".\n\n"
+    << "| mode | s/frame | speed-up | s/frame less setup | speed-up less setup | traced "
+       "| PSNR dB (min) | above 1 JND, mean (max) | peak RSS MB |\n"
     << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const BenchRow& row : r.rows)
-    o << "| " << row.mode << " | " << fixed(row.seconds_per_frame, 4) << " | " << fixed(row.speedup_vs_reference, 2) << "x | "
-      << fixed(row.render_seconds_per_frame, 4) << " | " << fixed(row.render_speedup_vs_reference, 2) << "x | "
-      << fixed(100 * row.stages.traced_share, 1) << " % | " << fixed(row.error.psnr_db, 2) << " (" << fixed(row.error.min_psnr_db, 2)
-      << ") | " << fixed(100 * row.error.share_above_1jnd, 2) << " % (" << fixed(100 * row.error.max_share_above_1jnd, 2)
-      << " %) | " << fixed(mb(row.run.peak_rss_bytes), 1) << " |\n";
-  o << "\nSeconds per frame: the wall clock around the mode's `render` child divided by the frames written (it includes "
+    o << "| " << row.mode << " | " << fixed(row.seconds_per_frame, 4) << " | "
+      << fixed(row.speedup_vs_reference, 2) << "x | "
+      << fixed(row.render_seconds_per_frame, 4) << " | "
+      << fixed(row.render_speedup_vs_reference, 2) << "x | "
+      << fixed(100 * row.stages.traced_share, 1) << " % | " << fixed(row.error.psnr_db, 2)
+      << " (" << fixed(row.error.min_psnr_db, 2) << ") | "
+      << fixed(100 * row.error.share_above_1jnd, 2) << " % ("
+      << fixed(100 * row.error.max_share_above_1jnd, 2) << " %) | "
+      << fixed(mb(row.run.peak_rss_bytes), 1) << " |\n";
+  o << "\nSeconds per frame: the wall clock around the mode's `render` child divided by "
+       "the frames written (it includes "
        "loading the scene, building the BVH and the light, "
-    << fixed(r.setup_seconds, 2) << " s here as measured by a run that renders one 8x8 frame, and the neighbours past the "
-       "range that the flow and the filter need). Peak RSS: the child's ru_maxrss (the setup-only run peaked at "
-    << fixed(r.setup_peak_rss_mb, 1) << " MB; this process held " << fixed(r.bench_rss_mb, 1)
-    << " MB when it started them). PSNR: display-referred, of the mean squared error over all frames; the reference row "
-       "is 99 dB and 0 % by definition. Above 1 JND: the AQM's share of pixels with P >= 0.75 at the reference frames' "
+    << fixed(r.setup_seconds, 2)
+    << " s here as measured by a run that renders one 8x8 frame, and the neighbours past "
+       "the "
+       "range that the flow and the filter need). Peak RSS: the child's ru_maxrss (the "
+       "setup-only run peaked at "
+    << fixed(r.setup_peak_rss_mb, 1) << " MB; this process held "
+    << fixed(r.bench_rss_mb, 1)
+    << " MB when it started them). PSNR: display-referred, of the mean squared error "
+       "over all frames; the reference row "
+       "is 99 dB and 0 % by definition. Above 1 JND: the AQM's share of pixels with P >= "
+       "0.75 at the reference frames' "
        "velocities.\n\n"
-    << "## Stages\n\nMean seconds per frame as the `--stats` lines report them (trace per keyframe: the key frames' "
+    << "## Stages\n\nMean seconds per frame as the `--stats` lines report them (trace "
+       "per keyframe: the key frames' "
        "trace time over their number; derived: holes and re-traced objects).\n\n"
-    << "| mode | options | keyframes | trace/keyframe | trace/derived | warp | blend | AQM | filter | output | CPU s/frame |\n"
+    << "| mode | options | keyframes | trace/keyframe | trace/derived | warp | blend | "
+       "AQM | filter | output | CPU s/frame |\n"
     << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const BenchRow& row : r.rows) {
     const StageFigures& s = row.stages;
-    o << "| " << row.mode << " | `" << row.options << "` | " << s.keyframes << " | " << fixed(s.trace_per_keyframe, 4) << " | "
-      << fixed(s.trace_per_derived, 4) << " | " << fixed(s.warp, 4) << " | " << fixed(s.blend, 4) << " | " << fixed(s.aqm, 4)
-      << " | " << fixed(s.filter, 4) << " | " << fixed(s.output, 4) << " | " << fixed(row.run.cpu_seconds / r.frames, 4) << " |\n";
+    o << "| " << row.mode << " | `" << row.options << "` | " << s.keyframes << " | "
+      << fixed(s.trace_per_keyframe, 4) << " | " << fixed(s.trace_per_derived, 4) << " | "
+      << fixed(s.warp, 4) << " | " << fixed(s.blend, 4) << " | " << fixed(s.aqm, 4)
+      << " | " << fixed(s.filter, 4) << " | " << fixed(s.output, 4) << " | "
+      << fixed(row.run.cpu_seconds / r.frames, 4) << " |\n";
   }
   o << "\n" << goals(r) << "\n" << plot_note << "\n";
   write_text(path, o.str());
 }
 
-std::string draw_bench_plot(const std::string& gp_path, const std::string& png_path, const BenchReport& r) {
+std::string draw_bench_plot(const std::string& gp_path, const std::string& png_path,
+                            const BenchReport& r) {
   // Shares are 0..100 %: room for the markers, never past 100 %.
   double max_share = 0;
-  for (const BenchRow& row : r.rows) max_share = std::max(max_share, 100 * row.error.share_above_1jnd);
+  for (const BenchRow& row : r.rows)
+    max_share = std::max(max_share, 100 * row.error.share_above_1jnd);
   const double x_max = std::min(102.0, std::max(10.0, 1.1 * max_share));
   std::ostringstream o;
-  o << "# time against error, from walkthrough bench (run: gnuplot " << std::filesystem::path(gp_path).filename().string()
-    << ")\n"
-    << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size 960,640 font ',11' } "
+  o << "# time against error, from walkthrough bench (run: gnuplot "
+    << std::filesystem::path(gp_path).filename().string() << ")\n"
+    << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size "
+       "960,640 font ',11' } "
        "else { set terminal png size 960,640 }\n"
     << "set output " << quoted(png_path + ".tmp") << "\n"
-    << "set title " << quoted("walkthrough bench: " + r.scene + ", " + std::to_string(r.frames) + " frames at " +
-                              std::to_string(r.width) + "x" + std::to_string(r.height)) << " noenhanced\n"
+    << "set title "
+    << quoted("walkthrough bench: " + r.scene + ", " + std::to_string(r.frames) +
+              " frames at " + std::to_string(r.width) + "x" + std::to_string(r.height))
+    << " noenhanced\n"
     << "set xlabel 'error: mean share of pixels above 1 JND (AQM, smooth pursuit) [%]'\n"
     << "set ylabel 'time: wall clock per frame [s] (log scale)'\n"
-    << "set logscale y\nset grid\nset key outside right top noenhanced box\nset xrange [-2:" << general(x_max) << "]\n"
+    << "set logscale y\nset grid\nset key outside right top noenhanced box\nset xrange "
+       "[-2:"
+    << general(x_max) << "]\n"
     << "set offsets 0, graph 0.05, graph 0.15, graph 0.15\n"
     << "set arrow from 5, graph 0 to 5, graph 1 nohead dashtype 2 lc rgb 'gray40'\n"
     << "set label 'goal: 5 %' at 5, graph 0.95 offset 0.5,0 tc rgb 'gray40'\n"
-    << "set arrow from graph 0, first " << general(r.rows.front().seconds_per_frame / 10) << " to graph 1, first "
-    << general(r.rows.front().seconds_per_frame / 10) << " nohead dashtype 2 lc rgb 'gray40'\n"
-    << "set label 'goal: 10x faster than reference' at graph 0.6, first " << general(r.rows.front().seconds_per_frame / 10)
-    << " offset 0,0.7 tc rgb 'gray40'\n"
+    << "set arrow from graph 0, first " << general(r.rows.front().seconds_per_frame / 10)
+    << " to graph 1, first " << general(r.rows.front().seconds_per_frame / 10)
+    << " nohead dashtype 2 lc rgb 'gray40'\n"
+    << "set label 'goal: 10x faster than reference' at graph 0.6, first "
+    << general(r.rows.front().seconds_per_frame / 10) << " offset 0,0.7 tc rgb 'gray40'\n"
     << "$bench << EOD\n";
   for (const BenchRow& row : r.rows)
-    o << '"' << row.mode << "\" " << general(100 * row.error.share_above_1jnd) << ' ' << general(row.seconds_per_frame) << '\n';
+    o << '"' << row.mode << "\" " << general(100 * row.error.share_above_1jnd) << ' '
+      << general(row.seconds_per_frame) << '\n';
   // One point type and colour per mode, named in the key: modes with equal figures stay
   // told apart where text labels would overprint.
-  static const char* const colours[] = {"#000000", "#1f77b4", "#17becf", "#ff7f0e", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#2ca02c"};
+  static const char* const colours[] = {"#000000", "#1f77b4", "#17becf",
+                                        "#ff7f0e", "#d62728", "#9467bd",
+                                        "#8c564b", "#e377c2", "#2ca02c"};
   static const int point_types[] = {7, 4, 6, 8, 5, 10, 12, 14, 2};
   o << "EOD\nplot ";
   for (std::size_t i = 0; i < r.rows.size(); ++i)
-    o << (i ? ", \\\n     " : "") << "$bench every ::" << i << "::" << i << " using 2:3 with points pt " << point_types[i % 9]
-      << " ps 2 lw 2 lc rgb '" << colours[i % 9] << "' title " << quoted(r.rows[i].mode);
+    o << (i ? ", \\\n     " : "") << "$bench every ::" << i << "::" << i
+      << " using 2:3 with points pt " << point_types[i % 9] << " ps 2 lw 2 lc rgb '"
+      << colours[i % 9] << "' title " << quoted(r.rows[i].mode);
   o << "\n";
   write_text(gp_path, o.str());
-  if (!on_path("gnuplot")) return "gnuplot was not found on PATH (Debian package gnuplot-nox; tools/setup.sh installs it)";
+  if (!on_path("gnuplot"))
+    return "gnuplot was not found on PATH (Debian package gnuplot-nox; tools/setup.sh "
+           "installs it)";
   // Drawn under a temporary name and renamed, like every other output.
   const std::string tmp = png_path + ".tmp";
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
   const ChildRun run = run_child("gnuplot", {"gnuplot", gp_path});
-  if (run.exit_status != 0) return "gnuplot exited with status " + std::to_string(run.exit_status) + " on '" + gp_path + "'";
+  if (run.exit_status != 0)
+    return "gnuplot exited with status " + std::to_string(run.exit_status) + " on '" +
+           gp_path + "'";
   if (!std::filesystem::exists(tmp)) return "gnuplot wrote no '" + tmp + "'";
   std::filesystem::rename(tmp, png_path, ec);
   if (ec) return "cannot rename '" + tmp + "' to '" + png_path + "': " + ec.message();

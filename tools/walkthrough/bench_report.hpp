@@ -26,8 +26,9 @@ struct BenchReport {
   std::string scene, frames_text;
   int frames = 0, width = 0, height = 0, threads = 0;
   double setup_seconds = 0, setup_peak_rss_mb = 0;  // a run that only loads the scene
-  double bench_rss_mb = 0;  // this process's resident set before its children (bounds what they inherit)
-  std::string viewing;      // describe() of the evaluation's viewing conditions
+  double bench_rss_mb =
+      0;  // this process's resident set before its children (bounds what they inherit)
+  std::string viewing;         // describe() of the evaluation's viewing conditions
   std::vector<BenchRow> rows;  // rows[0] is the reference
 };
 
@@ -37,10 +38,12 @@ void finish_rows(BenchReport& report);
 extern const char* const bench_csv_columns[];  // null-terminated, in file order
 
 void write_bench_csv(const std::string& path, const BenchReport& report);
-void write_bench_markdown(const std::string& path, const BenchReport& report, const std::string& plot_note);
+void write_bench_markdown(const std::string& path, const BenchReport& report,
+                          const std::string& plot_note);
 
 // Writes the gnuplot script gp_path and runs gnuplot on it to draw png_path. Returns ""
 // on success, else what went wrong (gnuplot not on PATH, or its exit status).
-std::string draw_bench_plot(const std::string& gp_path, const std::string& png_path, const BenchReport& report);
+std::string draw_bench_plot(const std::string& gp_path, const std::string& png_path,
+                            const BenchReport& report);
 
 }  // namespace wt

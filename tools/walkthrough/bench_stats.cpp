@@ -1,6 +1,6 @@
 #include "tools/walkthrough/bench_stats.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -35,26 +35,33 @@ StageFigures read_stage_figures(const std::string& path, int expected_frames) {
     } catch (const nlohmann::json::exception& e) {
       throw Error(where + ": not JSON (" + e.what() + ")");
     }
-    if (!j.is_object() || !j.contains("frame") || !j.contains("kind") || !j.contains("traced_share") || !j.contains("seconds") ||
-        !j["traced_share"].is_number() || !j["seconds"].is_object() || !j["kind"].is_string())
-      throw Error(where + ": expected an object with frame, kind, traced_share and seconds");
+    if (!j.is_object() || !j.contains("frame") || !j.contains("kind") ||
+        !j.contains("traced_share") || !j.contains("seconds") ||
+        !j["traced_share"].is_number() || !j["seconds"].is_object() ||
+        !j["kind"].is_string())
+      throw Error(where +
+                  ": expected an object with frame, kind, traced_share and seconds");
     const nlohmann::json& s = j["seconds"];
     const bool key = j["kind"].get<std::string>() == "key";
     ++f.frames;
     f.keyframes += key ? 1 : 0;
     f.traced_share += j["traced_share"].get<double>();
-    const double trace = seconds_of(s, "trace"), warp = seconds_of(s, "warp"), blend = seconds_of(s, "blend"),
-                 filter = seconds_of(s, "filter"), aqm = seconds_of(s, "aqm"), output = seconds_of(s, "output");
-    f.trace += trace, f.warp += warp, f.blend += blend, f.filter += filter, f.aqm += aqm, f.output += output;
+    const double trace = seconds_of(s, "trace"), warp = seconds_of(s, "warp"),
+                 blend = seconds_of(s, "blend"), filter = seconds_of(s, "filter"),
+                 aqm = seconds_of(s, "aqm"), output = seconds_of(s, "output");
+    f.trace += trace, f.warp += warp, f.blend += blend, f.filter += filter, f.aqm += aqm,
+        f.output += output;
     (key ? key_trace : derived_trace) += trace;
   }
   if (f.frames == 0 || f.frames != expected_frames)
-    throw Error("'" + path + "': " + std::to_string(f.frames) + " frames, expected " + std::to_string(expected_frames));
+    throw Error("'" + path + "': " + std::to_string(f.frames) + " frames, expected " +
+                std::to_string(expected_frames));
   const double n = static_cast<double>(f.frames);
   f.traced_share /= n;
   f.trace /= n, f.warp /= n, f.blend /= n, f.filter /= n, f.aqm /= n, f.output /= n;
   f.trace_per_keyframe = f.keyframes ? key_trace / f.keyframes : 0;
-  f.trace_per_derived = f.frames > f.keyframes ? derived_trace / (f.frames - f.keyframes) : 0;
+  f.trace_per_derived =
+      f.frames > f.keyframes ? derived_trace / (f.frames - f.keyframes) : 0;
   return f;
 }
 

@@ -10,8 +10,8 @@ struct StageFigures {
   double traced_share = 0;  // mean over the frames
   // Mean seconds per frame of each stage as the stats report it (key "seconds").
   double trace = 0, warp = 0, blend = 0, filter = 0, aqm = 0, output = 0;
-  double trace_per_keyframe = 0;       // trace seconds of the key frames / their number
-  double trace_per_derived = 0;        // holes and re-traced objects in derived frames
+  double trace_per_keyframe = 0;  // trace seconds of the key frames / their number
+  double trace_per_derived = 0;   // holes and re-traced objects in derived frames
 };
 
 // Reads path (one JSON object per line and frame). Throws wt::Error naming the file and

@@ -1,6 +1,6 @@
 // walkthrough: renders camera walkthroughs with ray-traced keyframes and image-based
 // in-betweens (see README.md).
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 #include "tools/walkthrough/aqm_command.hpp"
 #include "tools/walkthrough/bench_command.hpp"
 #include "tools/walkthrough/info_command.hpp"
@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const wt::UsageError& e) {
-    std::fprintf(stderr, "walkthrough: error: %s\nRun with --help for more information.\n", e.what());
+    std::fprintf(stderr,
+                 "walkthrough: error: %s\nRun with --help for more information.\n",
+                 e.what());
     return 2;
   } catch (const wt::Error& e) {
     std::fprintf(stderr, "walkthrough: error: %s\n", e.what());

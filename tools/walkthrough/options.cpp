@@ -1,6 +1,6 @@
 #include "tools/walkthrough/options.hpp"
 
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <cmath>
 #include <regex>
@@ -16,10 +16,12 @@ ImageSize parse_size(const std::string& text) {
   static const std::regex re(R"(\s*(\d+)\s*[xX]\s*(\d+)\s*)");
   std::smatch m;
   const std::string what = "--size '" + text + "'";
-  if (!std::regex_match(text, m, re)) throw UsageError(what + ": expected WxH with positive integers, e.g. 640x480");
+  if (!std::regex_match(text, m, re))
+    throw UsageError(what + ": expected WxH with positive integers, e.g. 640x480");
   const long long w = parse_count(m[1].str(), what), h = parse_count(m[2].str(), what);
   if (w <= 0 || h <= 0) throw UsageError(what + ": width and height must be at least 1");
-  if (w > 16384 || h > 16384 || w * h > (1ll << 28)) throw UsageError(what + ": too large (at most 16384 on a side and 2^28 pixels)");
+  if (w > 16384 || h > 16384 || w * h > (1ll << 28))
+    throw UsageError(what + ": too large (at most 16384 on a side and 2^28 pixels)");
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
@@ -28,7 +30,8 @@ FrameRange parse_frames(const std::string& text) {
   std::smatch m;
   const std::string what = "--frames '" + text + "'";
   if (std::regex_match(text, m, range)) {
-    FrameRange r{static_cast<int>(parse_count(m[1].str(), what)), static_cast<int>(parse_count(m[2].str(), what))};
+    FrameRange r{static_cast<int>(parse_count(m[1].str(), what)),
+                 static_cast<int>(parse_count(m[2].str(), what))};
     if (r.last < r.first) throw UsageError(what + ": the range is out of order (B < A)");
     return r;
   }

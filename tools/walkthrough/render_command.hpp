@@ -1,5 +1,5 @@
 #pragma once
-#include "tools/walkthrough/run_memory.hpp"
+#include "engine/run/run_memory.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -1,8 +1,9 @@
-// Accuracy of the simplest hybrid along a walkthrough: every frame of --mode fixed against
-// a ray trace of the same camera (one sample per pixel, the same shading), per frame:
-// display-referred PSNR over all pixels and over the pixels that were warped (not traced),
-// and the share of pixels that were holes.
-//   fixed_quality [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--key-every N] [--frames A-B]
+// Accuracy of the simplest hybrid along a walkthrough: every frame of --mode fixed
+// against a ray trace of the same camera (one sample per pixel, the same shading), per
+// frame: display-referred PSNR over all pixels and over the pixels that were warped (not
+// traced), and the share of pixels that were holes.
+//   fixed_quality [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--key-every
+//   N] [--frames A-B]
 //                 [--diffuse 1]
 // --diffuse 1 makes every material diffuse and the floor plain, as the warp's accuracy
 // tests do: what remains is the error of the warp itself, not of reflections that do not
@@ -10,8 +11,8 @@
 // turns into a different pattern (the filter stage's job).
 #include "engine/frame/display.hpp"
 #include "engine/plan/key_spacing.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
-#include "engine/warp/derive_frame.hpp"
 #include "io/scene_source.hpp"
 
 #include <algorithm>
@@ -33,7 +34,8 @@ double psnr(const Frame& a, const Frame& b, Use&& use) {
   for (std::size_t i = 0; i < a.color.size(); ++i) {
     if (!use(i)) continue;
     for (int c = 0; c < 3; ++c) {
-      const double d = srgb_encode(display_value(a.color[i][c], 1.0f)) - srgb_encode(display_value(b.color[i][c], 1.0f));
+      const double d = srgb_encode(display_value(a.color[i][c], 1.0f)) -
+                       srgb_encode(display_value(b.color[i][c], 1.0f));
       se += d * d;
     }
     n += 3;
@@ -57,12 +59,18 @@ int main(int argc, char** argv) {
   bool diffuse = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene") scene_name = v;
-    else if (k == "--scale") scale = std::atof(v.c_str());
-    else if (k == "--size") std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--key-every") key_every = std::atoi(v.c_str());
-    else if (k == "--frames") std::sscanf(v.c_str(), "%d-%d", &first, &last);
-    else if (k == "--diffuse") diffuse = v == "1";
+    if (k == "--scene")
+      scene_name = v;
+    else if (k == "--scale")
+      scale = std::atof(v.c_str());
+    else if (k == "--size")
+      std::sscanf(v.c_str(), "%dx%d", &width, &height);
+    else if (k == "--key-every")
+      key_every = std::atoi(v.c_str());
+    else if (k == "--frames")
+      std::sscanf(v.c_str(), "%d-%d", &first, &last);
+    else if (k == "--diffuse")
+      diffuse = v == "1";
     else {
       std::fprintf(stderr, "fixed_quality: unknown option %s\n", k.c_str());
       return 2;
@@ -92,33 +100,46 @@ int main(int argc, char** argv) {
       tracer.trace(k);
       return keys.emplace(f, std::move(k)).first->second;
     };
-    std::printf("scene %s%s, %dx%d, --key-every %d, frames %d-%d\nframe  psnr_all_db  psnr_warped_db  hole_share\n",
-                src.scene.name.c_str(), diffuse ? " (all diffuse, plain floor)" : "", width, height, key_every, first, last);
+    std::printf(
+        "scene %s%s, %dx%d, --key-every %d, frames %d-%d\nframe  psnr_all_db  "
+        "psnr_warped_db  hole_share\n",
+        src.scene.name.c_str(), diffuse ? " (all diffuse, plain floor)" : "", width,
+        height, key_every, first, last);
     std::vector<double> all_db, warped_db, holes;
     for (int f = first; f <= last; ++f) {
       if (spacing.is_keyframe(f)) continue;
       const Segment seg = spacing.segment_of(f);
-      for (auto it = keys.begin(); it != keys.end();) it = it->first < seg.a ? keys.erase(it) : std::next(it);
+      for (auto it = keys.begin(); it != keys.end();)
+        it = it->first < seg.a ? keys.erase(it) : std::next(it);
       DeriveStats ds;
       const Frame& ka = key(seg.a);
       const Frame& kb = key(seg.b);
-      const Frame derived = derive_frame(f, walk.camera(f, width, height), ka, kb, tracer, DeriveOptions{}, nullptr, &ds);
+      const Frame derived = derive_frame(f, walk.camera(f, width, height), ka, kb, tracer,
+                                         DeriveOptions{}, &ds);
       Frame traced(f, walk.camera(f, width, height));
       tracer.trace(traced);
       const double pa = psnr(derived, traced, [](std::size_t) { return true; });
-      const double pw = psnr(derived, traced, [&](std::size_t i) { return derived.traced[i] == 0; });
-      const double h = static_cast<double>(ds.holes) / static_cast<double>(derived.color.size());
+      const double pw =
+          psnr(derived, traced, [&](std::size_t i) { return derived.traced[i] == 0; });
+      const double h =
+          static_cast<double>(ds.holes) / static_cast<double>(derived.color.size());
       all_db.push_back(pa);
       warped_db.push_back(pw);
       holes.push_back(h);
       std::printf("%5d  %11.2f  %14.2f  %10.5f\n", f, pa, pw, h);
     }
     double mean_holes = 0;
-    for (double h : holes) mean_holes += h / static_cast<double>(std::max<std::size_t>(1, holes.size()));
-    std::printf("derived frames %zu: median PSNR all %.2f dB (min %.2f), warped pixels %.2f dB (min %.2f); holes mean %.4f %%, max %.4f %%\n",
-                all_db.size(), median(all_db), all_db.empty() ? 0 : *std::min_element(all_db.begin(), all_db.end()), median(warped_db),
-                warped_db.empty() ? 0 : *std::min_element(warped_db.begin(), warped_db.end()), 100 * mean_holes,
-                holes.empty() ? 0 : 100 * *std::max_element(holes.begin(), holes.end()));
+    for (double h : holes)
+      mean_holes += h / static_cast<double>(std::max<std::size_t>(1, holes.size()));
+    std::printf(
+        "derived frames %zu: median PSNR all %.2f dB (min %.2f), warped pixels %.2f dB "
+        "(min %.2f); holes mean %.4f %%, max %.4f %%\n",
+        all_db.size(), median(all_db),
+        all_db.empty() ? 0 : *std::min_element(all_db.begin(), all_db.end()),
+        median(warped_db),
+        warped_db.empty() ? 0 : *std::min_element(warped_db.begin(), warped_db.end()),
+        100 * mean_holes,
+        holes.empty() ? 0 : 100 * *std::max_element(holes.begin(), holes.end()));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fixed_quality: %s\n", e.what());
     return 1;

@@ -1,11 +1,11 @@
-// Prints the warp stage's cost per frame on the atrium, with a keyframe's full trace in the
-// same run for comparison (TARGETS.md, "Stages"): warp of one keyframe, blend of two
+// Prints the warp stage's cost per frame on the atrium, with a keyframe's full trace in
+// the same run for comparison (TARGETS.md, "Stages"): warp of one keyframe, blend of two
 // warps, pixel flow, hole tracing, and the trace. Medians of several runs.
 //   warp_bench [--size WxH] [--keys A B] [--runs N] [--threads N]
 #include "engine/scene/builtin_scenes.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/blend.hpp"
-#include "engine/warp/derive_frame.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
@@ -23,7 +23,9 @@ namespace {
 using namespace wt;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -42,12 +44,13 @@ std::vector<double> time_runs(int runs, F&& f) {
 }
 
 void row(const char* name, const std::vector<double>& t, const char* note = "") {
-  std::printf("  %-34s %9.2f ms  (min %.2f, %zu runs)%s\n", name, median(t), *std::min_element(t.begin(), t.end()),
-              t.size(), note);
+  std::printf("  %-34s %9.2f ms  (min %.2f, %zu runs)%s\n", name, median(t),
+              *std::min_element(t.begin(), t.end()), t.size(), note);
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: warp_bench [--size WxH] [--keys A B] [--runs N] [--threads N]\n");
+  std::fprintf(stderr,
+               "usage: warp_bench [--size WxH] [--keys A B] [--runs N] [--threads N]\n");
   return 2;
 }
 
@@ -58,7 +61,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--size" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) return usage();
+      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 ||
+          height <= 0)
+        return usage();
     } else if (arg == "--keys" && i + 2 < argc) {
       key_a = std::atoi(argv[++i]);
       key_b = std::atoi(argv[++i]);
@@ -78,11 +83,15 @@ int main(int argc, char** argv) {
     topt.threads = threads;
     const Tracer tracer(scene, topt);
     const int mid = key_a + (key_b - key_a) / 2;
-    std::printf("warp_bench: atrium %dx%d, keyframes %d and %d, frame %d, %d threads (tracer setup %.2f s)\n", width,
-                height, key_a, key_b, mid, threads, tracer.setup_seconds());
+    std::printf(
+        "warp_bench: atrium %dx%d, keyframes %d and %d, frame %d, %d threads (tracer "
+        "setup %.2f s)\n",
+        width, height, key_a, key_b, mid, threads, tracer.setup_seconds());
 
-    Frame a(key_a, path.pose(key_a).camera(width, height)), b(key_b, path.pose(key_b).camera(width, height));
-    const Camera cam = path.pose(mid).camera(width, height), next = path.pose(mid + 1).camera(width, height),
+    Frame a(key_a, path.pose(key_a).camera(width, height)),
+        b(key_b, path.pose(key_b).camera(width, height));
+    const Camera cam = path.pose(mid).camera(width, height),
+                 next = path.pose(mid + 1).camera(width, height),
                  prev = path.pose(mid - 1).camera(width, height);
     const int trace_runs = std::max(1, std::min(runs, 3));
     const std::vector<double> trace = time_runs(trace_runs, [&] { tracer.trace(a); });
@@ -121,32 +130,38 @@ int main(int argc, char** argv) {
     std::vector<char> flush(96u << 20);
     std::vector<double> warp_cold;
     for (int r = 0; r < runs; ++r) {
-      for (std::size_t k = 0; k < flush.size(); k += 64) flush[k] = static_cast<char>(k + static_cast<std::size_t>(r));
+      for (std::size_t k = 0; k < flush.size(); k += 64)
+        flush[k] = static_cast<char>(k + static_cast<std::size_t>(r));
       const auto t0 = Clock::now();
       warp(a, cam, wa, wopt, &ws);
       warp_cold.push_back(ms_since(t0));
     }
-    const std::vector<double> blend_t = stage([&] { holes = blend(wa, wb, t, derived, bopt); });
+    const std::vector<double> blend_t =
+        stage([&] { holes = blend(wa, wb, t, derived, bopt); });
     const std::vector<double> holes_t = stage([&] {
       traced_holes = derived;
       tracer.trace_masked(traced_holes, holes);
     });
-    const std::vector<double> flow_t = stage([&] { pixel_flow(cam, traced_holes.depth, next, &b.depth, flow, fopt); });
-    const std::vector<double> flow_1 = stage([&] { pixel_flow(cam, traced_holes.depth, next, &b.depth, flow, fone); });
+    const std::vector<double> flow_t =
+        stage([&] { pixel_flow(cam, traced_holes.depth, next, &b.depth, flow, fopt); });
+    const std::vector<double> flow_1 =
+        stage([&] { pixel_flow(cam, traced_holes.depth, next, &b.depth, flow, fone); });
     // Both neighbours, as a frame carries them (no visibility test: their depths do not
     // exist here).
     const std::vector<double> both_t = stage([&] {
       pixel_flow(cam, traced_holes.depth, prev, nullptr, both.backward, fopt);
       pixel_flow(cam, traced_holes.depth, next, nullptr, both.forward, fopt);
     });
-    const std::vector<double> derive_t =
-        stage([&] { derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}}, nullptr, &dstats, &dws); });
+    const std::vector<double> derive_t = stage([&] {
+      derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}}, &dstats, &dws);
+    });
     std::size_t hole_count = 0;
     for (std::size_t i = 0; i < holes.size(); ++i) hole_count += holes[i];
 
     const double n = static_cast<double>(holes.size());
     char note[128];
-    std::snprintf(note, sizeof note, "  %zu holes (%.3f %%)", hole_count, 100.0 * static_cast<double>(hole_count) / n);
+    std::snprintf(note, sizeof note, "  %zu holes (%.3f %%)", hole_count,
+                  100.0 * static_cast<double>(hole_count) / n);
     std::printf("per frame, medians:\n");
     row("warp one keyframe", warp_t);
     row("warp one keyframe, 1 thread", warp_1);
@@ -158,10 +173,15 @@ int main(int argc, char** argv) {
     row("trace the holes (and copy the frame)", holes_t, note);
     row("trace a keyframe", trace);
     row("derive a frame (2 warps, blend, holes)", derive_t);
-    std::printf("(warp: %d threads; 1 thread: the same work on one; all results are identical for any count)\n", threads);
+    std::printf(
+        "(warp: %d threads; 1 thread: the same work on one; all results are identical "
+        "for any count)\n",
+        threads);
     const double derived_no_holes = 2 * median(warp_t) + median(blend_t);
-    std::printf("derived frame without hole tracing (2 warps + blend): %.2f ms = 1/%.0f of a keyframe's trace\n",
-                derived_no_holes, median(trace) / derived_no_holes);
+    std::printf(
+        "derived frame without hole tracing (2 warps + blend): %.2f ms = 1/%.0f of a "
+        "keyframe's trace\n",
+        derived_no_holes, median(trace) / derived_no_holes);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "warp_bench: %s\n", e.what());

@@ -1,8 +1,8 @@
 // The memory plan: byte sizes as people write them, the recursion's keyframe depth, and
 // the refusal of a budget below the minimum.
-#include "budgets/byte_size.hpp"
 #include "budgets/memory_plan.hpp"
-#include "engine/scene/error.hpp"
+#include "budgets/byte_size.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,8 @@ TEST(ByteSize, ParsesBinaryUnitsAndPlainBytes) {
 }
 
 TEST(ByteSize, RefusesWhatIsNotASize) {
-  for (const char* bad : {"", "M", "-1M", "0", "12X", "1e300G", "nan", "inf", "1MM", "256 M"}) {
+  for (const char* bad :
+       {"", "M", "-1M", "0", "12X", "1e300G", "nan", "inf", "1MM", "256 M"}) {
     try {
       parse_byte_size(bad, "--memory");
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -62,7 +63,9 @@ TEST(MemoryPlan, BudgetBelowTheMinimumIsRefusedNamingIt) {
     require_budget(p, p.total() - 1);
     ADD_FAILURE() << "a budget one byte short was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(std::to_string(p.total()) + " bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(p.total()) + " bytes"),
+              std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("frame pool"), std::string::npos) << e.what();
   }
 }

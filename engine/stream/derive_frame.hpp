@@ -25,9 +25,9 @@ struct DeriveOptions {
 };
 
 struct DeriveStats {
-  std::size_t holes = 0;   // pixels neither keyframe supplied
-  std::size_t objects = 0; // pixels of re-traced objects (not holes)
-  std::size_t traced = 0;  // pixels ray traced (holes and the extra mask)
+  std::size_t holes = 0;    // pixels neither keyframe supplied
+  std::size_t objects = 0;  // pixels of re-traced objects (not holes)
+  std::size_t traced = 0;   // pixels ray traced (holes and re-traced objects)
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };
 
@@ -38,7 +38,8 @@ struct DeriveWorkspace {
   WarpedImage from_a, from_b;
 };
 
-// `base` with the tracer's scene as the warp's textures, filtered as the tracer filters them.
+// `base` with the tracer's scene as the warp's textures, filtered as the tracer filters
+// them.
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
 
 // What deriving a width x height frame holds besides the frame and its keyframes: the
@@ -47,17 +48,17 @@ std::size_t derive_working_set_bytes(int width, int height);
 
 // Fills `frame` (its index and camera set, its planes of the camera's size, as Frame's
 // constructor makes them) from keyframes key_a and key_b; their indices give the time
-// weights (equal indices weigh both alike). `also_trace` (may be null, else the frame's
-// size) adds pixels to ray trace, e.g. re-traced objects. Afterwards frame.traced is 1
-// exactly where pixels were ray traced; colour and G-buffer come from the trace there
-// and from the blend elsewhere.
-void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer, Frame& frame,
-                  const DeriveOptions& options = {}, const Plane<std::uint8_t>* also_trace = nullptr,
+// weights (equal indices weigh both alike). Afterwards frame.traced is 1 exactly where
+// pixels were ray traced (holes and the pixels of options.retrace_objects); colour and
+// G-buffer come from the trace there and from the blend elsewhere.
+void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
+                  Frame& frame, const DeriveOptions& options = {},
                   DeriveStats* stats = nullptr, DeriveWorkspace* workspace = nullptr);
 
 // The same into a new frame `index` with `camera`.
-Frame derive_frame(int index, const Camera& camera, const Frame& key_a, const Frame& key_b, const Tracer& tracer,
-                   const DeriveOptions& options = {}, const Plane<std::uint8_t>* also_trace = nullptr,
-                   DeriveStats* stats = nullptr, DeriveWorkspace* workspace = nullptr);
+Frame derive_frame(int index, const Camera& camera, const Frame& key_a,
+                   const Frame& key_b, const Tracer& tracer,
+                   const DeriveOptions& options = {}, DeriveStats* stats = nullptr,
+                   DeriveWorkspace* workspace = nullptr);
 
 }  // namespace wt

@@ -5,6 +5,8 @@
 #include "engine/filter/filter_quality.hpp"
 #include "engine/scene/builder.hpp"
 #include "engine/scene/builtin_scenes.hpp"
+#include "engine/texture/footprint.hpp"
+#include "engine/texture/pattern.hpp"
 #include "engine/trace/surface.hpp"
 #include "engine/trace/tracer.hpp"
 
@@ -21,7 +23,9 @@ namespace {
 constexpr double kHalf = 0.03;  // half a period: the atrium's tiles
 
 // The wave the tiles are made of, point-wise, from the cell parity.
-double square_wave(double x, double h) { return (static_cast<long long>(std::floor(x / h)) & 1) ? -1.0 : 1.0; }
+double square_wave(double x, double h) {
+  return (static_cast<long long>(std::floor(x / h)) & 1) ? -1.0 : 1.0;
+}
 
 // Midpoint rule with n samples over [x - w/2, x + w/2].
 double brute_force_mean(double x, double h, double w, int n) {
@@ -46,7 +50,9 @@ TEST(TextureFilter, ClosedFormMatchesBruteForceIntegrationOverRandomBoxes) {
   for (int i = 0; i < 200; ++i) {
     const double x = pos(rng), w = i < 10 ? 1e-3 * kHalf * (i + 1) : width(rng);
     // At most 11 edges in the box, each off by at most half a sample: 11 / (2n) < 2e-5.
-    EXPECT_NEAR(box_filtered_square_wave(x, kHalf, w), brute_force_mean(x, kHalf, w, 400000), 1e-4) << "x " << x << " w " << w;
+    EXPECT_NEAR(box_filtered_square_wave(x, kHalf, w),
+                brute_force_mean(x, kHalf, w, 400000), 1e-4)
+        << "x " << x << " w " << w;
   }
   // Whole periods average to exactly nothing; a zero width is the point value.
   EXPECT_NEAR(box_filtered_square_wave(0.0123, kHalf, 4 * kHalf), 0.0, 1e-12);
@@ -73,8 +79,10 @@ TEST(TextureFilter, FadeKeepsTheBoxUpToTwoPeriodsAndReachesTheMeanAtFour) {
   EXPECT_NEAR(filtered_square_wave(0.017, kHalf, 8 * kHalf - 1e-9), 0.0, 1e-9);
   EXPECT_EQ(filtered_square_wave(0.017, kHalf, 8 * kHalf), 0.0);
   EXPECT_EQ(filtered_square_wave(0.017, kHalf, 1e30), 0.0);
-  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::infinity()), 0.0);
-  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::quiet_NaN()), 0.0);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::infinity()),
+            0.0);
+  EXPECT_EQ(filtered_square_wave(0.017, kHalf, std::numeric_limits<double>::quiet_NaN()),
+            0.0);
 }
 
 TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
@@ -82,7 +90,8 @@ TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
   // 2000 x 2000 grid, whose error is at most half a row per edge (<= 10 edges: 2.5e-3).
   const Material m = tiles();
   std::mt19937 rng(3);
-  std::uniform_real_distribution<float> pos(-2.0f, 2.0f), width(0.2f * static_cast<float>(kHalf), 4.0f * static_cast<float>(kHalf));
+  std::uniform_real_distribution<float> pos(-2.0f, 2.0f),
+      width(0.2f * static_cast<float>(kHalf), 4.0f * static_cast<float>(kHalf));
   const int n = 2000;
   for (int b = 0; b < 4; ++b) {
     const V3f c(pos(rng), 0.0f, pos(rng));
@@ -90,10 +99,13 @@ TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
     double sum = 0;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const V3f p(c.x - 0.5f * wx + (static_cast<float>(i) + 0.5f) * wx / n, 0.0f, c.z - 0.5f * wz + (static_cast<float>(j) + 0.5f) * wz / n);
+        const V3f p(c.x - 0.5f * wx + (static_cast<float>(i) + 0.5f) * wx / n, 0.0f,
+                    c.z - 0.5f * wz + (static_cast<float>(j) + 0.5f) * wz / n);
         sum += albedo_at(m, p).x;
       }
-    EXPECT_NEAR(albedo_at(m, c, Footprint{V3f(wx, 0, 0), V3f(0, 0, wz)}).x, sum / (double(n) * n), 2.5e-3) << "box " << b;
+    EXPECT_NEAR(albedo_at(m, c, Footprint{V3f(wx, 0, 0), V3f(0, 0, wz)}).x,
+                sum / (double(n) * n), 2.5e-3)
+        << "box " << b;
   }
   // No footprint: the point pattern, both colours.
   EXPECT_EQ(albedo_at(m, V3f(0.01f, 0, 0.01f), Footprint{}), m.diffuse);
@@ -112,15 +124,18 @@ TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
   EXPECT_EQ(albedo_at(m, p, none), albedo_at(m, p));
   // A huge footprint is the mean colour; so are infinite and NaN widths.
   const float inf = std::numeric_limits<float>::infinity();
-  for (const Footprint& fp : {Footprint{V3f(1e30f, 0, 0), V3f(0, 0, 1e30f)}, Footprint{V3f(inf, inf, inf), V3f(0, 0, 0)},
+  for (const Footprint& fp : {Footprint{V3f(1e30f, 0, 0), V3f(0, 0, 1e30f)},
+                              Footprint{V3f(inf, inf, inf), V3f(0, 0, 0)},
                               Footprint{V3f(std::nanf(""), 0, 0), V3f(0, 0, 0)}}) {
     const V3f a = albedo_at(m, p, fp);
     EXPECT_NEAR(a.x, mean.x, 1e-6f);
     EXPECT_NEAR(a.z, mean.z, 1e-6f);
   }
   // Rays along the plane, exactly and nearly: finite widths, finite albedo.
-  for (const V3f& wi : {V3f(1, 0, 0), V3f(0.6f, -1e-12f, 0.8f), V3f(0.6f, -1e-5f, 0.8f).normalized()}) {
-    for (const Footprint& fp : {pixel_footprint(wi, n, 25.0f, ex, ey), cone_footprint(wi, n, 0.05f)}) {
+  for (const V3f& wi :
+       {V3f(1, 0, 0), V3f(0.6f, -1e-12f, 0.8f), V3f(0.6f, -1e-5f, 0.8f).normalized()}) {
+    for (const Footprint& fp :
+         {pixel_footprint(wi, n, 25.0f, ex, ey), cone_footprint(wi, n, 0.05f)}) {
       const V3f w = box_widths(fp);
       EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) << w;
       const V3f c = albedo_at(m, p, fp);
@@ -143,7 +158,8 @@ TEST(TextureFilter, ConeFootprintStretchesByTheIncidenceAngle) {
   EXPECT_NEAR(fp.z, 0.1f, 1e-6f);
   EXPECT_EQ(fp.y, 0.0f);
   // A primary differential of a ray along the normal is the offset itself.
-  const Footprint d = pixel_footprint(V3f(0, -1, 0), n, 2.0f, V3f(0.01f, 0, 0), V3f(0, 0, 0.02f));
+  const Footprint d =
+      pixel_footprint(V3f(0, -1, 0), n, 2.0f, V3f(0.01f, 0, 0), V3f(0, 0, 0.02f));
   EXPECT_NEAR((d.dpdx - V3f(0.02f, 0, 0)).length(), 0.0f, 1e-7f);
   EXPECT_NEAR((d.dpdy - V3f(0, 0, 0.04f)).length(), 0.0f, 1e-7f);
 }
@@ -158,7 +174,8 @@ struct FloorPair {
 FloorPair render_floor(const Camera& cam) {
   auto make = [](const Material& m) {
     SceneBuilder b("floor");
-    add_quad(b.add_object("floor", b.add_material(m)), V3f(-200, 0, 200), V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
+    add_quad(b.add_object("floor", b.add_material(m)), V3f(-200, 0, 200),
+             V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
     b.scene().point_lights.push_back({V3f(3, 40, -5), V3f(4e4f, 4e4f, 4e4f)});
     return b.finish();
   };
@@ -195,14 +212,18 @@ TEST(TextureFilter, FarGrazingFloorAtOneSamplePerPixelStaysNearThePatternMean) {
       const double dev = (f.albedo(x, y) - mean) / half;
       filtered += dev * dev;
       const Imath::V3d p = cam.unproject(x + 0.5, y + 0.5, depth);
-      const double pdev = (albedo_at(m, V3f(static_cast<float>(p.x), 0.0f, static_cast<float>(p.z))).x - mean) / half;
+      const double pdev =
+          (albedo_at(m, V3f(static_cast<float>(p.x), 0.0f, static_cast<float>(p.z))).x -
+           mean) /
+          half;
       point += pdev * pdev;
       ++count;
     }
   ASSERT_GT(count, 5000);
   filtered /= count;
   point /= count;
-  EXPECT_LT(filtered, 0.05) << "relative variance of the far floor around the pattern's mean";
+  EXPECT_LT(filtered, 0.05)
+      << "relative variance of the far floor around the pattern's mean";
   EXPECT_GT(point, 0.99) << "the bound must be one point samples fail";
 }
 
@@ -218,8 +239,10 @@ TEST(TextureFilter, TilesSeenInAMirrorAreFilteredByTheRayCone) {
     mirror.kind = MaterialClass::Mirror;
     mirror.diffuse = V3f(0, 0, 0);
     mirror.specular = V3f(0.9f, 0.9f, 0.9f);
-    add_quad(b.add_object("mirror", b.add_material(mirror)), V3f(-200, 0, 200), V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
-    add_quad(b.add_object("ceiling", b.add_material(ceiling)), V3f(-200, 3, -200), V3f(200, 3, -200), V3f(200, 3, 200), V3f(-200, 3, 200), 4, 4);
+    add_quad(b.add_object("mirror", b.add_material(mirror)), V3f(-200, 0, 200),
+             V3f(200, 0, 200), V3f(200, 0, -200), V3f(-200, 0, -200), 4, 4);
+    add_quad(b.add_object("ceiling", b.add_material(ceiling)), V3f(-200, 3, -200),
+             V3f(200, 3, -200), V3f(200, 3, 200), V3f(-200, 3, 200), 4, 4);
     b.scene().point_lights.push_back({V3f(1, 1.5f, -4), V3f(50, 50, 50)});
     return b.finish();
   };
@@ -249,29 +272,37 @@ TEST(TextureFilter, TilesSeenInAMirrorAreFilteredByTheRayCone) {
       if ((hit - eye).length() + up < 8.0) continue;
       const Imath::V3d q = hit + Imath::V3d(d.x, -d.y, d.z) * up;
       const double dev = (tiled.color(x, y).x / plain.color(x, y).x - mean) / half;
-      const double pdev = (albedo_at(m, V3f(static_cast<float>(q.x), 3.0f, static_cast<float>(q.z))).x - mean) / half;
+      const double pdev =
+          (albedo_at(m, V3f(static_cast<float>(q.x), 3.0f, static_cast<float>(q.z))).x -
+           mean) /
+          half;
       filtered += dev * dev;
       point += pdev * pdev;
       ++count;
     }
   ASSERT_GT(count, 2000);
-  std::printf("  %d mirror pixels: relative variance %.2g (point samples %.2g)\n", count, filtered / count, point / count);
+  std::printf("  %d mirror pixels: relative variance %.2g (point samples %.2g)\n", count,
+              filtered / count, point / count);
   EXPECT_LT(filtered / count, 0.05);
   EXPECT_GT(point / count, 0.99);
 }
 
 TEST(TextureFilter, NearFloorKeepsTheTilesAtFullContrast) {
   // 30 cm above the floor, looking straight down: a pixel covers 3.4 mm, a tile 3 cm.
-  const Camera cam = Camera::look_at({0.013, 0.3, -0.021}, {0.013, 0.0, -0.021}, {0, 0, -1}, 40, 64, 64);
+  const Camera cam =
+      Camera::look_at({0.013, 0.3, -0.021}, {0.013, 0.0, -0.021}, {0, 0, -1}, 40, 64, 64);
   const FloorPair f = render_floor(cam);
   const Material m = tiles();
   int light = 0, dark = 0, between = 0;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) {
       const float a = f.albedo(x, y);
-      if (std::abs(a - m.diffuse.x) < 1e-3f) ++light;
-      else if (std::abs(a - m.pattern_color.x) < 1e-3f) ++dark;
-      else ++between;  // pixels whose footprint straddles an edge
+      if (std::abs(a - m.diffuse.x) < 1e-3f)
+        ++light;
+      else if (std::abs(a - m.pattern_color.x) < 1e-3f)
+        ++dark;
+      else
+        ++between;  // pixels whose footprint straddles an edge
     }
   const int all = cam.width * cam.height;
   EXPECT_GT(light, all / 4);
@@ -289,9 +320,9 @@ namespace {
 
 TEST(TextureFilter, OneSamplePerPixelAgreesWithTheReferenceOnTheAtriumFloor) {
   // Both prefilter every sample over its own footprint, so on the floor (object 1) one
-  // sample per pixel is near the supersampled reference (34.5 and 35.7 dB). Point-sampled,
-  // the floor was 14 dB from it (frames 0-9 at 320x240), 21 dB after the spatio-temporal
-  // filter; with the primary footprints switched off, 13.4 dB here.
+  // sample per pixel is near the supersampled reference (34.5 and 35.7 dB).
+  // Point-sampled, the floor was 14 dB from it (frames 0-9 at 320x240), 21 dB after the
+  // spatio-temporal filter; with the primary footprints switched off, 13.4 dB here.
   const Scene scene = make_atrium();
   TraceOptions options;
   options.threads = 2;
@@ -303,7 +334,8 @@ TEST(TextureFilter, OneSamplePerPixelAgreesWithTheReferenceOnTheAtriumFloor) {
     tracer.trace_reference(ref);
     Plane<std::uint8_t> floor(cam.width, cam.height, 0);
     std::size_t pixels = 0;
-    for (std::size_t i = 0; i < floor.size(); ++i) pixels += floor[i] = ref.id[i] == 1 && one.id[i] == 1;
+    for (std::size_t i = 0; i < floor.size(); ++i)
+      pixels += floor[i] = ref.id[i] == 1 && one.id[i] == 1;
     ASSERT_GT(pixels, floor.size() / 5);
     const double psnr = display_psnr(ref.color, one.color, &floor);
     std::printf("  frame %d: floor PSNR %.2f dB against the reference\n", frame, psnr);

@@ -1,11 +1,11 @@
 // The depth-first segment recursion: leaves in frame order, the same plan as a whole
 // recursion, and never more keyframes held than budgets/ plans for.
-#include "budgets/memory_plan.hpp"
-#include "engine/plan/segment_plan.hpp"
 #include "engine/plan/segment_recursion.hpp"
+#include "budgets/memory_plan.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/frame_source.hpp"
 #include "tests/keyframe_cache.hpp"
+#include "tests/plan/whole_segment_plan.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,12 +36,13 @@ class SegmentRecursionTest : public ::testing::Test {
 };
 
 TEST_F(SegmentRecursionTest, LeavesComeInFrameOrderWithBoundedPendingKeyframes) {
-  PlanOptions o;
+  PlacementOptions o;
   o.split_share = -1;  // split wherever a segment can be split: the deepest recursion
   const Segment initial{0, 25};
   SegmentRecursion r(
-      initial, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
-      walk_->frame_count(), metric_.get(), o);
+      initial, [&](int f) -> const Frame& { return key(f); },
+      [&](int f) { return walk_->camera(f, kW, kH); }, walk_->frame_count(),
+      metric_.get(), o);
   int next_a = 0, leaves = 0;
   std::size_t most_pending = 0;
   std::vector<SegmentAnalysis> analyses;
@@ -65,22 +66,24 @@ TEST_F(SegmentRecursionTest, LeavesComeInFrameOrderWithBoundedPendingKeyframes) 
   EXPECT_EQ(leaves, 16);
   EXPECT_EQ(analyses.size(), 24u);
   EXPECT_LE(static_cast<int>(most_pending), keyframes_pending(25));
-  EXPECT_GE(static_cast<int>(most_pending), keyframes_pending(25) - 1);  // the bound is tight
+  EXPECT_GE(static_cast<int>(most_pending),
+            keyframes_pending(25) - 1);  // the bound is tight
 
   // The whole-segment plan is the same recursion.
   const SegmentPlan plan = plan_segment(
-      initial, [&](int f) -> const Frame& { return key(f); }, [&](int f) { return walk_->camera(f, kW, kH); },
-      walk_->frame_count(), *metric_, o);
+      initial, [&](int f) -> const Frame& { return key(f); },
+      [&](int f) { return walk_->camera(f, kW, kH); }, walk_->frame_count(), *metric_, o);
   EXPECT_EQ(plan.leaves.size(), 16u);
   EXPECT_EQ(plan.keyframes.size(), 17u);
   EXPECT_EQ(plan.analyses.size(), analyses.size());
 }
 
 TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
-  PlanOptions o;
+  PlacementOptions o;
   o.split_share = -1;
   MemoryAccount account;
-  FrameSource source(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o, ViewingConditions{}, &account);
+  FrameSource source(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
+                     ViewingConditions{}, &account);
   Frame out;
   FrameStats st;
   int keys = 0;
@@ -89,13 +92,15 @@ TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
     keys += st.key ? 1 : 0;
     EXPECT_EQ(out.index, f);
   }
-  EXPECT_GT(keys, walk_->frame_count() / 2);  // split everywhere: every other frame is a keyframe
+  EXPECT_GT(keys, walk_->frame_count() /
+                      2);  // split everywhere: every other frame is a keyframe
   RunShape shape;
   shape.keyframes = shape.recursion = true;
   const std::int64_t frame = static_cast<std::int64_t>(frame_bytes(kW, kH));
-  const std::int64_t fixed = static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
-                                                       AnimationQualityMetric::working_set_bytes(kW, kH) +
-                                                       analysis_working_set_bytes(kW, kH));
+  const std::int64_t fixed =
+      static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
+                                AnimationQualityMetric::working_set_bytes(kW, kH) +
+                                analysis_working_set_bytes(kW, kH));
   const int held = plan_memory(shape).keyframes_held;
   EXPECT_LE(account.peak(), fixed + held * frame);
   EXPECT_GT(account.peak(), fixed + 2 * frame);

@@ -1,6 +1,6 @@
 // The fixed slot pool: reserved once, shared handles, waiting as backpressure.
 #include "budgets/frame_pool.hpp"
-#include "engine/scene/error.hpp"
+#include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
 

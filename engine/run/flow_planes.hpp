@@ -9,7 +9,9 @@ namespace wt {
 
 class FlowPlanes {
  public:
-  explicit FlowPlanes(const FrameFlow& flow) { fill(flow.forward, fu_, fv_, fvalid_), fill(flow.backward, bu_, bv_, bvalid_); }
+  explicit FlowPlanes(const FrameFlow& flow) {
+    fill(flow.forward, fu_, fv_, fvalid_), fill(flow.backward, bu_, bv_, bvalid_);
+  }
   // The planes must outlive the write.
   void add_to(ExrWriteOptions& o) const {
     o.extra["forward.u"] = &fu_;
@@ -21,7 +23,8 @@ class FlowPlanes {
   }
 
  private:
-  static void fill(const PixelFlow& f, Plane<float>& u, Plane<float>& v, Plane<float>& valid) {
+  static void fill(const PixelFlow& f, Plane<float>& u, Plane<float>& v,
+                   Plane<float>& valid) {
     u = Plane<float>(f.offset.width(), f.offset.height());
     v = Plane<float>(f.offset.width(), f.offset.height());
     valid = Plane<float>(f.offset.width(), f.offset.height());

@@ -4,8 +4,8 @@
 // reach 40 dB (the all-pixel figure is printed too); holes may cover at most 1.5 times
 // the truly disoccluded pixels (whose surface neither keyframe sees) plus 0.1 % of the
 // frame; the traced mask is exactly the holes.
+#include "engine/stream/derive_frame.hpp"
 #include "engine/scene/builtin_scenes.hpp"
-#include "engine/warp/derive_frame.hpp"
 #include "tests/warp/image_checks.hpp"
 
 #include <gtest/gtest.h>
@@ -27,27 +27,33 @@ Scene diffuse_atrium() {
     if (is_view_dependent(m.kind)) {
       m.kind = MaterialClass::Diffuse;
       m.specular = V3f(0, 0, 0);
-      if (m.diffuse.x + m.diffuse.y + m.diffuse.z < 0.3f) m.diffuse = V3f(0.5f, 0.5f, 0.5f);
+      if (m.diffuse.x + m.diffuse.y + m.diffuse.z < 0.3f)
+        m.diffuse = V3f(0.5f, 0.5f, 0.5f);
     }
     m.pattern = Pattern::None;
   }
   return s;
 }
 
-// Whether the surface a pixel of `frame` shows is seen by `key`: its point projects inside
-// the key's image, in front, onto the same object, with a depth inside the range of the
-// key's four nearest samples there (so a slanted surface needs no fixed tolerance).
+// Whether the surface a pixel of `frame` shows is seen by `key`: its point projects
+// inside the key's image, in front, onto the same object, with a depth inside the range
+// of the key's four nearest samples there (so a slanted surface needs no fixed
+// tolerance).
 bool seen_by(const Frame& key, const Frame& frame, int x, int y) {
   const std::uint32_t id = frame.id(x, y);
   double z = 0;
   V2d s;
   if (id) {
-    s = key.camera.project(frame.camera.unproject(x + 0.5, y + 0.5, frame.depth(x, y)), &z);
+    s = key.camera.project(frame.camera.unproject(x + 0.5, y + 0.5, frame.depth(x, y)),
+                           &z);
   } else {
-    s = key.camera.project(key.camera.eye + frame.camera.ray_direction(x + 0.5, y + 0.5), &z);
+    s = key.camera.project(key.camera.eye + frame.camera.ray_direction(x + 0.5, y + 0.5),
+                           &z);
   }
-  if (!(z > 0 && s.x >= 0 && s.y >= 0 && s.x < key.width() && s.y < key.height())) return false;
-  const int x0 = static_cast<int>(std::floor(s.x - 0.5)), y0 = static_cast<int>(std::floor(s.y - 0.5));
+  if (!(z > 0 && s.x >= 0 && s.y >= 0 && s.x < key.width() && s.y < key.height()))
+    return false;
+  const int x0 = static_cast<int>(std::floor(s.x - 0.5)),
+            y0 = static_cast<int>(std::floor(s.y - 0.5));
   double lo = 1e300, hi = -1e300;
   bool any = false;
   for (int yy = std::max(0, y0); yy <= std::min(key.height() - 1, y0 + 1); ++yy)
@@ -63,17 +69,19 @@ bool seen_by(const Frame& key, const Frame& frame, int x, int y) {
 
 class DerivedFrame : public ::testing::Test {
  protected:
-  void check(const Scene& scene, const CameraPath& path, int a, int w, int h, const char* name) {
+  void check(const Scene& scene, const CameraPath& path, int a, int w, int h,
+             const char* name) {
     TraceOptions topt;
     topt.threads = 2;
     const Tracer tracer(scene, topt);
     const int b = a + 8, m = a + 4;
-    Frame key_a(a, path.pose(a).camera(w, h)), key_b(b, path.pose(b).camera(w, h)), truth(m, path.pose(m).camera(w, h));
+    Frame key_a(a, path.pose(a).camera(w, h)), key_b(b, path.pose(b).camera(w, h)),
+        truth(m, path.pose(m).camera(w, h));
     tracer.trace(key_a);
     tracer.trace(key_b);
     tracer.trace(truth);
     DeriveStats stats;
-    const Frame derived = derive_frame(m, truth.camera, key_a, key_b, tracer, {}, nullptr, &stats);
+    const Frame derived = derive_frame(m, truth.camera, key_a, key_b, tracer, {}, &stats);
 
     const std::size_t n = derived.color.size();
     std::size_t traced = 0, disoccluded = 0, wrong_id = 0;
@@ -93,13 +101,17 @@ class DerivedFrame : public ::testing::Test {
     const testing::Psnr all = testing::display_psnr(derived.color, truth.color);
     const double total = static_cast<double>(n);
     auto percent = [&](std::size_t k) { return 100.0 * static_cast<double>(k) / total; };
-    std::printf("  %s frames %d-%d-%d at %dx%d: PSNR %.2f dB on %zu warped pixels away from edges (%.1f %%), "
-                "%.2f dB on all pixels; holes %zu (%.3f %%), truly disoccluded %zu (%.3f %%); wrong ids %zu\n",
-                name, a, m, b, w, h, masked.db, masked.pixels, percent(masked.pixels), all.db, stats.holes,
-                percent(stats.holes), disoccluded, percent(disoccluded), wrong_id);
+    std::printf(
+        "  %s frames %d-%d-%d at %dx%d: PSNR %.2f dB on %zu warped pixels away from "
+        "edges (%.1f %%), "
+        "%.2f dB on all pixels; holes %zu (%.3f %%), truly disoccluded %zu (%.3f %%); "
+        "wrong ids %zu\n",
+        name, a, m, b, w, h, masked.db, masked.pixels, percent(masked.pixels), all.db,
+        stats.holes, percent(stats.holes), disoccluded, percent(disoccluded), wrong_id);
     EXPECT_GE(masked.db, 40.0);
     EXPECT_GT(masked.pixels, n / 2) << "most of the frame must be measured";
-    EXPECT_LE(static_cast<double>(stats.holes), 1.5 * static_cast<double>(disoccluded) + 0.001 * total);
+    EXPECT_LE(static_cast<double>(stats.holes),
+              1.5 * static_cast<double>(disoccluded) + 0.001 * total);
     // The G-buffer comes along: depth finite or +inf, never NaN; ids where the colour is.
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_FALSE(std::isnan(derived.depth[i]));
@@ -123,7 +135,7 @@ TEST_F(DerivedFrame, DiffuseAtriumWalkingForward) {
   check(scene, atrium_path(), 20, 320, 240, "atrium");
 }
 
-TEST(DeriveFrame, ExtraPixelsAreTracedAndThreadsChangeNothing) {
+TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
   const Scene scene = make_cornell_box();
   TraceOptions topt;
   topt.light_samples = 4;
@@ -135,37 +147,45 @@ TEST(DeriveFrame, ExtraPixelsAreTracedAndThreadsChangeNothing) {
   tracer.trace(a);
   tracer.trace(b);
   const Camera cam = path.pose(13).camera(w, h);
-  Plane<std::uint8_t> extra(w, h, 0);
-  for (int y = 20; y < 30; ++y)
-    for (int x = 40; x < 60; ++x) extra(x, y) = 1;
+  // The object at the image centre (a box or a wall) is re-traced: its pixels, whatever
+  // the blend showed there, come from the tracer.
+  Frame full(13, cam);
+  tracer.trace(full);
+  const std::uint32_t object = full.id(w / 2, h / 2);
+  ASSERT_NE(object, 0u);
   DeriveOptions one, two;
   one.warp.threads = one.blend.threads = 1;
   two.warp.threads = two.blend.threads = 2;
+  one.retrace_objects = two.retrace_objects = {object};
   DeriveStats stats;
   DeriveWorkspace ws;
-  const Frame f1 = derive_frame(13, cam, a, b, tracer, one, &extra, &stats);
-  const Frame f2 = derive_frame(13, cam, a, b, tracer, two, &extra, nullptr, &ws);
+  const Frame f1 = derive_frame(13, cam, a, b, tracer, one, &stats);
+  const Frame f2 = derive_frame(13, cam, a, b, tracer, two, nullptr, &ws);
   EXPECT_EQ(std::memcmp(f1.color.data(), f2.color.data(), f1.color.bytes()), 0);
   EXPECT_EQ(std::memcmp(f1.depth.data(), f2.depth.data(), f1.depth.bytes()), 0);
   EXPECT_EQ(std::memcmp(f1.id.data(), f2.id.data(), f1.id.bytes()), 0);
   EXPECT_EQ(std::memcmp(f1.traced.data(), f2.traced.data(), f1.traced.bytes()), 0);
-  // The extra pixels are traced: they equal a full trace of the frame there.
-  Frame full(13, cam);
-  tracer.trace(full);
-  std::size_t traced = 0;
+  // Every pixel where the blend shows the object (a derive without re-tracing tells) is
+  // traced, and every traced pixel equals a full trace of the frame there.
+  const Frame plain = derive_frame(13, cam, a, b, tracer, DeriveOptions{});
+  std::size_t traced = 0, blended_object = 0;
   for (std::size_t i = 0; i < f1.traced.size(); ++i) {
     traced += f1.traced[i];
-    if (extra[i]) {
+    if (!plain.traced[i] && plain.id[i] == object) {
+      ++blended_object;
       ASSERT_EQ(f1.traced[i], 1);
+    }
+    if (f1.traced[i]) {
       ASSERT_EQ(f1.color[i], full.color[i]);
       ASSERT_EQ(f1.depth[i], full.depth[i]);
     }
   }
   EXPECT_EQ(traced, stats.traced);
-  EXPECT_GE(stats.traced, 200u);
-  EXPECT_LE(stats.holes, stats.traced);
+  EXPECT_EQ(stats.holes + stats.objects, stats.traced);
+  EXPECT_EQ(stats.objects, blended_object);
+  EXPECT_GE(stats.objects, 200u);
   // Reusing a workspace gives the same frame again.
-  const Frame f3 = derive_frame(13, cam, a, b, tracer, two, &extra, nullptr, &ws);
+  const Frame f3 = derive_frame(13, cam, a, b, tracer, two, nullptr, &ws);
   EXPECT_EQ(std::memcmp(f3.color.data(), f2.color.data(), f3.color.bytes()), 0);
 }
 

@@ -1,0 +1,319 @@
+#include "engine/run/render_run.hpp"
+
+#include "budgets/memory_account.hpp"
+#include "budgets/memory_plan.hpp"
+#include "engine/filter/motion_compensated_filter.hpp"
+#include "engine/plan/chunk_range.hpp"
+#include "engine/run/flow_planes.hpp"
+#include "engine/run/frame_stats_json.hpp"
+#include "engine/run/run_memory.hpp"
+#include "engine/stream/frame_stream.hpp"
+#include "engine/texture/retexture.hpp"
+#include "engine/trace/embree_scene.hpp"
+#include "engine/trace/tracer.hpp"
+#include "engine/util/error.hpp"
+#include "engine/util/timing.hpp"
+#include "io/atomic_file.hpp"
+#include "io/exr_io.hpp"
+#include "io/output_pattern.hpp"
+#include "io/png_io.hpp"
+#include "io/scene_source.hpp"
+#include "io/video_stream.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+namespace wt {
+
+namespace {
+
+std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exposure) {
+  switch (o.video) {
+    case VideoKind::None: return nullptr;
+    case VideoKind::Y4m:
+      std::fflush(stdout);
+      return std::make_unique<Y4mWriter>(STDOUT_FILENO, o.width, o.height, fps, exposure,
+                                         o.y4m_420 ? Chroma::C420 : Chroma::C444);
+    case VideoKind::Rgb24:
+    case VideoKind::Rgb48le:
+      std::fflush(stdout);
+      return std::make_unique<RawVideoWriter>(STDOUT_FILENO, o.width, o.height, exposure,
+                                              o.video == VideoKind::Rgb24
+                                                  ? RawVideoWriter::Format::Rgb24
+                                                  : RawVideoWriter::Format::Rgb48le);
+    case VideoKind::Encode:
+      return std::make_unique<EncoderProcess>(o.video_file, o.width, o.height, fps,
+                                              exposure);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+struct RenderRun::State {
+  RunOptions o;
+  std::optional<OutputPattern> pattern;
+  bool write_images = false, exr = false, filtering = false;
+  int halo = 1;
+  std::unique_ptr<std::ofstream> stats;
+  SceneSource source;
+  std::unique_ptr<Walkthrough> walk;
+  FilterOptions filter_options;
+  RenderShapeInputs shape;
+  MemoryPlan memory;
+  std::unique_ptr<MemoryAccount> account;
+  std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes;
+  std::unique_ptr<Tracer> tracer;
+  ViewingConditions viewing;
+  std::vector<bool> complete;
+  RunSetup setup;
+};
+
+RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>()) {
+  State& st = *state_;
+  st.o = options;
+  st.o.placement.key_every =
+      st.o.key_every;  // one spacing for the source and the recursion
+  const RunOptions& o = st.o;
+  if (!o.out_pattern.empty()) st.pattern.emplace(o.out_pattern);
+  st.write_images = st.pattern.has_value();
+  if (o.video == VideoKind::Encode) check_writable_folder(o.video_file);
+  // Report an unwritable output before any work; create the folder when it is missing.
+  if (st.write_images) {
+    const auto folder = std::filesystem::path(st.pattern->path(0)).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::exists(folder))
+      std::filesystem::create_directories(folder, ec);
+    check_writable_folder(st.pattern->path(0));
+  }
+  if (!o.stats_file.empty()) {
+    st.stats = std::make_unique<std::ofstream>(o.stats_file);
+    if (!*st.stats)
+      throw Error("--stats '" + o.stats_file + "': cannot open for writing");
+  }
+
+  const auto load_start = Clock::now();
+  st.source = load_scene(o.scene, o.obj, o.path_file);
+  st.walk = std::make_unique<Walkthrough>(st.source.path, o.length, o.repeat);
+  const Walkthrough& walk = *st.walk;
+  int first = o.first_frame,
+      last = o.last_frame < 0 ? walk.frame_count() - 1 : o.last_frame;
+  if (o.chunk_count > 0) {
+    const ChunkRange c = chunk_range(KeySpacing(walk.frame_count(), o.key_every),
+                                     ChunkIndex{o.chunk_index, o.chunk_count});
+    first = c.first;
+    last = c.last;
+  }
+  if (last >= walk.frame_count())
+    throw Error("--frames '" + std::to_string(first) + "-" + std::to_string(last) +
+                "': the walkthrough has frames 0-" +
+                std::to_string(walk.frame_count() - 1));
+  const double load_seconds = seconds_since(load_start);
+
+  // The filter needs 4 frames on each side (its 9 temporal taps); the flow alone needs 1.
+  st.filtering = o.filter && o.mode != RenderMode::Reference;
+  TraceOptions topt;
+  topt.threads = o.threads;
+  st.filter_options.sigma_space = o.sigma_space;
+  st.filter_options.sigma_time = o.sigma_time;
+  st.filter_options.threads = o.threads > 0 ? o.threads : 2;
+  // The tracer prefilters patterns (TraceOptions::prefilter_textures): the filter passes
+  // them through.
+  st.filter_options.antialiased_objects =
+      antialiased_texture_objects(st.source.scene, topt.prefilter_textures);
+  validate(st.filter_options);
+  st.halo = st.filtering ? st.filter_options.temporal_taps / 2 : 1;
+  st.exr = st.write_images && st.pattern->format() == ImageFormat::Exr;
+
+  // The memory plan, first without the tracer's lighting (refused before the BVH is
+  // built), then with it (refused before the first frame).
+  RenderShapeInputs& shape = st.shape;
+  shape.mode = o.mode;
+  shape.width = o.width;
+  shape.height = o.height;
+  shape.filtering = st.filtering;
+  shape.halo = st.halo;
+  shape.key_every = o.key_every;
+  shape.exr = st.exr;
+  shape.png = st.write_images && !st.exr;
+  shape.video = o.video != VideoKind::None;
+  shape.scene = &st.source.scene;
+  shape.lighting_bytes = static_cast<std::int64_t>(
+      Tracer::lighting_bytes_upper_bound(st.source.scene, topt));
+  st.memory = plan_memory(render_shape(shape));
+  require_budget(st.memory,
+                 o.memory_budget);  // before any work: nothing is built or traced yet
+  st.account = std::make_unique<MemoryAccount>(o.memory_budget - kProgramBaselineBytes);
+  st.scene_bytes = std::make_unique<AccountedBytes>(
+      st.account.get(), static_cast<std::int64_t>(st.source.scene.bytes()), "the scene");
+  st.lighting_bytes = std::make_unique<AccountedBytes>(
+      st.account.get(), shape.lighting_bytes, "the light samples and indirect light");
+  st.tracer = std::make_unique<Tracer>(
+      st.source.scene, topt,
+      st.account.get());  // the BVH is counted by Embree's memory monitor
+
+  st.viewing = o.viewing;
+  if (!(st.viewing.fps > 0))
+    st.viewing.fps = walk.path().fps();  // the path's rate unless --fps says otherwise
+  validate(st.viewing);
+
+  // Resume: frames whose files exist are complete (files appear only by rename). Work
+  // restarts at the first missing one, with the halo of neighbours it needs; complete
+  // files after it are left as they are.
+  st.complete.assign(static_cast<std::size_t>(last - first + 1), false);
+  int first_missing = first;
+  if (o.resume && st.write_images) {
+    for (int i = first; i <= last; ++i)
+      st.complete[static_cast<std::size_t>(i - first)] =
+          std::filesystem::exists(st.pattern->path(i));
+    while (first_missing <= last &&
+           st.complete[static_cast<std::size_t>(first_missing - first)])
+      ++first_missing;
+  }
+
+  RunSetup& setup = st.setup;
+  setup.scene_name = st.source.scene.name;
+  setup.triangles = st.source.scene.triangle_count();
+  setup.objects = st.source.scene.objects.size();
+  setup.first = first;
+  setup.last = last;
+  setup.frame_count = walk.frame_count();
+  setup.load_seconds = load_seconds;
+  setup.tracer_seconds = st.tracer->setup_seconds();
+  setup.bvh_bytes = st.tracer->embree().bytes();
+  setup.bvh_build_peak_bytes = st.tracer->embree().build_peak_bytes();
+  setup.light_samples = st.tracer->light_sample_count();
+  setup.plan_bytes = st.memory.total();
+  setup.pool_frames = st.memory.pool_frames;
+  setup.window_frames = st.memory.window_frames;
+  setup.keyframes_held = st.memory.keyframes_held;
+  if (o.mode == RenderMode::Hybrid) setup.viewing = describe(st.viewing);
+  setup.first_missing = first_missing;
+  setup.kept = static_cast<int>(std::count(st.complete.begin(), st.complete.end(), true));
+}
+
+RenderRun::~RenderRun() = default;
+const RunSetup& RenderRun::setup() const { return state_->setup; }
+const Walkthrough& RenderRun::walkthrough() const { return *state_->walk; }
+const Tracer& RenderRun::tracer() const { return *state_->tracer; }
+
+RunSummary RenderRun::run(const RunHooks& hooks) {
+  State& st = *state_;
+  const RunOptions& o = st.o;
+  const Walkthrough& walk = *st.walk;
+  const Tracer& tracer = *st.tracer;
+  MemoryAccount& account = *st.account;
+  const ViewingConditions& viewing = st.viewing;
+  const MemoryPlan& plan = st.memory;
+  const int first = st.setup.first, last = st.setup.last,
+            first_missing = st.setup.first_missing;
+  const int total = last - first + 1, halo = st.halo;
+  const bool exr = st.exr, write_images = st.write_images;
+  // The video stream, a stage after the filter like the image files.
+  std::unique_ptr<VideoSink> video =
+      open_video(o, viewing.fps, static_cast<float>(viewing.exposure));
+  FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, o.placement,
+                     viewing, &account);
+
+  // A frame is written once its neighbours exist: its flow (EXR) and the filter need
+  // them. The neighbours just outside the range are rendered but not written, so that a
+  // range's frames equal those of a whole run.
+  StreamConfig config;
+  config.render_first = std::max(0, first_missing - halo);
+  config.render_last = std::min(walk.frame_count() - 1, last + halo);
+  config.emit_first = first_missing;
+  config.emit_last = last;
+  config.halo = halo;
+  config.filter = st.filtering;
+  config.filter_options = st.filter_options;
+  config.flow = exr;
+  config.pool_frames = plan.pool_frames;
+  config.output_jobs = plan.output_jobs;
+  config.skip = [&](int i) { return st.complete[static_cast<std::size_t>(i - first)]; };
+  config.stop = hooks.stop;
+  // The writers' buffers, reserved once: they are reused frame after frame.
+  const AccountedBytes writer(
+      &account,
+      writer_bytes(o.width, o.height, st.shape.exr, st.shape.png, st.shape.video),
+      "the writers' buffers");
+
+  RunSummary r;
+  r.first = first;
+  r.last = last;
+  r.budget = o.memory_budget;
+  int done = st.setup.kept;
+  const auto render = [&](int i, StreamFrame& slot) {
+    frames.render(i, slot.frame, slot.stats);
+    ++r.rendered;
+    r.all_primary_rays += slot.stats.primary_rays;
+  };
+  const auto write = [&](const OutputJob& job) {
+    const auto t1 = Clock::now();
+    const Frame& f = job.frame->frame;
+    const FrameStats& fs = job.frame->stats;
+    if (video) video->write_frame(job.color());
+    if (exr) {
+      FlowPlanes planes(job.buffer->flow);
+      ExrWriteOptions eo;
+      eo.float_color = o.float_color;
+      eo.color = &job.color();
+      planes.add_to(eo);
+      write_exr(st.pattern->path(f.index), f, eo);
+    } else if (write_images) {
+      PngWriteOptions po;
+      po.bits = o.png16 ? 16 : 8;
+      po.exposure = static_cast<float>(viewing.exposure);
+      write_png(st.pattern->path(f.index), job.color(), po);
+    }
+    if (hooks.frame) hooks.frame(RunFrame{f, job.color(), fs});
+    r.trace_seconds += fs.trace_seconds;
+    r.warp_seconds += fs.warp_seconds + fs.blend_seconds;
+    r.filter_seconds += job.filter_seconds;
+    r.primary_rays += fs.primary_rays;
+    r.traced_pixels += fs.traced;
+    r.keyframes += fs.key ? 1 : 0;
+    r.reused += fs.reused ? 1 : 0;
+    for (const SegmentAnalysis& a : fs.decisions) {
+      ++r.analyses;
+      r.splits += a.split ? 1 : 0;
+      r.specular_skipped += (!a.specular_analysis && !a.camera_at_rest) ? 1 : 0;
+      r.at_rest += a.camera_at_rest ? 1 : 0;
+    }
+    if (st.stats) {
+      *st.stats << frame_stats_json(f, fs, job, seconds_since(t1)).dump() << '\n'
+                << std::flush;
+      if (!*st.stats)
+        throw Error("--stats '" + o.stats_file +
+                    "': cannot write (the disk is full or the file went away)");
+    }
+    ++done;
+    ++r.written;
+    if (hooks.progress) hooks.progress(done, total, account.current());
+  };
+  FrameStream stream(config, o.width, o.height, account);
+  const StreamReport report = stream.run(render, write);
+  if (video && !report.stopped) video->finish();
+  r.stopped = report.stopped;
+  r.source_busy = report.source_busy;
+  r.keyframe_busy = frames.keyframe_busy_seconds();
+  r.filter_busy = report.filter_busy;
+  r.output_busy = report.output_busy;
+  r.source_waited = report.source_waited;
+  r.wall = report.wall;
+  r.peak_accounted = account.peak();
+  return r;
+}
+
+RunSummary render_walkthrough(const RunOptions& options, const RunHooks& hooks) {
+  RenderRun run(options);
+  if (hooks.setup) hooks.setup(run.setup());
+  return run.run(hooks);
+}
+
+}  // namespace wt

@@ -1,0 +1,131 @@
+#pragma once
+// One render of a walkthrough, as a library call (the engine's entry point; `walkthrough
+// render` is a thin command over it): load the scene and its path, plan the memory and
+// refuse a budget below the plan before any work, build the tracer, wire the stream
+// (source -> filter -> output) and write the frames to image files, a video sink and the
+// per-frame statistics. What a run prints for people is the caller's: the hooks hand it
+// the set-up and the progress, and the summary comes back.
+#include "engine/aqm/viewing_conditions.hpp"
+#include "engine/frame/frame.hpp"
+#include "engine/plan/segment_analysis.hpp"
+#include "engine/stream/frame_source.hpp"
+#include "io/obj_reader.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace wt {
+
+class Tracer;
+
+enum class VideoKind { None, Y4m, Rgb24, Rgb48le, Encode };
+
+struct RunOptions {
+  // The scene: a built-in name (atrium, cornell) or an OBJ file, and its camera path
+  // (empty: the scene's own, or a walk inside its bounds).
+  std::string scene = "atrium";
+  ObjOptions obj;
+  std::string path_file;
+  int length = 0;  // > 0: the path resampled to this many frames
+  int repeat = 1;  // the path played forth and back this many times
+  // Frames first..last (0-based, inclusive); last < 0: to the end. chunk_count > 0: the
+  // chunk_index-th (1-based) of chunk_count ranges of whole keyframe segments instead.
+  int first_frame = 0, last_frame = -1;
+  int chunk_index = 0, chunk_count = 0;
+  int width = 640, height = 480;
+  RenderMode mode = RenderMode::Hybrid;
+  int key_every = 25;
+  PlacementOptions placement;  // the hybrid's split and re-trace thresholds
+  ViewingConditions viewing;   // the metric's; fps <= 0: the path's rate
+  int threads = 0;             // 0: all cores
+  std::int64_t memory_budget = std::int64_t{1} << 30;
+  bool filter = true;  // never applied in reference mode
+  float sigma_space = 0.65f, sigma_time = 2.0f;
+  // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
+  std::string out_pattern;
+  bool float_color = false;  // EXR colour as float instead of half
+  bool png16 = false;        // 16-bit PNG
+  VideoKind video =
+      VideoKind::None;  // Y4m / Rgb*: on stdout; Encode: ffmpeg into video_file
+  bool y4m_420 = false;
+  std::string video_file;
+  std::string stats_file;  // per-frame statistics as JSON lines; empty: none
+  bool resume = false;     // keep the frames whose files exist
+};
+
+// What the run has set up, once the tracer is built and before the first frame.
+struct RunSetup {
+  std::string scene_name;
+  std::size_t triangles = 0, objects = 0;
+  int first = 0, last = 0, frame_count = 0;  // the range and the walkthrough's length
+  double load_seconds = 0, tracer_seconds = 0;
+  std::size_t bvh_bytes = 0, bvh_build_peak_bytes = 0;
+  int light_samples = 0;
+  std::int64_t plan_bytes = 0;
+  int pool_frames = 0, window_frames = 0, keyframes_held = 0;
+  std::string viewing;    // the metric's conditions (hybrid only; empty otherwise)
+  int first_missing = 0;  // with resume: the first frame to render
+  int kept = 0;           // with resume: frames of the range kept
+};
+
+// One frame as it leaves the run (after the filter), for a caller that keeps frames.
+struct RunFrame {
+  const Frame& frame;       // the frame as rendered (G-buffer, unfiltered colour)
+  const Plane<V3f>& color;  // the colour written
+  const FrameStats& stats;
+};
+
+struct RunHooks {
+  std::function<void(const RunSetup&)> setup;
+  // done: frames of the range finished (kept ones included), memory: bytes accounted.
+  std::function<void(int done, int total, std::int64_t memory)> progress;
+  std::function<void(const RunFrame&)> frame;  // every frame written, in order
+  std::function<bool()> stop;                  // true: stop after the frame in progress
+};
+
+struct RunSummary {
+  int first = 0, last = 0;  // the range
+  int written = 0;          // frames written by this run
+  int rendered = 0;         // frames rendered, the halo outside the range included
+  int keyframes = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0,
+      at_rest = 0;
+  double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0;
+  std::uint64_t primary_rays = 0;      // of the frames written
+  std::uint64_t all_primary_rays = 0;  // of every frame rendered
+  std::size_t traced_pixels = 0;
+  double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0,
+         source_waited = 0, wall = 0;
+  std::int64_t peak_accounted = 0, budget = 0;
+  bool stopped = false;
+};
+
+// A run in two steps: the constructor does the set-up (scene, path, memory plan, tracer),
+// run() renders. Callers that need the tracer or the walkthrough between the two (to
+// compare the frames with traces of the same cameras) take them from here.
+class RenderRun {
+ public:
+  // Throws wt::Error (UsageError for options wrong by themselves) naming the option, file
+  // or line; a budget below the plan is refused before the BVH is built.
+  explicit RenderRun(const RunOptions& options);
+  ~RenderRun();
+  RenderRun(const RenderRun&) = delete;
+  RenderRun& operator=(const RenderRun&) = delete;
+
+  const RunSetup& setup() const;
+  const Walkthrough& walkthrough() const;
+  const Tracer& tracer() const;
+  // Renders the range once (hooks.setup is not called: setup() has it).
+  RunSummary run(const RunHooks& hooks = {});
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// Set-up, hooks.setup, then the run.
+RunSummary render_walkthrough(const RunOptions& options, const RunHooks& hooks = {});
+
+}  // namespace wt

@@ -1,0 +1,75 @@
+#include "engine/stream/derive_frame.hpp"
+
+#include <algorithm>
+#include "engine/util/timing.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace wt {
+
+void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
+                  Frame& frame, const DeriveOptions& options, DeriveStats* stats,
+                  DeriveWorkspace* workspace) {
+  const Camera& camera = frame.camera;
+  if (frame.color.width() != camera.width || frame.color.height() != camera.height ||
+      frame.traced.width() != camera.width || frame.traced.height() != camera.height)
+    throw std::invalid_argument(
+        "derive_frame: the frame's planes differ from its camera's size");
+  DeriveStats local_stats;
+  DeriveStats& st = stats ? *stats : local_stats;
+  st = DeriveStats{};
+  DeriveWorkspace local_workspace;
+  DeriveWorkspace& ws = workspace ? *workspace : local_workspace;
+
+  auto start = std::chrono::steady_clock::now();
+  const WarpOptions warp_options = retexturing_warp(tracer, options.warp);
+  warp(key_a, camera, ws.from_a, warp_options, &ws.warp);
+  warp(key_b, camera, ws.from_b, warp_options, &ws.warp);
+  st.warp_seconds = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  const int span = key_b.index - key_a.index;
+  const double time =
+      span != 0 ? static_cast<double>(frame.index - key_a.index) / span : 0.5;
+  Plane<std::uint8_t> mask = blend(ws.from_a, ws.from_b, time, frame, options.blend);
+  const auto& retrace = options.retrace_objects;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    st.holes += mask[i];
+    if (!mask[i] && !retrace.empty() &&
+        std::binary_search(retrace.begin(), retrace.end(), frame.id[i])) {
+      mask[i] = 1;
+      ++st.objects;
+    }
+    st.traced += mask[i];
+  }
+  frame.traced.fill(0);
+  st.blend_seconds = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  if (st.traced > 0) tracer.trace_masked(frame, mask);
+  st.trace_seconds = seconds_since(start);
+}
+
+WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
+  base.textures = &tracer.scene();
+  base.prefilter_textures = tracer.options().prefilter_textures;
+  return base;
+}
+
+std::size_t derive_working_set_bytes(int width, int height) {
+  const std::size_t n =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
+         2 * n * sizeof(std::uint8_t);
+}
+
+Frame derive_frame(int index, const Camera& camera, const Frame& key_a,
+                   const Frame& key_b, const Tracer& tracer, const DeriveOptions& options,
+                   DeriveStats* stats, DeriveWorkspace* workspace) {
+  Frame frame(index, camera);
+  derive_frame(key_a, key_b, tracer, frame, options, stats, workspace);
+  return frame;
+}
+
+}  // namespace wt

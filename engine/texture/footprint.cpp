@@ -1,0 +1,63 @@
+#include "engine/texture/footprint.hpp"
+
+#include <cmath>
+
+namespace wt {
+
+namespace {
+// |n . wi| is kept above this, so that tangent rays give huge but finite footprints.
+constexpr float kMinCos = 1e-8f;
+
+float safe_cos(const V3f& wi, const V3f& n) {
+  const float c = n.dot(wi);
+  return std::abs(c) >= kMinCos ? c : (c < 0 ? -kMinCos : kMinCos);
+}
+
+// An offset u across the ray moved along wi onto the plane: u - wi (n.u) / (n.wi), in
+// the form (c u - wi (n.u)) / c, where a component along an axis-aligned normal cancels
+// exactly (the floor at y = 0 is a cell boundary in y: any width there would grey it).
+V3f onto_plane(const V3f& u, const V3f& wi, const V3f& n, float c) {
+  return (u * c - wi * n.dot(u)) / c;
+}
+
+}  // namespace
+
+Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex,
+                          const V3f& ey) {
+  // The ray through the next sample position, wi + e, meets the plane at t (n.wi) /
+  // (n.(wi + e)) along it; to first order the hit moves by t (e - wi (n.e) / (n.wi)).
+  const float c = safe_cos(wi, n);
+  return {onto_plane(ex, wi, n, c) * t, onto_plane(ey, wi, n, c) * t};
+}
+
+Footprint cone_footprint(const V3f& wi, const V3f& n, float width) {
+  // A square across the ray: a along the plane, perpendicular to the plane of incidence
+  // (kept as it is), and b = wi x a in it (stretched by 1 / cos on the plane).
+  V3f a = n.cross(wi);
+  float len = a.length();
+  if (!(len > 1e-6f)) {  // normal incidence: any direction in the plane
+    a = n.cross(std::abs(n.x) < 0.9f ? V3f(1, 0, 0) : V3f(0, 1, 0));
+    len = a.length();
+  }
+  a /= len;
+  const V3f b = wi.cross(a);
+  return {a * width, onto_plane(b, wi, n, safe_cos(wi, n)) * width};
+}
+
+V3f box_widths(const Footprint& f) {
+  const V3f &x = f.dpdx, &y = f.dpdy;
+  return V3f(std::sqrt(x.x * x.x + y.x * y.x), std::sqrt(x.y * x.y + y.y * y.y),
+             std::sqrt(x.z * x.z + y.z * y.z));
+}
+
+Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
+                            float depth, float spacing) {
+  const auto step = static_cast<float>(static_cast<double>(spacing) / camera.focal);
+  const Imath::V3d r = camera.right(), dn = camera.down();
+  const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
+  const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y),
+               static_cast<float>(dn.z));
+  return pixel_footprint(wi, n, depth, ex * step, ey * step);
+}
+
+}  // namespace wt

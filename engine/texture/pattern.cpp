@@ -1,0 +1,87 @@
+#include "engine/texture/pattern.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wt {
+
+namespace {
+// Widths below this share of a tile are point samples: the closed form's difference
+// quotient loses its digits there, and a footprint that small covers no edge anyway.
+constexpr double kPointWidth = 1e-6;
+// 1 up to two periods, then smoothly to 0 at four: what a box wider than two periods
+// leaves is at most h / w of the contrast, the box's own aliasing rather than detail.
+double wide_box_fade(double h, double w) {
+  const double period = 2.0 * h;
+  if (!(w < 4.0 * period)) return 0.0;  // also NaN
+  if (w <= 2.0 * period) return 1.0;
+  const double s = (4.0 * period - w) / (2.0 * period);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+// The parallelogram is cut into kTaps x kTaps, each part filtered by the box of its own
+// widths: a sheared or rotated footprint then keeps close to its shape instead of its
+// bounding box's (what the reference's sub-pixel samples add up to).
+// 2 x 2 raised the floor's PSNR against the reference on atrium frame 100 (320x240,
+// unfiltered) from 31.7 to 35.4 dB; 4 x 4 gave 37.2 for four times the pattern's cost.
+constexpr int kTaps = 2;
+}  // namespace
+
+double box_filtered_square_wave(double x, double h, double w) {
+  if (!(w > kPointWidth * h)) {
+    const double cell = std::floor(x / h);
+    return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
+  }
+  // S, the integral of the wave from 0: a triangle wave between 0 and h of period 2h.
+  const auto integral = [h](double y) {
+    return h - std::abs(y - 2.0 * h * std::floor(y / (2.0 * h)) - h);
+  };
+  return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w;
+}
+
+double filtered_square_wave(double x, double h, double w) {
+  const double fade = wide_box_fade(h, w);
+  return fade > 0.0 ? fade * box_filtered_square_wave(x, h, w) : 0.0;
+}
+
+V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
+  if (m.pattern != Pattern::Tiles) return m.diffuse;
+  // A checkerboard of cubes half a period wide, in all three world axes (on the floor the
+  // y factor is constant): the product of three square waves, +1 on the diffuse cells. A
+  // box filter is separable, so the filtered pattern is the product of the three
+  // filtered waves, and the albedo the mix of the two colours by it.
+  const double h = 0.5 * static_cast<double>(m.pattern_period);
+  const V3f w = box_widths(f);
+  const double fade =
+      wide_box_fade(h, w.x) * wide_box_fade(h, w.y) * wide_box_fade(h, w.z);
+  double v = 0.0;
+  if (fade > 0.0) {
+    const double point = kPointWidth * h;
+    const int n = (w.x > point || w.y > point || w.z > point) ? kTaps : 1;
+    const double sx = static_cast<double>(w.x) / n, sy = static_cast<double>(w.y) / n,
+                 sz = static_cast<double>(w.z) / n;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double oi = (i + 0.5) / n - 0.5, oj = (j + 0.5) / n - 0.5;
+        const double qx = p.x + oi * f.dpdx.x + oj * f.dpdy.x,
+                     qy = p.y + oi * f.dpdx.y + oj * f.dpdy.y,
+                     qz = p.z + oi * f.dpdx.z + oj * f.dpdy.z;
+        v += box_filtered_square_wave(qx, h, sx) * box_filtered_square_wave(qy, h, sy) *
+             box_filtered_square_wave(qz, h, sz);
+      }
+    v *= fade / (n * n);
+  }
+  const auto a = static_cast<float>(0.5 * (1.0 + v));
+  return m.diffuse * a + m.pattern_color * (1.0f - a);
+}
+
+V3f pattern_point(const Material& m, const V3f& p, const V3f& facing_normal) {
+  return m.pattern == Pattern::None ? p : p - facing_normal * (1e-3f * m.pattern_period);
+}
+
+V3f mean_albedo(const Material& m) {
+  if (m.pattern == Pattern::Tiles) return (m.diffuse + m.pattern_color) * 0.5f;
+  return m.diffuse;
+}
+
+}  // namespace wt

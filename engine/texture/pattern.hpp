@@ -1,0 +1,30 @@
+#pragma once
+// Procedural patterns (Material::pattern): a view-independent albedo evaluated at a world
+// point, box-filtered in closed form over a sample's footprint so that it does not alias
+// at one sample per pixel.
+#include "engine/scene/scene.hpp"
+#include "engine/texture/footprint.hpp"
+
+namespace wt {
+
+// Albedo at a world point, with the material's procedural pattern box-filtered over the
+// footprint (none: the pattern's value at p).
+V3f albedo_at(const Material& m, const V3f& p, const Footprint& footprint = {});
+// Where a surface point reads its pattern: a hair (a thousandth of the period) inside the
+// surface, behind `facing_normal` (toward the ray's side). A 3D pattern has cell walls on
+// planes such as the floor's; there the point's rounding would pick either cell, and a
+// point recomputed from a depth (the warp's) must pick the cell the tracer picked.
+V3f pattern_point(const Material& m, const V3f& p, const V3f& facing_normal);
+// The pattern's mean: what the indirect light sees (it needs no detail finer than a
+// vertex).
+V3f mean_albedo(const Material& m);
+
+// The mean over [x - w/2, x + w/2] of the square wave that is +1 on [2kh, (2k+1)h) and -1
+// on [(2k+1)h, (2k+2)h): the 1D factor of the tiles, in closed form (w = 0: its value at
+// x).
+double box_filtered_square_wave(double x, double h, double w);
+// The same with the residual of a box wider than two periods faded out (the mean, 0, is
+// reached at four periods); NaN or infinite widths give 0.
+double filtered_square_wave(double x, double h, double w);
+
+}  // namespace wt

@@ -1,0 +1,4 @@
+wt_test(memory_plan_test memory_plan_test.cpp)
+target_link_libraries(memory_plan_test PRIVATE wt_budgets)
+wt_test(frame_pool_test frame_pool_test.cpp)
+target_link_libraries(frame_pool_test PRIVATE wt_budgets)

@@ -1,0 +1,2 @@
+wt_test(texture_filter_test texture_filter_test.cpp)
+target_link_libraries(texture_filter_test PRIVATE wt_texture wt_trace wt_filter)
