@@ -48,7 +48,7 @@ MemoryPlan plan_memory(const RunShape& s) {
           std::to_string(plan.window_frames) + ", one rendered, one written)",
       plan.pool_frames * s.frame_bytes);
   add("keyframes held: " + std::to_string(plan.keyframes_held),
-      plan.keyframes_held * s.frame_bytes);
+      plan.keyframes_held * (s.keyframe_bytes > 0 ? s.keyframe_bytes : s.frame_bytes));
   if (s.keyframes) add("deriving a frame (two warps, blend)", s.derive_bytes);
   if (s.recursion) add("segment analysis and the metric", s.analysis_bytes);
   add("filter workspace", s.filter_bytes);

@@ -11,11 +11,12 @@ namespace wt {
 // What the run is, as far as memory goes. Every per-frame figure comes from the stage
 // that owns the buffers (their *_bytes functions), so the plan follows the code.
 struct RunShape {
-  std::int64_t frame_bytes = 0;  // one frame's planes (colour and G-buffer)
-  int halo = 0;                  // frames on each side the filter (or the flow) needs
-  bool keyframes = false;        // fixed or hybrid: keyframes held by the source
-  int key_every = 25;            // initial segment length (the recursion's depth follows)
-  bool recursion = false;        // hybrid: keyframes pending in the segment recursion
+  std::int64_t frame_bytes = 0;     // one frame's planes (colour and G-buffer)
+  std::int64_t keyframe_bytes = 0;  // one held keyframe (0: frame_bytes)
+  int halo = 0;                     // frames on each side the filter (or the flow) needs
+  bool keyframes = false;           // fixed or hybrid: keyframes held by the source
+  int key_every = 25;      // initial segment length (the recursion's depth follows)
+  bool recursion = false;  // hybrid: keyframes pending in the segment recursion
   std::int64_t derive_bytes = 0;  // working set of deriving one frame (two warps, blend)
   std::int64_t analysis_bytes =
       0;                          // hybrid: the metric and the analysis of a middle frame

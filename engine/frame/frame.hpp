@@ -19,6 +19,9 @@ struct Frame {
   Plane<std::uint8_t> material;  // MaterialClass of the visible surface
   Plane<V3f> normal;             // world-space shading normal (0 for background)
   Plane<std::uint8_t> traced;    // 1 where the pixel was ray traced
+  // Keyframes only (empty otherwise): the colour a warp carries, computed once per
+  // keyframe - colour / albedo where the warp re-textures, the colour elsewhere.
+  Plane<V3f> shading;
 
   Frame() = default;
   Frame(int frame_index, const Camera& cam)
@@ -34,7 +37,20 @@ struct Frame {
   int height() const { return camera.height; }
 };
 
-// The bytes of one width x height frame's planes.
+// Copies the planes a stage passes on (all but a keyframe's shading) into `to`, reusing
+// its buffers when they have the size.
+inline void copy_frame(const Frame& from, Frame& to) {
+  to.index = from.index;
+  to.camera = from.camera;
+  to.color = from.color;
+  to.depth = from.depth;
+  to.id = from.id;
+  to.material = from.material;
+  to.normal = from.normal;
+  to.traced = from.traced;
+}
+
+// The bytes of one width x height frame's planes (a keyframe's shading not included).
 inline std::size_t frame_bytes(int width, int height) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);

@@ -33,6 +33,10 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
                         {"filter", job.filter_seconds},
                         {"aqm", st.aqm_seconds},
                         {"output", output_seconds}}}};
+  if (job.filtered)
+    j["antialiasing"] = {{"resolved_share", static_cast<double>(job.aa_pixels) / px},
+                         {"shaded_samples", job.aa_shaded},
+                         {"primary_rays", job.aa_rays}};
   if (st.segment) j["segment"] = analysis_json(*st.segment);
   if (!st.decisions.empty()) {
     j["decisions"] = nlohmann::json::array();

@@ -2,7 +2,9 @@
 
 #include "budgets/memory_account.hpp"
 #include "budgets/memory_plan.hpp"
+#include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
+#include "engine/frame/subpixel_pattern.hpp"
 #include "engine/plan/chunk_range.hpp"
 #include "engine/run/flow_planes.hpp"
 #include "engine/run/frame_stats_json.hpp"
@@ -33,6 +35,18 @@ namespace wt {
 
 namespace {
 
+// The tracer's primary rays and shading at the reference's sub-pixel positions, as the
+// coverage antialiasing asks for them.
+CoverageSampler coverage_sampler(const Tracer& tracer) {
+  CoverageSampler s;
+  s.intersect = [&tracer](const Camera& c, std::span<const V2d> p,
+                          std::span<PrimaryHit> h) { tracer.intersect(c, p, h); };
+  s.shade = [&tracer](const Camera& c, std::span<const V2d> p, float spacing,
+                      std::span<V3f> out) { tracer.shade(c, p, spacing, out); };
+  s.offsets = reference_subpixel_pattern().offsets;
+  return s;
+}
+
 std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exposure) {
   switch (o.video) {
     case VideoKind::None: return nullptr;
@@ -59,7 +73,8 @@ std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exp
 struct RenderRun::State {
   RunOptions o;
   std::optional<OutputPattern> pattern;
-  bool write_images = false, exr = false, filtering = false;
+  bool write_images = false, exr = false;
+  Antialiasing antialiasing = Antialiasing::None;  // what the frames get
   int halo = 1;
   std::unique_ptr<std::ofstream> stats;
   SceneSource source;
@@ -116,8 +131,9 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
                 std::to_string(walk.frame_count() - 1));
   const double load_seconds = seconds_since(load_start);
 
-  // The filter needs 4 frames on each side (its 9 temporal taps); the flow alone needs 1.
-  st.filtering = o.filter && o.mode != RenderMode::Reference;
+  // The paper's filter needs 4 frames on each side (its 9 temporal taps); the flow alone
+  // needs 1, as does the coverage antialiasing.
+  st.antialiasing = effective_antialiasing(o.antialiasing, o.mode);
   TraceOptions topt;
   topt.threads = o.threads;
   st.filter_options.sigma_space = o.sigma_space;
@@ -128,7 +144,7 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   st.filter_options.antialiased_objects =
       antialiased_texture_objects(st.source.scene, topt.prefilter_textures);
   validate(st.filter_options);
-  st.halo = st.filtering ? st.filter_options.temporal_taps / 2 : 1;
+  st.halo = run_halo(st.antialiasing);
   st.exr = st.write_images && st.pattern->format() == ImageFormat::Exr;
 
   // The memory plan, first without the tracer's lighting (refused before the BVH is
@@ -137,8 +153,7 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   shape.mode = o.mode;
   shape.width = o.width;
   shape.height = o.height;
-  shape.filtering = st.filtering;
-  shape.halo = st.halo;
+  shape.antialiasing = o.antialiasing;
   shape.key_every = o.key_every;
   shape.exr = st.exr;
   shape.png = st.write_images && !st.exr;
@@ -230,8 +245,26 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   config.emit_first = first_missing;
   config.emit_last = last;
   config.halo = halo;
-  config.filter = st.filtering;
-  config.filter_options = st.filter_options;
+  const CoverageSampler sampler = coverage_sampler(tracer);
+  FilterWorkspace paper_workspace;
+  if (st.antialiasing == Antialiasing::Paper) {
+    config.filter = [&](std::span<const Frame* const> window, int centre,
+                        Plane<V3f>& out) {
+      filter_frame(window, centre, st.filter_options, out, &paper_workspace);
+      return StreamConfig::FilterReport{};
+    };
+    config.filter_bytes =
+        static_cast<std::int64_t>(filter_working_set_bytes(o.width, o.height));
+  } else if (st.antialiasing == Antialiasing::Coverage) {
+    config.filter = [&](std::span<const Frame* const> window, int centre,
+                        Plane<V3f>& out) {
+      CoverageStats cs;
+      coverage_antialias(*window[static_cast<std::size_t>(centre)], sampler,
+                         CoverageOptions{}, out, &cs);
+      return StreamConfig::FilterReport{cs.silhouette_pixels, cs.shaded_samples, cs.rays};
+    };
+    config.filter_bytes = static_cast<std::int64_t>(coverage_working_set_bytes(o.width));
+  }
   config.flow = exr;
   config.pool_frames = plan.pool_frames;
   config.output_jobs = plan.output_jobs;

@@ -8,6 +8,7 @@
 #include "engine/aqm/viewing_conditions.hpp"
 #include "engine/frame/frame.hpp"
 #include "engine/plan/segment_analysis.hpp"
+#include "engine/run/run_memory.hpp"
 #include "engine/stream/frame_source.hpp"
 #include "io/obj_reader.hpp"
 
@@ -42,8 +43,8 @@ struct RunOptions {
   ViewingConditions viewing;   // the metric's; fps <= 0: the path's rate
   int threads = 0;             // 0: all cores
   std::int64_t memory_budget = std::int64_t{1} << 30;
-  bool filter = true;  // never applied in reference mode
-  float sigma_space = 0.65f, sigma_time = 2.0f;
+  Antialiasing antialiasing = Antialiasing::Coverage;  // never applied in reference mode
+  float sigma_space = 0.65f, sigma_time = 2.0f;        // the paper's filter
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half

@@ -1,10 +1,13 @@
 #include "engine/run/run_memory.hpp"
 
 #include "engine/aqm/animation_quality_metric.hpp"
+#include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/plan/segment_analysis.hpp"
 #include "engine/stream/derive_frame.hpp"
 #include "engine/stream/frame_stream.hpp"
+#include "engine/stream/keyframe_stage.hpp"
+#include "engine/util/error.hpp"
 
 namespace wt {
 
@@ -18,21 +21,47 @@ std::int64_t writer_bytes(int width, int height, bool exr, bool png, bool video)
   return b;
 }
 
+Antialiasing parse_antialiasing(const std::string& word) {
+  if (word == "none") return Antialiasing::None;
+  if (word == "coverage") return Antialiasing::Coverage;
+  if (word == "paper") return Antialiasing::Paper;
+  throw UsageError("--filter '" + word + "': expected coverage, paper or none");
+}
+
+const char* antialiasing_name(Antialiasing a) {
+  switch (a) {
+    case Antialiasing::None: return "none";
+    case Antialiasing::Coverage: return "coverage";
+    case Antialiasing::Paper: return "paper";
+  }
+  return "?";
+}
+
+int run_halo(Antialiasing effective) {
+  return effective == Antialiasing::Paper ? FilterOptions{}.temporal_taps / 2 : 1;
+}
+
 RunShape render_shape(const RenderShapeInputs& in) {
   RunShape s;
   const int w = in.width, h = in.height;
+  const Antialiasing aa = effective_antialiasing(in.antialiasing, in.mode);
+  const bool filtering = aa != Antialiasing::None;
   s.frame_bytes = static_cast<std::int64_t>(frame_bytes(w, h) + sizeof(StreamFrame));
-  s.halo = in.halo;
+  s.keyframe_bytes =
+      static_cast<std::int64_t>(keyframe_bytes(w, h) + sizeof(TracedKeyframe));
+  s.halo = run_halo(aa);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;
   s.key_every = in.key_every;
   s.derive_bytes = static_cast<std::int64_t>(derive_working_set_bytes(w, h));
   s.analysis_bytes = static_cast<std::int64_t>(
       AnimationQualityMetric::working_set_bytes(w, h) + analysis_working_set_bytes(w, h));
-  s.filter_bytes =
-      in.filtering ? static_cast<std::int64_t>(filter_working_set_bytes(w, h)) : 0;
+  s.filter_bytes = static_cast<std::int64_t>(
+      aa == Antialiasing::Paper      ? filter_working_set_bytes(w, h)
+      : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w)
+                                     : 0);
   s.output_bytes =
-      static_cast<std::int64_t>(output_buffer_bytes(w, h, in.filtering, in.exr)) +
+      static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr)) +
       writer_bytes(w, h, in.exr, in.png, in.video);
   if (in.scene) {
     s.scene_bytes = static_cast<std::int64_t>(in.scene->bytes());

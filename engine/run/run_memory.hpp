@@ -6,13 +6,29 @@
 #include "engine/scene/scene.hpp"
 #include "engine/stream/frame_source.hpp"
 
+#include <string>
+
 namespace wt {
+
+// The antialiasing of the output frames (README, "Antialiasing"): coverage (silhouettes
+// from sub-pixel visibility, the default), the paper's motion-compensated Gaussian, or
+// none. Reference frames are never filtered.
+enum class Antialiasing { None, Coverage, Paper };
+// "none", "coverage", "paper"; throws wt::UsageError naming --filter otherwise.
+Antialiasing parse_antialiasing(const std::string& word);
+const char* antialiasing_name(Antialiasing a);
+// What a mode's frames get: reference frames none, whatever was asked.
+inline Antialiasing effective_antialiasing(Antialiasing a, RenderMode mode) {
+  return mode == RenderMode::Reference ? Antialiasing::None : a;
+}
+// Frames needed on each side of a written one: the paper's 9 temporal taps need 4; the
+// flow alone (EXR channels) needs 1, and so does the coverage antialiasing.
+int run_halo(Antialiasing effective);
 
 struct RenderShapeInputs {
   RenderMode mode = RenderMode::Hybrid;
   int width = 0, height = 0;
-  bool filtering = true;
-  int halo = 4;
+  Antialiasing antialiasing = Antialiasing::Coverage;  // as asked (reference: none)
   int key_every = 25;
   bool exr = false, png = false, video = false;
   const Scene* scene = nullptr;

@@ -79,7 +79,7 @@ void FrameSource::prefetch_after(const Segment& seg) {
 
 void FrameSource::emit_keyframe(int frame, Frame& out, FrameStats& stats) {
   const TracedKeyframe& key = keys_->get(frame);
-  out = key.frame;  // copy-assigning planes of one size reuses the slot's buffers
+  copy_frame(key.frame, out);  // planes of one size reuse the slot's buffers
   stats.key = true;
   stats.traced = stats.pixels;
   stats.trace_seconds += key.trace_seconds;
@@ -91,7 +91,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.key = false;
   const Frame& a = keys_->get(seg.a).frame;
   if (leaf && leaf->camera_at_rest) {
-    out = a;  // the camera rests: the keyframe is the frame
+    copy_frame(a, out);  // the camera rests: the keyframe is the frame
     out.index = frame;
     out.traced.fill(0);
     stats.reused = true;

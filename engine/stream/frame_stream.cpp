@@ -57,19 +57,16 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
   const auto start = clock_type::now();
   FramePool frames(config_.pool_frames,
                    static_cast<std::int64_t>(frame_bytes(width_, height_)), account_);
-  OutputPool outputs(config_.output_jobs,
-                     static_cast<std::int64_t>(output_buffer_bytes(
-                         width_, height_, config_.filter, config_.flow)),
-                     account_);
+  OutputPool outputs(
+      config_.output_jobs,
+      static_cast<std::int64_t>(output_buffer_bytes(
+          width_, height_, static_cast<bool>(config_.filter), config_.flow)),
+      account_);
   if (!frames.reserved() || !outputs.reserved())
     throw Error("memory budget: the frame pool (" + std::to_string(config_.pool_frames) +
                 " frames) does not fit");
-  const AccountedBytes filter_bytes(
-      &account_,
-      config_.filter
-          ? static_cast<std::int64_t>(filter_working_set_bytes(width_, height_))
-          : 0,
-      "the filter workspace");
+  const AccountedBytes filter_bytes(&account_, config_.filter ? config_.filter_bytes : 0,
+                                    "the filter workspace");
   StageQueue<FramePool::Handle>
       rendered;                // source -> filter; an empty handle ends the stream
   StageQueue<OutputJob> jobs;  // filter -> output
@@ -100,7 +97,6 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
   std::thread filter([&] {
     try {
       std::deque<FramePool::Handle> window;  // consecutive frames
-      FilterWorkspace workspace;
       int next = config_.emit_first;
       const auto find = [&](int index) -> const Frame* {
         for (const FramePool::Handle& h : window)
@@ -135,8 +131,11 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
           const auto tf = clock_type::now();
           std::vector<const Frame*> taps;
           for (int k = -config_.halo; k <= config_.halo; ++k) taps.push_back(find(c + k));
-          filter_frame(taps, config_.halo, config_.filter_options, job.buffer->filtered,
-                       &workspace);
+          const StreamConfig::FilterReport fr =
+              config_.filter(taps, config_.halo, job.buffer->filtered);
+          job.aa_pixels = fr.pixels;
+          job.aa_shaded = fr.shaded;
+          job.aa_rays = fr.rays;
           job.filtered = true;
           job.filter_seconds = seconds_since(tf);
         }

@@ -12,11 +12,13 @@
 // stages finish the item in hand and return; on a failure in any stage the others stop
 // and run() rethrows it.
 #include "budgets/frame_pool.hpp"
-#include "engine/filter/motion_compensated_filter.hpp"
+#include "engine/frame/frame.hpp"
 #include "engine/stream/frame_source.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
+#include <cstdint>
 #include <functional>
+#include <span>
 
 namespace wt {
 
@@ -43,6 +45,9 @@ struct OutputJob {
   bool filtered = false;  // buffer->filtered holds the colour, else frame->frame.color
   bool has_flow = false;
   double filter_seconds = 0, flow_seconds = 0;
+  // What the antialiasing did (coverage: the pixels it resolved from sub-samples, the
+  // sub-samples it shaded, its primary rays).
+  std::size_t aa_pixels = 0, aa_shaded = 0, aa_rays = 0;
   const Plane<V3f>& color() const {
     return filtered ? buffer->filtered : frame->frame.color;
   }
@@ -52,8 +57,15 @@ struct StreamConfig {
   int render_first = 0, render_last = -1;  // frames rendered (the range and its halo)
   int emit_first = 0, emit_last = -1;      // frames written
   int halo = 0;                            // frames needed on each side of a written one
-  bool filter = false;
-  FilterOptions filter_options;
+  // The antialiasing of the window's centre frame into `out` (none: the frame's colour is
+  // written). It may return what it did; `filter_bytes` is its workspace.
+  struct FilterReport {
+    std::size_t pixels = 0, shaded = 0, rays = 0;
+  };
+  using Filter = std::function<FilterReport(std::span<const Frame* const> window,
+                                            int centre, Plane<V3f>& out)>;
+  Filter filter;
+  std::int64_t filter_bytes = 0;
   bool flow = false;    // compute the pixel flow for the writer
   int pool_frames = 3;  // from the memory plan (budgets/)
   int output_jobs = 2;

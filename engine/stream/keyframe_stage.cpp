@@ -1,5 +1,7 @@
 #include "engine/stream/keyframe_stage.hpp"
 
+#include "engine/stream/derive_frame.hpp"
+
 #include "engine/util/error.hpp"
 
 #include <chrono>
@@ -28,11 +30,13 @@ void KeyframeStage::run() {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       auto key = std::make_unique<TracedKeyframe>();
-      key->bytes = AccountedBytes(account_,
-                                  static_cast<std::int64_t>(frame_bytes(width_, height_)),
-                                  "a keyframe");
+      key->bytes = AccountedBytes(
+          account_, static_cast<std::int64_t>(keyframe_bytes(width_, height_)),
+          "a keyframe");
       key->frame = Frame(*frame, walk_.camera(*frame, width_, height_));
       key->primary_rays = tracer_.trace(key->frame).primary_rays;
+      // What every warp of the keyframe carries, once (on this stage's thread).
+      warp_shading(key->frame, retexturing_warp(tracer_), key->frame.shading);
       key->trace_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       r.key = std::move(key);

@@ -25,6 +25,12 @@ struct TracedKeyframe {
   std::uint64_t primary_rays = 0;
 };
 
+// The bytes a held width x height keyframe takes: its planes and its warp shading.
+inline std::size_t keyframe_bytes(int width, int height) {
+  return frame_bytes(width, height) +
+         static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * sizeof(V3f);
+}
+
 class KeyframeStage {
  public:
   // width x height frames of `walk` traced by `tracer`; account may be null.

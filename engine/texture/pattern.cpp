@@ -27,16 +27,29 @@ double wide_box_fade(double h, double w) {
 constexpr int kTaps = 2;
 }  // namespace
 
-double box_filtered_square_wave(double x, double h, double w) {
-  if (!(w > kPointWidth * h)) {
-    const double cell = std::floor(x / h);
-    return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
-  }
+namespace {
+// The square wave of half-period h with its reciprocals, computed once per pattern: the
+// waves are evaluated up to 16 samples x 4 taps x 3 axes per pixel (the reference's
+// samples, engine/texture/retexture.cpp), and a multiply costs a fifth of a divide.
+struct SquareWave {
+  double h, inv_h, inv_period;
+  explicit SquareWave(double half) : h(half), inv_h(1.0 / half), inv_period(0.5 / half) {}
   // S, the integral of the wave from 0: a triangle wave between 0 and h of period 2h.
-  const auto integral = [h](double y) {
-    return h - std::abs(y - 2.0 * h * std::floor(y / (2.0 * h)) - h);
-  };
-  return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w;
+  double integral(double y) const {
+    return h - std::abs(y - 2.0 * h * std::floor(y * inv_period) - h);
+  }
+  double box_mean(double x, double w) const {
+    if (!(w > kPointWidth * h)) {
+      const double cell = std::floor(x * inv_h);
+      return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
+    }
+    return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w;
+  }
+};
+}  // namespace
+
+double box_filtered_square_wave(double x, double h, double w) {
+  return SquareWave(h).box_mean(x, w);
 }
 
 double filtered_square_wave(double x, double h, double w) {
@@ -51,6 +64,7 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
   // box filter is separable, so the filtered pattern is the product of the three
   // filtered waves, and the albedo the mix of the two colours by it.
   const double h = 0.5 * static_cast<double>(m.pattern_period);
+  const SquareWave wave(h);
   const V3f w = box_widths(f);
   const double fade =
       wide_box_fade(h, w.x) * wide_box_fade(h, w.y) * wide_box_fade(h, w.z);
@@ -66,8 +80,7 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
         const double qx = p.x + oi * f.dpdx.x + oj * f.dpdy.x,
                      qy = p.y + oi * f.dpdx.y + oj * f.dpdy.y,
                      qz = p.z + oi * f.dpdx.z + oj * f.dpdy.z;
-        v += box_filtered_square_wave(qx, h, sx) * box_filtered_square_wave(qy, h, sy) *
-             box_filtered_square_wave(qz, h, sz);
+        v += wave.box_mean(qx, sx) * wave.box_mean(qy, sy) * wave.box_mean(qz, sz);
       }
     v *= fade / (n * n);
   }

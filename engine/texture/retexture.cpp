@@ -1,7 +1,11 @@
 #include "engine/texture/retexture.hpp"
 
+#include "engine/frame/subpixel_pattern.hpp"
 #include "engine/texture/footprint.hpp"
 #include "engine/texture/pattern.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace wt {
 
@@ -19,6 +23,60 @@ RetexturedObjects::RetexturedObjects(const Scene* scene) {
   if (!any) by_id_.clear();
 }
 
+namespace {
+
+// The reference's samples of a pixel on the plane that its centre sample hits: each
+// sample's ray meets the plane, and its pattern is filtered over its own footprint (a
+// sample spacing of 1 / sqrt(n) pixels for n samples, as the reference gives them). The
+// first four (the rooks) are refined to all sixteen where they differ by more than the
+// reference's contrast, on its refinement scale (the root of the clamped value; here of
+// the albedo, the shading being common to all).
+V3f reference_albedo(const Material& m, const Camera& camera, double u, double v,
+                     const Imath::V3d& point, const V3f& facing) {
+  const SubpixelPattern& sp = reference_subpixel_pattern();
+  const Imath::V3d n(facing.x, facing.y, facing.z);
+  const double plane = n.dot(point - camera.eye);
+  const double x0 = std::floor(u), y0 = std::floor(v);
+  auto sample = [&](int k, float spacing) {
+    const V2f o = sp.offsets[static_cast<std::size_t>(k)];
+    const Imath::V3d d = camera.ray_direction(x0 + static_cast<double>(o.x),
+                                              y0 + static_cast<double>(o.y));
+    const double along = n.dot(d);
+    double t = along != 0.0 ? plane / along : 0.0;
+    // A sample that misses the plane (it grazes the horizon) reads the centre's point.
+    if (!(t > 0.0) || !std::isfinite(t)) t = (point - camera.eye).dot(camera.forward());
+    const V3f dir(static_cast<float>(d.x), static_cast<float>(d.y),
+                  static_cast<float>(d.z));
+    const V3f wi = dir / dir.length();
+    const auto depth = static_cast<float>(t);
+    const V3f p(static_cast<float>(camera.eye.x + d.x * t),
+                static_cast<float>(camera.eye.y + d.y * t),
+                static_cast<float>(camera.eye.z + d.z * t));
+    return albedo_at(m, pattern_point(m, p, facing),
+                     primary_footprint(camera, wi, facing, depth, spacing));
+  };
+  constexpr int first = SubpixelPattern::kRooks, all = SubpixelPattern::kCount;
+  V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
+  const float first_spacing = 1.0f / std::sqrt(static_cast<float>(first));
+  for (int k = 0; k < first; ++k) {
+    const V3f a = sample(k, first_spacing);
+    sum += a;
+    const V3f r(std::sqrt(std::clamp(a.x, 0.0f, 1.0f)),
+                std::sqrt(std::clamp(a.y, 0.0f, 1.0f)),
+                std::sqrt(std::clamp(a.z, 0.0f, 1.0f)));
+    lo = V3f(std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z));
+    hi = V3f(std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z));
+  }
+  const V3f range = hi - lo;
+  if (!(std::max({range.x, range.y, range.z}) > SubpixelPattern::kRefineContrast))
+    return sum / static_cast<float>(first);
+  const float all_spacing = 1.0f / std::sqrt(static_cast<float>(all));
+  for (int k = first; k < all; ++k) sum += sample(k, all_spacing);
+  return sum / static_cast<float>(all);
+}
+
+}  // namespace
+
 V3f primary_albedo(const Material& m, const Camera& camera, double u, double v,
                    float depth, const V3f& n, bool prefilter) {
   if (m.pattern == Pattern::None) return m.diffuse;
@@ -28,13 +86,14 @@ V3f primary_albedo(const Material& m, const Camera& camera, double u, double v,
                 static_cast<float>(d.z));
   const V3f wi = dir / dir.length();
   const V3f facing = n.dot(wi) < 0.0f ? n : -n;
-  const V3f p = pattern_point(m,
-                              V3f(static_cast<float>(camera.eye.x + d.x * depth),
-                                  static_cast<float>(camera.eye.y + d.y * depth),
-                                  static_cast<float>(camera.eye.z + d.z * depth)),
-                              facing);
-  return prefilter ? albedo_at(m, p, primary_footprint(camera, wi, facing, depth, 1.0f))
-                   : albedo_at(m, p);
+  if (prefilter)
+    return reference_albedo(m, camera, u, v, camera.eye + d * static_cast<double>(depth),
+                            facing);
+  return albedo_at(m, pattern_point(m,
+                                    V3f(static_cast<float>(camera.eye.x + d.x * depth),
+                                        static_cast<float>(camera.eye.y + d.y * depth),
+                                        static_cast<float>(camera.eye.z + d.z * depth)),
+                                    facing));
 }
 
 V3f demodulate(const V3f& c, const V3f& albedo) {

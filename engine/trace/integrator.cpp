@@ -60,7 +60,9 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
   const V3f albedo =
-      albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
+      s.has_albedo
+          ? s.albedo
+          : albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;

@@ -23,6 +23,10 @@ struct SurfacePoint {
   // the secondary rays spawned here.
   Footprint footprint;
   float cone_width = 0, cone_spread = 0;
+  // The albedo, when the caller has it already (a pixel's pattern as the reference's
+  // samples see it, engine/texture/retexture.hpp); else from the footprint.
+  bool has_albedo = false;
+  V3f albedo{0, 0, 0};
 };
 
 SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t primitive,

@@ -1,5 +1,7 @@
 #include "engine/trace/tracer.hpp"
 
+#include "engine/frame/subpixel_pattern.hpp"
+#include "engine/texture/retexture.hpp"
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/indirect_light.hpp"
@@ -11,41 +13,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace wt {
 
 namespace {
 constexpr int kTile = 16;  // tiles handed to threads
 constexpr int kBlock = 4;  // 4 x 4 pixels per 16-wide coherent packet
-
-// The fixed sub-pixel positions of the reference: a 4 x 4 grid with a fixed jitter. The
-// first pass takes a rook pattern of four, one per quadrant.
-struct SubpixelPattern {
-  std::array<Imath::V2f, 16> pos;
-  std::array<int, 16> order;  // first the four rooks, then the rest
-  SubpixelPattern() {
-    static constexpr float jitter[16][2] = {
-        {.31f, .62f}, {.77f, .14f}, {.52f, .91f}, {.08f, .43f},
-        {.66f, .28f}, {.19f, .84f}, {.93f, .57f}, {.40f, .05f},
-        {.85f, .71f}, {.24f, .36f}, {.58f, .49f}, {.02f, .97f},
-        {.47f, .22f}, {.71f, .66f}, {.13f, .11f}, {.89f, .80f}};
-    for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i)
-        pos[j * 4 + i] =
-            Imath::V2f((static_cast<float>(i) + jitter[j * 4 + i][0]) / 4.0f,
-                       (static_cast<float>(j) + jitter[j * 4 + i][1]) / 4.0f);
-    const int rooks[4] = {1 * 4 + 0, 3 * 4 + 1, 0 * 4 + 2, 2 * 4 + 3};
-    int k = 0;
-    for (int r : rooks) order[k++] = r;
-    for (int c = 0; c < 16; ++c)
-      if (c != rooks[0] && c != rooks[1] && c != rooks[2] && c != rooks[3])
-        order[k++] = c;
-  }
-};
-const SubpixelPattern& pattern() {
-  static const SubpixelPattern p;
-  return p;
-}
 
 // The scale on which the reference compares its first samples to decide whether a pixel
 // needs more: a gamma of 2 over the clamped value, a cheap stand-in for the display's
@@ -155,6 +129,80 @@ TraceStats Tracer::trace_gbuffer(Frame& frame) const {
   return run(frame, nullptr, Pass::GBuffer);
 }
 
+namespace {
+constexpr std::size_t kPointsPerTask = 256;  // 16 packets: a task of parallel_for
+}  // namespace
+
+void Tracer::intersect(const Camera& cam, std::span<const V2d> points,
+                       std::span<PrimaryHit> hits) const {
+  if (hits.size() < points.size())
+    throw std::invalid_argument("Tracer::intersect: fewer hits than points");
+  RTCScene rtc = embree_->handle();
+  const int tasks =
+      static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
+  parallel_for(tasks, options_.threads, [&](int task) {
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Packet p;
+    const std::size_t lo = static_cast<std::size_t>(task) * kPointsPerTask;
+    const std::size_t hi = std::min(points.size(), lo + kPointsPerTask);
+    for (std::size_t b = lo; b < hi; b += 16) {
+      const int n = static_cast<int>(std::min<std::size_t>(16, hi - b));
+      fill_packet(p, cam, n, [&](int k, double& u, double& v) {
+        u = points[b + static_cast<std::size_t>(k)].x;
+        v = points[b + static_cast<std::size_t>(k)].y;
+        return true;
+      });
+      rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+      for (int k = 0; k < n; ++k) {
+        PrimaryHit& h = hits[b + static_cast<std::size_t>(k)];
+        const unsigned g = p.rh.hit.geomID[k];
+        h.id = g == RTC_INVALID_GEOMETRY_ID ? 0u : g + 1;
+        h.depth = g == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
+                                               : p.rh.ray.tfar[k];
+      }
+    }
+  });
+}
+
+void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing,
+                   std::span<V3f> colors) const {
+  if (colors.size() < points.size())
+    throw std::invalid_argument("Tracer::shade: fewer colours than points");
+  RTCScene rtc = embree_->handle();
+  const int tasks =
+      static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
+  parallel_for(tasks, options_.threads, [&](int task) {
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Packet p;
+    const std::size_t lo = static_cast<std::size_t>(task) * kPointsPerTask;
+    const std::size_t hi = std::min(points.size(), lo + kPointsPerTask);
+    for (std::size_t b = lo; b < hi; b += 16) {
+      const int n = static_cast<int>(std::min<std::size_t>(16, hi - b));
+      fill_packet(p, cam, n, [&](int k, double& u, double& v) {
+        u = points[b + static_cast<std::size_t>(k)].x;
+        v = points[b + static_cast<std::size_t>(k)].y;
+        return true;
+      });
+      rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+      for (int k = 0; k < n; ++k) {
+        V3f& c = colors[b + static_cast<std::size_t>(k)];
+        if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+          c = V3f(0, 0, 0);
+          continue;
+        }
+        const V3f wi = lane_direction(p, k).normalized();
+        c = integrator_->shade(
+            primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures), wi, 0,
+            1.0f);
+      }
+    }
+  });
+}
+
 TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const {
   const Camera& cam = frame.camera;
   const int w = cam.width, h = cam.height;
@@ -213,15 +261,22 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             ++tile_pixels;
             if (!store_gbuffer(p, k, x, y)) continue;
             const V3f wi = lane_direction(p, k).normalized();
-            const SurfacePoint s =
+            SurfacePoint s =
                 primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
             frame.normal(x, y) = s.shading_normal;
+            // A pixel's pattern as the warp re-textures it: from its G-buffer alone.
+            if (s.material->pattern != Pattern::None) {
+              s.albedo =
+                  primary_albedo(*s.material, cam, x + 0.5, y + 0.5, frame.depth(x, y),
+                                 s.shading_normal, options_.prefilter_textures);
+              s.has_albedo = true;
+            }
             if (pass == Pass::Shade)
               frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
           }
         }
     } else {
-      const SubpixelPattern& sp = pattern();
+      const SubpixelPattern& sp = reference_subpixel_pattern();
       const int first = std::clamp(options_.reference_min_samples, 1, 15);
       const int all = std::clamp(options_.reference_max_samples, first, 16);
       // Each sample's share of the pixel sets its footprint (the first samples keep
@@ -234,8 +289,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
           // Lane 0: the pixel centre (G-buffer only); lanes 1..first: the first samples.
           fill_packet(p, cam, first + 1, [&](int k, double& u, double& v) {
             const Imath::V2f o = k == 0 ? Imath::V2f(0.5f, 0.5f)
-                                        : sp.pos[static_cast<std::size_t>(
-                                              sp.order[static_cast<std::size_t>(k - 1)])];
+                                        : sp.offsets[static_cast<std::size_t>(k - 1)];
             u = static_cast<double>(x) + static_cast<double>(o.x);
             v = static_cast<double>(y) + static_cast<double>(o.y);
             return true;
@@ -265,8 +319,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
               std::max({range.x, range.y, range.z}) > options_.reference_contrast) {
             const int more = all - first;
             fill_packet(p, cam, more, [&](int k, double& u, double& v) {
-              const Imath::V2f o = sp.pos[static_cast<std::size_t>(
-                  sp.order[static_cast<std::size_t>(first + k)])];
+              const Imath::V2f o = sp.offsets[static_cast<std::size_t>(first + k)];
               u = static_cast<double>(x) + static_cast<double>(o.x);
               v = static_cast<double>(y) + static_cast<double>(o.y);
               return true;

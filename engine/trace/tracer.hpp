@@ -3,10 +3,13 @@
 // pixels of a mask (holes, re-traced objects), at one sample per pixel; or a whole frame
 // with adaptive supersampling (the reference). Fills colour and the G-buffer.
 #include "engine/frame/frame.hpp"
+#include "engine/frame/primary_hit.hpp"
 #include "engine/scene/scene.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <span>
 
 namespace wt {
 
@@ -49,6 +52,14 @@ class Tracer {
   TraceStats trace_reference(Frame& frame) const;
   // Primary rays only: depth, id, material and normal, no shading (colour left as is).
   TraceStats trace_gbuffer(Frame& frame) const;
+  // Primary rays through image points of `camera` (pixel units; a pixel centre is
+  // x + 0.5): hits[i] for points[i], in coherent packets of 16. No shading.
+  void intersect(const Camera& camera, std::span<const V2d> points,
+                 std::span<PrimaryHit> hits) const;
+  // Radiance along the primary rays through image points, shaded as a pixel of trace():
+  // patterns filtered over a sample footprint of `spacing` pixels.
+  void shade(const Camera& camera, std::span<const V2d> points, float spacing,
+             std::span<V3f> colors) const;
 
   const Scene& scene() const { return scene_; }
   const TraceOptions& options() const { return options_; }

@@ -444,6 +444,37 @@ V3f interpolate_color(const Frame& key, const V3f* color, const float* delta,
 
 }  // namespace
 
+namespace {
+void shade_rows(const Frame& key, const RetexturedObjects& retex,
+                const WarpOptions& options, V3f* shading) {
+  const int sw = key.width(), sh = key.height();
+  parallel_for(sh, std::max(1, options.threads), [&](int y) {
+    for (int x = 0; x < sw; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) +
+                            static_cast<std::size_t>(x);
+      const Material* m = retex[key.id[i]];
+      shading[i] =
+          m && std::isfinite(key.depth[i])
+              ? demodulate(key.color[i],
+                           primary_albedo(*m, key.camera, x + 0.5, y + 0.5, key.depth[i],
+                                          key.normal[i], options.prefilter_textures))
+              : key.color[i];
+    }
+  });
+}
+}  // namespace
+
+void warp_shading(const Frame& key, const WarpOptions& options, Plane<V3f>& shading) {
+  if (shading.width() != key.width() || shading.height() != key.height())
+    shading = Plane<V3f>(key.width(), key.height());
+  const RetexturedObjects retex(options.textures);
+  if (retex.empty()) {
+    shading = key.color;
+    return;
+  }
+  shade_rows(key, retex, options, shading.data());
+}
+
 WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options) {
   WarpedImage out;
   warp(key, target, out, options, nullptr);
@@ -493,21 +524,13 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out,
   const RetexturedObjects retex(options.textures);
   const V3f* source_color = key.color.data();
   if (!retex.empty()) {
-    b.shading.resize(sn);
-    parallel_for(sh, threads, [&](int y) {
-      for (int x = 0; x < sw; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) +
-                              static_cast<std::size_t>(x);
-        const Material* m = retex[key.id[i]];
-        b.shading[i] = m && std::isfinite(key.depth[i])
-                           ? demodulate(key.color[i],
-                                        primary_albedo(*m, key.camera, x + 0.5, y + 0.5,
-                                                       key.depth[i], key.normal[i],
-                                                       options.prefilter_textures))
-                           : key.color[i];
-      }
-    });
-    source_color = b.shading.data();
+    if (key.shading.width() == sw && key.shading.height() == sh) {
+      source_color = key.shading.data();
+    } else {
+      b.shading.resize(sn);
+      shade_rows(key, retex, options, b.shading.data());
+      source_color = b.shading.data();
+    }
   }
 
   out.camera = target;

@@ -79,7 +79,14 @@ class WarpWorkspace {
 // A warped image's planes at width x height.
 std::size_t warped_image_bytes(int width, int height);
 
-// key needs color, depth, id, material and normal planes of key.camera's size.
+// The colour a warp of `key` carries with these options: colour / albedo on re-textured
+// surfaces (the albedo recomputed from the G-buffer, as the tracer gave it), the colour
+// elsewhere. Computed once per keyframe into key.shading, every warp of it skips the
+// work.
+void warp_shading(const Frame& key, const WarpOptions& options, Plane<V3f>& shading);
+
+// key needs color, depth, id, material and normal planes of key.camera's size (and uses
+// key.shading when it has that size and the options re-texture).
 WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options = {});
 // The same into `out`, whose planes are reused when they have the target's size.
 void warp(const Frame& key, const Camera& target, WarpedImage& out,

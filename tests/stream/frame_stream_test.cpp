@@ -2,6 +2,7 @@
 // pool that is the only bound on memory, frames leaving in order, exactly once; stops
 // and failures in any stage end the run without a hang.
 #include "engine/stream/frame_stream.hpp"
+#include "engine/filter/motion_compensated_filter.hpp"
 #include "engine/util/error.hpp"
 
 #include <gtest/gtest.h>
@@ -173,8 +174,12 @@ TEST(FrameStream, TheFilterStageFiltersTheRightWindow) {
   MemoryAccount account;
   StreamConfig c = config_for(0, 12, 4);
   c.render_last = 12;
-  c.filter = true;
-  c.filter_options.threads = 1;
+  FilterOptions filter_options;
+  filter_options.threads = 1;
+  c.filter = [&](std::span<const Frame* const> window, int centre, Plane<V3f>& out) {
+    filter_frame(window, centre, filter_options, out);
+    return StreamConfig::FilterReport{};
+  };
   std::vector<Frame> all;
   for (int i = 0; i <= 12; ++i) {
     StreamFrame f;
@@ -188,7 +193,7 @@ TEST(FrameStream, TheFilterStageFiltersTheRightWindow) {
       const int n = j.index + k;
       taps.push_back(n >= 0 && n <= 12 ? &all[static_cast<std::size_t>(n)] : nullptr);
     }
-    const Plane<V3f> expected = filter_frame(taps, 4, c.filter_options);
+    const Plane<V3f> expected = filter_frame(taps, 4, filter_options);
     ASSERT_TRUE(j.filtered);
     for (std::size_t p = 0; p < expected.size(); ++p)
       EXPECT_EQ(j.color()[p], expected[p]) << "frame " << j.index;

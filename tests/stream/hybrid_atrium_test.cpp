@@ -20,7 +20,7 @@ TEST(HybridAtrium, WithinFivePercentOfTheTraceTracingFewerPixelsThanThePaper) {
   options.first_frame = 100;
   options.last_frame = 199;
   options.threads = 2;
-  options.filter = false;  // the frames before antialiasing
+  options.antialiasing = Antialiasing::None;  // the frames before antialiasing
   const HybridEvaluation e = evaluate_hybrid(options);
   ASSERT_EQ(e.frames.size(), 100u);
   std::printf(

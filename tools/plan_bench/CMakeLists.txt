@@ -5,3 +5,7 @@ target_link_libraries(segment_figure PRIVATE wt_stream wt_io)
 add_executable(hybrid_quality hybrid_quality.cpp)
 target_include_directories(hybrid_quality PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybrid_quality PRIVATE wt_run)
+
+add_executable(error_breakdown error_breakdown.cpp)
+target_include_directories(error_breakdown PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(error_breakdown PRIVATE wt_aqm wt_texture wt_io CLI11::CLI11)

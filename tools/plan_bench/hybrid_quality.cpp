@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.key_every = plan.key_every;
     options.placement = plan;
-    options.filter = false;  // the frames before antialiasing
+    options.antialiasing = Antialiasing::None;  // the frames before antialiasing
     const HybridEvaluation e = evaluate_hybrid(options, threads == 1 ? 1 : 2);
     if (!e.frames.empty()) {
       first = e.frames.front().frame;

@@ -98,8 +98,7 @@ int run_info(const InfoSettings& s) {
     in.mode = mode;
     in.width = size.width;
     in.height = size.height;
-    in.filtering = mode != RenderMode::Reference;
-    in.halo = in.filtering ? 4 : 1;
+    in.antialiasing = Antialiasing::Coverage;  // render's default
     in.key_every = s.key_every;
     in.png = true;
     in.scene = &scene;

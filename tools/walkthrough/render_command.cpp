@@ -67,7 +67,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.viewing.exposure = s.exposure;
   o.viewing.tracking = parse_tracking(s.tracking);
   o.threads = s.threads;
-  o.filter = !s.no_filter;
+  o.antialiasing = s.no_filter ? Antialiasing::None : parse_antialiasing(s.filter);
   o.sigma_space = s.sigma_space;
   o.sigma_time = s.sigma_time;
   o.float_color = s.float_color;
@@ -261,16 +261,19 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_flag("--y4m-420", s.y4m420, "y4m as 4:2:0 (even sizes only)");
   cmd->add_option("--encode", s.encode,
                   "encode with ffmpeg into FILE (e.g. out.mp4; H.264)");
-  cmd->add_flag(
-      "--no-filter", s.no_filter,
-      "no motion-compensated antialiasing (it is never applied in reference mode)");
+  cmd->add_option("--filter", s.filter,
+                  "antialiasing: coverage (silhouettes from sub-pixel visibility), paper "
+                  "(the motion-compensated Gaussian) or none; never in reference mode")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"coverage", "paper", "none"}));
+  cmd->add_flag("--no-filter", s.no_filter, "the same as --filter none");
   cmd->add_option("--filter-sigma-space", s.sigma_space,
-                  "filter: Gaussian width in pixels (5 taps)")
+                  "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()
       ->check(CLI::Range(0.05, 10.0))
       ->check(finite_number());
   cmd->add_option("--filter-sigma-time", s.sigma_time,
-                  "filter: Gaussian width in frames (9 taps along the flow)")
+                  "paper filter: Gaussian width in frames (9 taps along the flow)")
       ->capture_default_str()
       ->check(CLI::Range(0.05, 100.0))
       ->check(finite_number());

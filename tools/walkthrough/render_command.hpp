@@ -38,6 +38,7 @@ struct RenderSettings {
   float exposure = 1.0f;
   std::string stats_file;
   bool resume = false;
+  std::string filter = "coverage";
   bool no_filter = false;
   float sigma_space = 0.65f;
   float sigma_time = 2.0f;

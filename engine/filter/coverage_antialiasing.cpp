@@ -1,0 +1,242 @@
+#include "engine/filter/coverage_antialiasing.hpp"
+
+#include "engine/util/error.hpp"
+#include "engine/util/parallel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace wt {
+
+namespace {
+
+constexpr int kRooks = 4;
+constexpr int kBandRows = 32;  // rows resolved at a time: bounds the buffers
+constexpr int kLookup = 2;     // the nearest same-surface pixel within a 5 x 5
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+bool is_background(float depth) { return !(depth < kInf); }
+
+// The depth change per pixel of the surface at (x, y): per axis the smaller one-sided
+// difference to a neighbour of the same object (the surface's own slope, not the jump at
+// a silhouette next door), summed over the axes.
+float surface_slope(const Frame& f, int x, int y) {
+  const int w = f.width(), h = f.height();
+  const float own = f.depth(x, y);
+  if (is_background(own)) return 0.0f;
+  const std::uint32_t id = f.id(x, y);
+  auto axis = [&](int dx, int dy) {
+    float best = kInf;
+    for (int s : {-1, 1}) {
+      const int xx = x + s * dx, yy = y + s * dy;
+      if (xx < 0 || yy < 0 || xx >= w || yy >= h || f.id(xx, yy) != id) continue;
+      const float d = f.depth(xx, yy);
+      if (!is_background(d)) best = std::min(best, std::abs(d - own));
+    }
+    return best < kInf ? best : 0.0f;
+  };
+  return axis(1, 0) + axis(0, 1);
+}
+
+// Whether a hit lies on the surface a pixel centre shows, `reach` pixels from it.
+bool on_surface(std::uint32_t id, float depth, float slope, const PrimaryHit& hit,
+                float tolerance, float reach) {
+  if (hit.id != id) return false;
+  if (is_background(depth) || is_background(hit.depth))
+    return is_background(depth) && is_background(hit.depth);
+  return std::abs(hit.depth - depth) <= tolerance * depth + slope * reach;
+}
+
+struct Band {
+  std::vector<V2d> points;
+  std::vector<PrimaryHit> hits;  // kRooks per pixel of the band
+  std::vector<float> slope;      // per pixel of the band
+  std::vector<int> silhouettes;  // pixels of the band (index in the band)
+  std::vector<V2d> more_points;  // samples - kRooks per silhouette
+  std::vector<PrimaryHit> more_hits;
+  std::vector<V3f> colors;           // samples per silhouette
+  std::vector<std::uint8_t> shaded;  // 1: the colour is to be shaded
+};
+
+}  // namespace
+
+std::size_t coverage_working_set_bytes(int width) {
+  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
+  constexpr std::size_t kMax = 16;
+  // Rook points and hits and a slope per pixel; for every pixel of a band at most: the
+  // other samples' points and hits, a colour and a flag per sample, its index.
+  return n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
+         n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
+              kMax * (sizeof(V3f) + 1) + sizeof(int));
+}
+
+void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
+                        const CoverageOptions& options, Plane<V3f>& out,
+                        CoverageStats* stats) {
+  const int w = f.width(), h = f.height();
+  auto fits = [&](const auto& p) { return p.width() == w && p.height() == h; };
+  if (w < 1 || h < 1 || !fits(f.color) || !fits(f.depth) || !fits(f.id))
+    throw Error("coverage antialiasing: frame " + std::to_string(f.index) +
+                " has planes of another size than its camera");
+  const int samples = options.samples;
+  if (sampler.offsets.size() < kRooks || samples < kRooks ||
+      static_cast<std::size_t>(samples) > sampler.offsets.size() || samples > 16)
+    throw Error(
+        "coverage antialiasing: samples must be 4 to 16 and no more than the "
+        "sampler's offsets (got " +
+        std::to_string(samples) + ")");
+  if (!(options.depth_tolerance >= 0.0f) || !std::isfinite(options.depth_tolerance))
+    throw Error("coverage antialiasing: depth_tolerance must be finite and >= 0");
+  if (!sampler.intersect || !sampler.shade)
+    throw Error("coverage antialiasing: the sampler has no tracer");
+  out = f.color;
+  CoverageStats local;
+  CoverageStats& st = stats ? *stats : local;
+  st = CoverageStats{};
+  const float tol = options.depth_tolerance;
+  const std::size_t extra = static_cast<std::size_t>(samples - kRooks);
+  Band b;
+
+  for (int y0 = 0; y0 < h; y0 += kBandRows) {
+    const int y1 = std::min(h, y0 + kBandRows);
+    const std::size_t n = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(w);
+    // 1. Detection: the rooks of every pixel of the band.
+    b.points.resize(n * kRooks);
+    b.hits.resize(n * kRooks);
+    b.slope.resize(n);
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i =
+            static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(w) +
+            static_cast<std::size_t>(x);
+        for (int k = 0; k < kRooks; ++k)
+          b.points[i * kRooks + static_cast<std::size_t>(k)] = V2d(
+              x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
+              y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
+        b.slope[i] = surface_slope(f, x, y);
+      }
+    sampler.intersect(f.camera, b.points, b.hits);
+    st.rays += n * kRooks;
+    b.silhouettes.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
+      bool edge = false;
+      for (int k = 0; k < kRooks && !edge; ++k)
+        edge = !on_surface(f.id(x, y), f.depth(x, y), b.slope[i],
+                           b.hits[i * kRooks + static_cast<std::size_t>(k)], tol, 1.0f);
+      if (edge) b.silhouettes.push_back(static_cast<int>(i));
+    }
+    const std::size_t m = b.silhouettes.size();
+    if (m == 0) continue;
+    st.silhouette_pixels += m;
+    // 2. The other samples of the silhouette pixels.
+    b.more_points.resize(m * extra);
+    b.more_hits.resize(m * extra);
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
+      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
+      for (std::size_t k = 0; k < extra; ++k)
+        b.more_points[e * extra + k] =
+            V2d(x + static_cast<double>(sampler.offsets[kRooks + k].x),
+                y + static_cast<double>(sampler.offsets[kRooks + k].y));
+    }
+    if (extra > 0) sampler.intersect(f.camera, b.more_points, b.more_hits);
+    st.rays += m * extra;
+    // 3. Each sample's colour from the pixels that show its surface.
+    b.colors.assign(m * static_cast<std::size_t>(samples), V3f(0, 0, 0));
+    b.shaded.assign(m * static_cast<std::size_t>(samples), 0);
+    parallel_for(static_cast<int>(m), 2, [&](int ei) {
+      const auto e = static_cast<std::size_t>(ei);
+      const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
+      const int px = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int py = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
+      for (int k = 0; k < samples; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        const PrimaryHit& hit =
+            k < kRooks ? b.hits[i * kRooks + ks] : b.more_hits[e * extra + ks - kRooks];
+        const double u = px + static_cast<double>(sampler.offsets[ks].x);
+        const double v = py + static_cast<double>(sampler.offsets[ks].y);
+        const auto matches = [&](int qx, int qy, float reach) {
+          return on_surface(f.id(qx, qy), f.depth(qx, qy), surface_slope(f, qx, qy), hit,
+                            tol, reach);
+        };
+        // Bilinear among the four centres around the sample that show its surface.
+        const double fx = u - 0.5, fy = v - 0.5;
+        const int cx = static_cast<int>(std::floor(fx)),
+                  cy = static_cast<int>(std::floor(fy));
+        const auto ax = static_cast<float>(fx - cx), ay = static_cast<float>(fy - cy);
+        V3f sum(0, 0, 0);
+        float weight = 0;
+        for (int j = 0; j < 2; ++j)
+          for (int l = 0; l < 2; ++l) {
+            const int qx = cx + l, qy = cy + j;
+            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+            const float wt = (l ? ax : 1.0f - ax) * (j ? ay : 1.0f - ay);
+            if (wt <= 0.0f || !matches(qx, qy, 1.5f)) continue;
+            sum += f.color(qx, qy) * wt;
+            weight += wt;
+          }
+        V3f& c = b.colors[e * static_cast<std::size_t>(samples) + ks];
+        if (weight > 1e-4f) {
+          c = sum * (1.0f / weight);
+          continue;
+        }
+        // Else the nearest centre of the 5 x 5 that shows it.
+        double best = 1e30;
+        for (int qy = std::max(0, py - kLookup); qy <= std::min(h - 1, py + kLookup);
+             ++qy)
+          for (int qx = std::max(0, px - kLookup); qx <= std::min(w - 1, px + kLookup);
+               ++qx) {
+            const double dx = qx + 0.5 - u, dy = qy + 0.5 - v;
+            const double d2 = dx * dx + dy * dy;
+            if (d2 >= best) continue;
+            if (!matches(qx, qy, static_cast<float>(std::abs(dx) + std::abs(dy))))
+              continue;
+            best = d2;
+            c = f.color(qx, qy);
+          }
+        if (best >= 1e30) b.shaded[e * static_cast<std::size_t>(samples) + ks] = 1;
+      }
+    });
+    // 4. Samples no pixel nearby shows: shaded by the tracer, in order.
+    std::vector<V2d> shade_points;
+    std::vector<std::size_t> shade_slots;
+    for (std::size_t e = 0; e < m; ++e)
+      for (int k = 0; k < samples; ++k) {
+        const std::size_t slot =
+            e * static_cast<std::size_t>(samples) + static_cast<std::size_t>(k);
+        if (!b.shaded[slot]) continue;
+        const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
+        const int px = static_cast<int>(i % static_cast<std::size_t>(w));
+        const int py = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
+        shade_points.emplace_back(
+            px + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
+            py + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
+        shade_slots.push_back(slot);
+      }
+    if (!shade_points.empty()) {
+      std::vector<V3f> shaded(shade_points.size());
+      sampler.shade(f.camera, shade_points, 1.0f / std::sqrt(static_cast<float>(samples)),
+                    shaded);
+      for (std::size_t s = 0; s < shaded.size(); ++s)
+        b.colors[shade_slots[s]] = shaded[s];
+      st.shaded_samples += shaded.size();
+    }
+    // 5. The box filter over the pixel: the mean of its samples.
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
+      V3f sum(0, 0, 0);
+      for (int k = 0; k < samples; ++k)
+        sum +=
+            b.colors[e * static_cast<std::size_t>(samples) + static_cast<std::size_t>(k)];
+      out[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + i] =
+          sum * (1.0f / static_cast<float>(samples));
+    }
+  }
+}
+
+}  // namespace wt

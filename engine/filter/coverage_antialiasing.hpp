@@ -1,0 +1,73 @@
+#pragma once
+// Coverage antialiasing: silhouettes resolved from sub-pixel visibility, shading reused
+// from the frame (issue 16; the default antialiasing since).
+//
+// Measured on the atrium against the reference, the error of a one-sample frame is at its
+// silhouettes: a pixel that two surfaces share shows one of them whole. A spatial or
+// temporal low-pass filter cannot fix that: the temporal taps stop at a change of
+// surface, and the spatial Gaussian only blurs (small HDR highlights swell into blobs
+// once the display clamps them). Sub-pixel visibility is cheap (primary rays in coherent
+// packets: tens of millions a second), shading is not. So, per frame:
+// 1. detection: primary rays through the four rook positions of the reference's
+//    sub-pixel pattern, in every pixel; a pixel is a silhouette when one of them finds
+//    another surface than its centre (another id, or a depth off the centre's surface by
+//    more than the tolerance and the local slope) - which also finds features thinner
+//    than a pixel that no pixel centre hits;
+// 2. silhouette pixels get the other twelve positions (all sixteen of the reference's
+//    pattern: where the reference refines a pixel, both see the same samples);
+// 3. each sub-sample takes its surface's colour from the frame itself: bilinear among the
+//    four pixel centres around it that show the same surface, else the nearest such pixel
+//    of the 5 x 5 around; a sub-sample whose surface no pixel nearby shows (a thin
+//    feature) is shaded by the tracer;
+// 4. the pixel is the mean of its sixteen sub-samples (a box filter over the pixel in
+//    linear light, as the reference's). Every other pixel keeps its colour, unblurred.
+// What it does not do: antialias detail inside a surface (the tracer prefilters patterns;
+// reflections in mirrors and glass keep one sample per pixel).
+//
+// Deterministic: each pixel is resolved on its own, in a fixed order; the result does
+// not depend on the thread count, nor on other frames (a range renders as a whole run).
+#include "engine/frame/frame.hpp"
+#include "engine/frame/plane.hpp"
+#include "engine/frame/primary_hit.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <span>
+
+namespace wt {
+
+// What the resolve needs of a tracer (the stream wires the run's): primary hits and
+// shaded radiance through image points of a camera (pixel units, a centre at x + 0.5),
+// and the sub-pixel offsets to sample, the first four a rook pattern.
+struct CoverageSampler {
+  std::function<void(const Camera&, std::span<const V2d>, std::span<PrimaryHit>)>
+      intersect;
+  std::function<void(const Camera&, std::span<const V2d>, float spacing, std::span<V3f>)>
+      shade;
+  std::span<const V2f> offsets;  // 4 to 16, in [0, 1)^2 from the pixel's corner
+};
+
+struct CoverageOptions {
+  int samples = 16;  // sub-samples of a silhouette pixel (4 .. the sampler's offsets)
+  // A sub-sample on the centre's object lies on its surface when its depth is within this
+  // share of the centre's, plus the surface's depth change over a pixel.
+  float depth_tolerance = 0.02f;
+};
+
+struct CoverageStats {
+  std::size_t silhouette_pixels = 0;  // resolved from sub-samples
+  std::size_t shaded_samples = 0;     // sub-samples no pixel nearby could colour
+  std::size_t rays = 0;               // primary rays (detection and silhouettes)
+};
+
+// out: the antialiased colour of `frame` (resized to the frame's size). Needs the frame's
+// colour, depth and id planes. Throws wt::Error on planes of the wrong size, a sampler
+// without offsets, or invalid options.
+void coverage_antialias(const Frame& frame, const CoverageSampler& sampler,
+                        const CoverageOptions& options, Plane<V3f>& out,
+                        CoverageStats* stats = nullptr);
+
+// Bytes the resolve holds besides the frame and the output: its per-band buffers.
+std::size_t coverage_working_set_bytes(int width);
+
+}  // namespace wt
