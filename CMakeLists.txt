@@ -8,6 +8,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# Floating point as written: no fused multiply-add contraction (GCC contracts by default
+# wherever the ISA has FMA), so that every build gives the same frames, whatever ISA it
+# targets.
+add_compile_options(-ffp-contract=off)
+# The machine's own ISA (tools/setup.sh turns it on; off for portable packages). With
+# contraction off the frames are bit for bit those of a baseline x86-64 build.
+option(WT_NATIVE "Build for the CPU of this machine (-march=native)" OFF)
+if(WT_NATIVE)
+  add_compile_options(-march=native)
+endif()
 option(WT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).

@@ -21,5 +21,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
+# Built for this machine's CPU (the frames are the same bits as a portable build's:
+# CMakeLists.txt); pass -DWT_NATIVE=OFF for a package that runs on any x86-64.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DWT_NATIVE=ON "$@"
 cmake --build build -j2

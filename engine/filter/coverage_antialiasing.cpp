@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -51,10 +52,12 @@ bool on_surface(std::uint32_t id, float depth, float slope, const PrimaryHit& hi
 
 struct Band {
   std::vector<V2d> points;
-  std::vector<PrimaryHit> hits;  // kRooks per pixel of the band
-  std::vector<float> slope;      // per pixel of the band
-  std::vector<int> silhouettes;  // pixels of the band (index in the band)
-  std::vector<V2d> more_points;  // samples - kRooks per silhouette
+  std::vector<PrimaryHit> hits;         // kRooks per pixel of the band
+  std::vector<float> slope;             // per pixel of the band
+  std::vector<int> silhouettes;         // pixels of the band (index in the band)
+  std::vector<int> counts;              // samples of each: the rooks, or all
+  std::vector<std::size_t> first_more;  // where each one's other samples start
+  std::vector<V2d> more_points;         // samples - kRooks per pixel whose rooks disagree
   std::vector<PrimaryHit> more_hits;
   std::vector<V3f> colors;           // samples per silhouette
   std::vector<std::uint8_t> shaded;  // 1: the colour is to be shaded
@@ -66,15 +69,17 @@ std::size_t coverage_working_set_bytes(int width) {
   const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
   constexpr std::size_t kMax = 16;
   // Rook points and hits and a slope per pixel; for every pixel of a band at most: the
-  // other samples' points and hits, a colour and a flag per sample, its index.
+  // other samples' points and hits, a colour and a flag per sample, its index and
+  // count, and every sample to be shaded (its point, slot and colour).
   return n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
-              kMax * (sizeof(V3f) + 1) + sizeof(int));
+              kMax * (sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
+         n * kMax * (sizeof(V2d) + sizeof(std::size_t) + sizeof(V3f));
 }
 
 void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
                         const CoverageOptions& options, Plane<V3f>& out,
-                        CoverageStats* stats) {
+                        CoverageStats* stats, const Plane<std::uint8_t>* skip) {
   const int w = f.width(), h = f.height();
   auto fits = [&](const auto& p) { return p.width() == w && p.height() == h; };
   if (w < 1 || h < 1 || !fits(f.color) || !fits(f.depth) || !fits(f.id))
@@ -89,6 +94,8 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
         std::to_string(samples) + ")");
   if (!(options.depth_tolerance >= 0.0f) || !std::isfinite(options.depth_tolerance))
     throw Error("coverage antialiasing: depth_tolerance must be finite and >= 0");
+  if (skip && (skip->width() != w || skip->height() != h))
+    throw Error("coverage antialiasing: the skip mask differs from the frame's size");
   if (!sampler.intersect || !sampler.shade)
     throw Error("coverage antialiasing: the sampler has no tracer");
   out = f.color;
@@ -119,45 +126,59 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
       }
     sampler.intersect(f.camera, b.points, b.hits);
     st.rays += n * kRooks;
+    // A pixel whose rooks all show its centre's surface keeps its colour. One whose
+    // rooks agree with each other on another surface is their mean (as the reference,
+    // which never sees the centre); one whose rooks disagree gets all the samples.
     b.silhouettes.clear();
+    b.counts.clear();
     for (std::size_t i = 0; i < n; ++i) {
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      bool edge = false;
-      for (int k = 0; k < kRooks && !edge; ++k)
-        edge = !on_surface(f.id(x, y), f.depth(x, y), b.slope[i],
-                           b.hits[i * kRooks + static_cast<std::size_t>(k)], tol, 1.0f);
-      if (edge) b.silhouettes.push_back(static_cast<int>(i));
+      if (skip && (*skip)(x, y)) continue;
+      const PrimaryHit* r = &b.hits[i * kRooks];
+      bool on_centre = true, agree = true;
+      for (int k = 0; k < kRooks; ++k) {
+        on_centre = on_centre &&
+                    on_surface(f.id(x, y), f.depth(x, y), b.slope[i], r[k], tol, 1.0f);
+        agree = agree && on_surface(r[0].id, r[0].depth, b.slope[i], r[k], tol, 1.0f);
+      }
+      if (on_centre) continue;
+      b.silhouettes.push_back(static_cast<int>(i));
+      b.counts.push_back(agree ? kRooks : samples);
     }
     const std::size_t m = b.silhouettes.size();
     if (m == 0) continue;
     st.silhouette_pixels += m;
-    // 2. The other samples of the silhouette pixels.
-    b.more_points.resize(m * extra);
-    b.more_hits.resize(m * extra);
+    // 2. The other samples of the pixels whose rooks disagree.
+    b.first_more.assign(m, 0);
+    b.more_points.clear();
     for (std::size_t e = 0; e < m; ++e) {
+      b.first_more[e] = b.more_points.size();
+      if (b.counts[e] == kRooks) continue;
       const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
       for (std::size_t k = 0; k < extra; ++k)
-        b.more_points[e * extra + k] =
-            V2d(x + static_cast<double>(sampler.offsets[kRooks + k].x),
-                y + static_cast<double>(sampler.offsets[kRooks + k].y));
+        b.more_points.emplace_back(
+            x + static_cast<double>(sampler.offsets[kRooks + k].x),
+            y + static_cast<double>(sampler.offsets[kRooks + k].y));
     }
-    if (extra > 0) sampler.intersect(f.camera, b.more_points, b.more_hits);
-    st.rays += m * extra;
+    b.more_hits.resize(b.more_points.size());
+    if (!b.more_points.empty()) sampler.intersect(f.camera, b.more_points, b.more_hits);
+    st.rays += b.more_points.size();
     // 3. Each sample's colour from the pixels that show its surface.
-    b.colors.assign(m * static_cast<std::size_t>(samples), V3f(0, 0, 0));
-    b.shaded.assign(m * static_cast<std::size_t>(samples), 0);
+    const std::size_t stride = static_cast<std::size_t>(samples);
+    b.colors.assign(m * stride, V3f(0, 0, 0));
+    b.shaded.assign(m * stride, 0);
     parallel_for(static_cast<int>(m), 2, [&](int ei) {
       const auto e = static_cast<std::size_t>(ei);
       const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
       const int px = static_cast<int>(i % static_cast<std::size_t>(w));
       const int py = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      for (int k = 0; k < samples; ++k) {
+      for (int k = 0; k < b.counts[e]; ++k) {
         const auto ks = static_cast<std::size_t>(k);
-        const PrimaryHit& hit =
-            k < kRooks ? b.hits[i * kRooks + ks] : b.more_hits[e * extra + ks - kRooks];
+        const PrimaryHit& hit = k < kRooks ? b.hits[i * kRooks + ks]
+                                           : b.more_hits[b.first_more[e] + ks - kRooks];
         const double u = px + static_cast<double>(sampler.offsets[ks].x);
         const double v = py + static_cast<double>(sampler.offsets[ks].y);
         const auto matches = [&](int qx, int qy, float reach) {
@@ -180,7 +201,7 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
             sum += f.color(qx, qy) * wt;
             weight += wt;
           }
-        V3f& c = b.colors[e * static_cast<std::size_t>(samples) + ks];
+        V3f& c = b.colors[e * stride + ks];
         if (weight > 1e-4f) {
           c = sum * (1.0f / weight);
           continue;
@@ -199,16 +220,15 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
             best = d2;
             c = f.color(qx, qy);
           }
-        if (best >= 1e30) b.shaded[e * static_cast<std::size_t>(samples) + ks] = 1;
+        if (best >= 1e30) b.shaded[e * stride + ks] = 1;
       }
     });
     // 4. Samples no pixel nearby shows: shaded by the tracer, in order.
     std::vector<V2d> shade_points;
     std::vector<std::size_t> shade_slots;
     for (std::size_t e = 0; e < m; ++e)
-      for (int k = 0; k < samples; ++k) {
-        const std::size_t slot =
-            e * static_cast<std::size_t>(samples) + static_cast<std::size_t>(k);
+      for (int k = 0; k < b.counts[e]; ++k) {
+        const std::size_t slot = e * stride + static_cast<std::size_t>(k);
         if (!b.shaded[slot]) continue;
         const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
         const int px = static_cast<int>(i % static_cast<std::size_t>(w));
@@ -222,19 +242,18 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
       std::vector<V3f> shaded(shade_points.size());
       sampler.shade(f.camera, shade_points, 1.0f / std::sqrt(static_cast<float>(samples)),
                     shaded);
-      for (std::size_t s = 0; s < shaded.size(); ++s)
-        b.colors[shade_slots[s]] = shaded[s];
+      for (std::size_t k = 0; k < shaded.size(); ++k)
+        b.colors[shade_slots[k]] = shaded[k];
       st.shaded_samples += shaded.size();
     }
     // 5. The box filter over the pixel: the mean of its samples.
     for (std::size_t e = 0; e < m; ++e) {
       const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
       V3f sum(0, 0, 0);
-      for (int k = 0; k < samples; ++k)
-        sum +=
-            b.colors[e * static_cast<std::size_t>(samples) + static_cast<std::size_t>(k)];
+      for (int k = 0; k < b.counts[e]; ++k)
+        sum += b.colors[e * stride + static_cast<std::size_t>(k)];
       out[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + i] =
-          sum * (1.0f / static_cast<float>(samples));
+          sum * (1.0f / static_cast<float>(b.counts[e]));
     }
   }
 }

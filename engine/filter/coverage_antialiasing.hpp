@@ -61,11 +61,13 @@ struct CoverageStats {
 };
 
 // out: the antialiased colour of `frame` (resized to the frame's size). Needs the frame's
-// colour, depth and id planes. Throws wt::Error on planes of the wrong size, a sampler
-// without offsets, or invalid options.
+// colour, depth and id planes. Pixels where `skip` (may be null, else the frame's size)
+// is non-zero keep their colour (holes of a warp that no one will see). Throws wt::Error
+// on planes of the wrong size, a sampler without offsets, or invalid options.
 void coverage_antialias(const Frame& frame, const CoverageSampler& sampler,
                         const CoverageOptions& options, Plane<V3f>& out,
-                        CoverageStats* stats = nullptr);
+                        CoverageStats* stats = nullptr,
+                        const Plane<std::uint8_t>* skip = nullptr);
 
 // Bytes the resolve holds besides the frame and the output: its per-band buffers.
 std::size_t coverage_working_set_bytes(int width);

@@ -1,5 +1,6 @@
 #include "engine/plan/segment_analysis.hpp"
 
+#include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
@@ -93,7 +94,10 @@ std::size_t analysis_working_set_bytes(int width, int height) {
          n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
-         2 * n * sizeof(float);  // the probability map and the dilated masks
+         2 * n * sizeof(float) +  // the probability map and the dilated masks
+         // m as a frame for the antialiasing (its planes, the resolved colour and the
+         // resolve's bands)
+         frame_bytes(width, height) + n * sizeof(V3f) + coverage_working_set_bytes(width);
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
@@ -135,6 +139,20 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material[i] = near.material[i];
   }
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
+  if (options.antialias) {
+    // Both warps antialiased as the derived frames will be, on m's planes.
+    Frame m(segment.middle(), camera_m);
+    m.depth = depth;
+    m.id = id;
+    m.material = material;
+    Plane<V3f> resolved;
+    m.color = std::move(image_a);
+    options.antialias(m, holes, resolved);
+    image_a = std::move(resolved);
+    m.color = std::move(image_b);
+    options.antialias(m, holes, resolved);
+    image_b = std::move(resolved);
+  }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).
   FrameFlow flow =

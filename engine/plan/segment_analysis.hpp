@@ -9,6 +9,7 @@
 #include "engine/warp/forward_warp.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace wt {
@@ -24,6 +25,14 @@ struct PlacementOptions {
   // How the two keyframes are warped into the middle frame: as the derived frames will
   // be (retexturing_warp of the run's tracer).
   WarpOptions warp;
+  // The antialiasing the derived frames will get (the run's; empty: none), applied to
+  // both warps before they are compared, so that the metric judges what the viewer will
+  // see: the warps of a silhouette alias differently at one sample per pixel, while
+  // the antialiased frames resolve it from sub-pixel visibility. Pixels where `skip` is
+  // set (holes) keep their colour.
+  std::function<void(const Frame& frame, const Plane<std::uint8_t>& skip,
+                     Plane<V3f>& out)>
+      antialias;
 };
 
 struct SegmentAnalysis {

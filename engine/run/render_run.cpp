@@ -233,7 +233,14 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   // The video stream, a stage after the filter like the image files.
   std::unique_ptr<VideoSink> video =
       open_video(o, viewing.fps, static_cast<float>(viewing.exposure));
-  FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, o.placement,
+  const CoverageSampler sampler = coverage_sampler(tracer);
+  PlacementOptions placement = o.placement;
+  if (st.antialiasing == Antialiasing::Coverage)
+    placement.antialias = [&sampler](const Frame& f, const Plane<std::uint8_t>& skip,
+                                     Plane<V3f>& out) {
+      coverage_antialias(f, sampler, CoverageOptions{}, out, nullptr, &skip);
+    };
+  FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
@@ -245,7 +252,6 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   config.emit_first = first_missing;
   config.emit_last = last;
   config.halo = halo;
-  const CoverageSampler sampler = coverage_sampler(tracer);
   FilterWorkspace paper_workspace;
   if (st.antialiasing == Antialiasing::Paper) {
     config.filter = [&](std::span<const Frame* const> window, int centre,

@@ -23,7 +23,10 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
   DeriveWorkspace& ws = workspace ? *workspace : local_workspace;
 
   auto start = std::chrono::steady_clock::now();
-  const WarpOptions warp_options = retexturing_warp(tracer, options.warp);
+  // The warps carry shading where they re-texture; the albedo is applied once, after the
+  // blend, at the blended pixel's depth and normal.
+  WarpOptions warp_options = retexturing_warp(tracer, options.warp);
+  warp_options.remodulate = false;
   warp(key_a, camera, ws.from_a, warp_options, &ws.warp);
   warp(key_b, camera, ws.from_b, warp_options, &ws.warp);
   st.warp_seconds = seconds_since(start);
@@ -43,6 +46,8 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
     }
     st.traced += mask[i];
   }
+  apply_albedo(frame.color, camera, frame.depth, frame.normal, frame.id, warp_options,
+               &mask);
   frame.traced.fill(0);
   st.blend_seconds = seconds_since(start);
 

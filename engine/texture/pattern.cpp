@@ -38,13 +38,16 @@ struct SquareWave {
   double integral(double y) const {
     return h - std::abs(y - 2.0 * h * std::floor(y * inv_period) - h);
   }
-  double box_mean(double x, double w) const {
-    if (!(w > kPointWidth * h)) {
-      const double cell = std::floor(x * inv_h);
-      return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
-    }
-    return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w;
+  double point(double x) const {
+    const double cell = std::floor(x * inv_h);
+    return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
   }
+  // The mean over a box of width w (inv_w = 1 / w) centred on x.
+  double box_mean(double x, double w, double inv_w) const {
+    if (!(w > kPointWidth * h)) return point(x);
+    return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) * inv_w;
+  }
+  double box_mean(double x, double w) const { return box_mean(x, w, 1.0 / w); }
 };
 }  // namespace
 
@@ -74,13 +77,19 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
     const int n = (w.x > point || w.y > point || w.z > point) ? kTaps : 1;
     const double sx = static_cast<double>(w.x) / n, sy = static_cast<double>(w.y) / n,
                  sz = static_cast<double>(w.z) / n;
+    const double ix = 1.0 / sx, iy = 1.0 / sy, iz = 1.0 / sz;
+    // An axis the footprint does not extend along (the floor's y) has one value for
+    // every tap.
+    const bool flat_y = f.dpdx.y == 0.0f && f.dpdy.y == 0.0f;
+    const double fy = flat_y ? wave.box_mean(p.y, sy, iy) : 0.0;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double oi = (i + 0.5) / n - 0.5, oj = (j + 0.5) / n - 0.5;
         const double qx = p.x + oi * f.dpdx.x + oj * f.dpdy.x,
-                     qy = p.y + oi * f.dpdx.y + oj * f.dpdy.y,
                      qz = p.z + oi * f.dpdx.z + oj * f.dpdy.z;
-        v += wave.box_mean(qx, sx) * wave.box_mean(qy, sy) * wave.box_mean(qz, sz);
+        const double y_factor =
+            flat_y ? fy : wave.box_mean(p.y + oi * f.dpdx.y + oj * f.dpdy.y, sy, iy);
+        v += wave.box_mean(qx, sx, ix) * y_factor * wave.box_mean(qz, sz, iz);
       }
     v *= fade / (n * n);
   }

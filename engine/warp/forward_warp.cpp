@@ -475,6 +475,24 @@ void warp_shading(const Frame& key, const WarpOptions& options, Plane<V3f>& shad
   shade_rows(key, retex, options, shading.data());
 }
 
+void apply_albedo(Plane<V3f>& color, const Camera& camera, const Plane<float>& depth,
+                  const Plane<V3f>& normal, const Plane<std::uint32_t>& id,
+                  const WarpOptions& options, const Plane<std::uint8_t>* mask) {
+  const RetexturedObjects retex(options.textures);
+  if (retex.empty()) return;
+  const int w = color.width(), h = color.height();
+  parallel_for(h, std::max(1, options.threads), [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                            static_cast<std::size_t>(x);
+      if (mask && (*mask)[i]) continue;
+      if (const Material* m = retex[id[i]]; m && std::isfinite(depth[i]))
+        color[i] *= primary_albedo(*m, camera, x + 0.5, y + 0.5, depth[i], normal[i],
+                                   options.prefilter_textures);
+    }
+  });
+}
+
 WarpedImage warp(const Frame& key, const Camera& target, const WarpOptions& options) {
   WarpedImage out;
   warp(key, target, out, options, nullptr);
@@ -613,7 +631,7 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out,
       }
       o.color[t] =
           interpolate_color(key, in.color, in.delta, in.flags, c.sx, c.sy, ox, oy);
-      if (!retex.empty())
+      if (!retex.empty() && options.remodulate)
         if (const Material* m = retex[in.id[i]]; m && std::isfinite(o.depth[t]))
           o.color[t] *= primary_albedo(*m, target, px + 0.5, py + 0.5, o.depth[t],
                                        in.normal[i], options.prefilter_textures);

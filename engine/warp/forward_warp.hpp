@@ -44,7 +44,11 @@ struct WarpOptions {
   // as it is.
   const Scene* textures = nullptr;
   bool prefilter_textures = true;  // as TraceOptions::prefilter_textures of the keyframes
-  int threads = 2;                 // results are bit-identical for any count
+  // False: re-textured pixels keep the warped shading (colour / albedo); the caller
+  // applies the albedo once (apply_albedo), after blending two warps, instead of each
+  // warp evaluating the pattern at every pixel.
+  bool remodulate = true;
+  int threads = 2;  // results are bit-identical for any count
 };
 
 // A keyframe seen from another camera. Where covered == 0 no sample landed (a hole).
@@ -84,6 +88,14 @@ std::size_t warped_image_bytes(int width, int height);
 // elsewhere. Computed once per keyframe into key.shading, every warp of it skips the
 // work.
 void warp_shading(const Frame& key, const WarpOptions& options, Plane<V3f>& shading);
+
+// Multiplies the re-textured pixels of `color` (those whose id has a pattern, finite
+// depth and mask 0; mask may be null) by the albedo the tracer gives the pixel of
+// `camera` with that depth and normal: the second half of re-texturing when the warps
+// leave it.
+void apply_albedo(Plane<V3f>& color, const Camera& camera, const Plane<float>& depth,
+                  const Plane<V3f>& normal, const Plane<std::uint32_t>& id,
+                  const WarpOptions& options, const Plane<std::uint8_t>* mask = nullptr);
 
 // key needs color, depth, id, material and normal planes of key.camera's size (and uses
 // key.shading when it has that size and the options re-texture).

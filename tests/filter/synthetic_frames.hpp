@@ -27,35 +27,53 @@ struct PanelScene {
   // Of the world direction (unit); null: black.
   std::function<V3f(const V3d& dir)> sky;
 
+  // What the ray through image point (u, v) of cam sees (pixel units, centres at x +
+  // 0.5): depth (camera z; +inf for the sky), id, material and colour.
+  struct Hit {
+    float depth = std::numeric_limits<float>::infinity();
+    std::uint32_t id = 0;
+    std::uint8_t material = 0;
+    V3f color{0, 0, 0};
+  };
+  Hit cast(const Camera& cam, double u, double v) const {
+    const V3d d = cam.ray_direction(u, v);  // camera z = 1: t is depth
+    double best = std::numeric_limits<double>::infinity();
+    const Panel* hit = nullptr;
+    double hx = 0, hy = 0;
+    for (const Panel& p : panels) {
+      if (d.z == 0) continue;
+      const double t = (p.z - cam.eye.z) / d.z;
+      if (!(t > 0) || !(t < best)) continue;
+      const double px = cam.eye.x + t * d.x, py = cam.eye.y + t * d.y;
+      if (px < p.x0 || px > p.x1 || py < p.y0 || py > p.y1) continue;
+      best = t;
+      hit = &p;
+      hx = px;
+      hy = py;
+    }
+    Hit h;
+    if (!hit) {
+      h.color = sky ? sky(d.normalized()) : V3f(0, 0, 0);
+      return h;
+    }
+    h.depth = static_cast<float>(best);
+    h.id = hit->id;
+    h.material = hit->material;
+    h.color = hit->color(hx, hy);
+    return h;
+  }
+
   Frame render(const Camera& cam, int index = 0) const {
     Frame f(index, cam);
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) {
-        const V3d d = cam.ray_direction(x + 0.5, y + 0.5);  // camera z = 1: t is depth
-        double best = std::numeric_limits<double>::infinity();
-        const Panel* hit = nullptr;
-        double hx = 0, hy = 0;
-        for (const Panel& p : panels) {
-          if (d.z == 0) continue;
-          const double t = (p.z - cam.eye.z) / d.z;
-          if (!(t > 0) || !(t < best)) continue;
-          const double px = cam.eye.x + t * d.x, py = cam.eye.y + t * d.y;
-          if (px < p.x0 || px > p.x1 || py < p.y0 || py > p.y1) continue;
-          best = t;
-          hit = &p;
-          hx = px;
-          hy = py;
-        }
+        const Hit h = cast(cam, x + 0.5, y + 0.5);
         f.traced(x, y) = 1;
-        if (!hit) {
-          f.color(x, y) = sky ? sky(d.normalized()) : V3f(0, 0, 0);
-          continue;
-        }
-        // Depth is the camera z of the hit (t along a direction of camera z 1).
-        f.depth(x, y) = static_cast<float>(best);
-        f.id(x, y) = hit->id;
-        f.material(x, y) = hit->material;
-        f.color(x, y) = hit->color(hx, hy);
+        f.color(x, y) = h.color;
+        if (h.id == 0 && !(h.depth < std::numeric_limits<float>::infinity())) continue;
+        f.depth(x, y) = h.depth;
+        f.id(x, y) = h.id;
+        f.material(x, y) = h.material;
       }
     return f;
   }

@@ -319,8 +319,12 @@ namespace wt {
 namespace {
 
 TEST(TextureFilter, OneSamplePerPixelAgreesWithTheReferenceOnTheAtriumFloor) {
-  // Both prefilter every sample over its own footprint, so on the floor (object 1) one
-  // sample per pixel is near the supersampled reference (34.5 and 35.7 dB).
+  // A pixel's pattern is filtered as the reference's samples see it (its four rooks, or
+  // all sixteen where those differ, each over its own footprint, on the plane the centre
+  // sample hits), so on the floor (object 1) one sample per pixel is within what the
+  // shading of each sub-sample adds (44.7 and 45.7 dB). With the pattern filtered over
+  // the pixel's own footprint instead (issue 6's prefilter) it was 34.5 and 35.7 dB: the
+  // two filters alias into different moire where the tiles are near a pixel's size.
   // Point-sampled, the floor was 14 dB from it (frames 0-9 at 320x240), 21 dB after the
   // spatio-temporal filter; with the primary footprints switched off, 13.4 dB here.
   const Scene scene = make_atrium();
@@ -339,7 +343,7 @@ TEST(TextureFilter, OneSamplePerPixelAgreesWithTheReferenceOnTheAtriumFloor) {
     ASSERT_GT(pixels, floor.size() / 5);
     const double psnr = display_psnr(ref.color, one.color, &floor);
     std::printf("  frame %d: floor PSNR %.2f dB against the reference\n", frame, psnr);
-    EXPECT_GT(psnr, 30.0);
+    EXPECT_GT(psnr, 42.0);
   }
 }
 

@@ -96,9 +96,10 @@ int lines_in(const std::string& path) {
 
 using BenchCli = wt::testing::TempDirTest;
 
-const std::vector<std::string> modes = {"reference",    "trace",       "trace+filter",
-                                        "fixed",        "hybrid",      "hybrid-nofilter",
-                                        "hybrid-s0.05", "hybrid-s0.2", "hybrid-s0.4"};
+const std::vector<std::string> modes = {"reference",       "trace",        "trace+filter",
+                                        "trace+paper",     "fixed",        "hybrid",
+                                        "hybrid-nofilter", "hybrid-paper", "hybrid-s0.05",
+                                        "hybrid-s0.2",     "hybrid-s0.4"};
 
 // The quick run on the Cornell box (its setup is cheap; the atrium's would triple the
 // time).
@@ -177,7 +178,7 @@ TEST_F(BenchCli, MissingGnuplotIsReportedAfterTheTable) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("gnuplot was not found"), std::string::npos) << r.output;
   EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(),
-            7u);  // 6 modes and one --split-shares
+            9u);  // 8 modes and one --split-shares
   EXPECT_TRUE(fs::exists(out + "/bench.md"));
   EXPECT_FALSE(fs::exists(out + "/bench.png"));
 
@@ -187,6 +188,37 @@ TEST_F(BenchCli, MissingGnuplotIsReportedAfterTheTable) {
               out,
           "PATH=/nonexistent");
   EXPECT_EQ(skipped.status, 0) << skipped.output;
+}
+
+// A second bench reuses the first one's reference (frames, stats and time) and renders
+// only the modes asked for; a reference of another walkthrough is refused.
+TEST_F(BenchCli, AReferenceIsReusedOnlyForTheSameWalkthrough) {
+  const std::string first = file("first"), second = file("second");
+  const std::string common =
+      "bench --scene cornell --frames 0-2 --size 32x24 --threads 2 "
+      "--no-plot --split-shares 0.3";
+  const CommandResult a = run(common + " --modes trace --keep-frames --out " + first);
+  ASSERT_EQ(a.status, 0) << a.output;
+  const Csv ca = read_csv(first + "/bench.csv");
+  ASSERT_EQ(ca.rows.size(), 2u);  // the reference and the one mode asked for
+  EXPECT_EQ(ca.rows[1].at("mode"), "trace");
+  const CommandResult b = run(common + " --modes hybrid,trace+filter --reuse-reference " +
+                              first + " --out " + second);
+  ASSERT_EQ(b.status, 0) << b.output;
+  const Csv cb = read_csv(second + "/bench.csv");
+  ASSERT_EQ(cb.rows.size(), 3u);
+  EXPECT_EQ(cb.rows[1].at("mode"), "trace+filter");
+  EXPECT_EQ(cb.rows[2].at("mode"), "hybrid");
+  EXPECT_EQ(number(cb.rows[0], "seconds_per_frame"),
+            number(ca.rows[0], "seconds_per_frame"));
+  EXPECT_FALSE(fs::exists(second + "/reference")) << "nothing rendered for the reference";
+  const CommandResult other =
+      run("bench --scene cornell --frames 0-2 --size 40x30 "
+          "--threads 2 --no-plot --modes trace --reuse-reference " +
+          first + " --out " + file("third"));
+  EXPECT_EQ(other.status, 1) << other.output;
+  EXPECT_NE(other.output.find("another walkthrough"), std::string::npos) << other.output;
+  EXPECT_EQ(run(common + " --modes nosuch --out " + file("fourth")).status, 2);
 }
 
 TEST_F(BenchCli, RefusesBadInput) {

@@ -10,6 +10,8 @@
 #include "tools/walkthrough/bench_stats.hpp"
 #include "tools/walkthrough/options.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -23,12 +25,52 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// DIR/<mode>/run.json: what a child was given and what it took, so that a later bench
+// can reuse its frames (the reference) with their time.
+void write_run_record(const fs::path& mode_dir, const nlohmann::json& walkthrough,
+                      const std::vector<std::string>& options, const ChildRun& run) {
+  const nlohmann::json j = {{"walkthrough", walkthrough},
+                            {"options", options},
+                            {"wall_seconds", run.wall_seconds},
+                            {"cpu_seconds", run.cpu_seconds},
+                            {"peak_rss_bytes", run.peak_rss_bytes}};
+  const std::string path = (mode_dir / "run.json").string();
+  std::ofstream out(path);
+  out << j.dump(1) << '\n';
+  if (!out) throw Error("'" + path + "': cannot write");
+}
+
+ChildRun read_run_record(const fs::path& mode_dir, const nlohmann::json& walkthrough) {
+  const std::string path = (mode_dir / "run.json").string();
+  std::ifstream in(path);
+  if (!in)
+    throw Error("--reuse-reference: '" + path + "' is missing (a bench's folder?)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("--reuse-reference: '" + path + "': " + e.what());
+  }
+  if (!j.contains("walkthrough") || j["walkthrough"] != walkthrough)
+    throw Error("--reuse-reference: '" + path + "' is of another walkthrough (" +
+                (j.contains("walkthrough") ? j["walkthrough"].dump() : "none") +
+                "; this bench: " + walkthrough.dump() + ")");
+  ChildRun r;
+  r.exit_status = 0;
+  r.wall_seconds = j.value("wall_seconds", 0.0);
+  r.cpu_seconds = j.value("cpu_seconds", 0.0);
+  r.peak_rss_bytes = j.value("peak_rss_bytes", 0.0);
+  return r;
+}
+
 struct BenchSettings {
   std::string scene = "atrium", up = "y", frames = "0-49", size = "640x480", out;
   double scale = 1, fps = 30;
   int threads = 0, key_every = 25;
   std::vector<double> split_shares = {0.05, 0.2, 0.4};
   bool quick = false, keep_frames = false, no_plot = false;
+  std::vector<std::string> only;  // --modes: the modes to render (empty: all)
+  std::string reuse_reference;    // --reuse-reference: an earlier bench's folder
   bool frames_given = false, size_given = false;
 };
 
@@ -47,18 +89,34 @@ std::string share_text(double v) {
 // measured against).
 std::vector<ModeSpec> modes(const BenchSettings& s) {
   const std::string every = std::to_string(s.key_every);
+  // The default antialiasing (coverage) is what `trace+filter`, `fixed` and `hybrid`
+  // get; the paper's filter and none are rows of their own.
   std::vector<ModeSpec> m = {
       {"reference", {"--mode", "reference"}},
-      {"trace", {"--mode", "trace", "--no-filter"}},
+      {"trace", {"--mode", "trace", "--filter", "none"}},
       {"trace+filter", {"--mode", "trace"}},
+      {"trace+paper", {"--mode", "trace", "--filter", "paper"}},
       {"fixed", {"--mode", "fixed", "--key-every", every}},
       {"hybrid", {"--mode", "hybrid", "--key-every", every}},
-      // The method's frames before the filter: what the filter adds or costs.
-      {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--no-filter"}}};
+      // The method's frames before the antialiasing, and with the paper's filter.
+      {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--filter", "none"}},
+      {"hybrid-paper", {"--mode", "hybrid", "--key-every", every, "--filter", "paper"}}};
   for (double share : s.split_shares)
     m.push_back(
         {"hybrid-s" + share_text(share),
          {"--mode", "hybrid", "--key-every", every, "--split-share", share_text(share)}});
+  if (!s.only.empty()) {
+    std::vector<ModeSpec> kept;
+    for (const ModeSpec& spec : m)
+      if (spec.name == "reference" ||
+          std::find(s.only.begin(), s.only.end(), spec.name) != s.only.end())
+        kept.push_back(spec);
+    for (const std::string& name : s.only)
+      if (std::none_of(m.begin(), m.end(),
+                       [&](const ModeSpec& x) { return x.name == name; }))
+        throw UsageError("--modes: no mode '" + name + "'");
+    m = kept;
+  }
   return m;
 }
 
@@ -89,6 +147,7 @@ int run_bench(BenchSettings s) {
   }
   const ImageSize size = parse_size(s.size);
   const FrameRange range = parse_frames(s.frames);
+  const std::vector<ModeSpec> specs = modes(s);  // refuses an unknown --modes first
   const fs::path dir(s.out);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -163,9 +222,28 @@ int run_bench(BenchSettings s) {
     fs::remove_all(setup_dir, ec);
   }
 
-  const std::vector<ModeSpec> specs = modes(s);
+  // What makes two benches' frames comparable: everything every child gets but its
+  // folder.
+  const nlohmann::json walkthrough_key = {{"scene", s.scene},    {"scale", s.scale},
+                                          {"up", s.up},          {"frames", frames_text},
+                                          {"size", s.size},      {"fps", s.fps},
+                                          {"threads", s.threads}};
+  fs::path reference_dir = dir / "reference";
   for (std::size_t m = 0; m < specs.size(); ++m) {
     const ModeSpec& spec = specs[m];
+    BenchRow row;
+    row.mode = spec.name;
+    row.options = joined(spec.options);
+    if (spec.name == "reference" && !s.reuse_reference.empty()) {
+      // An earlier bench's reference of the same walkthrough: its frames, stats and time.
+      reference_dir = fs::path(s.reuse_reference) / "reference";
+      row.run = read_run_record(reference_dir, walkthrough_key);
+      std::fprintf(stderr, "bench: [%zu/%zu] reference: reused from %s (%.2f s)\n", m + 1,
+                   specs.size(), reference_dir.string().c_str(), row.run.wall_seconds);
+      row.stages = read_stage_figures((reference_dir / "stats.jsonl").string(), frames);
+      report.rows.push_back(std::move(row));
+      continue;
+    }
     const fs::path mode_dir = dir / spec.name;
     fs::remove_all(mode_dir,
                    ec);  // no frame of an earlier run may stand in for a missing one
@@ -173,12 +251,10 @@ int run_bench(BenchSettings s) {
     args.insert(args.end(), spec.options.begin(), spec.options.end());
     std::fprintf(stderr, "bench: [%zu/%zu] %s: render %s ...", m + 1, specs.size(),
                  spec.name.c_str(), joined(spec.options).c_str());
-    BenchRow row;
-    row.mode = spec.name;
-    row.options = joined(spec.options);
     row.run = run_render(spec.name, args);
     std::fprintf(stderr, " %.2f s, peak RSS %.1f MB\n", row.run.wall_seconds,
                  row.run.peak_rss_bytes / 1e6);
+    write_run_record(mode_dir, walkthrough_key, spec.options, row.run);
     row.stages = read_stage_figures((mode_dir / "stats.jsonl").string(), frames);
     report.rows.push_back(std::move(row));
   }
@@ -198,11 +274,20 @@ int run_bench(BenchSettings s) {
     tests.emplace_back((dir / specs[m].name / "%04d.exr").string());
   const int metric_threads = s.threads == 0 ? 2 : std::clamp(s.threads, 1, 2);
   const std::vector<ModeError> errors =
-      compare_to_reference(OutputPattern((dir / "reference" / "%04d.exr").string()),
-                           tests, range.first, range.last, viewing, metric_threads);
+      compare_to_reference(OutputPattern((reference_dir / "%04d.exr").string()), tests,
+                           range.first, range.last, viewing, metric_threads);
   report.rows[0].error.psnr_db = report.rows[0].error.min_psnr_db =
       99;  // identical by definition
-  for (std::size_t m = 1; m < specs.size(); ++m) report.rows[m].error = errors[m - 1];
+  for (std::size_t m = 1; m < specs.size(); ++m) {
+    BenchRow& row = report.rows[m];
+    row.error = errors[m - 1];
+    if (row.stages.frames > row.stages.keyframes &&
+        row.options.find("hybrid") != std::string::npos) {
+      row.planner = planner_agreement((dir / row.mode / "stats.jsonl").string(),
+                                      range.first, row.error.frame_shares);
+      write_segments_csv((dir / row.mode / "segments.csv").string(), row.planner);
+    }
+  }
   finish_rows(report);
 
   if (!s.keep_frames)
@@ -284,6 +369,13 @@ void add_bench_command(CLI::App& app, int* status) {
   cmd->add_flag("--keep-frames", s.keep_frames,
                 "keep every mode's EXR frames (by default only the stats are kept)");
   cmd->add_flag("--no-plot", s.no_plot, "do not draw bench.png (no gnuplot needed)");
+  cmd->add_option("--modes", s.only,
+                  "render only these modes (the reference is always measured), e.g. "
+                  "--modes trace,hybrid")
+      ->delimiter(',');
+  cmd->add_option("--reuse-reference", s.reuse_reference,
+                  "take the reference from an earlier bench's folder (run with "
+                  "--keep-frames, same walkthrough, size, frames, fps and threads)");
   cmd->callback([settings, status] { *status = run_bench(*settings); });
 }
 

@@ -42,6 +42,7 @@ std::vector<ModeError> compare_to_reference(const OutputPattern& reference,
           std::pow(10.0, -psnr / 10.0);  // back to the mean squared error of the frame
       const double share = metric->compare(ref.color, test, velocity).share_above_1jnd;
       e.share_above_1jnd += share;
+      e.frame_shares.push_back(share);
       if (share > e.max_share_above_1jnd || e.worst_frame < 0)
         e.max_share_above_1jnd = share, e.worst_frame = i;
     }

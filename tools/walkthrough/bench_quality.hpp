@@ -10,10 +10,11 @@ namespace wt {
 
 struct ModeError {
   double psnr_db = 0;  // PSNR of the mean squared error over all frames (99: identical)
-  double min_psnr_db = 0;           // the worst frame's
-  double share_above_1jnd = 0;      // mean over the frames of the AQM's share_above_1jnd
-  double max_share_above_1jnd = 0;  // its maximum over the frames
-  int worst_frame = -1;             // where that maximum is
+  double min_psnr_db = 0;            // the worst frame's
+  double share_above_1jnd = 0;       // mean over the frames of the AQM's share_above_1jnd
+  double max_share_above_1jnd = 0;   // its maximum over the frames
+  int worst_frame = -1;              // where that maximum is
+  std::vector<double> frame_shares;  // per frame of the range, in order
 };
 
 // Frames first..last of every test against the reference's (EXR, as `render` writes

@@ -66,6 +66,21 @@ std::string goals(const BenchReport& r) {
       << "x without the scene setup; " << fixed(100 * row.error.share_above_1jnd, 2)
       << " % above 1 JND)\n";
   }
+  // The method must antialias, not only accelerate (issue 16): strictly below one sample
+  // per pixel (the `trace` row, no filter) against the reference.
+  if (const BenchRow* trace_row = find_row(r, "trace")) {
+    for (const BenchRow& row : r.rows) {
+      if (row.mode != "hybrid") continue;
+      o << "- hybrid strictly below trace (one sample per pixel) in the share above 1 "
+           "JND: "
+        << (row.error.share_above_1jnd < trace_row->error.share_above_1jnd ? "met"
+                                                                           : "not met")
+        << " (" << fixed(100 * row.error.share_above_1jnd, 2) << " % against "
+        << fixed(100 * trace_row->error.share_above_1jnd, 2) << " %); "
+        << fixed(trace_row->seconds_per_frame / std::max(row.seconds_per_frame, 1e-9), 2)
+        << "x faster than trace\n";
+    }
+  }
   if (fixed_row) {
     int compared = 0, worse = 0;
     for (const BenchRow& row : r.rows) {
@@ -199,7 +214,38 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
       << " | " << fixed(s.filter, 4) << " | " << fixed(s.output, 4) << " | "
       << fixed(row.run.cpu_seconds / r.frames, 4) << " |\n";
   }
+  bool planner_header = false;
+  for (const BenchRow& row : r.rows) {
+    const PlannerAgreement& p = row.planner;
+    if (p.segments.empty()) continue;
+    if (!planner_header) {
+      o << "\n## The planner against the outcome\n\nPer derived segment of the "
+           "recursion: the share above 1 JND its analysis predicted (the two warps of "
+           "its "
+           "middle frame against each other, stats `segment.share_above_1jnd`) and the "
+           "mean share of its derived frames against the reference. Per segment in "
+           "`<mode>/segments.csv`.\n\n"
+        << "| mode | segments | predicted, mean | actual, mean | correlation |\n"
+        << "| --- | ---: | ---: | ---: | ---: |\n";
+      planner_header = true;
+    }
+    double pred = 0, act = 0;
+    for (const SegmentOutcome& s : p.segments) pred += s.predicted, act += s.actual;
+    const double n = static_cast<double>(p.segments.size());
+    o << "| " << row.mode << " | " << p.segments.size() << " | "
+      << fixed(100 * pred / n, 2) << " % | " << fixed(100 * act / n, 2) << " % | "
+      << (p.segments.size() >= 3 ? fixed(p.correlation, 2) : std::string("-")) << " |\n";
+  }
   o << "\n" << goals(r) << "\n" << plot_note << "\n";
+  write_text(path, o.str());
+}
+
+void write_segments_csv(const std::string& path, const PlannerAgreement& p) {
+  std::ostringstream o;
+  o << "a,b,frames,predicted_share_above_1jnd,actual_share_above_1jnd\n";
+  for (const SegmentOutcome& s : p.segments)
+    o << s.a << ',' << s.b << ',' << s.frames << ',' << general(s.predicted) << ','
+      << general(s.actual) << '\n';
   write_text(path, o.str());
 }
 
@@ -240,15 +286,16 @@ std::string draw_bench_plot(const std::string& gp_path, const std::string& png_p
       << general(row.seconds_per_frame) << '\n';
   // One point type and colour per mode, named in the key: modes with equal figures stay
   // told apart where text labels would overprint.
-  static const char* const colours[] = {"#000000", "#1f77b4", "#17becf",
-                                        "#ff7f0e", "#d62728", "#9467bd",
-                                        "#8c564b", "#e377c2", "#2ca02c"};
-  static const int point_types[] = {7, 4, 6, 8, 5, 10, 12, 14, 2};
+  static const char* const colours[] = {
+      "#000000", "#1f77b4", "#17becf", "#ff7f0e", "#d62728", "#9467bd", "#8c564b",
+      "#e377c2", "#2ca02c", "#bcbd22", "#7f7f7f", "#393b79", "#ad494a", "#637939"};
+  static const int point_types[] = {7, 4, 6, 8, 5, 10, 12, 14, 2, 1, 3, 9, 11, 13};
+  constexpr std::size_t kStyles = sizeof(point_types) / sizeof(point_types[0]);
   o << "EOD\nplot ";
   for (std::size_t i = 0; i < r.rows.size(); ++i)
     o << (i ? ", \\\n     " : "") << "$bench every ::" << i << "::" << i
-      << " using 2:3 with points pt " << point_types[i % 9] << " ps 2 lw 2 lc rgb '"
-      << colours[i % 9] << "' title " << quoted(r.rows[i].mode);
+      << " using 2:3 with points pt " << point_types[i % kStyles] << " ps 2 lw 2 lc rgb '"
+      << colours[i % kStyles] << "' title " << quoted(r.rows[i].mode);
   o << "\n";
   write_text(gp_path, o.str());
   if (!on_path("gnuplot"))

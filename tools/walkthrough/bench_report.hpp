@@ -16,7 +16,8 @@ struct BenchRow {
   ChildRun run;
   StageFigures stages;
   ModeError error;
-  double seconds_per_frame = 0;         // wall clock of the child / frames written
+  PlannerAgreement planner;      // hybrid rows: the segment analyses against the outcome
+  double seconds_per_frame = 0;  // wall clock of the child / frames written
   double speedup_vs_reference = 0;      // reference's seconds_per_frame / this one's
   double render_seconds_per_frame = 0;  // the same less the scene setup time
   double render_speedup_vs_reference = 0;
@@ -40,6 +41,9 @@ extern const char* const bench_csv_columns[];  // null-terminated, in file order
 void write_bench_csv(const std::string& path, const BenchReport& report);
 void write_bench_markdown(const std::string& path, const BenchReport& report,
                           const std::string& plot_note);
+
+// <mode>/segments.csv: the planner's estimate and the outcome of each derived segment.
+void write_segments_csv(const std::string& path, const PlannerAgreement& planner);
 
 // Writes the gnuplot script gp_path and runs gnuplot on it to draw png_path. Returns ""
 // on success, else what went wrong (gnuplot not on PATH, or its exit status).

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 
 namespace wt {
@@ -63,6 +64,41 @@ StageFigures read_stage_figures(const std::string& path, int expected_frames) {
   f.trace_per_derived =
       f.frames > f.keyframes ? derived_trace / (f.frames - f.keyframes) : 0;
   return f;
+}
+
+PlannerAgreement planner_agreement(const std::string& path, int first,
+                                   const std::vector<double>& shares) {
+  std::ifstream in(path);
+  if (!in) throw Error("'" + path + "': cannot open the stats");
+  PlannerAgreement r;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_object() || !j.contains("segment") || !j.contains("frame")) continue;
+    const nlohmann::json& seg = j["segment"];
+    const int frame = j["frame"].get<int>(), a = seg.value("a", 0), b = seg.value("b", 0);
+    const auto k = static_cast<std::size_t>(frame - first);
+    if (frame < first || k >= shares.size()) continue;
+    if (r.segments.empty() || r.segments.back().a != a || r.segments.back().b != b)
+      r.segments.push_back({a, b, 0, seg.value("share_above_1jnd", 0.0), 0.0});
+    SegmentOutcome& s = r.segments.back();
+    s.actual += shares[k];
+    ++s.frames;
+  }
+  for (SegmentOutcome& s : r.segments) s.actual /= s.frames;
+  const double n = static_cast<double>(r.segments.size());
+  if (n < 3) return r;
+  double mp = 0, ma = 0;
+  for (const SegmentOutcome& s : r.segments) mp += s.predicted / n, ma += s.actual / n;
+  double spa = 0, spp = 0, saa = 0;
+  for (const SegmentOutcome& s : r.segments) {
+    spa += (s.predicted - mp) * (s.actual - ma);
+    spp += (s.predicted - mp) * (s.predicted - mp);
+    saa += (s.actual - ma) * (s.actual - ma);
+  }
+  r.correlation = spp > 0 && saa > 0 ? spa / std::sqrt(spp * saa) : 0.0;
+  return r;
 }
 
 }  // namespace wt

@@ -2,6 +2,7 @@
 // What a mode's `render --stats` lines say about it: the share of pixels traced and the
 // time of each stage, for `walkthrough bench`.
 #include <string>
+#include <vector>
 
 namespace wt {
 
@@ -13,6 +14,22 @@ struct StageFigures {
   double trace_per_keyframe = 0;  // trace seconds of the key frames / their number
   double trace_per_derived = 0;   // holes and re-traced objects in derived frames
 };
+
+// The planner's estimate against what came of it, per derived segment (a leaf of the
+// recursion): its middle frame's predicted share above 1 JND between the two warps
+// (the stats' segment.share_above_1jnd) and the mean share above 1 JND of its derived
+// frames against the reference.
+struct SegmentOutcome {
+  int a = 0, b = 0, frames = 0;
+  double predicted = 0, actual = 0;
+};
+struct PlannerAgreement {
+  std::vector<SegmentOutcome> segments;
+  double correlation = 0;  // Pearson's, over the segments (0 with fewer than 3)
+};
+// stats: a hybrid mode's stats file; shares[i]: frame first + i against the reference.
+PlannerAgreement planner_agreement(const std::string& stats, int first,
+                                   const std::vector<double>& shares);
 
 // Reads path (one JSON object per line and frame). Throws wt::Error naming the file and
 // line when a line is not such an object or lacks frame, kind, traced_share or seconds,
