@@ -1,11 +1,18 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
-# Tests run from the project root so that ../shared resolves as the design says.
+# Tests run from the project root so that ../shared resolves as the design says. Each
+# case has ctest's TIMEOUT of 600 s, or `TIMEOUT s` for a suite of long cases (the
+# command line's --timeout does not override a test's own).
 function(wt_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(WT "" "TIMEOUT" "" ${ARGN})
+  if(NOT WT_TIMEOUT)
+    set(WT_TIMEOUT 600)
+  endif()
+  add_executable(${name} ${WT_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${WT_TIMEOUT})
 endfunction()
 
 add_subdirectory(scene)

@@ -96,7 +96,8 @@ TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
                       2);  // split everywhere: every other frame is a keyframe
   RunShape shape;
   shape.keyframes = shape.recursion = true;
-  const std::int64_t frame = static_cast<std::int64_t>(frame_bytes(kW, kH));
+  // A held keyframe: its planes and the shading every warp of it carries.
+  const std::int64_t frame = static_cast<std::int64_t>(keyframe_bytes(kW, kH));
   const std::int64_t fixed =
       static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
                                 AnimationQualityMetric::working_set_bytes(kW, kH) +

@@ -152,7 +152,8 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
   }
   // Fixed traces its keyframes and holes only; trace every pixel.
   EXPECT_EQ(number(csv.rows[1], "traced_share"), 1);
-  EXPECT_LT(number(csv.rows[3], "traced_share"), 0.5);
+  EXPECT_EQ(csv.rows[4].at("mode"), "fixed");
+  EXPECT_LT(number(csv.rows[4], "traced_share"), 0.5);
 
   std::ifstream md_file(out + "/bench.md");
   const std::string md((std::istreambuf_iterator<char>(md_file)),
