@@ -37,11 +37,12 @@ void write_exr(const std::string& path, const Frame& frame,
   const int w = frame.width(), h = frame.height();
   write_atomically(path, [&](const std::string& tmp) {
     Imf::Header header(w, h);
-    // ZIP at a low level: a frame with 13 channels writes several times faster than at
-    // the default level for files a few per cent larger (output must keep up with
-    // derived frames that take tens of milliseconds).
-    header.compression() = Imf::ZIP_COMPRESSION;
-    header.zipCompressionLevel() = 1;
+    // RLE: the writer shares two cores with the renderer. A 640x480 frame with its 11
+    // channels (the flow in float, whose low bits are noise to a compressor) writes in
+    // 65-75 ms for 9.2-9.3 MB, against 173-218 ms for 4.8-6.4 MB with ZIP at level 1,
+    // 260-290 ms for PIZ and 32-35 ms for 11.7 MB uncompressed (/tmp/exrb/r on atrium
+    // and conference frames, issue 16).
+    header.compression() = Imf::RLE_COMPRESSION;
     const Imf::PixelType color_type = options.float_color ? Imf::FLOAT : Imf::HALF;
     for (const char* c : {"R", "G", "B"})
       header.channels().insert(c, Imf::Channel(color_type));

@@ -59,6 +59,12 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  // zlib level 2 and the Up filter: a rendered 640x480 frame writes in 18 ms for 305 kB,
+  // against 91 ms for 301 kB at libpng's defaults (level 6, adaptive filters), 24 ms for
+  // 309 kB at level 1 adaptive, 33 ms for 291 kB at level 3 Paeth (/tmp/pngb, atrium
+  // frame 120). The writer must keep up with derived frames.
+  png_set_compression_level(png, 2);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_write_info(png, info);
   if (bits == 16) png_set_swap(png);  // our samples are little-endian in memory
   for (int y = 0; y < h; ++y)

@@ -52,10 +52,12 @@ bool on_surface(std::uint32_t id, float depth, float slope, const PrimaryHit& hi
 
 struct Band {
   std::vector<V2d> points;
-  std::vector<PrimaryHit> hits;         // kRooks per pixel of the band
-  std::vector<float> slope;             // per pixel of the band
-  std::vector<int> silhouettes;         // pixels of the band (index in the band)
-  std::vector<int> counts;              // samples of each: the rooks, or all
+  std::vector<PrimaryHit> hits;       // kRooks per pixel of the band
+  std::vector<float> slope;           // per pixel of the band
+  std::vector<int> silhouettes;       // pixels of the band (index in the band)
+  std::vector<int> counts;            // samples of each: the rooks, or all
+  std::vector<int> candidates;        // pixels whose rooks are traced (index in the band)
+  std::vector<std::size_t> rooks_of;  // each silhouette's candidate (its rooks' hits)
   std::vector<std::size_t> first_more;  // where each one's other samples start
   std::vector<V2d> more_points;         // samples - kRooks per pixel whose rooks disagree
   std::vector<PrimaryHit> more_hits;
@@ -109,33 +111,45 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
   for (int y0 = 0; y0 < h; y0 += kBandRows) {
     const int y1 = std::min(h, y0 + kBandRows);
     const std::size_t n = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(w);
-    // 1. Detection: the rooks of every pixel of the band.
-    b.points.resize(n * kRooks);
-    b.hits.resize(n * kRooks);
+    // 1. Detection: the rooks of every pixel of the band (tracing them only next to
+    // another surface's pixel centre measured no faster on the conference room and
+    // missed thin features: 3.89 % above 1 JND against 3.79 %).
     b.slope.resize(n);
+    b.candidates.clear();
     for (int y = y0; y < y1; ++y)
       for (int x = 0; x < w; ++x) {
         const std::size_t i =
             static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(w) +
             static_cast<std::size_t>(x);
-        for (int k = 0; k < kRooks; ++k)
-          b.points[i * kRooks + static_cast<std::size_t>(k)] = V2d(
-              x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
-              y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
         b.slope[i] = surface_slope(f, x, y);
+        if (skip && (*skip)(x, y)) continue;
+        b.candidates.push_back(static_cast<int>(i));
       }
-    sampler.intersect(f.camera, b.points, b.hits);
-    st.rays += n * kRooks;
+    const std::size_t nc = b.candidates.size();
+    b.points.resize(nc * kRooks);
+    b.hits.resize(nc * kRooks);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
+      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
+      for (int k = 0; k < kRooks; ++k)
+        b.points[c * kRooks + static_cast<std::size_t>(k)] =
+            V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
+                y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
+    }
+    if (nc > 0) sampler.intersect(f.camera, b.points, b.hits);
+    st.rays += nc * kRooks;
     // A pixel whose rooks all show its centre's surface keeps its colour. One whose
     // rooks agree with each other on another surface is their mean (as the reference,
     // which never sees the centre); one whose rooks disagree gets all the samples.
     b.silhouettes.clear();
     b.counts.clear();
-    for (std::size_t i = 0; i < n; ++i) {
+    b.rooks_of.clear();
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      if (skip && (*skip)(x, y)) continue;
-      const PrimaryHit* r = &b.hits[i * kRooks];
+      const PrimaryHit* r = &b.hits[c * kRooks];
       bool on_centre = true, agree = true;
       for (int k = 0; k < kRooks; ++k) {
         on_centre = on_centre &&
@@ -144,6 +158,7 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
       }
       if (on_centre) continue;
       b.silhouettes.push_back(static_cast<int>(i));
+      b.rooks_of.push_back(c);
       b.counts.push_back(agree ? kRooks : samples);
     }
     const std::size_t m = b.silhouettes.size();
@@ -177,7 +192,7 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
       const int py = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
       for (int k = 0; k < b.counts[e]; ++k) {
         const auto ks = static_cast<std::size_t>(k);
-        const PrimaryHit& hit = k < kRooks ? b.hits[i * kRooks + ks]
+        const PrimaryHit& hit = k < kRooks ? b.hits[b.rooks_of[e] * kRooks + ks]
                                            : b.more_hits[b.first_more[e] + ks - kRooks];
         const double u = px + static_cast<double>(sampler.offsets[ks].x);
         const double v = py + static_cast<double>(sampler.offsets[ks].y);
