@@ -1,6 +1,7 @@
 #include "engine/plan/segment_analysis.hpp"
 
 #include "engine/filter/coverage_antialiasing.hpp"
+#include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
@@ -125,7 +126,9 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   std::size_t hole_count = 0;
   for (std::size_t i = 0; i < image_a.size(); ++i) {
     const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
-    if (!ca && !cb) {
+    if ((!ca && !cb) ||
+        (ca != cb && (ca ? hidden_by_footprint(wb, wa, i, DepthTolerance{})
+                         : hidden_by_footprint(wa, wb, i, DepthTolerance{})))) {
       holes[i] = 1;
       ++hole_count;
       continue;
@@ -177,7 +180,8 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
         ignore[i] = 1;
   }
   r.share_above_1jnd = share_above(aqm.probability, 0.75, &ignore);
-  r.split = segment.splittable() && r.share_above_1jnd > options.split_share;
+  r.split = segment.splittable() && (r.share_above_1jnd > options.split_share ||
+                                      r.hole_share > options.split_hole_share);
   return r;
 }
 

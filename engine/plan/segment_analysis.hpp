@@ -17,6 +17,11 @@ namespace wt {
 struct PlacementOptions {
   int key_every = 25;
   double split_share = 0.10;   // split when more of the unmasked pixels are above 1 JND
+  // ... or when neither warp explains more than this share of m's pixels (holes, and
+  // pixels one warp shows but the other's footprint hides: a wall the camera nears, the
+  // inside of a solid): their derived frames would be mostly traced, and what the
+  // keyframes did not see cannot pass as agreement.
+  double split_hole_share = 0.25;
   double object_share = 0.25;  // re-trace an object with more of its pixels above 1 JND
   int min_group = 16;          // ... or an 8-connected group this large above 2 JND
   // Holes are masked with a margin: the metric's band filters spread a hole's edge over

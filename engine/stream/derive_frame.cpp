@@ -46,6 +46,19 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
     }
     st.traced += mask[i];
   }
+  if (options.probe.spacing > 0) {
+    VisibilityProbeStats probe;
+    probe_visibility(
+        frame,
+        [&tracer](const Camera& c, std::span<const V2d> p, std::span<PrimaryHit> h) {
+          tracer.intersect(c, p, h);
+        },
+        options.probe, mask, &probe, &ws.probe);
+    st.unseen = probe.marked;
+    st.traced += probe.marked;
+    st.probes = probe.probes;
+    st.failed_probes = probe.failed;
+  }
   apply_albedo(frame.color, camera, frame.depth, frame.normal, frame.id, warp_options,
                &mask);
   frame.traced.fill(0);
@@ -62,11 +75,12 @@ WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
   return base;
 }
 
-std::size_t derive_working_set_bytes(int width, int height) {
+std::size_t derive_working_set_bytes(int width, int height, int probe_spacing) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
-         2 * n * sizeof(std::uint8_t);
+         2 * n * sizeof(std::uint8_t) +
+         visibility_probe_bytes(width, height, probe_spacing);
 }
 
 Frame derive_frame(int index, const Camera& camera, const Frame& key_a,

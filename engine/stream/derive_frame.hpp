@@ -4,6 +4,7 @@
 // any pixels the caller asks for) with the tracer's masked entry point. Always from the
 // fully traced keyframes, never from a derived frame.
 #include "engine/frame/frame.hpp"
+#include "engine/stream/visibility_probe.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
@@ -22,12 +23,17 @@ struct DeriveOptions {
   // Objects (ids, sorted) whose pixels are ray traced wherever the blend shows them: the
   // view-dependent objects the metric selected for the segment (PLAN.md, step 4).
   std::vector<std::uint32_t> retrace_objects;
+  // Sparse primary rays that find surfaces neither keyframe saw in front (a thin wall,
+  // the inside of a solid): the pixels around them are traced.
+  VisibilityProbeOptions probe;
 };
 
 struct DeriveStats {
   std::size_t holes = 0;    // pixels neither keyframe supplied
   std::size_t objects = 0;  // pixels of re-traced objects (not holes)
-  std::size_t traced = 0;   // pixels ray traced (holes and re-traced objects)
+  std::size_t unseen = 0;   // pixels traced because a probe found another surface
+  std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, unseen)
+  std::size_t probes = 0, failed_probes = 0;
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };
 
@@ -36,6 +42,7 @@ struct DeriveStats {
 struct DeriveWorkspace {
   WarpWorkspace warp;
   WarpedImage from_a, from_b;
+  VisibilityProbeWorkspace probe;
 };
 
 // `base` with the tracer's scene as the warp's textures, filtered as the tracer filters
@@ -43,13 +50,16 @@ struct DeriveWorkspace {
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
 
 // What deriving a width x height frame holds besides the frame and its keyframes: the
-// workspace (two warps and the warp's scratch) and the blend's mask.
-std::size_t derive_working_set_bytes(int width, int height);
+// workspace (two warps and the warp's scratch, the visibility probes) and the blend's
+// mask.
+std::size_t derive_working_set_bytes(int width, int height,
+                                     int probe_spacing = VisibilityProbeOptions{}.spacing);
 
 // Fills `frame` (its index and camera set, its planes of the camera's size, as Frame's
 // constructor makes them) from keyframes key_a and key_b; their indices give the time
 // weights (equal indices weigh both alike). Afterwards frame.traced is 1 exactly where
-// pixels were ray traced (holes and the pixels of options.retrace_objects); colour and
+// pixels were ray traced (holes, the pixels of options.retrace_objects and those
+// around failed visibility probes); colour and
 // G-buffer come from the trace there and from the blend elsewhere.
 void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
                   Frame& frame, const DeriveOptions& options = {},

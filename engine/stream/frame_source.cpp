@@ -106,6 +106,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.traced = ds.traced;
   stats.holes = ds.holes;
   stats.objects = ds.objects;
+  stats.unseen = ds.unseen;
   stats.warp_seconds += ds.warp_seconds;
   stats.blend_seconds = ds.blend_seconds;
   stats.trace_seconds += ds.trace_seconds;

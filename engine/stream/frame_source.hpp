@@ -26,7 +26,7 @@ const char* mode_name(RenderMode mode);
 struct FrameStats {
   bool key = true;
   bool reused = false;  // the camera rests: the keyframe itself, no warp
-  std::size_t traced = 0, holes = 0, objects = 0, pixels = 0;
+  std::size_t traced = 0, holes = 0, objects = 0, unseen = 0, pixels = 0;
   double aqm_seconds = 0;
   std::optional<SegmentAnalysis> segment;  // the derived segment that holds the frame
   std::vector<SegmentAnalysis> decisions;  // the analyses made while this frame was due

@@ -15,6 +15,17 @@ float inverse(float z) {
 }
 }  // namespace
 
+bool hidden_by_footprint(const WarpedImage& uncovered, const WarpedImage& covered,
+                         std::size_t i, const DepthTolerance& tolerance) {
+  const float occluder = inverse(uncovered.depth[i]);
+  if (occluder == 0.0f) return false;
+  const float shown = inverse(covered.depth[i]);
+  if (occluder <= shown) return false;
+  const float so = uncovered.depth_slope[i] * occluder * occluder,
+              ss = covered.depth_slope[i] * shown * shown;
+  return !same_surface_inverse(occluder, so, shown, ss, tolerance);
+}
+
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
                           Frame& out, const BlendOptions& options) {
   const int w = a.color.width(), h = a.color.height();
@@ -29,7 +40,8 @@ Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double tim
     const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     for (std::size_t i = row; i < row + static_cast<std::size_t>(w); ++i) {
       const bool ca = a.covered[i] != 0, cb = b.covered[i] != 0;
-      if (!ca && !cb) {
+      if ((!ca && !cb) || (ca != cb && (ca ? hidden_by_footprint(b, a, i, options.tolerance)
+                                          : hidden_by_footprint(a, b, i, options.tolerance)))) {
         hole[i] = 1;
         out.color[i] = V3f(0, 0, 0);
         out.depth[i] = std::numeric_limits<float>::infinity();

@@ -2,7 +2,10 @@
 // Compositing two warped keyframes (PLAN.md, "Blending two warps"): where both see the
 // same surface (the depth test of depth_test.hpp at the pixel centre) their colours are
 // averaged, weighted by each sample's confidence and by its keyframe's closeness in
-// time; otherwise the nearer surface wins. Where neither has a sample, a hole.
+// time; otherwise the nearer surface wins. Where neither has a sample, a hole; and where
+// only one has, but the other's footprint holds a nearer surface there (a surface seen up
+// close, stretched past the splat's clamp), a hole too: the sample would show what that
+// surface hides.
 #include "engine/frame/frame.hpp"
 #include "engine/warp/depth_test.hpp"
 #include "engine/warp/forward_warp.hpp"
@@ -18,8 +21,13 @@ struct BlendOptions {
 
 // time: where the frame lies between keyframe a (0) and keyframe b (1). Writes color,
 // depth, id, material and normal of `out` (sized like the warps; traced is left alone)
-// and returns the hole mask: 1 where neither warp covers the pixel (there `out` holds
-// black, +inf depth, id 0).
+// and returns the hole mask: 1 where neither warp covers the pixel or the one that does
+// is hidden (there `out` holds black, +inf depth, id 0).
+// Whether pixel i, covered by `covered` only, lies behind a surface whose footprint
+// reaches it in `uncovered` (the other warp): then neither warp can show it.
+bool hidden_by_footprint(const WarpedImage& uncovered, const WarpedImage& covered,
+                         std::size_t i, const DepthTolerance& tolerance);
+
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
                           Frame& out, const BlendOptions& options = {});
 

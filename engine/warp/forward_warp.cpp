@@ -26,8 +26,10 @@ constexpr double kFootprintSlack = 0.05;
 // A surface stretched beyond the splat's clamp leaves gaps between its splats, through
 // which farther surfaces would show. The rest of its footprint, up to this side, is
 // splatted as depth without colour: a farther sample loses there and the pixel stays a
-// hole for the tracer.
-constexpr int kMaxFootprint = 8;
+// hole for the tracer, and the blend keeps the other warp's farther samples out of it
+// too. 16 pixels: a wall 9 cm ahead warped from a keyframe 80 cm from it (8x) is closed
+// (tests/stream/visibility_test); the cost is the footprint's area, about the target's.
+constexpr int kMaxFootprint = 16;
 
 // What the scatter needs of a source sample.
 struct ScatterSample {
@@ -150,7 +152,8 @@ void prepare_row(const Frame& key, const WarpEquation& eq, const WarpOptions& op
   ResolveSample* const resolve = b.resolve.data();
   const int max_splat = std::clamp(opt.max_splat, 1, 15);
   const int fixed = std::clamp(opt.fixed_splat, 1, 15);
-  const double margin = max_splat + 1.0;
+  // Samples this far outside the target still reach into it with their footprints.
+  const double margin = std::max(max_splat, fixed) + 0.5 * kMaxFootprint + 1.0;
   int lo = th, hi = 0;
   // The warp equation for the whole row first: a loop without branches, whose divisions
   // overlap (the rest of a sample waits on them).
@@ -608,9 +611,13 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out,
                  sy <= static_cast<float>(sh));
       }
       if (hole) {
+        // A footprint without a sample still tells where the keyframe saw a surface:
+        // the blend must not show a farther one from the other warp there.
+        const bool occluder = c.sx >= 0 && c.sy < 0 && c.delta > 0;
+        const float z = occluder ? 1.0f / c.delta : kInf;
         o.color[t] = V3f(0, 0, 0);
-        o.depth[t] = kInf;
-        o.slope[t] = 0;
+        o.depth[t] = z;
+        o.slope[t] = occluder ? c.slope * z * z : 0.0f;
         o.id[t] = 0;
         o.material[t] = 0;
         o.normal[t] = V3f(0, 0, 0);

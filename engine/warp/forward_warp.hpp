@@ -55,8 +55,10 @@ struct WarpOptions {
 struct WarpedImage {
   Camera camera;  // the destination
   Plane<V3f> color;
-  Plane<float>
-      depth;  // destination camera z at the pixel centre; +inf: background or hole
+  // Destination camera z at the pixel centre; +inf: background or nothing. Where not
+  // covered and finite: a surface the keyframe saw stretched past the splat's clamp
+  // reaches the pixel without a sample (an occluder: nothing farther shows there).
+  Plane<float> depth;
   Plane<float>
       depth_slope;  // |dz/du| + |dz/dv| of the sample's surface (depth per pixel)
   Plane<std::uint32_t> id;

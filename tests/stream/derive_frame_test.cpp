@@ -3,7 +3,8 @@
 // the pixels that were not holes and lie at least 2 pixels from a depth or id edge must
 // reach 40 dB (the all-pixel figure is printed too); holes may cover at most 1.5 times
 // the truly disoccluded pixels (whose surface neither keyframe sees) plus 0.1 % of the
-// frame; the traced mask is exactly the holes.
+// frame; the traced mask is exactly the holes and the pixels around failed visibility
+// probes; pixels that show another object than the trace are at most 0.2 %.
 #include "engine/stream/derive_frame.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "tests/warp/image_checks.hpp"
@@ -90,7 +91,7 @@ class DerivedFrame : public ::testing::Test {
         traced += derived.traced(x, y);
         if (!seen_by(key_a, truth, x, y) && !seen_by(key_b, truth, x, y)) ++disoccluded;
       }
-    EXPECT_EQ(traced, stats.holes);
+    EXPECT_EQ(traced, stats.holes + stats.unseen);
     const Plane<std::uint8_t> edge = testing::near_edges(truth.depth, truth.id, 1);
     Plane<std::uint8_t> use(w, h, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -109,6 +110,10 @@ class DerivedFrame : public ::testing::Test {
         name, a, m, b, w, h, masked.db, masked.pixels, percent(masked.pixels), all.db,
         stats.holes, percent(stats.holes), disoccluded, percent(disoccluded), wrong_id);
     EXPECT_GE(masked.db, 40.0);
+    // The trace of the same camera is the truth of what is in view: a derived pixel that
+    // was not traced shows the trace's object (away from edges, where a pixel's shift is
+    // sampling), bar a few pixels (tests/stream/visibility_test takes the same bound).
+    EXPECT_LE(static_cast<double>(wrong_id), 0.002 * static_cast<double>(masked.pixels));
     EXPECT_GT(masked.pixels, n / 2) << "most of the frame must be measured";
     EXPECT_LE(static_cast<double>(stats.holes),
               1.5 * static_cast<double>(disoccluded) + 0.001 * total);
@@ -181,7 +186,7 @@ TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
     }
   }
   EXPECT_EQ(traced, stats.traced);
-  EXPECT_EQ(stats.holes + stats.objects, stats.traced);
+  EXPECT_EQ(stats.holes + stats.objects + stats.unseen, stats.traced);
   EXPECT_EQ(stats.objects, blended_object);
   EXPECT_GE(stats.objects, 200u);
   // Reusing a workspace gives the same frame again.

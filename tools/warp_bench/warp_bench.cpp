@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
       pixel_flow(cam, traced_holes.depth, next, nullptr, both.forward, fopt);
     });
     const std::vector<double> derive_t = stage([&] {
-      derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}}, &dstats, &dws);
+      derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}, {}}, &dstats, &dws);
     });
     std::size_t hole_count = 0;
     for (std::size_t i = 0; i < holes.size(); ++i) hole_count += holes[i];
