@@ -43,10 +43,12 @@ V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weig
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
   SurfacePoint s =
       surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
-  s.cone_width = cone.width + rh.ray.tfar * cone.spread;  // wi is unit: tfar is metres
+  // wi is unit: tfar is metres. A converging cone narrows through zero at its focus and
+  // widens again (a negative width); the footprint takes its size.
+  s.cone_width = cone.width + rh.ray.tfar * cone.spread;
   s.cone_spread = cone.spread;
   if (prefilter_ && s.material->pattern != Pattern::None)
-    s.footprint = cone_footprint(wi, s.geometric_normal, s.cone_width);
+    s.footprint = cone_footprint(wi, s.geometric_normal, std::abs(s.cone_width));
   return shade(s, wi, depth, weight);
 }
 
@@ -71,14 +73,20 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
     result += highlight;
   }
   if (depth >= max_depth_) return result;
-  const RayCone cone{s.cone_width, s.cone_spread};
+  // The cone follows the surface's curvature: a convex mirror spreads it by twice the
+  // normal's turn across the cone, a lens bends it (paraxially, the angular
+  // magnification of Snell's law at this incidence). Without it the footprint seen
+  // through the glass sphere is far too small and its floor aliases.
+  const float curvature = surface_curvature(scene_, s);
+  const RayCone reflected{s.cone_width,
+                          s.cone_spread + 2.0f * curvature * s.cone_width};
 
   if (m.kind == MaterialClass::Mirror) {
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
     if (w >= kMinWeight) {
       const V3f r = reflect(wi, n);
       result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r,
-                                      depth + 1, w, cone);
+                                      depth + 1, w, reflected);
     }
   } else if (m.kind == MaterialClass::Glass) {
     const float eta = s.entering ? 1.0f / m.ior : m.ior;
@@ -86,7 +94,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
     const float f = fresnel_dielectric(cos_i, eta);
     if (weight * f >= kMinWeight) {
       result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n),
-                         depth + 1, weight * f, cone) *
+                         depth + 1, weight * f, reflected) *
                 f;
     }
     const float t = 1.0f - f;
@@ -94,6 +102,10 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
       const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
       const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin2_t));
       const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+      // d(theta_t) / d(theta_i) = eta cos_i / cos_t, clamped near the critical angle.
+      const float mag = std::min(eta * cos_i / std::max(cos_t, 1e-3f), 16.0f);
+      const RayCone cone{s.cone_width, mag * s.cone_spread -
+                                           (1.0f - mag) * curvature * s.cone_width};
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *

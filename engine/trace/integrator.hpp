@@ -10,9 +10,10 @@
 
 namespace wt {
 
-// The footprint a secondary ray carries: its width across the ray at the origin (metres)
-// and how much that grows per metre of path. A mirror keeps the primary ray's spread;
-// the curvature of glass is not followed (its footprint is under-, never over-estimated).
+// The footprint a secondary ray carries: its width across the ray at the origin (metres,
+// negative past a focus) and how much that grows per metre of path. Curved mirrors and
+// glass change the spread by their curvature (surface_curvature), glass also by Snell's
+// angular magnification.
 struct RayCone {
   float width = 0;
   float spread = 0;

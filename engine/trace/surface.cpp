@@ -1,5 +1,6 @@
 #include "engine/trace/surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wt {
@@ -31,6 +32,30 @@ SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t 
   s.geometric_normal = ng;
   s.shading_normal = ns;
   return s;
+}
+
+float surface_curvature(const Scene& scene, const SurfacePoint& s) {
+  const Mesh& mesh = scene.objects[s.object];
+  const std::uint32_t* tri = &mesh.indices[3 * static_cast<std::size_t>(s.primitive)];
+  float len2[3], longest = 0;
+  for (int k = 0; k < 3; ++k) {
+    len2[k] = (mesh.positions[tri[(k + 1) % 3]] - mesh.positions[tri[k]]).length2();
+    longest = std::max(longest, len2[k]);
+  }
+  float sum = 0;
+  int edges = 0;
+  for (int k = 0; k < 3; ++k) {
+    // An edge collapsed to rounding (a sphere's pole) carries no curvature, only noise.
+    if (!(len2[k] > 1e-6f * longest)) continue;
+    const std::uint32_t i = tri[k], j = tri[(k + 1) % 3];
+    const V3f dp = mesh.positions[j] - mesh.positions[i];
+    // On a sphere of radius r, n = (p - c) / r: dn . dp = |dp|^2 / r on every edge.
+    sum += (mesh.normals[j] - mesh.normals[i]).dot(dp) / len2[k];
+    ++edges;
+  }
+  const float k = edges ? sum / static_cast<float>(edges) : 0.0f;
+  // The vertex normals' side; s.shading_normal was flipped toward the ray on a back side.
+  return std::isfinite(k) ? (s.back_side ? -k : k) : 0.0f;
 }
 
 }  // namespace wt

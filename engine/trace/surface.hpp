@@ -29,6 +29,12 @@ struct SurfacePoint {
   V3f albedo{0, 0, 0};
 };
 
+// The normal curvature of s's surface (1 / radius), from the change of the vertex
+// normals along the triangle's edges: positive where the surface bulges toward the side
+// its shading normal faces (a sphere seen from outside), negative where it is hollow,
+// 0 on flat-shaded triangles. What a ray cone needs at a curved mirror or lens.
+float surface_curvature(const Scene& scene, const SurfacePoint& s);
+
 SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t primitive,
                         float u, float v, const V3f& ray_direction);
 
