@@ -75,9 +75,13 @@ V3f interpolate(const Mesh& m, const IndirectLight::Store& store,
 }  // namespace
 
 // Lattice cells per edge of a triangle whose longest edge is `longest`.
+// Edges of overflowing size (a triangle 1e30 across: its length and the scene's diagonal
+// are both +inf) give NaN, which std::clamp passes through and whose conversion to an
+// integer is undefined (0xFFFFFFFF with AVX-512's vcvttss2usi: a lattice of 2^63 points).
 std::uint32_t lattice_cells(float longest, float cell) {
-  return static_cast<std::uint32_t>(
-      std::clamp(std::ceil(longest / cell), 1.0f, static_cast<float>(kMaxCells)));
+  const float n = std::ceil(longest / cell);
+  if (!(n > 1.0f)) return 1;
+  return n < static_cast<float>(kMaxCells) ? static_cast<std::uint32_t>(n) : kMaxCells;
 }
 
 std::size_t IndirectLight::setup_bytes(const Scene& scene) {
