@@ -67,26 +67,47 @@ struct Band {
 
 }  // namespace
 
-std::size_t coverage_working_set_bytes(int width) {
+std::size_t coverage_working_set_bytes(int width, int colors) {
   const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
   constexpr std::size_t kMax = 16;
   // Rook points and hits and a slope per pixel; for every pixel of a band at most: the
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
+  const std::size_t c = static_cast<std::size_t>(std::max(colors, 1));
   return n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
-              kMax * (sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
+              kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
          n * kMax * (sizeof(V2d) + sizeof(std::size_t) + sizeof(V3f));
 }
 
 void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
                         const CoverageOptions& options, Plane<V3f>& out,
                         CoverageStats* stats, const Plane<std::uint8_t>* skip) {
+  const Plane<V3f>* in[] = {&f.color};
+  Plane<V3f>* outs[] = {&out};
+  coverage_antialias(f, in, sampler, options, outs, stats, skip);
+}
+
+void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> inputs,
+                        const CoverageSampler& sampler, const CoverageOptions& options,
+                        std::span<Plane<V3f>* const> outputs, CoverageStats* stats,
+                        const Plane<std::uint8_t>* skip) {
   const int w = f.width(), h = f.height();
   auto fits = [&](const auto& p) { return p.width() == w && p.height() == h; };
-  if (w < 1 || h < 1 || !fits(f.color) || !fits(f.depth) || !fits(f.id))
+  if (w < 1 || h < 1 || !fits(f.depth) || !fits(f.id))
     throw Error("coverage antialiasing: frame " + std::to_string(f.index) +
                 " has planes of another size than its camera");
+  if (inputs.empty() || inputs.size() != outputs.size())
+    throw Error("coverage antialiasing: as many outputs as colour planes are needed");
+  for (const Plane<V3f>* c : inputs)
+    if (!c || !fits(*c))
+      throw Error("coverage antialiasing: frame " + std::to_string(f.index) +
+                  " has planes of another size than its camera");
+  for (std::size_t c = 0; c < outputs.size(); ++c)
+    for (std::size_t d = 0; d < inputs.size(); ++d)
+      if (!outputs[c] || outputs[c] == inputs[d])
+        throw Error("coverage antialiasing: an output is missing or is an input");
+  const std::size_t nc = inputs.size();
   const int samples = options.samples;
   if (sampler.offsets.size() < kRooks || samples < kRooks ||
       static_cast<std::size_t>(samples) > sampler.offsets.size() || samples > 16)
@@ -100,7 +121,7 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
     throw Error("coverage antialiasing: the skip mask differs from the frame's size");
   if (!sampler.intersect || !sampler.shade)
     throw Error("coverage antialiasing: the sampler has no tracer");
-  out = f.color;
+  for (std::size_t c = 0; c < nc; ++c) *outputs[c] = *inputs[c];
   CoverageStats local;
   CoverageStats& st = stats ? *stats : local;
   st = CoverageStats{};
@@ -125,10 +146,10 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
         if (skip && (*skip)(x, y)) continue;
         b.candidates.push_back(static_cast<int>(i));
       }
-    const std::size_t nc = b.candidates.size();
-    b.points.resize(nc * kRooks);
-    b.hits.resize(nc * kRooks);
-    for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t ncand = b.candidates.size();
+    b.points.resize(ncand * kRooks);
+    b.hits.resize(ncand * kRooks);
+    for (std::size_t c = 0; c < ncand; ++c) {
       const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
@@ -137,15 +158,15 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
             V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
                 y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
     }
-    if (nc > 0) sampler.intersect(f.camera, b.points, b.hits);
-    st.rays += nc * kRooks;
+    if (ncand > 0) sampler.intersect(f.camera, b.points, b.hits);
+    st.rays += ncand * kRooks;
     // A pixel whose rooks all show its centre's surface keeps its colour. One whose
     // rooks agree with each other on another surface is their mean (as the reference,
     // which never sees the centre); one whose rooks disagree gets all the samples.
     b.silhouettes.clear();
     b.counts.clear();
     b.rooks_of.clear();
-    for (std::size_t c = 0; c < nc; ++c) {
+    for (std::size_t c = 0; c < ncand; ++c) {
       const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
@@ -182,8 +203,9 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
     if (!b.more_points.empty()) sampler.intersect(f.camera, b.more_points, b.more_hits);
     st.rays += b.more_points.size();
     // 3. Each sample's colour from the pixels that show its surface.
+    // Colour plane c's sample k of silhouette e at (c * m + e) * stride + k.
     const std::size_t stride = static_cast<std::size_t>(samples);
-    b.colors.assign(m * stride, V3f(0, 0, 0));
+    b.colors.assign(nc * m * stride, V3f(0, 0, 0));
     b.shaded.assign(m * stride, 0);
     parallel_for(static_cast<int>(m), 2, [&](int ei) {
       const auto e = static_cast<std::size_t>(ei);
@@ -205,7 +227,9 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
         const int cx = static_cast<int>(std::floor(fx)),
                   cy = static_cast<int>(std::floor(fy));
         const auto ax = static_cast<float>(fx - cx), ay = static_cast<float>(fy - cy);
-        V3f sum(0, 0, 0);
+        int qxs[4], qys[4];
+        float wts[4];
+        int used = 0;
         float weight = 0;
         for (int j = 0; j < 2; ++j)
           for (int l = 0; l < 2; ++l) {
@@ -213,16 +237,25 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
             if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
             const float wt = (l ? ax : 1.0f - ax) * (j ? ay : 1.0f - ay);
             if (wt <= 0.0f || !matches(qx, qy, 1.5f)) continue;
-            sum += f.color(qx, qy) * wt;
+            qxs[used] = qx;
+            qys[used] = qy;
+            wts[used++] = wt;
             weight += wt;
           }
-        V3f& c = b.colors[e * stride + ks];
+        auto slot = [&](std::size_t c) -> V3f& {
+          return b.colors[(c * m + e) * stride + ks];
+        };
         if (weight > 1e-4f) {
-          c = sum * (1.0f / weight);
+          for (std::size_t c = 0; c < nc; ++c) {
+            V3f sum(0, 0, 0);
+            for (int q = 0; q < used; ++q) sum += (*inputs[c])(qxs[q], qys[q]) * wts[q];
+            slot(c) = sum * (1.0f / weight);
+          }
           continue;
         }
         // Else the nearest centre of the 5 x 5 that shows it.
         double best = 1e30;
+        int bx = -1, by = -1;
         for (int qy = std::max(0, py - kLookup); qy <= std::min(h - 1, py + kLookup);
              ++qy)
           for (int qx = std::max(0, px - kLookup); qx <= std::min(w - 1, px + kLookup);
@@ -233,9 +266,14 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
             if (!matches(qx, qy, static_cast<float>(std::abs(dx) + std::abs(dy))))
               continue;
             best = d2;
-            c = f.color(qx, qy);
+            bx = qx;
+            by = qy;
           }
-        if (best >= 1e30) b.shaded[e * stride + ks] = 1;
+        if (best >= 1e30) {
+          b.shaded[e * stride + ks] = 1;
+          continue;
+        }
+        for (std::size_t c = 0; c < nc; ++c) slot(c) = (*inputs[c])(bx, by);
       }
     });
     // 4. Samples no pixel nearby shows: shaded by the tracer, in order.
@@ -258,18 +296,20 @@ void coverage_antialias(const Frame& f, const CoverageSampler& sampler,
       sampler.shade(f.camera, shade_points, 1.0f / std::sqrt(static_cast<float>(samples)),
                     shaded);
       for (std::size_t k = 0; k < shaded.size(); ++k)
-        b.colors[shade_slots[k]] = shaded[k];
+        for (std::size_t c = 0; c < nc; ++c)
+          b.colors[c * m * stride + shade_slots[k]] = shaded[k];
       st.shaded_samples += shaded.size();
     }
     // 5. The box filter over the pixel: the mean of its samples.
-    for (std::size_t e = 0; e < m; ++e) {
-      const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
-      V3f sum(0, 0, 0);
-      for (int k = 0; k < b.counts[e]; ++k)
-        sum += b.colors[e * stride + static_cast<std::size_t>(k)];
-      out[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + i] =
-          sum * (1.0f / static_cast<float>(b.counts[e]));
-    }
+    for (std::size_t c = 0; c < nc; ++c)
+      for (std::size_t e = 0; e < m; ++e) {
+        const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
+        V3f sum(0, 0, 0);
+        for (int k = 0; k < b.counts[e]; ++k)
+          sum += b.colors[(c * m + e) * stride + static_cast<std::size_t>(k)];
+        (*outputs[c])[static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + i] =
+            sum * (1.0f / static_cast<float>(b.counts[e]));
+      }
   }
 }
 

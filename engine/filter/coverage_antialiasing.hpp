@@ -69,7 +69,18 @@ void coverage_antialias(const Frame& frame, const CoverageSampler& sampler,
                         CoverageStats* stats = nullptr,
                         const Plane<std::uint8_t>* skip = nullptr);
 
-// Bytes the resolve holds besides the frame and the output: its per-band buffers.
-std::size_t coverage_working_set_bytes(int width);
+// The same resolve of several colour planes that share the frame's geometry (its
+// camera, depth and id: the segment analysis's two warps of its middle frame): the rays
+// are traced once, each plane is resolved into its output (as many as inputs, none of
+// them an input).
+void coverage_antialias(const Frame& frame, std::span<const Plane<V3f>* const> colors,
+                        const CoverageSampler& sampler, const CoverageOptions& options,
+                        std::span<Plane<V3f>* const> outputs,
+                        CoverageStats* stats = nullptr,
+                        const Plane<std::uint8_t>* skip = nullptr);
+
+// Bytes the resolve holds besides the frame and the outputs: its per-band buffers, for
+// `colors` colour planes resolved at once.
+std::size_t coverage_working_set_bytes(int width, int colors = 1);
 
 }  // namespace wt

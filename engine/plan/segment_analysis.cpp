@@ -96,9 +96,10 @@ std::size_t analysis_working_set_bytes(int width, int height) {
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
-         // m as a frame for the antialiasing (its planes, the resolved colour and the
-         // resolve's bands)
-         frame_bytes(width, height) + n * sizeof(V3f) + coverage_working_set_bytes(width);
+         // m as a frame for the antialiasing (its planes, the two resolved colours and
+         // the resolve's bands, which resolve both at once)
+         frame_bytes(width, height) + 2 * n * sizeof(V3f) +
+         coverage_working_set_bytes(width, 2);
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
@@ -148,13 +149,13 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     m.depth = depth;
     m.id = id;
     m.material = material;
-    Plane<V3f> resolved;
-    m.color = std::move(image_a);
-    options.antialias(m, holes, resolved);
-    image_a = std::move(resolved);
-    m.color = std::move(image_b);
-    options.antialias(m, holes, resolved);
-    image_b = std::move(resolved);
+    // Both at once: they share m's geometry, so its rays are traced once.
+    Plane<V3f> resolved_a, resolved_b;
+    const Plane<V3f>* in[] = {&image_a, &image_b};
+    Plane<V3f>* out[] = {&resolved_a, &resolved_b};
+    options.antialias(m, in, holes, out);
+    image_a = std::move(resolved_a);
+    image_b = std::move(resolved_b);
   }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace wt {
@@ -33,10 +34,11 @@ struct PlacementOptions {
   // The antialiasing the derived frames will get (the run's; empty: none), applied to
   // both warps before they are compared, so that the metric judges what the viewer will
   // see: the warps of a silhouette alias differently at one sample per pixel, while
-  // the antialiased frames resolve it from sub-pixel visibility. Pixels where `skip` is
-  // set (holes) keep their colour.
-  std::function<void(const Frame& frame, const Plane<std::uint8_t>& skip,
-                     Plane<V3f>& out)>
+  // the antialiased frames resolve it from sub-pixel visibility. Each of `colors` (the
+  // two warps, over m's geometry in `frame`) is resolved into its `out`; pixels where
+  // `skip` is set (holes) keep their colour.
+  std::function<void(const Frame& frame, std::span<const Plane<V3f>* const> colors,
+                     const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out)>
       antialias;
 };
 

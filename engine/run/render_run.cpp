@@ -236,9 +236,11 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   const CoverageSampler sampler = coverage_sampler(tracer);
   PlacementOptions placement = o.placement;
   if (st.antialiasing == Antialiasing::Coverage)
-    placement.antialias = [&sampler](const Frame& f, const Plane<std::uint8_t>& skip,
-                                     Plane<V3f>& out) {
-      coverage_antialias(f, sampler, CoverageOptions{}, out, nullptr, &skip);
+    placement.antialias = [&sampler](const Frame& f,
+                                     std::span<const Plane<V3f>* const> colors,
+                                     const Plane<std::uint8_t>& skip,
+                                     std::span<Plane<V3f>* const> out) {
+      coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
     };
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);

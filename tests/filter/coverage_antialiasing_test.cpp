@@ -263,5 +263,39 @@ TEST(CoverageAntialiasing, RefusesWhatItCannotResolve) {
                Error);
 }
 
+// Several colour planes over one geometry (the analysis's two warps) resolve as each
+// does alone, bit for bit, with the rays traced once.
+TEST(CoverageAntialiasing, TwoColourPlanesAtOnceEqualEachAlone) {
+  const PanelScene s = square_scene();
+  const Camera cam = forward_camera(V3d(0.3, -0.2, 0), 40, 30, 1.0);
+  const Frame frame = s.render(cam);
+  Frame other = frame;
+  for (std::size_t i = 0; i < other.color.size(); ++i)
+    other.color[i] = V3f(0.9f, 0.1f, 0.4f) * static_cast<float>(i % 7) + frame.color[i];
+  Plane<V3f> alone_a, alone_b, both_a, both_b;
+  CoverageStats one, two;
+  coverage_antialias(frame, sampler_of(s), CoverageOptions{}, alone_a, &one);
+  coverage_antialias(other, sampler_of(s), CoverageOptions{}, alone_b);
+  const Plane<V3f>* in[] = {&frame.color, &other.color};
+  Plane<V3f>* out[] = {&both_a, &both_b};
+  coverage_antialias(frame, in, sampler_of(s), CoverageOptions{}, out, &two);
+  ASSERT_GT(one.silhouette_pixels, 0u);
+  EXPECT_EQ(one.rays, two.rays);  // traced once for both
+  for (std::size_t i = 0; i < alone_a.size(); ++i) {
+    ASSERT_EQ(alone_a[i], both_a[i]) << i;
+    ASSERT_EQ(alone_b[i], both_b[i]) << i;
+  }
+  // As many outputs as inputs, none of them an input.
+  Plane<V3f>* short_out[] = {&both_a};
+  EXPECT_THROW(coverage_antialias(frame, in, sampler_of(s), CoverageOptions{}, short_out),
+               Error);
+  Plane<V3f> self = frame.color;
+  const Plane<V3f>* in_self[] = {&self};
+  Plane<V3f>* out_self[] = {&self};
+  EXPECT_THROW(coverage_antialias(frame, in_self, sampler_of(s), CoverageOptions{},
+                                  out_self),
+               Error);
+}
+
 }  // namespace
 }  // namespace wt
