@@ -276,6 +276,11 @@ Material convert(const tinyobj::material_t& m, const std::string& file) {
   if (max_of(ke) > 0.0f) {
     out.kind = MaterialClass::Emissive;
     out.emission = V3f(std::max(ke.x, 0.0f), std::max(ke.y, 0.0f), std::max(ke.z, 0.0f));
+    // One-sided as OBJ faces are; "two_sided 1" (a statement other readers skip) makes
+    // the emitter light both sides.
+    if (const auto it = m.unknown_parameter.find("two_sided");
+        it != m.unknown_parameter.end())
+      out.two_sided = it->second == "1" || it->second == "on" || it->second == "true";
   } else if (m.illum == 4 || m.illum == 6 || m.illum == 7 || d < 1.0f ||
              (has_tf && min_of(tf) < 1.0f && ni > 1.0f)) {
     out.kind = MaterialClass::Glass;

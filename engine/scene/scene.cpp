@@ -117,8 +117,15 @@ void add_default_lights(Scene& scene) {
       m.positions.push_back(corner);
       m.normals.push_back(V3f(0, -1, 0));
     }
-    m.indices.insert(m.indices.end(),
-                     {first, first + 1, first + 2, first, first + 2, first + 3});
+    // Emitters light their front only: wound so that the front faces down.
+    const V3f front = (m.positions[first + 1] - m.positions[first])
+                          .cross(m.positions[first + 2] - m.positions[first]);
+    if (front.y <= 0.0f)
+      m.indices.insert(m.indices.end(),
+                       {first, first + 1, first + 2, first, first + 2, first + 3});
+    else
+      m.indices.insert(m.indices.end(),
+                       {first, first + 2, first + 1, first, first + 3, first + 2});
   }
   scene.objects.push_back(std::move(m));
 }

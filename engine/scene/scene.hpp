@@ -40,6 +40,10 @@ struct Material {
   float ior = 1.5f;                    // Ni: glass index of refraction
   V3f transmission{1.0f, 1.0f, 1.0f};  // Tf: glass filter colour
   V3f emission{0.0f, 0.0f, 0.0f};      // Ke: emitted radiance
+  // Emitters emit from the face their winding makes front (counter-clockwise seen from
+  // it, as OBJ defines faces); two-sided ones from both (MTL: "two_sided 1"). The back
+  // of a one-sided emitter is a diffuse surface of albedo Kd.
+  bool two_sided = false;
   Pattern pattern = Pattern::None;
   float pattern_period = 0.05f;         // tile size in metres for Pattern::Tiles
   V3f pattern_color{0.1f, 0.1f, 0.1f};  // second colour of the pattern

@@ -2,6 +2,7 @@
 
 #include "engine/trace/sampling.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,6 +13,13 @@ constexpr float kPi = std::numbers::pi_v<float>;
 // Emitters that give less than this share of a point's unshadowed irradiance are skipped:
 // a far aisle lamp costs shadow rays and changes nothing visible.
 constexpr float kCullShare = 0.002f;
+
+// The cosine at the emitter toward a point in direction -w from it (w: from the point to
+// the emitter, unit or not): from its front face only, unless it is two-sided.
+float emitter_cosine(const V3f& normal, bool two_sided, const V3f& w) {
+  const float c = -normal.dot(w);
+  return two_sided ? std::abs(c) : std::max(c, 0.0f);
+}
 }  // namespace
 
 DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
@@ -32,6 +40,7 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
       e.normal = cr.normalized();
       e.area = area;
       e.emission = mat.emission;
+      e.two_sided = mat.two_sided;
       // Vertices stored temporarily: samples are placed once the count is known.
       e.samples = {a, b, c};
       total_power += area * luminance(mat.emission);
@@ -98,12 +107,15 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     const V3f d = e.centre - p;
     const float d2 = std::max(d.length2(), 1e-8f);
     const float cos_p = n.dot(d) / std::sqrt(d2);
-    const float cos_l = std::abs(e.normal.dot(d)) / std::sqrt(d2);
+    const float cos_l = emitter_cosine(e.normal, e.two_sided, d) / std::sqrt(d2);
     const float near =
         std::max(cos_p, 0.0f) +
         0.5f * std::sqrt(e.area / d2);  // emitters near the horizon still count
-    estimate[i] =
-        luminance(e.emission) * e.area * near * std::max(cos_l, 0.05f) / (d2 + e.area);
+    // Every sample lies in the emitter's plane: behind it, a one-sided one gives nothing.
+    const bool behind = !e.two_sided && e.normal.dot(p - e.centre) <= 0.0f;
+    estimate[i] = behind ? 0.0f
+                         : luminance(e.emission) * e.area * near *
+                               std::max(cos_l, 0.05f) / (d2 + e.area);
     total += estimate[i];
   }
   // Shadow rays leave from one point toward nearby samples: a coherent bundle, traced
@@ -172,7 +184,8 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
       const V3f w = d / dist;
       const float cos_p = n.dot(w);
       if (cos_p <= 0.0f) continue;
-      const float cos_l = std::abs(e.normal.dot(w));
+      const float cos_l = emitter_cosine(e.normal, e.two_sided, w);
+      if (cos_l <= 0.0f) continue;
       queue(smp, w, e.emission * (cos_p * cos_l * per_sample / d2));
     }
   }

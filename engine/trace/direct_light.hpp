@@ -36,7 +36,8 @@ class DirectLight {
 
  private:
   struct Emitter {
-    V3f centre, normal;
+    V3f centre, normal;  // the normal of the winding's front face
+    bool two_sided = false;
     float area = 0;
     V3f emission;
     std::vector<V3f> samples;

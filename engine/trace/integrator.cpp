@@ -58,7 +58,8 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   const V3f& n = s.shading_normal;
   const V3f wo = -wi;
   V3f result(0, 0, 0);
-  if (m.kind == MaterialClass::Emissive) return m.emission;
+  // An emitter seen from its front (or a two-sided one); its back is a diffuse surface.
+  if (m.kind == MaterialClass::Emissive && (m.two_sided || s.entering)) return m.emission;
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
   const V3f albedo =

@@ -142,6 +142,7 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
   write(
       "classes.mtl",
       "newmtl lamp\nKe 5 5 4\nillum 7\n"  // Ke wins over everything
+      "newmtl panel\nKe 1 1 1\ntwo_sided 1\n"  // lights both sides
       "newmtl glass4\nillum 4\n"
       "newmtl glass6\nillum 6\n"
       "newmtl glass7\nillum 7\nNi 2.5\nTf 0.1 0.2 0.3\n"
@@ -156,7 +157,7 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
       "newmtl broad_lobe\nKd 0.9 0.9 0.9\nKs 0.5 0.5 0.5\nNs 5\nillum 2\n"
       "newmtl matte\nKd 0.7 0.6 0.5\n");
   std::string obj = std::string("mtllib classes.mtl\n") + kSquare;
-  const char* names[] = {"lamp",      "glass4",     "glass6",  "glass7",  "dissolve",
+  const char* names[] = {"lamp",      "panel",      "glass4",     "glass6",  "glass7",  "dissolve",
                          "tinted",    "opaque_tf",  "mirror3", "mirror5", "glossy",
                          "weak_lobe", "broad_lobe", "matte"};
   for (const char* n : names)
@@ -167,6 +168,9 @@ TEST_F(ObjReader, ClassesMaterialsByTheHeadersRules) {
   };
   EXPECT_EQ(mat("lamp").kind, MaterialClass::Emissive);
   EXPECT_EQ(mat("lamp").emission, Imath::V3f(5, 5, 4));
+  EXPECT_FALSE(mat("lamp").two_sided);  // OBJ faces are one-sided
+  EXPECT_EQ(mat("panel").kind, MaterialClass::Emissive);
+  EXPECT_TRUE(mat("panel").two_sided);
   EXPECT_EQ(mat("glass4").kind, MaterialClass::Glass);
   EXPECT_EQ(mat("glass4").transmission, Imath::V3f(1, 1, 1));
   EXPECT_FLOAT_EQ(mat("glass4").ior, 1.5f);
