@@ -57,15 +57,16 @@ Room make_room() {
            8, 8);
   add_quad(b.add_object("right wall", tiled), {4, 0, 8}, {4, 0, -2}, {4, 4, -2},
            {4, 4, 8}, 8, 4);
-  add_quad(b.add_object("left panel", emitter), {-4, 0, -2}, {-4, 0, 8}, {-4, 4, 8},
-           {-4, 4, -2}, 4, 4);
+  // Emitters light their front: wound to face the room (+x).
+  add_quad(b.add_object("left panel", emitter), {-4, 0, 8}, {-4, 0, -2}, {-4, 4, -2},
+           {-4, 4, 8}, 4, 4);
   // A bright strip on the tiled wall, out of the direct views below: the mirror facing
   // the tiles shows its edge, which slides across the mirror as the camera walks past.
   Material strip;
   strip.kind = MaterialClass::Emissive;
   strip.emission = {1.0f, 1.0f, 1.0f};
-  add_quad(b.add_object("lamp strip", b.add_material(strip)), {3.99f, 0.2f, 3.4f},
-           {3.99f, 0.2f, 2.4f}, {3.99f, 3.8f, 2.4f}, {3.99f, 3.8f, 3.4f}, 1, 2);
+  add_quad(b.add_object("lamp strip", b.add_material(strip)), {3.99f, 0.2f, 2.4f},
+           {3.99f, 0.2f, 3.4f}, {3.99f, 3.8f, 3.4f}, {3.99f, 3.8f, 2.4f}, 1, 2);  // -x
   add_box(b.add_object("pillar", diffuse), {-0.15f, 0, 1.6f}, {0.15f, 3, 1.9f}, 0.25f);
   r.pillar = static_cast<std::uint32_t>(b.scene().objects.size());
   // Mirror on the left, facing the tiled right wall (normal (1, 0, -1) / sqrt 2): what it

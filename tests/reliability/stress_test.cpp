@@ -45,7 +45,7 @@ const char* const kRoomMtl =
     "newmtl pillar\nKd 0.3 0.4 0.6\nKs 0.5 0.5 0.5\nNs 60\n"
     "newmtl lamp\nKd 0.8 0.8 0.8\nKe 20 20 20\n"
     "newmtl sun\nKd 0.8 0.8 0.8\nKe 1e6 1e6 1e6\n"
-    "newmtl white\nKd 0 0 0\nKe 1 1 1\n";
+    "newmtl white\nKd 0 0 0\nKe 1 1 1\ntwo_sided 1\n";  // seen from inside a box
 
 // "x, y, z" of a point.
 std::string xyz(double x, double y, double z) {

@@ -106,8 +106,9 @@ TEST(AnalyticRender, MirrorShowsTheReflectedObjectWhereGeometrySays) {
            V3f(0, -10, 10), V3f(0, 10, 10), V3f(0, 10, -10));
   const auto red_m = b.add_material(red);
   const V3f e(2, 0, 4);
-  add_quad(b.add_object("red", red_m), e + V3f(0, -0.2f, -0.2f), e + V3f(0, 0.2f, -0.2f),
-           e + V3f(0, 0.2f, 0.2f), e + V3f(0, -0.2f, 0.2f));
+  // Facing the mirror (-x): emitters light their front only.
+  add_quad(b.add_object("red", red_m), e + V3f(0, -0.2f, -0.2f), e + V3f(0, -0.2f, 0.2f),
+           e + V3f(0, 0.2f, 0.2f), e + V3f(0, 0.2f, -0.2f));
   const Scene scene = b.finish();
   TraceOptions opt;
   opt.indirect_rays = 0;

@@ -49,7 +49,7 @@ TEST(OneSidedEmitter, LightsItsFrontAsTheClosedFormAndNothingBehind) {
     // A ceiling 1 cm above the lamp, facing down at it.
     const float behind = direct.irradiance(V3f(0, 2.01f, 0), V3f(0, -1, 0)).x;
     if (two_sided)
-      EXPECT_GT(behind, 10.0f);  // the back emits too: about pi L that close
+      EXPECT_GT(behind, below);  // the back emits too, and 1 cm is nearer than 1.5 m
     else
       EXPECT_EQ(behind, 0.0f);
   }
