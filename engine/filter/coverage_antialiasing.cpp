@@ -1,5 +1,6 @@
 #include "engine/filter/coverage_antialiasing.hpp"
 
+#include "engine/frame/surface_match.hpp"
 #include "engine/util/error.hpp"
 #include "engine/util/parallel.hpp"
 
@@ -16,40 +17,6 @@ namespace {
 constexpr int kRooks = 4;
 constexpr int kBandRows = 32;  // rows resolved at a time: bounds the buffers
 constexpr int kLookup = 2;     // the nearest same-surface pixel within a 5 x 5
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-bool is_background(float depth) { return !(depth < kInf); }
-
-// The depth change per pixel of the surface at (x, y): per axis the smaller one-sided
-// difference to a neighbour of the same object (the surface's own slope, not the jump at
-// a silhouette next door), summed over the axes.
-float surface_slope(const Frame& f, int x, int y) {
-  const int w = f.width(), h = f.height();
-  const float own = f.depth(x, y);
-  if (is_background(own)) return 0.0f;
-  const std::uint32_t id = f.id(x, y);
-  auto axis = [&](int dx, int dy) {
-    float best = kInf;
-    for (int s : {-1, 1}) {
-      const int xx = x + s * dx, yy = y + s * dy;
-      if (xx < 0 || yy < 0 || xx >= w || yy >= h || f.id(xx, yy) != id) continue;
-      const float d = f.depth(xx, yy);
-      if (!is_background(d)) best = std::min(best, std::abs(d - own));
-    }
-    return best < kInf ? best : 0.0f;
-  };
-  return axis(1, 0) + axis(0, 1);
-}
-
-// Whether a hit lies on the surface a pixel centre shows, `reach` pixels from it.
-bool on_surface(std::uint32_t id, float depth, float slope, const PrimaryHit& hit,
-                float tolerance, float reach) {
-  if (hit.id != id) return false;
-  if (is_background(depth) || is_background(hit.depth))
-    return is_background(depth) && is_background(hit.depth);
-  return std::abs(hit.depth - depth) <= tolerance * depth + slope * reach;
-}
-
 struct Band {
   std::vector<V2d> points;
   std::vector<PrimaryHit> hits;       // kRooks per pixel of the band

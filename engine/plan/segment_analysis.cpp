@@ -127,9 +127,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   std::size_t hole_count = 0;
   for (std::size_t i = 0; i < image_a.size(); ++i) {
     const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
-    if ((!ca && !cb) ||
-        (ca != cb && (ca ? hidden_by_footprint(wb, wa, i, DepthTolerance{})
-                         : hidden_by_footprint(wa, wb, i, DepthTolerance{})))) {
+    if (shown_by_neither(wa, wb, i, DepthTolerance{})) {
       holes[i] = 1;
       ++hole_count;
       continue;
@@ -182,7 +180,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   }
   r.share_above_1jnd = share_above(aqm.probability, 0.75, &ignore);
   r.split = segment.splittable() && (r.share_above_1jnd > options.split_share ||
-                                      r.hole_share > options.split_hole_share);
+                                     r.hole_share > options.split_hole_share);
   return r;
 }
 

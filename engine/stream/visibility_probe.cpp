@@ -1,5 +1,6 @@
 #include "engine/stream/visibility_probe.hpp"
 
+#include "engine/frame/surface_match.hpp"
 #include "engine/util/error.hpp"
 
 #include <algorithm>
@@ -9,45 +10,17 @@
 namespace wt {
 
 namespace {
-
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-bool is_background(float depth) { return !(depth < kInf); }
-
-// The depth change per pixel of the surface at (x, y): the largest difference to a
-// 4-neighbour of the same object (0 on the background).
-float surface_slope(const Frame& f, int x, int y) {
-  const float own = f.depth(x, y);
-  if (is_background(own)) return 0.0f;
-  float slope = 0.0f;
-  const std::uint32_t id = f.id(x, y);
-  for (auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1},
-                        std::pair{0, -1}}) {
-    const int xx = x + dx, yy = y + dy;
-    if (xx < 0 || yy < 0 || xx >= f.width() || yy >= f.height() || f.id(xx, yy) != id)
-      continue;
-    const float d = f.depth(xx, yy);
-    if (!is_background(d)) slope = std::max(slope, std::abs(d - own));
-  }
-  return slope;
-}
-
-// Whether pixel (x, y) of the frame shows the probe's hit.
+// Whether pixel (x, y) of the frame shows the probe's hit, within two pixels' slope.
 bool shows(const Frame& f, int x, int y, const PrimaryHit& hit, float tolerance) {
-  if (f.id(x, y) != hit.id) return false;
-  const float z = f.depth(x, y);
-  if (is_background(z) || is_background(hit.depth))
-    return is_background(z) && is_background(hit.depth);
-  return std::abs(hit.depth - z) <= tolerance * z + 2.0f * surface_slope(f, x, y);
+  return on_surface(f.id(x, y), f.depth(x, y), surface_slope(f, x, y), hit, tolerance,
+                    2.0f);
 }
-
 }  // namespace
 
 std::size_t visibility_probe_bytes(int width, int height, int spacing) {
   if (spacing <= 0 || width <= 0 || height <= 0) return 0;
-  const std::size_t n =
-      static_cast<std::size_t>((width + spacing - 1) / spacing) *
-      static_cast<std::size_t>((height + spacing - 1) / spacing);
+  const std::size_t n = static_cast<std::size_t>((width + spacing - 1) / spacing) *
+                        static_cast<std::size_t>((height + spacing - 1) / spacing);
   return n * (sizeof(V2d) + sizeof(PrimaryHit) + sizeof(std::uint8_t));
 }
 

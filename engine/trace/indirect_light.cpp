@@ -206,7 +206,8 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
           surface_at(scene, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, d);
       // Emitters seen from the front are the direct light, already counted per pixel;
       // the back of a one-sided one reflects like any diffuse surface.
-      if (mat.kind == MaterialClass::Emissive && (mat.two_sided || hit.entering)) continue;
+      if (mat.kind == MaterialClass::Emissive && (mat.two_sided || hit.entering))
+        continue;
       const V3f e = interpolate(hm, stores_[rh.hit.geomID], direct_at[rh.hit.geomID],
                                 rh.hit.primID, rh.hit.u, rh.hit.v, hit.back_side);
       sum += mean_albedo(mat) * e * std::numbers::inv_pi_v<float>;

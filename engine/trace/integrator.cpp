@@ -79,8 +79,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   // magnification of Snell's law at this incidence). Without it the footprint seen
   // through the glass sphere is far too small and its floor aliases.
   const float curvature = surface_curvature(scene_, s);
-  const RayCone reflected{s.cone_width,
-                          s.cone_spread + 2.0f * curvature * s.cone_width};
+  const RayCone reflected{s.cone_width, s.cone_spread + 2.0f * curvature * s.cone_width};
 
   if (m.kind == MaterialClass::Mirror) {
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
@@ -105,8 +104,8 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
       const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
       // d(theta_t) / d(theta_i) = eta cos_i / cos_t, clamped near the critical angle.
       const float mag = std::min(eta * cos_i / std::max(cos_t, 1e-3f), 16.0f);
-      const RayCone cone{s.cone_width, mag * s.cone_spread -
-                                           (1.0f - mag) * curvature * s.cone_width};
+      const RayCone cone{s.cone_width,
+                         mag * s.cone_spread - (1.0f - mag) * curvature * s.cone_width};
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *

@@ -15,6 +15,9 @@ float inverse(float z) {
 }
 }  // namespace
 
+namespace {
+// Whether pixel i, covered by `covered` only, lies behind a surface whose footprint
+// reaches it in `uncovered`.
 bool hidden_by_footprint(const WarpedImage& uncovered, const WarpedImage& covered,
                          std::size_t i, const DepthTolerance& tolerance) {
   const float occluder = inverse(uncovered.depth[i]);
@@ -24,6 +27,15 @@ bool hidden_by_footprint(const WarpedImage& uncovered, const WarpedImage& covere
   const float so = uncovered.depth_slope[i] * occluder * occluder,
               ss = covered.depth_slope[i] * shown * shown;
   return !same_surface_inverse(occluder, so, shown, ss, tolerance);
+}
+}  // namespace
+
+bool shown_by_neither(const WarpedImage& a, const WarpedImage& b, std::size_t i,
+                      const DepthTolerance& tolerance) {
+  const bool ca = a.covered[i] != 0, cb = b.covered[i] != 0;
+  if (ca == cb) return !ca;
+  return ca ? hidden_by_footprint(b, a, i, tolerance)
+            : hidden_by_footprint(a, b, i, tolerance);
 }
 
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
@@ -40,8 +52,7 @@ Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double tim
     const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     for (std::size_t i = row; i < row + static_cast<std::size_t>(w); ++i) {
       const bool ca = a.covered[i] != 0, cb = b.covered[i] != 0;
-      if ((!ca && !cb) || (ca != cb && (ca ? hidden_by_footprint(b, a, i, options.tolerance)
-                                          : hidden_by_footprint(a, b, i, options.tolerance)))) {
+      if (shown_by_neither(a, b, i, options.tolerance)) {
         hole[i] = 1;
         out.color[i] = V3f(0, 0, 0);
         out.depth[i] = std::numeric_limits<float>::infinity();

@@ -23,10 +23,10 @@ struct BlendOptions {
 // depth, id, material and normal of `out` (sized like the warps; traced is left alone)
 // and returns the hole mask: 1 where neither warp covers the pixel or the one that does
 // is hidden (there `out` holds black, +inf depth, id 0).
-// Whether pixel i, covered by `covered` only, lies behind a surface whose footprint
-// reaches it in `uncovered` (the other warp): then neither warp can show it.
-bool hidden_by_footprint(const WarpedImage& uncovered, const WarpedImage& covered,
-                         std::size_t i, const DepthTolerance& tolerance);
+// Whether neither warp can show pixel i: neither covers it, or the one that does lies
+// behind a surface whose footprint reaches the pixel in the other.
+bool shown_by_neither(const WarpedImage& a, const WarpedImage& b, std::size_t i,
+                      const DepthTolerance& tolerance);
 
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
                           Frame& out, const BlendOptions& options = {});
