@@ -7,10 +7,16 @@
 
 namespace wt {
 
-std::int64_t MemoryPlan::total() const {
+std::int64_t MemoryPlan::phase_bytes(MemoryPhase phase) const {
   std::int64_t sum = 0;
-  for (const MemoryItem& i : items) sum += i.bytes;
+  for (const MemoryItem& i : items)
+    if (i.phase == phase) sum += i.bytes;
   return sum;
+}
+
+std::int64_t MemoryPlan::total() const {
+  return phase_bytes(MemoryPhase::Always) +
+         std::max(phase_bytes(MemoryPhase::SetUp), phase_bytes(MemoryPhase::Frames));
 }
 
 std::int64_t MemoryPlan::accounted() const { return total() - kProgramBaselineBytes; }
@@ -18,8 +24,16 @@ std::int64_t MemoryPlan::accounted() const { return total() - kProgramBaselineBy
 std::string MemoryPlan::describe() const {
   std::string text;
   for (const MemoryItem& i : items)
-    text += "    " + format_bytes(i.bytes) + "  " + i.what + "\n";
+    text +=
+        "    " + format_bytes(i.bytes) + "  " + i.what +
+        (i.phase == MemoryPhase::SetUp ? " (set-up only, freed before the first frame)"
+                                       : "") +
+        "\n";
   text += "    " + format_bytes(total()) + "  in all";
+  if (phase_bytes(MemoryPhase::SetUp) > 0)
+    text += " (the set-up's and the frames' items share their bytes: " +
+            format_bytes(phase_bytes(MemoryPhase::SetUp)) + " before the first frame, " +
+            format_bytes(phase_bytes(MemoryPhase::Frames)) + " after)";
   return text;
 }
 
@@ -37,13 +51,17 @@ MemoryPlan plan_memory(const RunShape& s) {
   plan.output_jobs = 2;
   if (s.keyframes)
     plan.keyframes_held = (s.recursion ? keyframes_pending(s.key_every) : 2) + 1;
-  auto add = [&](std::string what, std::int64_t bytes) {
-    if (bytes > 0) plan.items.push_back({std::move(what), bytes});
+  auto add = [&](std::string what, std::int64_t bytes,
+                 MemoryPhase phase = MemoryPhase::Frames) {
+    if (bytes > 0) plan.items.push_back({std::move(what), bytes, phase});
   };
-  add("program, libraries, thread stacks", kProgramBaselineBytes);
-  add("scene geometry", s.scene_bytes);
-  add("BVH (build peak, upper bound)", s.bvh_bytes);
-  add("light samples and indirect light", s.lighting_bytes);
+  const auto always = MemoryPhase::Always;
+  add("program, libraries, thread stacks", kProgramBaselineBytes, always);
+  add("scene geometry", s.scene_bytes, always);
+  add("BVH (build peak, upper bound)", s.bvh_bytes, always);
+  add("light samples and indirect light", s.lighting_bytes, always);
+  add("lighting set-up: gather hits and bounce buffers",
+      s.lighting_setup_bytes - s.lighting_bytes, MemoryPhase::SetUp);
   add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +
           std::to_string(plan.window_frames) + ", one rendered, one written)",
       plan.pool_frames * s.frame_bytes);

@@ -26,11 +26,20 @@ struct RunShape {
   std::int64_t scene_bytes = 0;     // meshes and materials as loaded
   std::int64_t bvh_bytes = 0;       // Embree's BVH at its build peak (an upper bound)
   std::int64_t lighting_bytes = 0;  // the tracer's light samples and indirect light store
+  // The lighting's set-up peak (the kept store included): its work buffers are freed
+  // before the first frame's buffers exist, so they share those bytes.
+  std::int64_t lighting_setup_bytes = 0;
 };
+
+// When an item is held: for the whole run, only while the scene is set up (before any
+// frame), or only once frames are rendered. The run's peak is what is always held plus
+// the larger of the other two.
+enum class MemoryPhase { Always, SetUp, Frames };
 
 struct MemoryItem {
   std::string what;
   std::int64_t bytes = 0;
+  MemoryPhase phase = MemoryPhase::Always;
 };
 
 struct MemoryPlan {
@@ -42,6 +51,7 @@ struct MemoryPlan {
       0;  // keyframes the source may hold at once (pending + one traced ahead)
   std::vector<MemoryItem> items;
   std::int64_t total() const;
+  std::int64_t phase_bytes(MemoryPhase phase) const;
   // Accounted at run time (everything but the program baseline).
   std::int64_t accounted() const;
   std::string describe() const;  // one line per item

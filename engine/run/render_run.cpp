@@ -83,7 +83,7 @@ struct RenderRun::State {
   RenderShapeInputs shape;
   MemoryPlan memory;
   std::unique_ptr<MemoryAccount> account;
-  std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes;
+  std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes, lighting_setup_bytes;
   std::unique_ptr<Tracer> tracer;
   ViewingConditions viewing;
   std::vector<bool> complete;
@@ -161,6 +161,8 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   shape.scene = &st.source.scene;
   shape.lighting_bytes = static_cast<std::int64_t>(
       Tracer::lighting_bytes_upper_bound(st.source.scene, topt));
+  shape.lighting_setup_bytes = static_cast<std::int64_t>(
+      Tracer::lighting_setup_bytes_upper_bound(st.source.scene, topt));
   st.memory = plan_memory(render_shape(shape));
   require_budget(st.memory,
                  o.memory_budget);  // before any work: nothing is built or traced yet
@@ -169,9 +171,14 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
       st.account.get(), static_cast<std::int64_t>(st.source.scene.bytes()), "the scene");
   st.lighting_bytes = std::make_unique<AccountedBytes>(
       st.account.get(), shape.lighting_bytes, "the light samples and indirect light");
+  st.lighting_setup_bytes = std::make_unique<AccountedBytes>(
+      st.account.get(),
+      std::max<std::int64_t>(0, shape.lighting_setup_bytes - shape.lighting_bytes),
+      "the lighting's set-up");
   st.tracer = std::make_unique<Tracer>(
       st.source.scene, topt,
-      st.account.get());  // the BVH is counted by Embree's memory monitor
+      st.account.get());            // the BVH is counted by Embree's memory monitor
+  st.lighting_setup_bytes.reset();  // its work buffers are gone: the frames may use them
 
   st.viewing = o.viewing;
   if (!(st.viewing.fps > 0))
@@ -236,12 +243,11 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   const CoverageSampler sampler = coverage_sampler(tracer);
   PlacementOptions placement = o.placement;
   if (st.antialiasing == Antialiasing::Coverage)
-    placement.antialias = [&sampler](const Frame& f,
-                                     std::span<const Plane<V3f>* const> colors,
-                                     const Plane<std::uint8_t>& skip,
-                                     std::span<Plane<V3f>* const> out) {
-      coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
-    };
+    placement.antialias =
+        [&sampler](const Frame& f, std::span<const Plane<V3f>* const> colors,
+                   const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out) {
+          coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
+        };
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);
 

@@ -9,6 +9,8 @@
 #include "engine/stream/keyframe_stage.hpp"
 #include "engine/util/error.hpp"
 
+#include <algorithm>
+
 namespace wt {
 
 std::int64_t writer_bytes(int width, int height, bool exr, bool png, bool video) {
@@ -70,6 +72,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
         static_cast<std::int64_t>(in.scene->objects.size()) * kBvhBytesPerObject;
   }
   s.lighting_bytes = in.lighting_bytes;
+  s.lighting_setup_bytes = std::max(in.lighting_setup_bytes, in.lighting_bytes);
   return s;
 }
 

@@ -32,7 +32,8 @@ struct RenderShapeInputs {
   int key_every = 25;
   bool exr = false, png = false, video = false;
   const Scene* scene = nullptr;
-  std::int64_t lighting_bytes = 0;  // known once the tracer is built; 0 before
+  std::int64_t lighting_bytes = 0;  // what the tracer's lighting keeps (upper bound)
+  std::int64_t lighting_setup_bytes = 0;  // its set-up peak, the kept part included
 };
 
 RunShape render_shape(const RenderShapeInputs& in);

@@ -10,8 +10,9 @@ namespace wt {
 
 namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
-// Emitters that give less than this share of a point's unshadowed irradiance are skipped:
-// a far aisle lamp costs shadow rays and changes nothing visible.
+// Emitters are skipped while all the skipped ones together give at most this share of a
+// point's unshadowed irradiance: a far aisle lamp costs shadow rays and changes nothing
+// visible. (A cut per emitter would drop most of a lamp cut into many triangles.)
 constexpr float kCullShare = 0.002f;
 
 // The cosine at the emitter toward a point in direction -w from it (w: from the point to
@@ -20,6 +21,41 @@ float emitter_cosine(const V3f& normal, bool two_sided, const V3f& w) {
   const float c = -normal.dot(w);
   return two_sided ? std::abs(c) : std::max(c, 0.0f);
 }
+// The unoccluded irradiance from a uniform triangle of unit radiance at p with normal n:
+// the integral of the cosine over its solid angle above p's horizon, in closed form
+// (Lambert's polygon formula: half the sum over edges of the angle an edge subtends times
+// the cosine of its plane's normal with n), after clipping the triangle to the horizon.
+// Double precision and atan2: the angles of far, small emitters are tiny.
+double triangle_cosine_integral(const V3f& p, const V3f& n, const V3f (&vertex)[3]) {
+  using D3 = Imath::V3d;
+  const D3 nd(n.x, n.y, n.z);
+  D3 q[3];
+  double h[3];
+  for (int i = 0; i < 3; ++i) {
+    q[i] = D3(vertex[i].x - p.x, vertex[i].y - p.y, vertex[i].z - p.z);
+    h[i] = nd.dot(q[i]);
+  }
+  D3 poly[4];
+  int count = 0;
+  for (int i = 0; i < 3; ++i) {  // Sutherland-Hodgman against the plane h = 0
+    const int j = (i + 1) % 3;
+    if (h[i] >= 0) poly[count++] = q[i];
+    if ((h[i] >= 0) != (h[j] >= 0))
+      poly[count++] = q[i] + (q[j] - q[i]) * (h[i] / (h[i] - h[j]));
+  }
+  if (count < 3) return 0.0;
+  double sum = 0;
+  for (int i = 0; i < count; ++i) {
+    const D3& a = poly[i];
+    const D3& b = poly[(i + 1) % count];
+    const D3 c = a.cross(b);
+    const double s = c.length();
+    if (!(s > 0)) continue;  // an edge through p, or of zero length
+    sum += std::atan2(s, a.dot(b)) * nd.dot(c) / s;
+  }
+  return 0.5 * std::abs(sum);
+}
+
 }  // namespace
 
 DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
@@ -36,6 +72,9 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
       const float area = 0.5f * cr.length();
       if (!(area > 0)) continue;
       Emitter e;
+      e.vertex[0] = a;
+      e.vertex[1] = b;
+      e.vertex[2] = c;
       e.centre = (a + b + c) / 3.0f;
       e.normal = cr.normalized();
       e.area = area;
@@ -56,7 +95,13 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
     const V3f a = e.samples[0], b = e.samples[1], c = e.samples[2];
     e.samples.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
-      const Imath::V2f bc = uniform_triangle(hammersley(i, n));
+      // Both coordinates centred in their strata: Hammersley's second one starts at 0,
+      // which puts a sample on the triangle's edge, in the plane of whatever the
+      // emitter touches there (a wall beside a glowing ceiling), and shadows it.
+      Imath::V2f u = hammersley(i, n);
+      u.y = std::min(u.y + 0.5f / static_cast<float>(n),
+                     1.0f - 0.5f / static_cast<float>(n));
+      const Imath::V2f bc = uniform_triangle(u);
       e.samples.push_back(a * (1.0f - bc.x - bc.y) + b * bc.x + c * bc.y);
     }
   }
@@ -162,7 +207,9 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     bundle.rays.dir_y[k] = d.y;
     bundle.rays.dir_z[k] = d.z;
     bundle.rays.tnear[k] = 0.0f;
-    bundle.rays.tfar[k] = 0.9995f;  // stop short of the sample's own surface
+    // Short of the target, which is lifted off the emitter: a sample on the emitter's
+    // edge may lie in the plane of the surface it touches.
+    bundle.rays.tfar[k] = 0.9995f;
     bundle.rays.mask[k] = 0xFFFFFFFFu;
     bundle.rays.time[k] = 0.0f;
     bundle.rays.flags[k] = 0;
@@ -171,22 +218,45 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     bundle.contribution[k] = contribution;
     if (bundle.count == 16) flush();
   };
+  // Each emitter below the mean share of the budget is skipped: at most kCullShare of
+  // the total in all.
+  const float cut =
+      kCullShare * total / static_cast<float>(std::max<std::size_t>(1, emitters_.size()));
   for (std::size_t i = 0; i < emitters_.size(); ++i) {
     const Emitter& e = emitters_[i];
-    if (estimate[i] < kCullShare * total) continue;
+    if (estimate[i] < cut) continue;
+    // The samples say which share of the emitter is visible, each weighted by what it
+    // would give unoccluded; the closed form says how much light that share is (a ratio
+    // estimator: exact for an unoccluded emitter however near, where a fixed set of
+    // samples is far off).
     const float per_sample = e.area / static_cast<float>(e.samples.size());
     // Keep the 1/d^2 of a sample finite right next to the emitter.
     const float min_d2 = 0.25f * per_sample;
+    float weights = 0;
     for (const V3f& smp : e.samples) {
       const V3f d = smp - p;
       const float d2 = std::max(d.length2(), min_d2);
-      const float dist = std::sqrt(d2);
-      const V3f w = d / dist;
+      const V3f w = d / std::sqrt(d2);
+      const float cos_p = n.dot(w), cos_l = emitter_cosine(e.normal, e.two_sided, w);
+      if (cos_p > 0.0f && cos_l > 0.0f) weights += cos_p * cos_l * per_sample / d2;
+    }
+    if (!(weights > 0)) continue;
+    const auto scale =
+        static_cast<float>(triangle_cosine_integral(p, n, e.vertex) / weights);
+    for (const V3f& smp : e.samples) {
+      const V3f d = smp - p;
+      const float d2 = std::max(d.length2(), min_d2);
+      const V3f w = d / std::sqrt(d2);
       const float cos_p = n.dot(w);
       if (cos_p <= 0.0f) continue;
       const float cos_l = emitter_cosine(e.normal, e.two_sided, w);
       if (cos_l <= 0.0f) continue;
-      queue(smp, w, e.emission * (cos_p * cos_l * per_sample / d2));
+      // The ray ends a hair off the emitter, on p's side: a ray that stopped a share of
+      // its length short would end within rounding of the emitter's plane when p lies
+      // next to that plane (a wall point beside a glowing ceiling), and be shadowed.
+      const V3f lift = e.normal.dot(p - smp) >= 0.0f ? e.normal : -e.normal;
+      queue(offset_origin(smp, lift), w,
+            e.emission * (cos_p * cos_l * per_sample / d2 * scale));
     }
   }
   for (const PointLight& l : scene_.point_lights) {

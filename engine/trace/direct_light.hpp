@@ -36,6 +36,7 @@ class DirectLight {
 
  private:
   struct Emitter {
+    V3f vertex[3];
     V3f centre, normal;  // the normal of the winding's front face
     bool two_sided = false;
     float area = 0;

@@ -22,6 +22,48 @@ constexpr std::uint32_t kMaxCells = 32;
 constexpr std::size_t kRayBudget = 6'000'000;
 constexpr std::size_t kShadowBudget = 16'000'000;
 constexpr int kMaxShadowSamples = 16;
+// The later bounces reuse at most this many of the first bounce's hits (8 bytes each).
+constexpr std::size_t kHitBudget = 2'000'000;
+// Bounces stop when one adds less than this share of the indirect light (the rest of a
+// geometric series of ratio r is r / (1 - r) times the last term: at albedo 0.8, 0.4 %).
+constexpr double kConvergence = 1e-3;
+constexpr int kMaxBounces = 64;
+
+// A gather ray's hit: the triangle, numbered across the scene's objects (the high bit:
+// seen from its back), and the hit's barycentrics in 16-bit fixed point (the later
+// bounces interpolate smooth light: 1/65535 of a triangle is plenty);
+// triangle_side = kNoHit for a ray that left the scene.
+struct GatherHit {
+  std::uint32_t triangle_side = 0xFFFFFFFFu;
+  std::uint16_t u = 0, v = 0;
+};
+constexpr std::uint32_t kBackBit = 0x80000000u;
+constexpr std::uint32_t kNoHit = 0xFFFFFFFFu;
+
+std::uint16_t to_fixed(float x) {
+  return static_cast<std::uint16_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 65535.0f));
+}
+
+// A fixed pseudo-random point of [0, 1)^2 for work item i (a 64-bit mix, no state).
+Imath::V2f point_shift(std::size_t i) {
+  std::uint64_t z = static_cast<std::uint64_t>(i) + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return {static_cast<float>(z >> 40) * 0x1p-24f,
+          static_cast<float>((z >> 16) & 0xFFFFFFu) * 0x1p-24f};
+}
+
+// The first rays of each point whose hits are kept, so that they fit kHitBudget: all n,
+// or a power of two (a whole net of the sequence).
+std::uint32_t kept_hits_per_point(std::size_t items, std::uint32_t n) {
+  const std::size_t per_item =
+      std::max<std::size_t>(1, kHitBudget / std::max<std::size_t>(1, items));
+  if (per_item >= n) return n;
+  std::uint32_t kept = 1;
+  while (2 * static_cast<std::size_t>(kept) <= per_item) kept *= 2;
+  return kept;
+}
 
 // Index of lattice point (i, j), i along the triangle's second vertex, j along its third,
 // i + j <= n: row j holds n + 1 - j points.
@@ -30,10 +72,19 @@ std::size_t lattice_index(std::uint32_t n, std::uint32_t i, std::uint32_t j) {
          static_cast<std::size_t>(j) * (j - 1) / 2 + i;
 }
 
+// A point of an object's list (its vertices, then its lattices): where its rays leave.
 struct PointRef {
-  std::size_t point;  // into the object's point list (vertices, then lattice)
   V3f position, normal;
 };
+
+// Where a point's rays leave from: a hair inside its triangles. A point on the edge of a
+// closed box lies in the plane of the wall beside it, and its rays toward that wall
+// would start on it and pass through (a dark band along every edge and corner).
+V3f nudged(const V3f& p, const V3f& toward) {
+  const float scale = std::max({1.0f, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  const float len = toward.length();
+  return len > 1e-3f ? p + toward * (8e-5f * scale / len) : p;
+}
 
 // The value at barycentrics (u, v) of triangle prim, on one side.
 V3f interpolate(const Mesh& m, const IndirectLight::Store& store,
@@ -84,9 +135,14 @@ std::uint32_t lattice_cells(float longest, float cell) {
   return n < static_cast<float>(kMaxCells) ? static_cast<std::uint32_t>(n) : kMaxCells;
 }
 
-std::size_t IndirectLight::setup_bytes(const Scene& scene) {
-  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
+namespace {
+struct StoreSize {
   std::size_t points = 0, triangles = 0, largest = 0;
+};
+
+StoreSize store_size(const Scene& scene) {
+  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
+  StoreSize z;
   for (const Mesh& m : scene.objects) {
     std::size_t object_points = m.positions.size();
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
@@ -97,14 +153,32 @@ std::size_t IndirectLight::setup_bytes(const Scene& scene) {
           std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()}), cell);
       if (n > 1) object_points += lattice_index(n, 0, n) + 1;
     }
-    points += object_points;
-    triangles += m.triangle_count();
-    largest = std::max(largest, object_points);
+    z.points += object_points;
+    z.triangles += m.triangle_count();
+    z.largest = std::max(z.largest, object_points);
   }
-  // Per point: two values kept; while building, a PointRef (vectors grow to twice their
-  // size at worst) and two work items.
-  return points * (2 * sizeof(V3f) + 2 * sizeof(PointRef) + 2 * 12) +
-         triangles * 2 * sizeof(std::uint32_t) + largest * sizeof(PointRef);
+  return z;
+}
+}  // namespace
+
+std::size_t IndirectLight::stored_bytes(const Scene& scene) {
+  const StoreSize z = store_size(scene);
+  // Two values a point (vectors sized exactly), two counters a triangle.
+  return z.points * 2 * sizeof(V3f) + z.triangles * 2 * sizeof(std::uint32_t);
+}
+
+std::size_t IndirectLight::setup_bytes(const Scene& scene, int rays_per_point) {
+  const StoreSize z = store_size(scene);
+  // Per point: two values kept and, while building, two more copies of them (the direct
+  // light while gathering the first bounce, with the point list; the first bounce and
+  // the next one while iterating), and two work items; the kept hits, at least one per
+  // work item; each object's vertex directions while its points are made.
+  const std::size_t items = 2 * z.points;
+  const auto rays = static_cast<std::size_t>(std::max(rays_per_point, 8));
+  const std::size_t hits = std::min(items * rays, std::max(kHitBudget, items));
+  return z.points * (2 * sizeof(V3f) * 3 + 2 * 8) +
+         z.triangles * 3 * sizeof(std::uint32_t) + z.largest * sizeof(V3f) +
+         hits * sizeof(GatherHit);
 }
 
 IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
@@ -118,18 +192,37 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
     const Mesh& m = scene.objects[o];
     Store& st = stores_[o];
     auto& pts = points[o];
-    for (std::size_t v = 0; v < m.positions.size(); ++v)
-      pts.push_back({v, m.positions[v], m.normals[v]});
+    // Each vertex leaves toward the centres of the triangles it belongs to.
+    std::vector<V3f> toward(m.positions.size(), V3f(0, 0, 0));
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const std::uint32_t* idx = &m.indices[3 * t];
+      const V3f c =
+          (m.positions[idx[0]] + m.positions[idx[1]] + m.positions[idx[2]]) / 3.0f;
+      for (int k = 0; k < 3; ++k) {
+        const V3f d = c - m.positions[idx[k]];
+        if (d.length() > 0) toward[idx[k]] += d.normalized();
+      }
+    }
     st.cells.resize(m.triangle_count());
     st.offset.resize(m.triangle_count());
+    std::size_t lattice = 0;
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
       const std::uint32_t* idx = &m.indices[3 * t];
       const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]],
                 &p2 = m.positions[idx[2]];
-      const float longest =
-          std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()});
-      const std::uint32_t n = lattice_cells(longest, cell);
-      st.cells[t] = n;
+      st.cells[t] = lattice_cells(
+          std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()}), cell);
+      if (st.cells[t] > 1) lattice += lattice_index(st.cells[t], 0, st.cells[t]) + 1;
+    }
+    pts.reserve(m.positions.size() + lattice);
+    for (std::size_t v = 0; v < m.positions.size(); ++v)
+      pts.push_back({nudged(m.positions[v], toward[v]), m.normals[v]});
+    toward = {};
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+      const std::uint32_t* idx = &m.indices[3 * t];
+      const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]],
+                &p2 = m.positions[idx[2]];
+      const std::uint32_t n = st.cells[t];
       if (n <= 1) continue;
       st.offset[t] = static_cast<std::uint32_t>(st.lattice_points);
       const V3f &n0 = m.normals[idx[0]], &n1 = m.normals[idx[1]], &n2 = m.normals[idx[2]];
@@ -139,8 +232,9 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
                       v = static_cast<float>(j) / static_cast<float>(n);
           V3f nrm = n0 * (1.0f - u - v) + n1 * u + n2 * v;
           nrm = nrm.length() > 0 ? nrm.normalized() : n0;
-          pts.push_back({m.positions.size() + st.lattice_points + lattice_index(n, i, j),
-                         p0 * (1.0f - u - v) + p1 * u + p2 * v, nrm});
+          const V3f at = p0 * (1.0f - u - v) + p1 * u + p2 * v;
+          // Point m.positions.size() + st.lattice_points + lattice_index(n, i, j).
+          pts.push_back({nudged(at, (p0 + p1 + p2) / 3.0f - at), nrm});
         }
       st.lattice_points += lattice_index(n, 0, n) + 1;
     }
@@ -150,18 +244,25 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
   if (rays_per_point <= 0) return;
 
   // Work items: (object, point, side), split evenly over threads in fixed batches.
+  // An item's values live at values_[object][slot], slot = 2 point + side.
   struct Item {
     std::uint32_t object;
-    std::uint32_t entry;  // into points[object]
-    bool back;
+    std::uint32_t slot;
+    std::uint32_t point() const { return slot / 2; }
+    bool back() const { return (slot & 1u) != 0; }
   };
   std::vector<Item> items;
   items.reserve(2 * points_);
   for (std::uint32_t o = 0; o < scene.objects.size(); ++o)
     for (std::uint32_t k = 0; k < points[o].size(); ++k) {
-      items.push_back({o, k, false});
-      items.push_back({o, k, true});
+      items.push_back({o, 2 * k});
+      items.push_back({o, 2 * k + 1});
     }
+  // Each object's first triangle in the scene-wide numbering of the kept hits.
+  std::vector<std::uint32_t> first_triangle(scene.objects.size() + 1, 0);
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    first_triangle[o + 1] =
+        first_triangle[o] + static_cast<std::uint32_t>(scene.objects[o].triangle_count());
   constexpr int kBatch = 256;
   const int batches = static_cast<int>((items.size() + kBatch - 1) / kBatch);
   auto for_items = [&](auto&& f) {
@@ -181,41 +282,115 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
   for (std::size_t o = 0; o < scene.objects.size(); ++o)
     direct_at[o].assign(values_[o].size(), V3f(0, 0, 0));
   for_items([&](const Item& it) {
-    const PointRef& p = points[it.object][it.entry];
-    direct_at[it.object][2 * p.point + (it.back ? 1 : 0)] =
-        direct.irradiance(p.position, it.back ? -p.normal : p.normal);
+    const PointRef& p = points[it.object][it.point()];
+    direct_at[it.object][it.slot] =
+        direct.irradiance(p.position, it.back() ? -p.normal : p.normal);
   });
 
-  // Pass 2: gather the light that diffuse surfaces reflect toward each point.
+  // Pass 2: the first bounce, gathered from the direct light of what each point sees.
+  // The hits of each point's first rays are kept (at most kHitBudget in all) for the
+  // later bounces, which are smoother and need fewer rays. The directions follow a
+  // (0, 2)-sequence, whose every prefix is well spread: the kept ones cover the whole
+  // hemisphere (every other ray of a Hammersley set lies in one half of it).
   const auto n = static_cast<std::uint32_t>(
       std::clamp<std::size_t>(kRayBudget / std::max<std::size_t>(1, items.size()), 8,
                               static_cast<std::size_t>(rays_per_point)));
   rays_per_point_ = static_cast<int>(n);
+  const std::uint32_t kept = kept_hits_per_point(items.size(), n);
+  std::vector<GatherHit> hits(items.size() * kept);
+  // The diffuse reflectance over pi of each object, as the gather weights it.
+  std::vector<V3f> reflectance(scene.objects.size());
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    reflectance[o] = mean_albedo(scene.materials[scene.objects[o].material]) *
+                     std::numbers::inv_pi_v<float>;
   for_items([&](const Item& it) {
-    const PointRef& p = points[it.object][it.entry];
-    const V3f nrm = it.back ? -p.normal : p.normal;
+    const PointRef& p = points[it.object][it.point()];
+    const V3f nrm = it.back() ? -p.normal : p.normal;
     const V3f origin = offset_origin(p.position, nrm);
+    GatherHit* kept_hits = &hits[static_cast<std::size_t>(&it - items.data()) * kept];
+    // Each point's directions are the sequence shifted on the torus by a hash of the
+    // point (Cranley-Patterson rotation): the same directions everywhere would make the
+    // gather's error the same at neighbouring points, streaks that no bin averages out;
+    // shifted, it differs from point to point and the interpolation averages it.
+    const Imath::V2f shift = point_shift(static_cast<std::size_t>(&it - items.data()));
     V3f sum(0, 0, 0);
     for (std::uint32_t k = 0; k < n; ++k) {
-      const V3f d = cosine_hemisphere(hammersley(k, n), nrm);
+      Imath::V2f u = sobol_02(k) + shift;
+      u.x -= std::floor(u.x);
+      u.y -= std::floor(u.y);
+      const V3f d = cosine_hemisphere(u, nrm);
       const RTCRayHit rh = intersect_incoherent(rtc, origin, d);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
       const Mesh& hm = scene.objects[rh.hit.geomID];
-      const Material& mat = scene.materials[hm.material];
       const SurfacePoint hit =
           surface_at(scene, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, d);
-      // Emitters seen from the front are the direct light, already counted per pixel;
-      // the back of a one-sided one reflects like any diffuse surface.
-      if (mat.kind == MaterialClass::Emissive && (mat.two_sided || hit.entering))
-        continue;
+      // The emission of what the ray sees is the direct light, counted per pixel; the
+      // gather takes only the light that surfaces (emitters' fronts included) reflect.
       const V3f e = interpolate(hm, stores_[rh.hit.geomID], direct_at[rh.hit.geomID],
                                 rh.hit.primID, rh.hit.u, rh.hit.v, hit.back_side);
-      sum += mean_albedo(mat) * e * std::numbers::inv_pi_v<float>;
+      sum += reflectance[rh.hit.geomID] * e;
+      if (k < kept)
+        kept_hits[k] = {(first_triangle[rh.hit.geomID] + rh.hit.primID) |
+                            (hit.back_side ? kBackBit : 0u),
+                        to_fixed(rh.hit.u), to_fixed(rh.hit.v)};
     }
     // Cosine-weighted estimator of irradiance: pi times the mean radiance.
-    values_[it.object][2 * p.point + (it.back ? 1 : 0)] =
+    values_[it.object][it.slot] =
         sum * (std::numbers::pi_v<float> / static_cast<float>(n));
   });
+  direct_at = {};
+  points = {};
+
+  // Passes 3 and on: each further bounce gathers the indirect light of the last one over
+  // the kept hits (Jacobi iteration of E = B1 + G E, which converges because every albedo
+  // is below 1), until a bounce adds less than kConvergence of the light.
+  const std::vector<std::vector<V3f>> first = values_;
+  std::vector<std::vector<V3f>> next = values_;
+  const float weight = std::numbers::pi_v<float> / static_cast<float>(kept);
+  std::vector<double> batch_change(static_cast<std::size_t>(batches)),
+      batch_total(static_cast<std::size_t>(batches));
+  bounces_ = 1;
+  for (int bounce = 2; bounce <= kMaxBounces; ++bounce) {
+    parallel_for(batches, threads, [&](int b) {
+      const std::size_t end =
+          std::min(items.size(), static_cast<std::size_t>(b + 1) * kBatch);
+      double change = 0, total = 0;
+      for (std::size_t i = static_cast<std::size_t>(b) * kBatch; i < end; ++i) {
+        const Item& it = items[i];
+        const GatherHit* h = &hits[i * kept];
+        V3f sum(0, 0, 0);
+        for (std::uint32_t j = 0; j < kept; ++j) {
+          if (h[j].triangle_side == kNoHit) continue;
+          const std::uint32_t triangle = h[j].triangle_side & ~kBackBit;
+          const auto o = static_cast<std::size_t>(
+              std::upper_bound(first_triangle.begin(), first_triangle.end(), triangle) -
+              first_triangle.begin() - 1);
+          constexpr float kFixed = 1.0f / 65535.0f;
+          sum += reflectance[o] * interpolate(scene.objects[o], stores_[o], values_[o],
+                                              triangle - first_triangle[o],
+                                              h[j].u * kFixed, h[j].v * kFixed,
+                                              (h[j].triangle_side & kBackBit) != 0);
+        }
+        const std::size_t slot = it.slot;
+        const V3f v = first[it.object][slot] + sum * weight;
+        const V3f& old = values_[it.object][slot];
+        change += std::abs(v.x - old.x) + std::abs(v.y - old.y) + std::abs(v.z - old.z);
+        total += std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+        next[it.object][slot] = v;
+      }
+      batch_change[static_cast<std::size_t>(b)] = change;
+      batch_total[static_cast<std::size_t>(b)] = total;
+    });
+    std::swap(values_, next);
+    bounces_ = bounce;
+    double change = 0, total = 0;  // summed in batch order: the same for any thread count
+    for (int b = 0; b < batches; ++b) {
+      change += batch_change[static_cast<std::size_t>(b)];
+      total += batch_total[static_cast<std::size_t>(b)];
+    }
+    last_change_ = total > 0 ? change / total : 0.0;
+    if (last_change_ < kConvergence) break;
+  }
 }
 
 V3f IndirectLight::irradiance(const SurfacePoint& s) const {

@@ -1,8 +1,10 @@
 #pragma once
 // View-independent indirect diffuse light, computed once per scene: irradiance at a set
-// of surface points from one bounce of the direct light (a final gather over a fixed set
-// of cosine-distributed directions), interpolated over triangles at shading time. It is a
-// function of the surface point alone, so warped pixels stay right.
+// of surface points from every bounce of the direct light, interpolated over triangles at
+// shading time. The first bounce is a final gather over a fixed set of cosine-distributed
+// directions; the later ones iterate the gather over the first one's hits until a bounce
+// adds less than 0.1 % (radiosity-style gathering between the points). It is a function
+// of the surface point alone, so warped pixels stay right.
 //
 // The points are the mesh's vertices, and on triangles larger than a cell (files with
 // walls of two triangles, like the Cornell box) a lattice of points inside the triangle,
@@ -25,9 +27,15 @@ class IndirectLight {
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }
+  // Bounces of diffuse light gathered (1 = the first one only), and the share of the
+  // indirect light that the last one changed.
+  int bounces() const { return bounces_; }
+  double last_change() const { return last_change_; }
   // What building the store for `scene` holds at its peak (the values, the lattices and
   // the gather's work list), from the geometry alone: known before the build.
-  static std::size_t setup_bytes(const Scene& scene);
+  static std::size_t setup_bytes(const Scene& scene, int rays_per_point);
+  // What the built store keeps (the values and lattices), from the geometry alone.
+  static std::size_t stored_bytes(const Scene& scene);
   // The bytes of the stored values and lattices.
   std::size_t bytes() const {
     std::size_t b = 0;
@@ -55,6 +63,8 @@ class IndirectLight {
   std::vector<std::vector<V3f>> values_;  // [object][2 * point + side]
   std::size_t points_ = 0;
   int rays_per_point_ = 0;
+  int bounces_ = 0;
+  double last_change_ = 0.0;
 };
 
 }  // namespace wt

@@ -57,9 +57,10 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   const Material& m = *s.material;
   const V3f& n = s.shading_normal;
   const V3f wo = -wi;
-  V3f result(0, 0, 0);
-  // An emitter seen from its front (or a two-sided one); its back is a diffuse surface.
-  if (m.kind == MaterialClass::Emissive && (m.two_sided || s.entering)) return m.emission;
+  // An emitter seen from its front (or a two-sided one) emits, and like its back it
+  // reflects light as a diffuse surface of albedo Kd (MTL adds Ke to the shading).
+  const bool emits = m.kind == MaterialClass::Emissive && (m.two_sided || s.entering);
+  V3f result = emits ? m.emission : V3f(0, 0, 0);
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
   const V3f albedo =

@@ -21,6 +21,22 @@ inline Imath::V2f hammersley(std::uint32_t i, std::uint32_t n) {
           static_cast<float>(bits) * 2.3283064365386963e-10f};
 }
 
+// Point i of the (0, 2)-sequence in base 2 (Sobol's first two dimensions: the van der
+// Corput radical inverse, and the dimension of the polynomial x + 1), in [0, 1)^2. Unlike
+// a Hammersley set, every prefix of it is well spread: the first 2^m points are a
+// (0, m, 2)-net, one point in every elementary interval of area 2^-m.
+inline Imath::V2f sobol_02(std::uint32_t i) {
+  std::uint32_t x = 0, y = 0, v = 0x80000000u;
+  for (std::uint32_t bit = 0; i != 0; ++bit, i >>= 1u, v ^= v >> 1u) {
+    if (i & 1u) {
+      x ^= 0x80000000u >> bit;
+      y ^= v;
+    }
+  }
+  return {static_cast<float>(x) * 2.3283064365386963e-10f,
+          static_cast<float>(y) * 2.3283064365386963e-10f};
+}
+
 // Any two unit vectors t, b completing n to an orthonormal basis (Duff et al. 2017).
 inline void orthonormal_basis(const Imath::V3f& n, Imath::V3f& t, Imath::V3f& b) {
   const float sign = std::copysign(1.0f, n.z);

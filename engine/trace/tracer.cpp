@@ -109,7 +109,15 @@ Tracer::~Tracer() = default;
 std::size_t Tracer::lighting_bytes_upper_bound(const Scene& scene,
                                                const TraceOptions& options) {
   return DirectLight::bytes_upper_bound(scene, options.light_samples) +
-         (options.indirect_rays > 0 ? IndirectLight::setup_bytes(scene) : 0);
+         (options.indirect_rays > 0 ? IndirectLight::stored_bytes(scene) : 0);
+}
+
+std::size_t Tracer::lighting_setup_bytes_upper_bound(const Scene& scene,
+                                                     const TraceOptions& options) {
+  return DirectLight::bytes_upper_bound(scene, options.light_samples) +
+         (options.indirect_rays > 0
+              ? IndirectLight::setup_bytes(scene, options.indirect_rays)
+              : 0);
 }
 
 std::size_t Tracer::lighting_bytes() const {

@@ -66,12 +66,16 @@ class Tracer {
   const EmbreeScene& embree() const { return *embree_; }
   double setup_seconds() const { return setup_seconds_; }
   int light_sample_count() const;
+  const IndirectLight& indirect_light() const { return *indirect_; }
   // The bytes of the light samples and the indirect light store (the BVH is counted
   // through Embree's memory monitor).
   std::size_t lighting_bytes() const;
-  // What the lighting set-up may hold at its peak for `scene`, known before the build.
+  // What the lighting keeps for `scene` once built, and what its set-up may hold at
+  // its peak (the kept part included), known before the build.
   static std::size_t lighting_bytes_upper_bound(const Scene& scene,
                                                 const TraceOptions& options);
+  static std::size_t lighting_setup_bytes_upper_bound(const Scene& scene,
+                                                      const TraceOptions& options);
 
  private:
   enum class Pass { Shade, Reference, GBuffer };

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace wt {
 namespace {
 
@@ -50,6 +52,26 @@ TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
   s.keyframes = s.recursion = true;
   s.key_every = 25;
   EXPECT_EQ(plan_memory(s).keyframes_held, 7);  // six pending, one traced ahead
+}
+
+// The lighting's set-up buffers are freed before the first frame's exist: the peak is
+// what is always held plus the larger of the two phases, not their sum.
+TEST(MemoryPlan, TheSetUpAndTheFramesShareTheirBytes) {
+  RunShape s;
+  s.frame_bytes = 1000;
+  s.halo = 1;  // a pool of 5 frames: 5000 bytes once frames are rendered
+  s.lighting_bytes = 300;
+  for (const std::int64_t setup :
+       {std::int64_t{300}, std::int64_t{2300}, std::int64_t{9300}}) {
+    s.lighting_setup_bytes = setup;
+    const MemoryPlan p = plan_memory(s);
+    const std::int64_t extra = setup - 300;  // what only the set-up holds
+    EXPECT_EQ(p.total(),
+              kProgramBaselineBytes + 300 + std::max<std::int64_t>(extra, 5000))
+        << setup;
+    const bool listed = p.describe().find("set-up only") != std::string::npos;
+    EXPECT_EQ(listed, extra > 0) << p.describe();
+  }
 }
 
 TEST(MemoryPlan, BudgetBelowTheMinimumIsRefusedNamingIt) {

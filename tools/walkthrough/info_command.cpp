@@ -104,6 +104,8 @@ int run_info(const InfoSettings& s) {
     in.scene = &scene;
     in.lighting_bytes = static_cast<std::int64_t>(
         Tracer::lighting_bytes_upper_bound(scene, TraceOptions{}));
+    in.lighting_setup_bytes = static_cast<std::int64_t>(
+        Tracer::lighting_setup_bytes_upper_bound(scene, TraceOptions{}));
     const MemoryPlan plan = plan_memory(render_shape(in));
     std::printf("  %-9s %s minimum%s\n", mode_name(mode),
                 format_bytes(plan.total()).c_str(),
