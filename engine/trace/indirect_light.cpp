@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 
 namespace wt {
 
@@ -28,6 +29,13 @@ constexpr std::size_t kHitBudget = 2'000'000;
 // geometric series of ratio r is r / (1 - r) times the last term: at albedo 0.8, 0.4 %).
 constexpr double kConvergence = 1e-3;
 constexpr int kMaxBounces = 64;
+// The bin of the smoothing of the gathered light, in lattice cells: one at 64 rays a
+// point, wider as fewer rays make the gather noisier (its noise falls as 1 / sqrt(rays),
+// a bin's as 1 / its width), at most 3.
+float smoothing_cells(std::uint32_t rays) {
+  return std::clamp(std::sqrt(64.0f / static_cast<float>(std::max(rays, 1u))), 1.0f,
+                    3.0f);
+}
 
 // A gather ray's hit: the triangle, numbered across the scene's objects (the high bit:
 // seen from its back), and the hit's barycentrics in 16-bit fixed point (the later
@@ -176,23 +184,22 @@ std::size_t IndirectLight::setup_bytes(const Scene& scene, int rays_per_point) {
   const std::size_t items = 2 * z.points;
   const auto rays = static_cast<std::size_t>(std::max(rays_per_point, 8));
   const std::size_t hits = std::min(items * rays, std::max(kHitBudget, items));
+  // Then, one object at a time, the smoothing: its points, the smoothed values and the
+  // bins (a hash map node holds a key, a bin of 28 bytes, a link and a cached hash; a
+  // bucket pointer each; at most one bin a point).
+  const std::size_t smoothing = z.largest * (sizeof(PointRef) + 2 * sizeof(V3f) + 96);
   return z.points * (2 * sizeof(V3f) * 3 + 2 * 8) +
          z.triangles * 3 * sizeof(std::uint32_t) + z.largest * sizeof(V3f) +
-         hits * sizeof(GatherHit);
+         hits * sizeof(GatherHit) + smoothing;
 }
 
-IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
-                             int threads)
-    : scene_(scene) {
-  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
-  stores_.resize(scene.objects.size());
-  values_.resize(scene.objects.size());
-  std::vector<std::vector<PointRef>> points(scene.objects.size());
-  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-    const Mesh& m = scene.objects[o];
-    Store& st = stores_[o];
-    auto& pts = points[o];
-    // Each vertex leaves toward the centres of the triangles it belongs to.
+namespace {
+// An object's points in the order of its values: its vertices, each nudged toward the
+// centres of the triangles it belongs to, then every lattice in triangle order.
+std::vector<PointRef> make_points(const Mesh& m, const IndirectLight::Store& st) {
+  std::vector<PointRef> pts;
+  pts.reserve(m.positions.size() + st.lattice_points);
+  {
     std::vector<V3f> toward(m.positions.size(), V3f(0, 0, 0));
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
       const std::uint32_t* idx = &m.indices[3 * t];
@@ -203,43 +210,130 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
         if (d.length() > 0) toward[idx[k]] += d.normalized();
       }
     }
-    st.cells.resize(m.triangle_count());
-    st.offset.resize(m.triangle_count());
-    std::size_t lattice = 0;
-    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-      const std::uint32_t* idx = &m.indices[3 * t];
-      const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]],
-                &p2 = m.positions[idx[2]];
-      st.cells[t] = lattice_cells(
-          std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()}), cell);
-      if (st.cells[t] > 1) lattice += lattice_index(st.cells[t], 0, st.cells[t]) + 1;
-    }
-    pts.reserve(m.positions.size() + lattice);
     for (std::size_t v = 0; v < m.positions.size(); ++v)
       pts.push_back({nudged(m.positions[v], toward[v]), m.normals[v]});
-    toward = {};
+  }
+  for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+    const std::uint32_t n = st.cells[t];
+    if (n <= 1) continue;
+    const std::uint32_t* idx = &m.indices[3 * t];
+    const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]],
+              &p2 = m.positions[idx[2]];
+    const V3f &n0 = m.normals[idx[0]], &n1 = m.normals[idx[1]], &n2 = m.normals[idx[2]];
+    for (std::uint32_t j = 0; j <= n; ++j)
+      for (std::uint32_t i = 0; i + j <= n; ++i) {  // lattice_index(n, i, j) order
+        const float u = static_cast<float>(i) / static_cast<float>(n),
+                    v = static_cast<float>(j) / static_cast<float>(n);
+        V3f nrm = n0 * (1.0f - u - v) + n1 * u + n2 * v;
+        nrm = nrm.length() > 0 ? nrm.normalized() : n0;
+        const V3f at = p0 * (1.0f - u - v) + p1 * u + p2 * v;
+        pts.push_back({nudged(at, (p0 + p1 + p2) / 3.0f - at), nrm});
+      }
+  }
+  return pts;
+}
+
+// The gather's noise, averaged over neighbouring points. The object's points are binned
+// in a grid of `cell` metres, apart by the axis their normal is closest to (with its
+// sign: surfaces facing apart never mix, and a crease's two sides fall in different
+// bins); each point then takes the trilinear blend of the means of the 8 bins around it
+// (the same facing), a tent a cell wide each way. Linear in the points: dense meshes cost
+// no more per point than a wall's lattice. Indirect light varies slowly, except across a
+// crease, which the facings keep apart.
+void smooth(const std::vector<PointRef>& pts, float cell, std::vector<V3f>& values) {
+  if (pts.size() < 2 || !(cell > 0)) return;
+  const float inv = 1.0f / cell;
+  auto facing = [](const V3f& n) {
+    const float ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+    if (ax >= ay && ax >= az) return n.x >= 0 ? 0 : 1;
+    if (ay >= az) return n.y >= 0 ? 2 : 3;
+    return n.z >= 0 ? 4 : 5;
+  };
+  // Bin coordinates relative to the object's first point, so that they stay small.
+  const V3f origin = pts[0].position;
+  struct Bin {
+    V3f sum[2] = {V3f(0, 0, 0), V3f(0, 0, 0)};
+    float count = 0;
+  };
+  std::unordered_map<std::uint64_t, Bin> bins;
+  bins.reserve(pts.size() / 4 + 16);
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z, int f) {
+    const auto u = [](std::int64_t c) {
+      return static_cast<std::uint64_t>(
+          std::clamp<std::int64_t>(c + (1 << 19), 0, (1 << 20) - 1));
+    };
+    return (u(x) << 43) | (u(y) << 23) | (u(z) << 3) | static_cast<std::uint64_t>(f);
+  };
+  auto grid = [&](const V3f& p, float shift) {
+    const V3f g = (p - origin) * inv - V3f(shift, shift, shift);
+    return V3f(std::clamp(g.x, -4e5f, 4e5f), std::clamp(g.y, -4e5f, 4e5f),
+               std::clamp(g.z, -4e5f, 4e5f));
+  };
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const V3f g = grid(pts[i].position, 0.0f);
+    Bin& b = bins[key(static_cast<std::int64_t>(std::floor(g.x)),
+                      static_cast<std::int64_t>(std::floor(g.y)),
+                      static_cast<std::int64_t>(std::floor(g.z)), facing(pts[i].normal))];
+    b.sum[0] += values[2 * i];
+    b.sum[1] += values[2 * i + 1];
+    b.count += 1;
+  }
+  std::vector<V3f> out(values.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    // Bin centres lie at half-integers: the 8 around the point, and its place among them.
+    const V3f g = grid(pts[i].position, 0.5f);
+    const auto x0 = static_cast<std::int64_t>(std::floor(g.x)),
+               y0 = static_cast<std::int64_t>(std::floor(g.y)),
+               z0 = static_cast<std::int64_t>(std::floor(g.z));
+    const float fx = g.x - static_cast<float>(x0), fy = g.y - static_cast<float>(y0),
+                fz = g.z - static_cast<float>(z0);
+    const int f = facing(pts[i].normal);
+    V3f sum[2] = {V3f(0, 0, 0), V3f(0, 0, 0)};
+    float weight = 0;
+    for (int c = 0; c < 8; ++c) {
+      const auto it = bins.find(key(x0 + (c & 1), y0 + ((c >> 1) & 1), z0 + (c >> 2), f));
+      if (it == bins.end()) continue;
+      const float w = ((c & 1) ? fx : 1 - fx) * (((c >> 1) & 1) ? fy : 1 - fy) *
+                      ((c >> 2) ? fz : 1 - fz);
+      if (!(w > 0)) continue;
+      // A bin's mean, weighted by how close it is.
+      sum[0] += it->second.sum[0] * (w / it->second.count);
+      sum[1] += it->second.sum[1] * (w / it->second.count);
+      weight += w;
+    }
+    out[2 * i] = weight > 0 ? sum[0] / weight : values[2 * i];
+    out[2 * i + 1] = weight > 0 ? sum[1] / weight : values[2 * i + 1];
+  }
+  values = std::move(out);
+}
+}  // namespace
+
+IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
+                             int threads)
+    : scene_(scene) {
+  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
+  stores_.resize(scene.objects.size());
+  values_.resize(scene.objects.size());
+  std::vector<std::vector<PointRef>> points(scene.objects.size());
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    Store& st = stores_[o];
+    const Mesh& m = scene.objects[o];
+    st.cells.resize(m.triangle_count());
+    st.offset.resize(m.triangle_count());
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
       const std::uint32_t* idx = &m.indices[3 * t];
       const V3f &p0 = m.positions[idx[0]], &p1 = m.positions[idx[1]],
                 &p2 = m.positions[idx[2]];
-      const std::uint32_t n = st.cells[t];
+      const std::uint32_t n = lattice_cells(
+          std::max({(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()}), cell);
+      st.cells[t] = n;
       if (n <= 1) continue;
       st.offset[t] = static_cast<std::uint32_t>(st.lattice_points);
-      const V3f &n0 = m.normals[idx[0]], &n1 = m.normals[idx[1]], &n2 = m.normals[idx[2]];
-      for (std::uint32_t j = 0; j <= n; ++j)
-        for (std::uint32_t i = 0; i + j <= n; ++i) {
-          const float u = static_cast<float>(i) / static_cast<float>(n),
-                      v = static_cast<float>(j) / static_cast<float>(n);
-          V3f nrm = n0 * (1.0f - u - v) + n1 * u + n2 * v;
-          nrm = nrm.length() > 0 ? nrm.normalized() : n0;
-          const V3f at = p0 * (1.0f - u - v) + p1 * u + p2 * v;
-          // Point m.positions.size() + st.lattice_points + lattice_index(n, i, j).
-          pts.push_back({nudged(at, (p0 + p1 + p2) / 3.0f - at), nrm});
-        }
       st.lattice_points += lattice_index(n, 0, n) + 1;
     }
-    values_[o].assign(2 * pts.size(), V3f(0, 0, 0));
-    points_ += pts.size();
+    points[o] = make_points(m, st);
+    values_[o].assign(2 * points[o].size(), V3f(0, 0, 0));
+    points_ += points[o].size();
   }
   if (rays_per_point <= 0) return;
 
@@ -344,7 +438,7 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
   // Passes 3 and on: each further bounce gathers the indirect light of the last one over
   // the kept hits (Jacobi iteration of E = B1 + G E, which converges because every albedo
   // is below 1), until a bounce adds less than kConvergence of the light.
-  const std::vector<std::vector<V3f>> first = values_;
+  std::vector<std::vector<V3f>> first = values_;
   std::vector<std::vector<V3f>> next = values_;
   const float weight = std::numbers::pi_v<float> / static_cast<float>(kept);
   std::vector<double> batch_change(static_cast<std::size_t>(batches)),
@@ -391,6 +485,14 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
     last_change_ = total > 0 ? change / total : 0.0;
     if (last_change_ < kConvergence) break;
   }
+  first = {};
+  next = {};
+  hits = {};
+
+  // The noise of a few rays a point, smoothed over the neighbours, object by object.
+  const float radius = smoothing_cells(n) * cell;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    smooth(make_points(scene.objects[o], stores_[o]), radius, values_[o]);
 }
 
 V3f IndirectLight::irradiance(const SurfacePoint& s) const {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,20 +29,43 @@ TEST(HumanThresholds, ModelWithPublishedConstantsAgainstHumanData) {
   }
   const std::vector<HumanThreshold> rows = read_human_thresholds(kData);
   ASSERT_EQ(rows.size(), 119u);
-  double squares = 0;
+  // The truth the figure is checked against: Kelly's spatio-velocity CSF with Daly's
+  // constants, written out here from the paper (Daly 1998; shared/design/AQM.md), not
+  // taken from the engine: CSF(rho, v) = c0 k v c2 (2 pi c1 rho)^2
+  // exp(-4 pi c1 rho / rho_max), k = 6.1 + 7.3 |log10(c2 v / 3)|^3,
+  // rho_max = 45.9 / (c2 v + 2), c0 = 1.14, c1 = 0.67, c2 = 1.7, v at least the eye's
+  // drift of 0.15 deg/s (observers fixate: no pursuit).
+  auto published_csf = [](double rho, double v) {
+    const double pi = 3.14159265358979323846;
+    v = std::max(std::abs(v), 0.15);
+    const double c0 = 1.14, c1 = 0.67, c2 = 1.7;
+    const double k = 6.1 + 7.3 * std::pow(std::abs(std::log10(c2 * v / 3.0)), 3.0);
+    const double rho_max = 45.9 / (c2 * v + 2.0);
+    return c0 * k * c2 * v * std::pow(2 * pi * c1 * rho, 2.0) *
+           std::exp(-4 * pi * c1 * rho / rho_max);
+  };
+  double squares = 0, published_squares = 0;
   for (const HumanThreshold& r : rows) {
     ASSERT_GT(r.frequency_cpd, 0);
-    const double model =
-        1.0 / csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
-    const double e = std::log10(model * r.sensitivity);
+    const double csf =
+        csf_for_image_velocity(r.frequency_cpd, r.velocity_deg_s(), Tracking::None);
+    const double published = published_csf(r.frequency_cpd, r.velocity_deg_s());
+    EXPECT_NEAR(csf / published, 1.0, 1e-9)
+        << r.frequency_cpd << " cpd, " << r.velocity_deg_s() << " deg/s";
+    const double e = std::log10(r.sensitivity / csf);
+    const double pe = std::log10(r.sensitivity / published);
     squares += e * e;
+    published_squares += pe * pe;
   }
   const double rms = std::sqrt(squares / static_cast<double>(rows.size()));
-  std::printf("  RMS log10 error of 1/CSF against %zu human thresholds: %.3f\n",
-              rows.size(), rms);
-  // Not fitted: the figure is what Kelly-Daly's constants give (README.md); this guards
-  // it.
-  EXPECT_NEAR(rms, 0.501, 0.01);
+  const double published_rms =
+      std::sqrt(published_squares / static_cast<double>(rows.size()));
+  std::printf(
+      "  RMS log10 error of 1/CSF against %zu human thresholds: %.3f (the published "
+      "formula: %.3f)\n",
+      rows.size(), rms, published_rms);
+  // Not fitted: the figure is what Kelly-Daly's constants give (README.md's 0.501).
+  EXPECT_NEAR(rms, published_rms, 1e-6);
 }
 
 TEST(HumanThresholds, ReaderNamesTheLineOfABadValue) {

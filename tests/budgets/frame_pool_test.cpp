@@ -48,21 +48,29 @@ TEST(SlotPool, ASlotReturnsWhenItsLastHandleGoes) {
   EXPECT_TRUE(pool.acquire([] { return false; }));
 }
 
+// Order, not time: the waiter is seen waiting (its give-up check runs while it blocks),
+// nothing is acquired before the release, and the acquisition comes after it.
 TEST(SlotPool, AcquireWaitsForARelease) {
   MemoryAccount account;
   SlotPool<int> pool(1, 8, account);
   auto held = pool.acquire([] { return false; });
-  std::atomic<bool> got{false};
+  std::atomic<bool> waiting{false}, released{false}, got{false}, after_release{false};
   std::thread waiter([&] {
-    auto h = pool.acquire([] { return false; });
+    auto h = pool.acquire([&] {
+      waiting = true;  // called between timed waits: the waiter is blocked on the pool
+      return false;
+    });
+    after_release = released.load();
     got = static_cast<bool>(h);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  while (!waiting.load()) std::this_thread::yield();
   EXPECT_FALSE(got.load());  // still waiting: the pool is the backpressure
+  released = true;
   held.reset();
   waiter.join();
   EXPECT_TRUE(got.load());
-  EXPECT_GT(pool.waited_seconds(), 0.03);
+  EXPECT_TRUE(after_release.load());
+  EXPECT_GT(pool.waited_seconds(), 0.0);  // the wait was counted
 }
 
 TEST(AccountedBytes, ThrowsNamingWhatDidNotFit) {

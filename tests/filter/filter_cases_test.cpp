@@ -34,6 +34,34 @@ PanelScene edge_scene(std::uint32_t square_id) {
   return s;
 }
 
+// The truth for a frame that shows one surface: the paper's spatial filter written out
+// here, a separable 5-tap Gaussian of sigma 0.65 px (FilterOptions' defaults),
+// normalised, of the frame's own colours, at pixels 2 or more from the border (where the
+// whole support is inside). Not the filter's code: its SpatialOnly variant is what is
+// tested.
+Plane<V3f> gaussian_5x5(const Frame& f, double sigma = 0.65) {
+  double w[5], sum = 0;
+  for (int k = -2; k <= 2; ++k)
+    sum += w[k + 2] = std::exp(-0.5 * k * k / (sigma * sigma));
+  Plane<V3f> out(f.width(), f.height(), V3f(0, 0, 0));
+  for (int y = 2; y + 2 < f.height(); ++y)
+    for (int x = 2; x + 2 < f.width(); ++x) {
+      V3f acc(0, 0, 0);
+      for (int j = -2; j <= 2; ++j)
+        for (int i = -2; i <= 2; ++i)
+          acc += f.color(x + i, y + j) *
+                 static_cast<float>(w[i + 2] * w[j + 2] / (sum * sum));
+      out(x, y) = acc;
+    }
+  return out;
+}
+
+bool interior(const Frame& f, std::size_t i) {
+  const int x = static_cast<int>(i % static_cast<std::size_t>(f.width())),
+            y = static_cast<int>(i / static_cast<std::size_t>(f.width()));
+  return x >= 2 && y >= 2 && x + 2 < f.width() && y + 2 < f.height();
+}
+
 std::vector<Frame> sliding(const PanelScene& s, int width, int height, double step,
                            int count = 9, double yaw_step = 0) {
   std::vector<Frame> frames;
@@ -99,13 +127,16 @@ TEST(MotionCompensatedFilter, TracksATexturedSurfaceBetterThanTheTimeAxis) {
   spatial.variant = Variant::SpatialOnly;
   FilterOptions axis;
   axis.variant = Variant::TimeAxis;
-  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4),
-                   ta = filter_frame(win, 4, axis);
-  double e_mc = 0, e_ta = 0;
+  const Plane<V3f> truth = gaussian_5x5(frames[4]), own = filter_frame(win, 4, spatial),
+                   mc = filter_frame(win, 4), ta = filter_frame(win, 4, axis);
+  double e_mc = 0, e_ta = 0, e_own = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (!interior(frames[4], i)) continue;
+    e_own = std::max(e_own, static_cast<double>(std::abs(own[i].x - truth[i].x)));
     e_mc = std::max(e_mc, static_cast<double>(std::abs(mc[i].x - truth[i].x)));
     e_ta = std::max(e_ta, static_cast<double>(std::abs(ta[i].x - truth[i].x)));
   }
+  EXPECT_LT(e_own, 1e-5);  // the spatial variant is the written-out Gaussian
   EXPECT_LT(e_mc, 0.01);
   EXPECT_GT(e_ta, 5 * e_mc);
 }
@@ -175,6 +206,13 @@ TEST(MotionCompensatedFilter, ReflectionsOnAMirrorAreNotSmeared) {
   const Plane<V3f> out = filter_frame(win, 4);
   for (std::size_t i = 0; i < truth.size(); ++i)
     ASSERT_EQ(out[i].x, truth[i].x) << "pixel " << i;
+  // ... and that is the centre frame's Gaussian, written out independently.
+  const Plane<V3f> gauss = gaussian_5x5(frames[4]);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (interior(frames[4], i)) {
+      ASSERT_NEAR(out[i].x, gauss[i].x, 1e-5) << "pixel " << i;
+    }
+  }
   // The control: with the full support the reflection would smear.
   FilterOptions full;
   full.specular_temporal_taps = 9;
@@ -263,14 +301,13 @@ TEST(MotionCompensatedFilter, BackgroundAtInfinityFollowsTheRotation) {
   };
   const std::vector<Frame> frames = sliding(s, 96, 72, 0.0, 9, 1.0);
   const std::vector<const Frame*> win = window_of(frames);
-  FilterOptions spatial;
-  spatial.variant = Variant::SpatialOnly;
   FilterOptions axis;
   axis.variant = Variant::TimeAxis;
-  const Plane<V3f> truth = filter_frame(win, 4, spatial), mc = filter_frame(win, 4),
+  const Plane<V3f> truth = gaussian_5x5(frames[4]), mc = filter_frame(win, 4),
                    ta = filter_frame(win, 4, axis);
   double e_mc = 0, e_ta = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (!interior(frames[4], i)) continue;
     e_mc += std::abs(mc[i].x - truth[i].x);
     e_ta += std::abs(ta[i].x - truth[i].x);
   }

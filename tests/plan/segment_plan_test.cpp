@@ -106,8 +106,17 @@ TEST_F(CornellPlan, SplitShareDecidesTheRecursion) {
   PlacementOptions always;
   always.split_share = -1.0;  // any share splits: down to segments of length 2
   const SegmentPlan all = plan({0, 25}, always);
-  for (const SegmentAnalysis& leaf : all.leaves)
-    EXPECT_LE(leaf.segment.b - leaf.segment.a, 2) << leaf.segment.a;
+  // The leaves tile 0-25 end to end, none longer than 2: at least 13 of them (a loop
+  // over no leaves would assert nothing).
+  ASSERT_GE(all.leaves.size(), 13u);
+  EXPECT_EQ(all.leaves.front().segment.a, 0);
+  EXPECT_EQ(all.leaves.back().segment.b, 25);
+  for (std::size_t i = 0; i < all.leaves.size(); ++i) {
+    EXPECT_LE(all.leaves[i].segment.b - all.leaves[i].segment.a, 2) << i;
+    if (i > 0) {
+      EXPECT_EQ(all.leaves[i].segment.a, all.leaves[i - 1].segment.b) << i;
+    }
+  }
   EXPECT_EQ(all.leaf_of(13).segment.a <= 13, true);
   // Leaves tile the segment in order.
   int at = 0;

@@ -57,6 +57,12 @@ TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
     FrameStream stream(c, kW, kH, account);
     const StreamReport r = stream.run(
         [&](int i, StreamFrame& slot) {
+          if (i >= c.emit_first && i <= c.emit_last) {  // to be written
+            const int now = ++alive;                    // rendered, not yet written
+            int most = most_alive.load();
+            while (now > most && !most_alive.compare_exchange_weak(most, now)) {
+            }
+          }
           sleep_random(source_rng, seed % 2 ? 400 : 50);
           render_stamp(i, slot);
         },
@@ -65,6 +71,7 @@ TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
           EXPECT_EQ(job.color()[0].x, static_cast<float>(job.index));
           EXPECT_EQ(job.frame->frame.index, job.index);
           written.push_back(job.index);
+          --alive;
         });
     ASSERT_EQ(written.size(), 118u) << "seed " << seed;
     for (std::size_t k = 0; k < written.size(); ++k)
@@ -77,8 +84,11 @@ TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
         c.output_jobs * output_buffer_bytes(kW, kH, false, false));
     EXPECT_EQ(account.peak(), pool_bytes);
     EXPECT_EQ(account.current(), 0);
-    (void)alive;
-    (void)most_alive;
+    // A frame holds its slot from its rendering to its writing, so no more are in flight
+    // than the pool has; and the first frame is written only once the halo after it is
+    // rendered too, so at least halo + 1 of the written frames were.
+    EXPECT_LE(most_alive.load(), c.pool_frames) << "seed " << seed;
+    EXPECT_GE(most_alive.load(), c.halo + 1) << "seed " << seed;
   }
 }
 

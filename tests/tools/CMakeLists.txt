@@ -12,6 +12,7 @@ target_compile_definitions(chunk_cli_test PRIVATE WT_BINARY="$<TARGET_FILE:walkt
 add_dependencies(chunk_cli_test walkthrough)
 wt_test(bench_cli_test bench_cli_test.cpp)
 target_include_directories(bench_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_cli_test PRIVATE wt_io)
 target_compile_definitions(bench_cli_test PRIVATE WT_BINARY="$<TARGET_FILE:walkthrough>")
 add_dependencies(bench_cli_test walkthrough)
 # The two 10,000-frame runs take 5-8 minutes each beside one another on two cores.

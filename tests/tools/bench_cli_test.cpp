@@ -1,5 +1,7 @@
 // `walkthrough bench` as users run it: the table's shape, finite figures for every mode,
 // the files it promises, and its refusals. No timing is asserted (the machine is shared).
+#include "engine/frame/display.hpp"
+#include "io/exr_io.hpp"
 #include "tests/temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -145,9 +147,10 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
   EXPECT_EQ(number(csv.rows[0], "speedup_vs_reference"), 1);
   EXPECT_EQ(number(csv.rows[0], "traced_share"), 1);
   EXPECT_EQ(number(csv.rows[0], "share_above_1jnd"), 0);
+  // (Its PSNR against brute force: ThePsnrIsTheKeptFramesMeanSquaredError.) Every other
+  // mode differs from the reference somewhere: a positive worst share, a finite PSNR.
   for (std::size_t i = 1; i < modes.size(); ++i) {
-    EXPECT_LT(number(csv.rows[i], "psnr_db"), 60) << modes[i];
-    EXPECT_GT(number(csv.rows[i], "psnr_db"), 10) << modes[i];
+    EXPECT_LT(number(csv.rows[i], "psnr_db"), 99) << modes[i];
     EXPECT_GT(number(csv.rows[i], "max_share_above_1jnd"), 0) << modes[i];
   }
   // Fixed traces its keyframes and holes only; trace every pixel.
@@ -166,6 +169,40 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
       << "the table goes to stdout too";
   EXPECT_TRUE(is_png(out + "/bench.png"));
   EXPECT_FALSE(fs::exists(out + "/bench.png.tmp"));
+}
+
+// The table's PSNR against brute force: the kept frames read back and the mean squared
+// error of their sRGB-encoded display values summed here, over every pixel of every
+// frame (the bench's definition: the MSE of all frames, then the decibels).
+TEST_F(BenchCli, ThePsnrIsTheKeptFramesMeanSquaredError) {
+  const std::string out = file("bench");
+  const CommandResult r =
+      run("bench --scene cornell --frames 0-2 --size 48x36 --threads 2 "
+          "--modes reference,trace --keep-frames --no-plot --out " +
+          out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Csv csv = read_csv(out + "/bench.csv");
+  ASSERT_EQ(csv.rows.size(), 2u);
+  ASSERT_EQ(csv.rows[1].at("mode"), "trace");
+  double sum = 0;
+  std::size_t n = 0;
+  for (int f = 0; f <= 2; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof name, "/%04d.exr", f);
+    const ExrImage ref = read_exr(out + "/reference" + name);
+    const ExrImage test = read_exr(out + "/trace" + name);
+    ASSERT_EQ(ref.color.size(), test.color.size());
+    for (std::size_t i = 0; i < ref.color.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double d = srgb_encode(display_value(ref.color[i][c], 1.0f)) -
+                         srgb_encode(display_value(test.color[i][c], 1.0f));
+        sum += d * d;
+        ++n;
+      }
+  }
+  ASSERT_GT(sum, 0);  // one sample a pixel is not the reference
+  const double psnr = -10.0 * std::log10(sum / static_cast<double>(n));
+  EXPECT_NEAR(number(csv.rows[1], "psnr_db"), psnr, 0.01);
 }
 
 // Without gnuplot the table is still written, and the status says the plot is missing.

@@ -70,6 +70,23 @@ long long minimum_in(const std::string& message) {
   return std::stoll(m[1]);
 }
 
+// "Before any work" as a state, not a time: refused on the atrium, whose BVH (6.8 MiB)
+// and lighting set-up (about 40 MiB) would take the process past the program's own
+// allowance of 48 MiB, the refused run peaks below it: nothing was built.
+TEST_F(MemoryCli, ARefusedBudgetBuildsNothing) {
+  const ProcessResult refused =
+      render({"--scene", "atrium", "--size", "64x48", "--frames", "0-1", "--memory",
+              "20M", "--out", file("%04d.png")});
+  ASSERT_TRUE(refused.exited(1)) << refused.describe();
+  EXPECT_GT(minimum_in(refused.err), 20 << 20) << refused.err;
+  EXPECT_EQ(frames_written(), 0);
+  if (kRssIsTheProgramsOwn) {
+    EXPECT_GT(refused.peak_rss_bytes, 0);
+    EXPECT_LT(refused.peak_rss_bytes, 48ll << 20)
+        << "the refused run built the BVH or the lighting";
+  }
+}
+
 TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRuns) {
   for (const char* mode : {"hybrid", "trace"}) {
     const std::vector<std::string> args = {"--scene",  "cornell",       "--size", "64x48",
@@ -83,7 +100,6 @@ TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRu
     ASSERT_GT(minimum, 20 << 20) << refused.err;
     EXPECT_NE(refused.err.find("--memory"), std::string::npos);
     EXPECT_EQ(frames_written(), 0);  // refused before any work
-    EXPECT_LT(refused.seconds, 10.0);
 
     std::vector<std::string> one_short = args;
     one_short.insert(one_short.end(), {"--memory", std::to_string(minimum - 1)});

@@ -121,30 +121,41 @@ TEST_F(RenderCli, ARangeGivesTheSameFramesAndFlowAsTheWholeRun) {
   }
 }
 
-TEST_F(RenderCli, ResumeAfterSigtermGivesTheFramesOfAnUninterruptedRun) {
-  const std::string common =
-      " --scene cornell --mode fixed --key-every 6 --size 48x36 --quiet --frames 0-19";
-  fs::create_directories(dir_ / "whole");
-  ASSERT_EQ(run("render" + common + " --out " + out("whole/%04d.exr")).status, 0);
-  // An interrupted run: the frames before a gap exist, the rest do not.
-  fs::create_directories(dir_ / "cut");
-  ASSERT_EQ(run("render" + common + " --out " + out("cut/%04d.exr")).status, 0);
-  for (int f = 9; f < 20; ++f)
-    fs::remove(dir_ / "cut" /
-               (std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr"));
-  const auto kept = fs::last_write_time(dir_ / "cut" / "0004.exr");
-  ASSERT_EQ(run("render --resume" + common + " --out " + out("cut/%04d.exr")).status, 0);
-  EXPECT_EQ(fs::last_write_time(dir_ / "cut" / "0004.exr"), kept)
-      << "complete frames are kept";
-  for (int f = 0; f < 20; ++f) {
-    const std::string name =
-        std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
-    const ExrImage a = read_exr(out("whole/" + name)), b = read_exr(out("cut/" + name));
-    for (std::size_t i = 0; i < a.color.size(); ++i)
-      ASSERT_EQ(a.color[i], b.color[i]) << name;
-    for (const auto& [channel, plane] : a.channels)
-      for (std::size_t i = 0; i < plane.size(); ++i)
-        ASSERT_EQ(plane[i], b.channels.at(channel)[i]) << name << " " << channel;
+// A run cut short leaves the frames before a gap (the real signal is the next test's):
+// --resume renders the rest, keeps what is complete, and gives the frames of a run that
+// was never cut, in fixed mode and in the hybrid (whose keyframes and segment recursion
+// restart at the gap).
+TEST_F(RenderCli, ResumeAfterAGapGivesTheFramesOfAnUninterruptedRun) {
+  for (const char* mode : {"fixed --key-every 6", "hybrid --key-every 8"}) {
+    const std::string tag = std::string(mode).substr(0, std::string(mode).find(' '));
+    const std::string common = std::string(" --scene cornell --mode ") + mode +
+                               " --size 48x36 --quiet --frames 0-19";
+    fs::create_directories(dir_ / (tag + "-whole"));
+    ASSERT_EQ(run("render" + common + " --out " + out(tag + "-whole/%04d.exr")).status,
+              0);
+    fs::create_directories(dir_ / (tag + "-cut"));
+    ASSERT_EQ(run("render" + common + " --out " + out(tag + "-cut/%04d.exr")).status, 0);
+    for (int f = 9; f < 20; ++f)
+      fs::remove(dir_ / (tag + "-cut") /
+                 (std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr"));
+    const auto kept = fs::last_write_time(dir_ / (tag + "-cut") / "0004.exr");
+    ASSERT_EQ(
+        run("render --resume" + common + " --out " + out(tag + "-cut/%04d.exr")).status,
+        0);
+    EXPECT_EQ(fs::last_write_time(dir_ / (tag + "-cut") / "0004.exr"), kept)
+        << tag << ": complete frames are kept";
+    for (int f = 0; f < 20; ++f) {
+      const std::string name =
+          std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
+      const ExrImage a = read_exr(out(tag + "-whole/" + name)),
+                     b = read_exr(out(tag + "-cut/" + name));
+      for (std::size_t i = 0; i < a.color.size(); ++i)
+        ASSERT_EQ(a.color[i], b.color[i]) << tag << " " << name;
+      for (const auto& [channel, plane] : a.channels)
+        for (std::size_t i = 0; i < plane.size(); ++i)
+          ASSERT_EQ(plane[i], b.channels.at(channel)[i])
+              << tag << " " << name << " " << channel;
+    }
   }
 }
 

@@ -90,6 +90,8 @@ TEST(Furnace, TheCacheConvergesAndSaysHowManyBounces) {
   o.threads = 1;
   const Tracer tracer(scene, o);
   const IndirectLight& indirect = tracer.indirect_light();
+  std::printf("albedo 0.8: %d bounces, the last changed %.5f of the light\n",
+              indirect.bounces(), indirect.last_change());
   // A geometric series of ratio 0.8 falls below 0.1 % of its sum in about 30 terms.
   EXPECT_GT(indirect.bounces(), 20);
   EXPECT_LT(indirect.bounces(), 64);

@@ -56,16 +56,18 @@ struct QuietCerr {
 };
 
 template <class F>
-void refused_is_fine(F f) {
+bool accepted(F f) {
   try {
     f();
+    return true;
   } catch (const Error&) {
+    return false;
   }
 }
 
 }  // namespace
 
-void obj(const std::uint8_t* data, std::size_t size) {
+bool obj(const std::uint8_t* data, std::size_t size) {
   const std::string_view all = view(data, size);
   const std::size_t cut = all.find(kMtlSeparator);
   fs::remove(folder() / "m.mtl");
@@ -73,21 +75,21 @@ void obj(const std::uint8_t* data, std::size_t size) {
     write_file("m.mtl", all.substr(cut + std::string_view(kMtlSeparator).size()));
   const std::string file = write_file("s.obj", all.substr(0, cut));
   QuietCerr quiet;
-  refused_is_fine([&] { read_obj(file, {}); });
+  return accepted([&] { read_obj(file, {}); });
 }
 
-void path(const std::uint8_t* data, std::size_t size) {
-  refused_is_fine([&] { parse_path(std::string(view(data, size)), "fuzz.json"); });
+bool path(const std::uint8_t* data, std::size_t size) {
+  return accepted([&] { parse_path(std::string(view(data, size)), "fuzz.json"); });
 }
 
-void exr(const std::uint8_t* data, std::size_t size) {
+bool exr(const std::uint8_t* data, std::size_t size) {
   const std::string file = write_file("f.exr", view(data, size));
-  refused_is_fine([&] { read_exr(file); });
+  return accepted([&] { read_exr(file); });
 }
 
-void png(const std::uint8_t* data, std::size_t size) {
+bool png(const std::uint8_t* data, std::size_t size) {
   const std::string file = write_file("f.png", view(data, size));
-  refused_is_fine([&] { read_png(file); });
+  return accepted([&] { read_png(file); });
 }
 
 Target target(const std::string& name) {
