@@ -63,7 +63,7 @@ TEST(SlotPool, AcquireWaitsForARelease) {
     after_release = released.load();
     got = static_cast<bool>(h);
   });
-  while (!waiting.load()) std::this_thread::yield();
+  while (!waiting.load() && !got.load()) std::this_thread::yield();
   EXPECT_FALSE(got.load());  // still waiting: the pool is the backpressure
   released = true;
   held.reset();
