@@ -1,7 +1,9 @@
 // The metric's detection thresholds for drifting Gabors against 1/CSF: after the one
 // calibration (global_contrast.hpp) at the calibration stimulus exactly, within 0.15
-// log10 at the other band peaks and velocities (TARGETS.md). Between bands they are only
-// reported (the bench prints the full table).
+// log10 at the band peaks and velocities of the cases below (TARGETS.md); between bands
+// within the cortex transform's expected rise. Not everywhere: engine/aqm/README.md lists
+// the cases that miss, and KnownMissesStillMissAsTheReadmeSays keeps that list true (it
+// fails when one of them is fixed, so that the README and this list are updated).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,6 +73,23 @@ TEST(Calibration, ThresholdsBetweenBandsStayWithinTheExpectedRise) {
     std::printf("  %5.2f cpd static threshold x CSF: %+.3f log10\n", f, e);
     EXPECT_GT(e, 0.0);
     EXPECT_LT(e, 0.35);
+  }
+}
+
+TEST(Calibration, KnownMissesStillMissAsTheReadmeSays) {
+  struct Miss {
+    double f, v;
+    double documented;  // engine/aqm/README.md, "Accuracy"
+  };
+  // 10 cpd at 2 deg/s untracked: the point non-linearity's distortion seen by the base
+  // band before the grating; between bands with motion where the CSF falls steeply.
+  for (const Miss& m : {Miss{10, 2, -0.25}, Miss{5 * std::sqrt(2.0), 2, -0.40},
+                        Miss{10 * std::sqrt(2.0), 1, -0.73}}) {
+    const double e = log_error(m.f, m.v, Tracking::None);
+    std::printf("  %5.2f cpd %2.0f deg/s none: %+.3f log10 (README: %+.2f)\n", m.f, m.v, e,
+                m.documented);
+    EXPECT_LT(e, -0.15) << m.f << " cpd: no longer a miss; update engine/aqm/README.md";
+    EXPECT_NEAR(e, m.documented, 0.05) << m.f << " cpd: the README's figure is stale";
   }
 }
 
