@@ -17,6 +17,13 @@ constexpr float kCullShare = 0.002f;
 
 // The cosine at the emitter toward a point in direction -w from it (w: from the point to
 // the emitter, unit or not): from its front face only, unless it is two-sided.
+// A sample of an emitter that faces p: its direction from p and what it gives unoccluded.
+struct Seen {
+  const V3f* sample;
+  V3f w;
+  float g;
+};
+
 float emitter_cosine(const V3f& normal, bool two_sided, const V3f& w) {
   const float c = -normal.dot(w);
   return two_sided ? std::abs(c) : std::max(c, 0.0f);
@@ -232,17 +239,10 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     const float per_sample = e.area / static_cast<float>(e.samples.size());
     // Keep the 1/d^2 of a sample finite right next to the emitter.
     const float min_d2 = 0.25f * per_sample;
+    // One pass over the samples: what each would give unoccluded, then the scale.
+    thread_local std::vector<Seen> seen;
+    seen.clear();
     float weights = 0;
-    for (const V3f& smp : e.samples) {
-      const V3f d = smp - p;
-      const float d2 = std::max(d.length2(), min_d2);
-      const V3f w = d / std::sqrt(d2);
-      const float cos_p = n.dot(w), cos_l = emitter_cosine(e.normal, e.two_sided, w);
-      if (cos_p > 0.0f && cos_l > 0.0f) weights += cos_p * cos_l * per_sample / d2;
-    }
-    if (!(weights > 0)) continue;
-    const auto scale =
-        static_cast<float>(triangle_cosine_integral(p, n, e.vertex) / weights);
     for (const V3f& smp : e.samples) {
       const V3f d = smp - p;
       const float d2 = std::max(d.length2(), min_d2);
@@ -251,12 +251,17 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
       if (cos_p <= 0.0f) continue;
       const float cos_l = emitter_cosine(e.normal, e.two_sided, w);
       if (cos_l <= 0.0f) continue;
-      // The ray ends a hair off the emitter, on p's side: a ray that stopped a share of
-      // its length short would end within rounding of the emitter's plane when p lies
-      // next to that plane (a wall point beside a glowing ceiling), and be shadowed.
-      const V3f lift = e.normal.dot(p - smp) >= 0.0f ? e.normal : -e.normal;
-      queue(offset_origin(smp, lift), w,
-            e.emission * (cos_p * cos_l * per_sample / d2 * scale));
+      const float g = cos_p * cos_l * per_sample / d2;
+      weights += g;
+      seen.push_back({&smp, w, g});
+    }
+    if (!(weights > 0)) continue;
+    const auto scale =
+        static_cast<float>(triangle_cosine_integral(p, n, e.vertex) / weights);
+    for (const Seen& s : seen) {
+      // The ray ends a hair off the emitter, on p's side (and, in queue, short of it).
+      const V3f lift = e.normal.dot(p - *s.sample) >= 0.0f ? e.normal : -e.normal;
+      queue(offset_origin(*s.sample, lift), s.w, e.emission * (s.g * scale));
     }
   }
   for (const PointLight& l : scene_.point_lights) {
