@@ -147,15 +147,14 @@ struct AnimationQualityMetric::Impl {
   // one forward FFT. Returns the sum of R over the image's own pixels.
   double analyse(const Plane<V3f>& image, float* padded, std::complex<float>* out) const {
     const int pw = padded_width;
-    const auto exposure = static_cast<float>(viewing.exposure);
-    const auto peak = static_cast<float>(viewing.peak_luminance);
+    const DisplayModel display = DisplayModel::of(viewing);
     double sum = 0;
     for (int y = 0; y < height; ++y) {
       float* row =
           padded + static_cast<std::size_t>(y + kMirrorMargin) * pw + kMirrorMargin;
       double row_sum = 0;
       for (int x = 0; x < width; ++x) {
-        row[x] = amplitude_nonlinearity(displayed_luminance(image(x, y), exposure, peak));
+        row[x] = amplitude_nonlinearity(display.luminance(image(x, y)));
         row_sum += row[x];
       }
       sum += row_sum;

@@ -1,6 +1,7 @@
 #include "engine/aqm/display_model.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "engine/util/error.hpp"
@@ -24,6 +25,19 @@ void check(const Plane<V>& p, std::string_view what) {
 }
 
 }  // namespace
+
+double reflected_luminance(double ambient_lux) {
+  return kScreenReflectance * ambient_lux / std::numbers::pi;
+}
+
+DisplayModel DisplayModel::of(const ViewingConditions& v) {
+  DisplayModel d;
+  d.exposure = static_cast<float>(v.exposure);
+  d.peak = static_cast<float>(v.peak_luminance);
+  d.black = static_cast<float>(v.black_level);
+  d.reflected = static_cast<float>(reflected_luminance(v.ambient_lux));
+  return d;
+}
 
 void require_finite(const Plane<V3f>& image, std::string_view what) {
   check<V3f, 3>(image, what);

@@ -1,7 +1,5 @@
 #include "engine/aqm/global_contrast.hpp"
 
-#include <algorithm>
-
 #include "engine/aqm/amplitude_nonlinearity.hpp"
 
 namespace wt {
@@ -9,11 +7,10 @@ namespace wt {
 GlobalContrast global_contrast(double sum_reference, double sum_test,
                                std::size_t pixels) {
   GlobalContrast g{};
-  const double floor = amplitude_nonlinearity(static_cast<float>(kBlackLevel));
-  g.mean_response =
-      std::max(floor, (sum_reference + sum_test) / (2.0 * static_cast<double>(pixels)));
-  g.log_slope = nonlinearity_log_slope(g.mean_response);
-  g.scale = kCalibrationGain / (g.mean_response * g.log_slope);
+  g.mean_response = (sum_reference + sum_test) / (2.0 * static_cast<double>(pixels));
+  const double adapted = amplitude_nonlinearity(static_cast<float>(kAdaptingLuminance));
+  g.log_slope = nonlinearity_log_slope(adapted);
+  g.scale = kCalibrationGain / (adapted * g.log_slope);
   return g;
 }
 

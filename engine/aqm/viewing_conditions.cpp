@@ -27,7 +27,8 @@ Tracking parse_tracking(std::string_view word) {
 std::string describe(const ViewingConditions& v) {
   std::ostringstream s;
   s << "ppd " << v.ppd << ", fps " << v.fps << ", peak " << v.peak_luminance
-    << " cd/m^2, exposure " << v.exposure << ", tracking " << to_string(v.tracking);
+    << " cd/m^2, black " << v.black_level << " cd/m^2, ambient " << v.ambient_lux
+    << " lux, exposure " << v.exposure << ", tracking " << to_string(v.tracking);
   return s.str();
 }
 
@@ -42,9 +43,20 @@ void validate(const ViewingConditions& v) {
   positive(v.ppd, "--ppd (pixels per degree)");
   positive(v.fps, "--fps (frames per second)");
   positive(v.peak_luminance, "--peak (display peak luminance, cd/m^2)");
-  if (!std::isfinite(v.exposure) || v.exposure < 0) {
+  auto non_negative = [](double x, const char* name) {
+    if (!std::isfinite(x) || x < 0) {
+      std::ostringstream s;
+      s << "aqm: " << name << " must be a finite number >= 0, got " << x;
+      throw Error(s.str());
+    }
+  };
+  non_negative(v.exposure, "--exposure");
+  non_negative(v.black_level, "--black-level (display black, cd/m^2)");
+  non_negative(v.ambient_lux, "--ambient (illuminance on the screen, lux)");
+  if (v.black_level >= v.peak_luminance) {
     std::ostringstream s;
-    s << "aqm: --exposure must be a finite number >= 0, got " << v.exposure;
+    s << "aqm: --black-level (" << v.black_level
+      << " cd/m^2) must be below the display peak (" << v.peak_luminance << " cd/m^2)";
     throw Error(s.str());
   }
 }

@@ -20,13 +20,17 @@ struct ViewingConditions {
   double ppd = 30;              // pixels per degree of visual angle
   double fps = 30;              // playback rate: flow in px/frame -> deg/s
   double peak_luminance = 100;  // cd/m^2 of display value 1 (the Daly CSF's fitted level)
+  double black_level = 0.1;     // cd/m^2 at display value 0 (a 1000:1 LCD)
+  double ambient_lux = 100;     // light falling on the screen (a dim living room)
   double exposure = 1;          // display value = clamp(exposure x linear RGB, 0, 1)
   Tracking tracking = Tracking::Pursuit;
 };
 
-// "ppd 30, fps 30, peak 100 cd/m^2, exposure 1, tracking pursuit".
+// "ppd 30, fps 30, peak 100 cd/m^2, black 0.1 cd/m^2, ambient 100 lux, exposure 1,
+// tracking pursuit".
 std::string describe(const ViewingConditions& v);
-// Throws wt::Error unless ppd, fps and peak are finite and > 0 and exposure finite >= 0.
+// Throws wt::Error unless ppd, fps and peak are finite and > 0, exposure and ambient
+// finite >= 0 and the black level finite, >= 0 and below the peak.
 void validate(const ViewingConditions& v);
 
 }  // namespace wt

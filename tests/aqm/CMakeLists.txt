@@ -8,5 +8,6 @@ wt_test(aqm_test
   mirror_padding_test.cpp
   animation_quality_metric_test.cpp
   calibration_test.cpp
+  dark_frames_test.cpp
   human_thresholds_test.cpp)
 target_link_libraries(aqm_test PRIVATE wt_aqm)

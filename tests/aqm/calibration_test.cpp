@@ -65,15 +65,41 @@ TEST(Calibration, ThresholdsAtTheBandPeaksFollowOneOverCsf) {
   }
 }
 
-TEST(Calibration, ThresholdsBetweenBandsStayWithinTheExpectedRise) {
-  // A grating between two band peaks splits over both, each read at its own centre
-  // frequency: thresholds rise by up to ~0.3 log10 where the CSF is flat.
+TEST(Calibration, ThresholdsBetweenBandsFollowOneOverCsfAtRest) {
+  // A grating between two band peaks splits over both; the channel weights' 3.5-th
+  // powers add up to 1, so the split loses nothing (with plain shares it rose by up to
+  // 0.26 log10). Each half is read at its band's centre frequency, which is what is left
+  // where the CSF is steep (KnownMisses).
   for (double f : {1.25 * std::sqrt(2.0), 2.5 * std::sqrt(2.0), 5 * std::sqrt(2.0)}) {
     const double e = log_error(f, 0, Tracking::Pursuit);
     std::printf("  %5.2f cpd static threshold x CSF: %+.3f log10\n", f, e);
-    EXPECT_GT(e, 0.0);
-    EXPECT_LT(e, 0.35);
+    EXPECT_LT(std::abs(e), 0.1) << f << " cpd";
   }
+}
+
+// The Gabor's orientation must not matter at a band peak: 15 and 45 deg fall between two
+// fans (shares 0.5 / 0.5), 0 and 30 deg on a fan's centre. Before the power-complementary
+// weights the oblique ones read 0.21 log10 less visible.
+TEST(Calibration, ThresholdsAtTheBandPeaksDoNotDependOnOrientation) {
+  for (double f : {2.5, 5.0, 10.0})
+    for (double v : {0.0, 4.0}) {
+      double low = 1e9, high = -1e9;
+      for (double orientation : {0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0}) {
+        ViewingConditions viewing;
+        GaborStimulus s = gabor(f, v);
+        s.orientation_deg = orientation;
+        const ThresholdMeasurement m = detection_threshold(s, viewing);
+        ASSERT_TRUE(m.detectable);
+        const double e =
+            std::log10(m.contrast * csf_for_image_velocity(f, v, viewing.tracking));
+        EXPECT_LT(std::abs(e), 0.15) << f << " cpd " << v << " deg/s " << orientation;
+        low = std::min(low, e);
+        high = std::max(high, e);
+      }
+      std::printf("  %5.2f cpd %2.0f deg/s: orientations 0..90 within %.3f log10\n", f, v,
+                  high - low);
+      EXPECT_LT(high - low, 0.03) << f << " cpd " << v << " deg/s";
+    }
 }
 
 TEST(Calibration, KnownMissesStillMissAsTheReadmeSays) {
@@ -83,8 +109,8 @@ TEST(Calibration, KnownMissesStillMissAsTheReadmeSays) {
   };
   // 10 cpd at 2 deg/s untracked: the point non-linearity's distortion seen by the base
   // band before the grating; between bands with motion where the CSF falls steeply.
-  for (const Miss& m : {Miss{10, 2, -0.25}, Miss{5 * std::sqrt(2.0), 2, -0.40},
-                        Miss{10 * std::sqrt(2.0), 1, -0.73}}) {
+  for (const Miss& m : {Miss{10, 2, -0.30}, Miss{5 * std::sqrt(2.0), 2, -0.55},
+                        Miss{10 * std::sqrt(2.0), 1, -0.88}}) {
     const double e = log_error(m.f, m.v, Tracking::None);
     std::printf("  %5.2f cpd %2.0f deg/s none: %+.3f log10 (README: %+.2f)\n", m.f, m.v, e,
                 m.documented);

@@ -12,11 +12,31 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 double deg(double d) { return d * kPi / 180.0; }
 
-TEST(CortexTransform, MesaIsFlatThenARaisedCosine) {
+TEST(CortexTransform, MesaIsFlatThenASmoothStep) {
   EXPECT_EQ(mesa(0.0, 0.5), 1.0);
   EXPECT_EQ(mesa(0.5 - 1.0 / 6.0, 0.5), 1.0);
   EXPECT_NEAR(mesa(0.5, 0.5), 0.5, 1e-12);
-  EXPECT_EQ(mesa(0.5 + 1.0 / 6.0, 0.5), 0.0);
+  EXPECT_NEAR(mesa(0.5 + 1.0 / 6.0, 0.5), 0.0, 1e-12);
+  EXPECT_EQ(mesa(0.7, 0.5), 0.0);
+  // The two sides of a transition add up to 1 and meet the flat parts without a kink:
+  // flat to the 7th order, so 1e-2 into the step it has moved by about C(13,7) 1e-14.
+  for (double t = 0; t <= 1.0; t += 0.01)
+    EXPECT_NEAR(smooth_share(t) + smooth_share(1.0 - t), 1.0, 1e-12) << t;
+  EXPECT_LT(1.0 - smooth_share(1e-2), 1e-10);
+  EXPECT_LT(smooth_share(1.0 - 1e-2), 1e-10);
+  for (double t = 0; t < 1.0; t += 0.01) EXPECT_GE(smooth_share(t), smooth_share(t + 0.01));
+}
+
+TEST(CortexTransform, ChannelWeightsPowerSumToOneSoASplitGratingLosesNothing) {
+  EXPECT_EQ(channel_weight(1.0), 1.0);
+  EXPECT_EQ(channel_weight(0.0), 0.0);
+  EXPECT_NEAR(channel_weight(0.5), std::pow(0.5, 1.0 / 3.5), 1e-15);
+  // Between two orientations (15 deg: shares 0.5 and 0.5) the weights' 3.5-th powers
+  // still add up to 1: after probability summation the split costs nothing.
+  double sum = 0;
+  for (int l = 1; l <= kCortexOrientations; ++l)
+    sum += std::pow(channel_weight(fan_filter(l, deg(15))), 3.5);
+  EXPECT_NEAR(sum, 1.0, 1e-12);
 }
 
 TEST(CortexTransform, FanFiltersSumToOneAtEveryOrientation) {
@@ -47,6 +67,18 @@ TEST(CortexTransform, BankSumsToOneInsideTheNyquistDisc) {
           sum += dom_filter(k, rho) * fan_filter(l, deg(t));
       ASSERT_NEAR(sum, 1.0, 1e-5) << "rho " << rho << " theta " << t;
     }
+  // The bank's weights: their 3.5-th powers add up to 1 at every frequency of the
+  // Nyquist disc, near the spectrum's edge (the symmetric blend) too.
+  for (double fx = 0; fx <= 0.5; fx += 0.013)
+    for (double fy = -0.5; fy <= 0.5; fy += 0.017) {
+      const double rho = std::hypot(fx, fy);
+      if (rho > 0.5) continue;
+      double sum = std::pow(channel_weight(base_filter(rho)), 3.5);
+      for (int k = 1; k <= kCortexBands; ++k)
+        for (int l = 1; l <= kCortexOrientations; ++l)
+          sum += std::pow(channel_weight(dom_filter(k, rho) * fan_share(l, fx, fy)), 3.5);
+      ASSERT_NEAR(sum, 1.0, 1e-9) << fx << ", " << fy;
+    }
   // Beyond, it is mesa(rho; 1): the corners of the spectrum roll off.
   double sum = base_filter(0.7);
   for (int k = 1; k <= kCortexBands; ++k) sum += dom_filter(k, 0.7);
@@ -68,7 +100,27 @@ TEST(CortexTransform, BandsPeakWhereTheirNeighboursVanish) {
   }
   EXPECT_NEAR(band_peak_cycles_per_pixel(kBaseBand) * 30, 0.625, 1e-12);
   EXPECT_EQ(base_filter(0.0), 1.0);
-  EXPECT_EQ(base_filter(kBaseCutoff), 0.0);
+  EXPECT_NEAR(base_filter(kBaseCutoff), 0.0, 1e-12);
+  EXPECT_EQ(base_filter(kBaseCutoff * 1.01), 0.0);
+}
+
+// The FFT's spectrum is periodic: the bin at (0.5, fy) is also (-0.5, fy), i.e. (0.5, -fy)
+// by symmetry. An oblique fan that differs there jumps, and a sharp edge rings along the
+// rows and columns of the whole frame. At the edge every orientation's share is the same
+// for theta and -theta; away from it the fans are untouched.
+TEST(CortexTransform, FansAreContinuousAcrossTheSpectrumsEdge) {
+  for (int l = 1; l <= kCortexOrientations; ++l)
+    for (double f = -0.5; f <= 0.5; f += 0.01) {
+      EXPECT_NEAR(fan_share(l, 0.5, f), fan_share(l, 0.5, -f), 1e-12) << l << " " << f;
+      EXPECT_NEAR(fan_share(l, f, 0.5), fan_share(l, -f, 0.5), 1e-12) << l << " " << f;
+      // and smoothly: one bin of a 64 px FFT inside the edge, nearly the same
+      EXPECT_NEAR(fan_share(l, 0.5 - 1.0 / 64, f), fan_share(l, 0.5 - 1.0 / 64, -f), 1e-2);
+    }
+  for (int l = 1; l <= kCortexOrientations; ++l)
+    for (double t = -90; t <= 90; t += 3) {
+      const double fx = 0.39 * std::cos(deg(t)), fy = 0.39 * std::sin(deg(t));
+      EXPECT_EQ(fan_share(l, fx, fy), fan_filter(l, std::atan2(fy, fx))) << l << " " << t;
+    }
 }
 
 TEST(CortexTransform, FiltersAreNeverNegative) {
@@ -86,8 +138,8 @@ TEST(CortexTransform, ChannelsNumberBandsThenOrientations) {
   EXPECT_EQ(cortex_channel(30).orientation, 0);
 }
 
-// The sparse bank over an FFT's bins: per bin the channel weights add up to 1 (to the
-// float precision of the stored weights), the DC goes to the base only.
+// The sparse bank over an FFT's bins: per bin the channel weights' 3.5-th powers add up
+// to 1 (to the float precision of the stored weights), the DC goes to the base only.
 void check_bank(int w, int h) {
   const CortexFilterBank bank(w, h);
   const int half = w / 2 + 1;
@@ -98,7 +150,7 @@ void check_bank(int w, int h) {
       ASSERT_GE(e->bin, previous);
       previous = e->bin;
       ASSERT_GT(e->weight, 0.0f);
-      sum[e->bin] += e->weight;
+      sum[e->bin] += std::pow(static_cast<double>(e->weight), 3.5);
       if (e->bin == 0) {
         EXPECT_EQ(c, kCortexChannels - 1);
       }
@@ -109,7 +161,7 @@ void check_bank(int w, int h) {
       const double fy = (2 * y <= h ? y : y - h) / static_cast<double>(h);
       const double rho = std::hypot(x / static_cast<double>(w), fy);
       if (rho <= 0.5) {
-        ASSERT_NEAR(sum[y * half + x], 1.0, 1e-5)
+        ASSERT_NEAR(sum[y * half + x], 1.0, 2e-6)
             << w << "x" << h << " bin " << x << "," << y;
       }
     }
@@ -124,16 +176,26 @@ TEST(CortexTransform, SparseBankSumsToOneOverTheSpectrum) {
 
 TEST(CortexTransform, ApplyMultipliesTheSpectrumByTheChannelsFilter) {
   const CortexFilterBank bank(16, 12);
-  std::vector<std::complex<float>> spectrum(bank.bin_count(), {2.0f, -1.0f}),
-      out(bank.bin_count(), {9.0f, 9.0f});
-  std::vector<std::complex<float>> total(bank.bin_count(), {0.0f, 0.0f});
+  std::vector<std::complex<float>> spectrum(bank.bin_count()), out(bank.bin_count());
+  for (std::size_t i = 0; i < spectrum.size(); ++i)
+    spectrum[i] = {2.0f + static_cast<float>(i), -1.0f};
   for (int c = 0; c < kCortexChannels; ++c) {
+    std::fill(out.begin(), out.end(), std::complex<float>(9.0f, 9.0f));
     bank.apply(c, spectrum.data(), out.data());
-    for (std::size_t i = 0; i < out.size(); ++i) total[i] += out[i];
+    std::vector<bool> listed(out.size(), false);
+    for (auto e = bank.begin(c); e != bank.end(c); ++e) {
+      listed[e->bin] = true;
+      EXPECT_EQ(out[e->bin], spectrum[e->bin] * e->weight) << c;
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!listed[i]) {
+        EXPECT_EQ(out[i], std::complex<float>(0.0f, 0.0f)) << c << " " << i;
+      }
+    }
   }
-  EXPECT_NEAR(total[0].real(), 2.0f, 1e-6);  // the DC passes through the base whole
-  EXPECT_NEAR(total[0].imag(), -1.0f, 1e-6);
-  EXPECT_NEAR(total[1].real(), 2.0f, 1e-5);
+  // The DC passes through the base whole.
+  ASSERT_EQ(bank.begin(kCortexChannels - 1)->bin, 0u);
+  EXPECT_EQ(bank.begin(kCortexChannels - 1)->weight, 1.0f);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ namespace {
 
 TEST(ViewingConditions, DefaultsArePrinted) {
   EXPECT_EQ(describe(ViewingConditions{}),
-            "ppd 30, fps 30, peak 100 cd/m^2, exposure 1, tracking pursuit");
+            "ppd 30, fps 30, peak 100 cd/m^2, black 0.1 cd/m^2, ambient 100 lux, "
+            "exposure 1, tracking pursuit");
 }
 
 TEST(ViewingConditions, TrackingNamesRoundTrip) {
@@ -41,6 +42,18 @@ TEST(ViewingConditions, RefusesMeaninglessNumbers) {
   v.exposure = 0;
   EXPECT_NO_THROW(validate(v));
   v.exposure = INFINITY;
+  EXPECT_THROW(validate(v), Error);
+  v = {};
+  v.black_level = 0;
+  v.ambient_lux = 0;
+  EXPECT_NO_THROW(validate(v));
+  v.black_level = -0.1;
+  EXPECT_THROW(validate(v), Error);
+  v = {};
+  v.black_level = 100;  // the peak: no contrast left
+  EXPECT_THROW(validate(v), Error);
+  v = {};
+  v.ambient_lux = std::nan("");
   EXPECT_THROW(validate(v), Error);
 }
 

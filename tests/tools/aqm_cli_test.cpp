@@ -96,7 +96,21 @@ TEST_F(AqmCli, WritesAFloatMapAndAHeatMap) {
           dir_)
           .status,
       0);
-  EXPECT_EQ(read_png(path("heat.png")).width(), 64);
+  // The map, then a legend: an 18-row strip at this width with a colour bar (P = 0 black
+  // at the left, P = 1 red at the right) and white ticks at 0, 0.5, 0.75, 0.95 and 1.
+  const Plane<V3f> heat = read_png(path("heat.png"));
+  EXPECT_EQ(heat.width(), 64);
+  ASSERT_EQ(heat.height(), 48 + 18);
+  const int bar = 48 + 2 + 3, tick = 48 + 2 + 6;
+  EXPECT_LT(heat(1, bar).x + heat(1, bar).y + heat(1, bar).z, 0.05f);  // P = 1/63
+  EXPECT_GT(heat(62, bar).x, 0.9f);                                     // P = 62/63
+  EXPECT_LT(heat(62, bar).y, 0.2f);
+  EXPECT_LT(heat(62, bar).z, 0.05f);
+  for (double p : {0.0, 0.5, 0.75, 0.95, 1.0}) {
+    const int x = static_cast<int>(p * 63 + 0.5);
+    EXPECT_EQ(heat(x, tick), V3f(1, 1, 1)) << p;
+  }
+  EXPECT_EQ(heat(40, tick), V3f(0, 0, 0));  // no tick between 0.5 and 0.75
 }
 
 TEST_F(AqmCli, RefusesMismatchedMissingCorruptAndNonFiniteInputs) {

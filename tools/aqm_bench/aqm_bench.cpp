@@ -130,19 +130,22 @@ void timing(int runs, int w, int h, bool all_cases) {
               w * h > 640 * 480 ? "1.2 s (1080p)" : "150 ms (640x480)");
 }
 
-GaborStimulus stimulus(double f, double v) {
+GaborStimulus stimulus(double f, double v, double orientation_deg = 0) {
   GaborStimulus s;
   s.frequency_cpd = f;
+  s.orientation_deg = orientation_deg;
   s.sigma_deg = std::max(1.0, 2.0 / f);  // at least two periods per sigma
   s.velocity_deg_s = v;
   return s;
 }
 
 // Threshold of the metric minus 1/CSF, log10; NaN where 1/CSF is not displayable.
-double threshold_error(double f, double v, const ViewingConditions& viewing) {
+double threshold_error(double f, double v, const ViewingConditions& viewing,
+                       double orientation_deg = 0) {
   const double csf = csf_for_image_velocity(f, v, viewing.tracking);
   if (1.0 / csf > 0.5) return std::nan("");
-  const ThresholdMeasurement m = detection_threshold(stimulus(f, v), viewing);
+  const ThresholdMeasurement m =
+      detection_threshold(stimulus(f, v, orientation_deg), viewing);
   if (!m.detectable) return std::nan("");
   return std::log10(m.contrast * csf);
 }
@@ -201,6 +204,48 @@ void calibration() {
       "Above ~0.25 contrast the non-linearity's distortion product (a lower mean "
       "response under the\n"
       "Gabor) reaches the base band first and caps the threshold (README.md).\n\n");
+}
+
+// Every orientation 0..90 deg in 15 deg steps at the band peaks and between them, each
+// at every velocity: the worst |error| over the velocities, and the error at rest.
+void orientation_grid() {
+  const std::vector<double> velocities{0, 1, 2, 4, 8};
+  const std::vector<double> orientations{0, 15, 30, 45, 60, 75, 90};
+  std::vector<double> freqs;
+  for (double f : {1.25, 2.5, 5.0, 10.0}) {
+    freqs.push_back(f);
+    freqs.push_back(f * std::sqrt(2.0));
+  }
+  for (Tracking tracking : {Tracking::Pursuit, Tracking::None}) {
+    ViewingConditions v;
+    v.tracking = tracking;
+    std::printf(
+        "== orientations, tracking %s: log10(threshold x CSF) at rest / largest |error| "
+        "over 0..8 deg/s\n  cpd   \\ deg",
+        to_string(tracking));
+    for (double o : orientations) std::printf("%13.0f", o);
+    std::printf("\n");
+    double worst_peak = 0, worst_between = 0;
+    for (std::size_t i = 0; i < freqs.size(); ++i) {
+      const bool peak = i % 2 == 0;
+      std::printf("  %5.2f %s", freqs[i], peak ? "peak" : "mid ");
+      for (double o : orientations) {
+        const double rest = threshold_error(freqs[i], 0, v, o);
+        double worst = std::isnan(rest) ? 0 : std::abs(rest);
+        for (double vel : velocities) {
+          if (vel == 0) continue;
+          const double e = threshold_error(freqs[i], vel, v, o);
+          if (!std::isnan(e)) worst = std::max(worst, std::abs(e));
+        }
+        std::printf("  %+6.3f/%.3f", rest, worst);
+        (peak ? worst_peak : worst_between) = std::max(peak ? worst_peak : worst_between,
+                                                       worst);
+      }
+      std::printf("\n");
+    }
+    std::printf("  largest |error|: band peaks %.3f (goal <= 0.15), between bands %.3f\n\n",
+                worst_peak, worst_between);
+  }
 }
 
 void human_data(const std::string& path) {
@@ -288,7 +333,7 @@ void human_data(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, orientations_only = false;
   int runs = 9;
   std::string data = "../shared/data/csf-thresholds.csv";
   for (int i = 1; i < argc; ++i) {
@@ -296,6 +341,8 @@ int main(int argc, char** argv) {
       quick = true;
     } else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) {
       runs = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--orientations")) {
+      orientations_only = true;
     } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       data = argv[++i];
     } else {
@@ -306,10 +353,15 @@ int main(int argc, char** argv) {
   try {
     std::printf("viewing conditions (defaults): %s\n\n",
                 describe(ViewingConditions{}).c_str());
+    if (orientations_only) {
+      orientation_grid();
+      return 0;
+    }
     timing(runs, 640, 480, true);
     timing(std::max(1, runs / 3), 1920, 1080, false);
     if (quick) return 0;
     calibration();
+    orientation_grid();
     human_data(data);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "aqm_bench: %s\n", e.what());

@@ -6,11 +6,11 @@
 #include "io/exr_io.hpp"
 #include "io/png_io.hpp"
 #include "tools/walkthrough/exr_velocity.hpp"
+#include "tools/walkthrough/heat_map.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,32 +62,6 @@ V2f parse_velocity(const std::string& text) {
   return v;
 }
 
-// False colour (blue, cyan, green, yellow, red with rising P) over the grey of the
-// reference as displayed, mixed in by P so that invisible differences leave the image as
-// it is.
-void write_heat_map(const std::string& path, const Plane<V3f>& reference,
-                    const Plane<float>& p, float exposure) {
-  static constexpr std::array<std::array<float, 3>, 5> ramp = {
-      {{0, 0, 1}, {0, 1, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}};
-  Plane<V3f> out(p.width(), p.height());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    const V3f& c = reference[i];
-    const float grey = 0.2126f * display_value(c.x, exposure) +
-                       0.7152f * display_value(c.y, exposure) +
-                       0.0722f * display_value(c.z, exposure);
-    const float t = std::clamp(p[i], 0.0f, 1.0f) * 4.0f;
-    const auto k = static_cast<std::size_t>(std::min(t, 3.0f));
-    const float f = t - static_cast<float>(k);
-    V3f hot;
-    for (int ch = 0; ch < 3; ++ch)
-      hot[ch] = ramp[k][static_cast<std::size_t>(ch)] * (1 - f) +
-                ramp[k + 1][static_cast<std::size_t>(ch)] * f;
-    const float a = std::clamp(p[i], 0.0f, 1.0f);
-    out[i] = V3f(0.6f * grey) * (1.0f - a) + hot * a;
-  }
-  write_png(path, out);
-}
-
 int run_aqm(AqmSettings s) {
   s.viewing.tracking = parse_tracking(s.tracking);
   validate(s.viewing);
@@ -113,7 +87,8 @@ int run_aqm(AqmSettings s) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!s.out.empty()) {
     if (has_extension(s.out, ".png")) {
-      write_heat_map(s.out, ref, r.probability, static_cast<float>(s.viewing.exposure));
+      write_png(s.out,
+                heat_map(ref, r.probability, static_cast<float>(s.viewing.exposure)));
     } else {
       Frame f(0, Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60, ref.width(),
                                  ref.height()));
@@ -137,6 +112,8 @@ int run_aqm(AqmSettings s) {
                                {{"ppd", s.viewing.ppd},
                                 {"fps", s.viewing.fps},
                                 {"peak", s.viewing.peak_luminance},
+                                {"black_level", s.viewing.black_level},
+                                {"ambient", s.viewing.ambient_lux},
                                 {"exposure", s.viewing.exposure},
                                 {"tracking", to_string(s.viewing.tracking)}}}};
     std::cout << j.dump() << std::endl;
@@ -169,6 +146,12 @@ void add_aqm_command(CLI::App& app, int* status) {
   cmd->add_option("--fps", s.viewing.fps, "frames per second of playback")
       ->capture_default_str();
   cmd->add_option("--peak", s.viewing.peak_luminance, "display peak luminance, cd/m^2")
+      ->capture_default_str();
+  cmd->add_option("--black-level", s.viewing.black_level,
+                  "display luminance at value 0, cd/m^2")
+      ->capture_default_str();
+  cmd->add_option("--ambient", s.viewing.ambient_lux,
+                  "room light on the screen, lux (1 % is reflected)")
       ->capture_default_str();
   cmd->add_option("--exposure", s.viewing.exposure, "display exposure")
       ->capture_default_str();

@@ -64,6 +64,8 @@ RunOptions run_options(const RenderSettings& s) {
   o.viewing.ppd = s.ppd;
   o.viewing.fps = s.fps;  // 0: the path's rate
   o.viewing.peak_luminance = s.peak;
+  o.viewing.black_level = s.black_level;
+  o.viewing.ambient_lux = s.ambient;
   o.viewing.exposure = s.exposure;
   o.viewing.tracking = parse_tracking(s.tracking);
   o.threads = s.threads;
@@ -239,6 +241,16 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--peak", s.peak, "metric: display peak luminance in cd/m^2")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
+      ->check(finite_number());
+  cmd->add_option("--black-level", s.black_level,
+                  "metric: display luminance at value 0, cd/m^2")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number());
+  cmd->add_option("--ambient", s.ambient,
+                  "metric: room light on the screen, lux (1 % is reflected)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
       ->check(finite_number());
   cmd->add_option("--tracking", s.tracking,
                   "metric: eye tracking, pursuit, none or conservative")

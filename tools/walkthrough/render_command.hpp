@@ -25,6 +25,8 @@ struct RenderSettings {
   double ppd = 30;
   double fps = 0;  // 0: the path's
   double peak = 100;
+  double black_level = 0.1;
+  double ambient = 100;
   std::string tracking = "pursuit";
   int threads = 0;
   std::string memory = kDefaultMemory;
