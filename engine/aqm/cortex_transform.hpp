@@ -16,7 +16,7 @@ inline constexpr double kBaseHalf = 1.0 / 32.0;  // the base is mesa(rho; 1/32)
 inline constexpr double kBaseCutoff = kBaseHalf + kBaseHalf / 3.0;  // 0.041667 c/p
 // Over the last kNyquistBlend c/p before the spectrum's edge the oriented shares are made
 // symmetric in theta -> -theta (see fan_share).
-inline constexpr double kNyquistBlend = 0.1;
+inline constexpr double kNyquistBlend = 0.05;
 
 // Every filter below is a *share*: the shares of all channels add up to 1 at every
 // frequency. Transitions are a smooth step flat to the 7th order at both ends,

@@ -113,12 +113,12 @@ TEST(CortexTransform, FansAreContinuousAcrossTheSpectrumsEdge) {
     for (double f = -0.5; f <= 0.5; f += 0.01) {
       EXPECT_NEAR(fan_share(l, 0.5, f), fan_share(l, 0.5, -f), 1e-12) << l << " " << f;
       EXPECT_NEAR(fan_share(l, f, 0.5), fan_share(l, -f, 0.5), 1e-12) << l << " " << f;
-      // and smoothly: one bin of a 64 px FFT inside the edge, nearly the same
-      EXPECT_NEAR(fan_share(l, 0.5 - 1.0 / 64, f), fan_share(l, 0.5 - 1.0 / 64, -f), 1e-2);
+      // and smoothly: one bin of a 256 px FFT inside the edge, nearly the same
+      EXPECT_NEAR(fan_share(l, 0.5 - 1.0 / 256, f), fan_share(l, 0.5 - 1.0 / 256, -f), 1e-2);
     }
   for (int l = 1; l <= kCortexOrientations; ++l)
     for (double t = -90; t <= 90; t += 3) {
-      const double fx = 0.39 * std::cos(deg(t)), fy = 0.39 * std::sin(deg(t));
+      const double fx = 0.44 * std::cos(deg(t)), fy = 0.44 * std::sin(deg(t));
       EXPECT_EQ(fan_share(l, fx, fy), fan_filter(l, std::atan2(fy, fx))) << l << " " << t;
     }
 }
