@@ -92,6 +92,59 @@ void local_amplitude(const float* in, float offset, int w, int h, int radius,
   }
 }
 
+// The local adaptation pool: a Gaussian of this standard deviation.
+constexpr double kAdaptationPool = 0.1;  // degrees
+
+// w[0..r] of a normalised Gaussian of standard deviation sigma pixels, r = ceil(3 sigma).
+std::vector<float> gaussian_half_kernel(double sigma) {
+  const int r = std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> w(static_cast<std::size_t>(r) + 1);
+  double total = 0;
+  for (int i = 0; i <= r; ++i) {
+    w[static_cast<std::size_t>(i)] = std::exp(-0.5 * i * i / (sigma * sigma));
+    total += (i ? 2 : 1) * w[static_cast<std::size_t>(i)];
+  }
+  std::vector<float> out(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) out[i] = static_cast<float>(w[i] / total);
+  return out;
+}
+
+// Separable blur of a w x h plane in place through a scratch plane of the same size,
+// clamped at its borders (the plane is the mirror-padded frame, whose margins serve the
+// image's borders). Both passes run along rows, so that the compiler vectorises them.
+void gaussian_blur(float* plane, int w, int h, const std::vector<float>& half,
+                   float* scratch) {
+  const int r = static_cast<int>(half.size()) - 1;
+  const auto row = [w](float* p, int y) { return p + static_cast<std::size_t>(y) * w; };
+  // Columns: plane -> scratch, a whole row at a time.
+  for (int y = 0; y < h; ++y) {
+    float* dst = row(scratch, y);
+    const float* centre = row(plane, y);
+    for (int x = 0; x < w; ++x) dst[x] = half[0] * centre[x];
+    for (int j = 1; j <= r; ++j) {
+      const float* up = row(plane, std::max(y - j, 0));
+      const float* down = row(plane, std::min(y + j, h - 1));
+      const float wj = half[static_cast<std::size_t>(j)];
+      for (int x = 0; x < w; ++x) dst[x] += wj * (up[x] + down[x]);
+    }
+  }
+  // Rows: scratch -> plane; the interior without clamping, the ends with it.
+  for (int y = 0; y < h; ++y) {
+    const float* src = row(scratch, y);
+    float* dst = row(plane, y);
+    for (int x = 0; x < w; ++x) dst[x] = half[0] * src[x];
+    const int lo = std::min(r, w), hi = std::max(lo, w - r);
+    for (int j = 1; j <= r; ++j) {
+      const float wj = half[static_cast<std::size_t>(j)];
+      for (int x = lo; x < hi; ++x) dst[x] += wj * (src[x - j] + src[x + j]);
+      for (int x = 0; x < lo; ++x)
+        dst[x] += wj * (src[std::max(x - j, 0)] + src[std::min(x + j, w - 1)]);
+      for (int x = hi; x < w; ++x)
+        dst[x] += wj * (src[std::max(x - j, 0)] + src[std::min(x + j, w - 1)]);
+    }
+  }
+}
+
 // Half the carrier period of a band, in pixels: the box is 2 radius + 1 wide.
 int phase_radius(int band) {
   return std::max(1,
@@ -114,6 +167,8 @@ struct AnimationQualityMetric::Impl {
   // Retinal velocity vectors in deg/s per pixel before projection and drift floor:
   // with smooth pursuit, and without tracking (the image velocity itself).
   std::vector<V2f> pursuit, untracked;
+  std::array<const Plane<V3f>*, 2> images{};  // reference, test of the current compare
+  std::vector<float> pool_weights;            // the adaptation pool's half kernel
 
   Impl(int w, int h, const ViewingConditions& v, int t)
       : width(w),
@@ -137,24 +192,25 @@ struct AnimationQualityMetric::Impl {
     }
     pursuit.assign(pixels(), V2f(0, 0));
     untracked.assign(pixels(), V2f(0, 0));
+    pool_weights = gaussian_half_kernel(kAdaptationPool * v.ppd);
   }
 
   std::size_t pixels() const {
     return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   }
 
-  // Display model, luminance and non-linearity into the padded buffer, mirror margins,
-  // one forward FFT. Returns the sum of R over the image's own pixels.
-  double analyse(const Plane<V3f>& image, float* padded, std::complex<float>* out) const {
+  // value(pixel) into the padded buffer, then its mirror margins. Returns the sum of the
+  // values over the image's own pixels.
+  template <class Value>
+  double fill_padded(const Plane<V3f>& image, float* padded, Value value) const {
     const int pw = padded_width;
-    const DisplayModel display = DisplayModel::of(viewing);
     double sum = 0;
     for (int y = 0; y < height; ++y) {
       float* row =
           padded + static_cast<std::size_t>(y + kMirrorMargin) * pw + kMirrorMargin;
       double row_sum = 0;
       for (int x = 0; x < width; ++x) {
-        row[x] = amplitude_nonlinearity(display.luminance(image(x, y)));
+        row[x] = value(image(x, y));
         row_sum += row[x];
       }
       sum += row_sum;
@@ -168,8 +224,38 @@ struct AnimationQualityMetric::Impl {
         if (!inside) row[px] = src[mirror_index(px, width) + kMirrorMargin];
       }
     }
+    return sum;
+  }
+
+  // Display model, luminance and non-linearity into the padded buffer, one forward FFT.
+  // Returns the sum of R over the image's own pixels.
+  double analyse(const Plane<V3f>& image, float* padded, std::complex<float>* out) const {
+    const DisplayModel display = DisplayModel::of(viewing);
+    const double sum = fill_padded(image, padded, [&](const V3f& rgb) {
+      return amplitude_nonlinearity(display.luminance(rgb));
+    });
     fft.forward(padded, out);
     return sum;
+  }
+
+  // The base band, from R of the luminance pooled over kAdaptationPool (a Gaussian),
+  // not from R of each pixel: R is concave, so under a fine high-contrast grating the
+  // mean of R(L) drops (a distortion product ~0.06 c^2 in ln R), and the base band saw
+  // that darkening before the grating itself (a 10 cpd Gabor at 0.48 contrast, untracked
+  // at 2 deg/s, read 0.30 log10 too visible). The eye adapts to a local mean, not to the
+  // compressive non-linearity's DC. The pool is small so that a bright object's
+  // luminance does not spill far into a dark surround, where R is steep. In FFTW's
+  // unnormalised units, like the other channels.
+  void base_channel(Lane& lane, int c, const Plane<V3f>& image, float* out) {
+    const DisplayModel display = DisplayModel::of(viewing);
+    fill_padded(image, out, [&](const V3f& rgb) { return display.luminance(rgb); });
+    // envelope[0] is free until both images' channels are built.
+    gaussian_blur(out, padded_width, padded_height, pool_weights, lane.envelope[0].data());
+    for (std::size_t i = 0; i < fft.real_count(); ++i)
+      out[i] = amplitude_nonlinearity(out[i]);
+    fft.forward(out, lane.bins.data());
+    bank.filter_in_place(c, lane.bins.data());
+    fft.inverse(lane.bins.data(), out);
   }
 
   void prepare_velocity(const Plane<V2f>* field, V2f uniform) {
@@ -246,12 +332,16 @@ struct AnimationQualityMetric::Impl {
   }
 
   void process_channel(Lane& lane, int c, const GlobalContrast& contrast) {
+    const CortexChannel ch = cortex_channel(c);
+    const bool oriented = ch.orientation > 0;
     for (int image = 0; image < 2; ++image) {
+      if (!oriented) {
+        base_channel(lane, c, *images[image], lane.channel[image].data());
+        continue;
+      }
       bank.apply(c, spectrum[image].data(), lane.bins.data());
       fft.inverse(lane.bins.data(), lane.channel[image].data());
     }
-    const CortexChannel ch = cortex_channel(c);
-    const bool oriented = ch.orientation > 0;
     const double theta = oriented ? fan_center_rad(ch.orientation) : 0.0;
     const V2f n(static_cast<float>(std::cos(theta)), static_cast<float>(std::sin(theta)));
     // FFTW's inverse is unnormalised: channel values are R x (padded pixel count).
@@ -311,7 +401,7 @@ struct AnimationQualityMetric::Impl {
     result.jnd = Plane<float>(width, height);
 
     std::array<double, 2> response_sum{};
-    const std::array<const Plane<V3f>*, 2> images{&reference, &test};
+    images = {&reference, &test};
     run_lanes(threads, [&](int i) {
       response_sum[i] =
           analyse(*images[i], lanes[i].channel[0].data(), spectrum[i].data());

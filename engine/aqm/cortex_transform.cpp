@@ -155,4 +155,14 @@ void CortexFilterBank::apply(int c, const std::complex<float>* spectrum,
     out[e->bin] = spectrum[e->bin] * e->weight;
 }
 
+void CortexFilterBank::filter_in_place(int c, std::complex<float>* bins) const {
+  std::size_t next = 0;
+  for (const Entry* e = begin(c); e != end(c); ++e) {
+    for (; next < e->bin; ++next) bins[next] = {0.0f, 0.0f};
+    bins[e->bin] *= e->weight;
+    next = static_cast<std::size_t>(e->bin) + 1;
+  }
+  for (; next < bins_; ++next) bins[next] = {0.0f, 0.0f};
+}
+
 }  // namespace wt

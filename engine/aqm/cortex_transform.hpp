@@ -75,6 +75,8 @@ class CortexFilterBank {
   const Entry* end(int c) const { return entries_.data() + offsets_[c + 1]; }
   // out = spectrum x filter of channel c (out has bin_count() bins; zeroed here).
   void apply(int c, const std::complex<float>* spectrum, std::complex<float>* out) const;
+  // bins = bins x filter of channel c, in place.
+  void filter_in_place(int c, std::complex<float>* bins) const;
 
   std::size_t bin_count() const { return bins_; }
   std::size_t bytes() const {

@@ -55,7 +55,10 @@ TEST(Calibration, ThresholdsAtTheBandPeaksFollowOneOverCsf) {
                         {2.5, 4, Tracking::None},     {2.5, 8, Tracking::Pursuit},
                         {5, 2, Tracking::None},       {5, 4, Tracking::None},
                         {5, 8, Tracking::Pursuit},    {10, 0, Tracking::Pursuit},
-                        {10, 1, Tracking::None},      {10, 8, Tracking::Pursuit}};
+                        {10, 1, Tracking::None},      {10, 8, Tracking::Pursuit},
+                        // 1/CSF = 0.48: the base band's adaptation pool keeps the
+                        // non-linearity's distortion product out (it read -0.30)
+                        {10, 2, Tracking::None}};
   for (const Case& c : cases) {
     const double e = log_error(c.f, c.v, c.tracking);
     std::printf("  %5.2f cpd %2.0f deg/s %-8s threshold x CSF: %+.3f log10\n", c.f, c.v,
@@ -107,12 +110,13 @@ TEST(Calibration, KnownMissesStillMissAsTheReadmeSays) {
     double f, v;
     double documented;  // engine/aqm/README.md, "Accuracy"
   };
-  // 10 cpd at 2 deg/s untracked: the point non-linearity's distortion seen by the base
-  // band before the grating; between bands with motion where the CSF falls steeply.
-  for (const Miss& m : {Miss{10, 2, -0.30}, Miss{5 * std::sqrt(2.0), 2, -0.55},
-                        Miss{10 * std::sqrt(2.0), 1, -0.88}}) {
-    const double e = log_error(m.f, m.v, Tracking::None);
-    std::printf("  %5.2f cpd %2.0f deg/s none: %+.3f log10 (README: %+.2f)\n", m.f, m.v, e,
+  // Between bands with motion where the CSF falls steeply: each half of the split is read
+  // at its band's centre frequency, the lower one more sensitive than the stimulus.
+  for (const Miss& m : {Miss{5 * std::sqrt(2.0), 2, -0.55}, Miss{10 * std::sqrt(2.0), 1, -0.88},
+                        Miss{10 * std::sqrt(2.0), 0, -0.41}}) {
+    const double e = log_error(m.f, m.v, m.v > 0 ? Tracking::None : Tracking::Pursuit);
+    std::printf("  %5.2f cpd %2.0f deg/s %s: %+.3f log10 (README: %+.2f)\n", m.f, m.v,
+                m.v > 0 ? "none" : "pursuit", e,
                 m.documented);
     EXPECT_LT(e, -0.15) << m.f << " cpd: no longer a miss; update engine/aqm/README.md";
     EXPECT_NEAR(e, m.documented, 0.05) << m.f << " cpd: the README's figure is stale";
