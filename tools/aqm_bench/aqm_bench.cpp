@@ -1,7 +1,8 @@
 // Prints the AQM's cost per 640x480 pair and its calibration report: thresholds against
 // 1/CSF at and between the Cortex bands' peaks, and against human detection data.
-//   aqm_bench [--quick] [--runs N] [--data FILE.csv]
-// --quick: timing only. Run from the project root (the data lies in ../shared/data).
+//   aqm_bench [--quick] [--orientations] [--runs N] [--data FILE.csv]
+// --quick: timing only; --orientations: the grid of thresholds over orientations only.
+// Run from the project root (the data lies in ../shared/data).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -346,7 +347,8 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       data = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: aqm_bench [--quick] [--runs N] [--data FILE.csv]\n");
+      std::fprintf(stderr,
+                   "usage: aqm_bench [--quick] [--orientations] [--runs N] [--data FILE.csv]\n");
       return 2;
     }
   }
