@@ -33,26 +33,20 @@ std::string describe(const ViewingConditions& v) {
 }
 
 void validate(const ViewingConditions& v) {
-  auto positive = [](double x, const char* name) {
-    if (!std::isfinite(x) || x <= 0) {
-      std::ostringstream s;
-      s << "aqm: " << name << " must be a finite number > 0, got " << x;
-      throw Error(s.str());
-    }
+  // zero_allowed: ">= 0" rather than "> 0".
+  auto check = [](double x, const char* name, bool zero_allowed) {
+    if (std::isfinite(x) && (x > 0 || (zero_allowed && x == 0))) return;
+    std::ostringstream s;
+    s << "aqm: " << name << " must be a finite number " << (zero_allowed ? ">= 0" : "> 0")
+      << ", got " << x;
+    throw Error(s.str());
   };
-  positive(v.ppd, "--ppd (pixels per degree)");
-  positive(v.fps, "--fps (frames per second)");
-  positive(v.peak_luminance, "--peak (display peak luminance, cd/m^2)");
-  auto non_negative = [](double x, const char* name) {
-    if (!std::isfinite(x) || x < 0) {
-      std::ostringstream s;
-      s << "aqm: " << name << " must be a finite number >= 0, got " << x;
-      throw Error(s.str());
-    }
-  };
-  non_negative(v.exposure, "--exposure");
-  non_negative(v.black_level, "--black-level (display black, cd/m^2)");
-  non_negative(v.ambient_lux, "--ambient (illuminance on the screen, lux)");
+  check(v.ppd, "--ppd (pixels per degree)", false);
+  check(v.fps, "--fps (frames per second)", false);
+  check(v.peak_luminance, "--peak (display peak luminance, cd/m^2)", false);
+  check(v.exposure, "--exposure", true);
+  check(v.black_level, "--black-level (display black, cd/m^2)", true);
+  check(v.ambient_lux, "--ambient (illuminance on the screen, lux)", true);
   if (v.black_level >= v.peak_luminance) {
     std::ostringstream s;
     s << "aqm: --black-level (" << v.black_level
