@@ -7,6 +7,7 @@ wt_library(wt_io
   atomic_file.cpp
   scene_source.cpp
   video_stream.cpp
-  encoder_process.cpp)
+  encoder_process.cpp
+  file_fingerprint.cpp)
 target_link_libraries(wt_io PUBLIC wt_scene OpenEXR::OpenEXR PNG::PNG
   PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include <ImfMatrixAttribute.h>
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
 #include <ImfVecAttribute.h>
 
 #include <algorithm>
@@ -26,6 +27,14 @@ constexpr const char* kEye = "walkthrough.eye";
 constexpr const char* kRotation = "walkthrough.worldToCameraRotation";
 constexpr const char* kFocal = "walkthrough.focalPixels";
 constexpr const char* kFrame = "walkthrough.frame";
+
+std::map<std::string, std::string> exr_header_text(const Imf::Header& header) {
+  std::map<std::string, std::string> text;
+  for (auto it = header.begin(); it != header.end(); ++it)
+    if (const auto* a = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+      text[it.name()] = a->value();
+  return text;
+}
 
 Imf::Slice slice_of(Imf::PixelType type, char* base, std::size_t xstride, int width) {
   return Imf::Slice(type, base, xstride, xstride * static_cast<std::size_t>(width));
@@ -68,6 +77,8 @@ void write_exr(const std::string& path, const Frame& frame,
     header.insert(kRotation, Imf::M33dAttribute(cam.rotation));
     header.insert(kFocal, Imf::DoubleAttribute(cam.focal));
     header.insert(kFrame, Imf::IntAttribute(frame.index));
+    for (const auto& [key, value] : options.text)
+      header.insert(key, Imf::StringAttribute(value));
 
     Imf::FrameBuffer fb;
     const Plane<V3f>& color = options.color ? *options.color : frame.color;
@@ -183,6 +194,7 @@ ExrImage read_exr(const std::string& path) {
     for (std::size_t i = 0; i < img.color.size(); ++i)
       img.color[i] = V3f(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
 
+    img.text = exr_header_text(header);
     const auto* eye = header.findTypedAttribute<Imf::V3dAttribute>(kEye);
     const auto* rot = header.findTypedAttribute<Imf::M33dAttribute>(kRotation);
     const auto* focal = header.findTypedAttribute<Imf::DoubleAttribute>(kFocal);
@@ -198,6 +210,20 @@ ExrImage read_exr(const std::string& path) {
       img.camera = cam;
     }
     return img;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error("'" + path + "': not a readable OpenEXR file (" + e.what() + ")");
+  }
+}
+
+std::map<std::string, std::string> read_exr_text(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error("'" + path + "': no such file");
+  try {
+    Imf::InputFile file(path.c_str(), 1);
+    if (!file.isComplete())
+      throw Error("'" + path + "': truncated (the file is incomplete)");
+    return exr_header_text(file.header());
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

@@ -45,7 +45,7 @@ void on_warning(png_structp, png_const_charp) {}
 
 // The setjmp must live in a plain C-style function with no objects needing destructors.
 bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
-                std::size_t row_bytes, PngError& err) {
+                std::size_t row_bytes, std::vector<png_text>& text, PngError& err) {
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
   if (!png) return false;
@@ -59,6 +59,7 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  if (!text.empty()) png_set_text(png, info, text.data(), static_cast<int>(text.size()));
   // zlib level 2 and the Up filter: a rendered 640x480 frame writes in 18 ms for 305 kB,
   // against 91 ms for 301 kB at libpng's defaults (level 6, adaptive filters), 24 ms for
   // 309 kB at level 1 adaptive, 33 ms for 291 kB at level 3 Paeth (/tmp/pngb, atrium
@@ -119,7 +120,38 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels,
   png_destroy_read_struct(&png, &info, nullptr);
   return true;
 }
+// The text chunks before IDAT, into `out` (owned by the caller, as for read_rows).
+bool read_text(std::FILE* f, std::map<std::string, std::string>& out, PngError& err) {
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  png_init_io(png, f);
+  png_read_info(png, info);
+  png_textp text = nullptr;
+  const int n = png_get_text(png, info, &text, nullptr);
+  for (int i = 0; i < n; ++i)
+    out[text[i].key] = std::string(text[i].text, text[i].text_length);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return true;
+}
 }  // namespace
+
+std::map<std::string, std::string> read_png_text(const std::string& path) {
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw Error("'" + path + "': " + std::strerror(errno));
+  PngError err;
+  std::map<std::string, std::string> out;
+  if (!read_text(f.get(), out, err))
+    throw Error("'" + path + "': not a readable PNG (" +
+                (err.message[0] ? std::string(err.message) : std::string("libpng failed")) +
+                ")");
+  return out;
+}
 
 void write_png(const std::string& path, const Plane<V3f>& rgb,
                const PngWriteOptions& options) {
@@ -150,7 +182,17 @@ void write_png(const std::string& path, const Plane<V3f>& rgb,
     PngError err;
     err.writing = true;
     errno = 0;
-    if (!write_rows(f.get(), w, h, options.bits, data.data(), row, err))
+    // libpng keeps pointers into `options.text` until the write ends.
+    std::vector<png_text> text;
+    for (const auto& [key, value] : options.text) {
+      png_text t{};
+      t.compression = PNG_TEXT_COMPRESSION_NONE;
+      t.key = const_cast<char*>(key.c_str());
+      t.text = const_cast<char*>(value.c_str());
+      t.text_length = value.size();
+      text.push_back(t);
+    }
+    if (!write_rows(f.get(), w, h, options.bits, data.data(), row, text, err))
       throw Error(err.message[0] ? err.message : "libpng failed");
     if (std::fflush(f.get()) != 0 || std::ferror(f.get()))
       throw Error(std::strerror(errno));

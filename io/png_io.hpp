@@ -4,6 +4,7 @@
 #include "engine/frame/plane.hpp"
 #include "engine/util/vector.hpp"
 
+#include <map>
 #include <string>
 
 namespace wt {
@@ -11,6 +12,7 @@ namespace wt {
 struct PngWriteOptions {
   int bits = 8;  // 8 or 16
   float exposure = 1.0f;
+  std::map<std::string, std::string> text;  // tEXt chunks (keys: 1-79 Latin-1 bytes)
 };
 
 // Written under a temporary name and renamed; throws wt::Error naming the file.
@@ -20,5 +22,8 @@ void write_png(const std::string& path, const Plane<V3f>& linear_rgb,
 // Decodes sRGB to linear RGB in [0, 1] (grey, palette and alpha are converted; alpha is
 // dropped). Throws wt::Error naming the file when it is missing, not a PNG, or truncated.
 Plane<V3f> read_png(const std::string& path);
+// The text chunks before the image data, without decoding it; throws wt::Error as
+// read_png.
+std::map<std::string, std::string> read_png_text(const std::string& path);
 
 }  // namespace wt

@@ -8,6 +8,7 @@
 #include "engine/plan/chunk_range.hpp"
 #include "engine/run/flow_planes.hpp"
 #include "engine/run/frame_stats_json.hpp"
+#include "engine/run/run_fingerprint.hpp"
 #include "engine/run/run_memory.hpp"
 #include "engine/stream/frame_stream.hpp"
 #include "engine/texture/retexture.hpp"
@@ -29,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <map>
 #include <optional>
 
 namespace wt {
@@ -87,8 +89,26 @@ struct RenderRun::State {
   std::unique_ptr<Tracer> tracer;
   ViewingConditions viewing;
   std::vector<bool> complete;
+  RunFingerprint fingerprint;
   RunSetup setup;
 };
+
+namespace {
+
+constexpr const char* kFingerprintKey = "walkthrough:fingerprint";
+constexpr const char* kRunKey = "walkthrough:run";
+
+// The string metadata of a frame file already on disk; empty when it has none or cannot
+// be read (a file of another program, or a damaged one: it is rendered again).
+std::map<std::string, std::string> frame_text(const std::string& path, bool exr) {
+  try {
+    return exr ? read_exr_text(path) : read_png_text(path);
+  } catch (const Error&) {
+    return {};
+  }
+}
+
+}  // namespace
 
 RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>()) {
   State& st = *state_;
@@ -98,6 +118,13 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   const RunOptions& o = st.o;
   if (!o.out_pattern.empty()) st.pattern.emplace(o.out_pattern);
   st.write_images = st.pattern.has_value();
+  if (o.resume && o.video != VideoKind::None)
+    throw UsageError(
+        "--resume with --pipe or --encode: the encoder would get only the missing frames. "
+        "Render the images with --out ... --resume, then encode them "
+        "(ffmpeg -i out/%04d.png out.mp4)");
+  if (o.resume && !st.write_images)
+    throw UsageError("--resume needs image files (--out) to resume from");
   if (o.video == VideoKind::Encode) check_writable_folder(o.video_file);
   // Report an unwritable output before any work; create the folder when it is missing.
   if (st.write_images) {
@@ -108,7 +135,9 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
     check_writable_folder(st.pattern->path(0));
   }
   if (!o.stats_file.empty()) {
-    st.stats = std::make_unique<std::ofstream>(o.stats_file);
+    // A resumed run adds its frames' lines to those of the runs before it.
+    st.stats = std::make_unique<std::ofstream>(
+        o.stats_file, o.resume ? std::ios::out | std::ios::app : std::ios::out);
     if (!*st.stats)
       throw Error("--stats '" + o.stats_file + "': cannot open for writing");
   }
@@ -131,6 +160,18 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
                 std::to_string(walk.frame_count() - 1));
   const double load_seconds = seconds_since(load_start);
 
+  st.viewing = o.viewing;
+  if (!(st.viewing.fps > 0))
+    st.viewing.fps = walk.path().fps();  // the path's rate unless --fps says otherwise
+  validate(st.viewing);
+  st.fingerprint = run_fingerprint(o, st.viewing.fps);
+  st.exr = st.write_images && st.pattern->format() == ImageFormat::Exr;
+  scan_existing_frames(first, last);
+  if (st.setup.nothing_to_do) {
+    fill_setup(first, last, load_seconds);
+    return;  // a finished range: no memory plan, no BVH, no lighting
+  }
+
   // The paper's filter needs 4 frames on each side (its 9 temporal taps); the flow alone
   // needs 1, as does the coverage antialiasing.
   st.antialiasing = effective_antialiasing(o.antialiasing, o.mode);
@@ -145,7 +186,6 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
       antialiased_texture_objects(st.source.scene, topt.prefilter_textures);
   validate(st.filter_options);
   st.halo = run_halo(st.antialiasing);
-  st.exr = st.write_images && st.pattern->format() == ImageFormat::Exr;
 
   // The memory plan, first without the tracer's lighting (refused before the BVH is
   // built), then with it (refused before the first frame).
@@ -180,54 +220,101 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
       st.account.get());            // the BVH is counted by Embree's memory monitor
   st.lighting_setup_bytes.reset();  // its work buffers are gone: the frames may use them
 
-  st.viewing = o.viewing;
-  if (!(st.viewing.fps > 0))
-    st.viewing.fps = walk.path().fps();  // the path's rate unless --fps says otherwise
-  validate(st.viewing);
+  fill_setup(first, last, load_seconds);
+}
 
-  // Resume: frames whose files exist are complete (files appear only by rename). Work
-  // restarts at the first missing one, with the halo of neighbours it needs; complete
-  // files after it are left as they are.
+// Which frames of the range are on disk and were made by this run's options (files
+// appear only by rename, so an existing one is whole). With --resume those are kept and
+// the rest rendered; without it, existing files are overwritten, or refused with
+// --no-overwrite before any work.
+void RenderRun::scan_existing_frames(int first, int last) {
+  State& st = *state_;
+  const RunOptions& o = st.o;
+  RunSetup& setup = st.setup;
+  setup.fingerprint = st.fingerprint.hash;
   st.complete.assign(static_cast<std::size_t>(last - first + 1), false);
-  int first_missing = first;
-  if (o.resume && st.write_images) {
-    for (int i = first; i <= last; ++i)
-      st.complete[static_cast<std::size_t>(i - first)] =
-          std::filesystem::exists(st.pattern->path(i));
-    while (first_missing <= last &&
-           st.complete[static_cast<std::size_t>(first_missing - first)])
-      ++first_missing;
+  if (!st.write_images) return;
+  std::string first_existing;
+  for (int i = first; i <= last; ++i) {
+    const std::string path = st.pattern->path(i);
+    if (!std::filesystem::exists(path)) continue;
+    ++setup.existing;
+    if (first_existing.empty()) first_existing = path;
+    if (!o.resume) continue;
+    const auto text = frame_text(path, st.exr);
+    const auto fp = text.find(kFingerprintKey);
+    if (fp != text.end() && fp->second == st.fingerprint.hash) {
+      st.complete[static_cast<std::size_t>(i - first)] = true;
+      continue;
+    }
+    if (fp == text.end()) {
+      ++setup.unmarked;
+      continue;
+    }
+    ++setup.other_run;
+    if (setup.differences.empty()) {
+      const auto run = text.find(kRunKey);
+      setup.differences = fingerprint_differences(
+          run == text.end() ? std::string() : run->second, st.fingerprint.text);
+      setup.first_other_run = i;
+    }
   }
+  if (!o.resume && !o.overwrite && setup.existing > 0)
+    throw UsageError("--no-overwrite: " + std::to_string(setup.existing) +
+                     " frames of the range exist already (the first is '" +
+                     first_existing +
+                     "'); --resume keeps those this run would make, --overwrite "
+                     "replaces them");
+  setup.kept = static_cast<int>(std::count(st.complete.begin(), st.complete.end(), true));
+  setup.nothing_to_do = o.resume && setup.kept == last - first + 1;
+}
 
+void RenderRun::fill_setup(int first, int last, double load_seconds) {
+  State& st = *state_;
+  const RunOptions& o = st.o;
   RunSetup& setup = st.setup;
   setup.scene_name = st.source.scene.name;
   setup.triangles = st.source.scene.triangle_count();
   setup.objects = st.source.scene.objects.size();
   setup.first = first;
   setup.last = last;
-  setup.frame_count = walk.frame_count();
+  setup.frame_count = st.walk->frame_count();
   setup.load_seconds = load_seconds;
-  setup.tracer_seconds = st.tracer->setup_seconds();
-  setup.bvh_bytes = st.tracer->embree().bytes();
-  setup.bvh_build_peak_bytes = st.tracer->embree().build_peak_bytes();
-  setup.light_samples = st.tracer->light_sample_count();
+  if (st.tracer) {
+    setup.tracer_seconds = st.tracer->setup_seconds();
+    setup.bvh_bytes = st.tracer->embree().bytes();
+    setup.bvh_build_peak_bytes = st.tracer->embree().build_peak_bytes();
+    setup.light_samples = st.tracer->light_sample_count();
+  }
   setup.plan_bytes = st.memory.total();
   setup.pool_frames = st.memory.pool_frames;
   setup.window_frames = st.memory.window_frames;
   setup.keyframes_held = st.memory.keyframes_held;
   if (o.mode == RenderMode::Hybrid) setup.viewing = describe(st.viewing);
+  int first_missing = first;
+  while (first_missing <= last && st.complete[static_cast<std::size_t>(first_missing - first)])
+    ++first_missing;
   setup.first_missing = first_missing;
-  setup.kept = static_cast<int>(std::count(st.complete.begin(), st.complete.end(), true));
 }
 
 RenderRun::~RenderRun() = default;
 const RunSetup& RenderRun::setup() const { return state_->setup; }
 const Walkthrough& RenderRun::walkthrough() const { return *state_->walk; }
-const Tracer& RenderRun::tracer() const { return *state_->tracer; }
+const Tracer& RenderRun::tracer() const {
+  if (!state_->tracer) throw Error("the range is complete: this run built no tracer");
+  return *state_->tracer;
+}
 
 RunSummary RenderRun::run(const RunHooks& hooks) {
   State& st = *state_;
   const RunOptions& o = st.o;
+  if (st.setup.nothing_to_do) {
+    RunSummary done;
+    done.first = st.setup.first;
+    done.last = st.setup.last;
+    done.budget = o.memory_budget;
+    return done;
+  }
   const Walkthrough& walk = *st.walk;
   const Tracer& tracer = *st.tracer;
   MemoryAccount& account = *st.account;
@@ -311,11 +398,15 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
       eo.float_color = o.float_color;
       eo.color = &job.color();
       planes.add_to(eo);
+      eo.text[kFingerprintKey] = st.fingerprint.hash;
+      eo.text[kRunKey] = st.fingerprint.text;
       write_exr(st.pattern->path(f.index), f, eo);
     } else if (write_images) {
       PngWriteOptions po;
       po.bits = o.png16 ? 16 : 8;
       po.exposure = static_cast<float>(viewing.exposure);
+      po.text[kFingerprintKey] = st.fingerprint.hash;
+      po.text[kRunKey] = st.fingerprint.text;
       write_png(st.pattern->path(f.index), job.color(), po);
     }
     if (hooks.frame) hooks.frame(RunFrame{f, job.color(), fs});
@@ -333,8 +424,9 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
       r.at_rest += a.camera_at_rest ? 1 : 0;
     }
     if (st.stats) {
-      *st.stats << frame_stats_json(f, fs, job, seconds_since(t1)).dump() << '\n'
-                << std::flush;
+      nlohmann::json line = frame_stats_json(f, fs, job, seconds_since(t1));
+      line["fingerprint"] = st.fingerprint.hash;
+      *st.stats << line.dump() << '\n' << std::flush;
       if (!*st.stats)
         throw Error("--stats '" + o.stats_file +
                     "': cannot write (the disk is full or the file went away)");

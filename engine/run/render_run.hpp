@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace wt {
 
@@ -54,7 +55,8 @@ struct RunOptions {
   bool y4m_420 = false;
   std::string video_file;
   std::string stats_file;  // per-frame statistics as JSON lines; empty: none
-  bool resume = false;     // keep the frames whose files exist
+  bool resume = false;     // keep the frames on disk that this run would make
+  bool overwrite = true;   // without resume: false refuses a range with existing files
 };
 
 // What the run has set up, once the tracer is built and before the first frame.
@@ -70,6 +72,14 @@ struct RunSetup {
   std::string viewing;    // the metric's conditions (hybrid only; empty otherwise)
   int first_missing = 0;  // with resume: the first frame to render
   int kept = 0;           // with resume: frames of the range kept
+  std::string fingerprint;  // this run's (run_fingerprint.hpp), in every frame it writes
+  int existing = 0;         // frame files of the range already on disk
+  // With resume, the existing frames that are rendered again: made by another run (its
+  // fingerprint differs; `differences` says how, for the first of them) or carrying no
+  // fingerprint (another program's, an older version's, or unreadable).
+  int other_run = 0, unmarked = 0, first_other_run = -1;
+  std::vector<std::string> differences;
+  bool nothing_to_do = false;  // resume of a finished range: no tracer was built
 };
 
 // One frame as it leaves the run (after the filter), for a caller that keeps frames.
@@ -116,12 +126,15 @@ class RenderRun {
   RenderRun& operator=(const RenderRun&) = delete;
 
   const RunSetup& setup() const;
+  // Throws wt::Error when the range was complete (setup().nothing_to_do): none was built.
   const Walkthrough& walkthrough() const;
   const Tracer& tracer() const;
   // Renders the range once (hooks.setup is not called: setup() has it).
   RunSummary run(const RunHooks& hooks = {});
 
  private:
+  void scan_existing_frames(int first, int last);
+  void fill_setup(int first, int last, double load_seconds);
   struct State;
   std::unique_ptr<State> state_;
 };

@@ -76,6 +76,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.png16 = s.png16;
   o.stats_file = s.stats_file;
   o.resume = s.resume;
+  o.overwrite = s.overwrite;
   return o;
 }
 
@@ -93,21 +94,46 @@ void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o
                format_bytes(o.memory_budget).c_str(), format_bytes(u.plan_bytes).c_str(),
                u.pool_frames, u.window_frames, u.keyframes_held);
   if (!u.viewing.empty()) std::fprintf(stderr, "  metric: %s\n", u.viewing.c_str());
-  if (!s.resume) return;
+}
+
+std::string plural(int n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// What --resume keeps and renders again, and why; or which frames a run overwrites.
+void print_existing(const RunSetup& u, const RenderSettings& s) {
   const int total = u.last - u.first + 1;
-  if (u.first_missing > u.last)
-    std::fprintf(stderr, "walkthrough: --resume: all %d frames of %d-%d are complete\n",
-                 total, u.first, u.last);
-  else if (u.first_missing == u.first)
+  if (!s.resume) {
+    if (u.existing > 0)
+      std::fprintf(stderr,
+                   "walkthrough: overwriting %s of %d-%d that exist already "
+                   "(--resume keeps them, --no-overwrite refuses)\n",
+                   plural(u.existing, "frame", "frames").c_str(), u.first, u.last);
+    return;
+  }
+  if (u.nothing_to_do) {
     std::fprintf(stderr,
-                 "walkthrough: --resume: frame %d is missing, rendering from it (%d "
-                 "later frames kept)\n",
-                 u.first_missing, u.kept);
-  else
-    std::fprintf(stderr,
-                 "walkthrough: --resume: frames %d-%d are complete, rendering from frame "
-                 "%d (%d frames kept in all)\n",
-                 u.first, u.first_missing - 1, u.first_missing, u.kept);
+                 "walkthrough: --resume: all %s of %d-%d are complete (fingerprint %s); "
+                 "nothing to render\n",
+                 plural(total, "frame", "frames").c_str(), u.first, u.last,
+                 u.fingerprint.c_str());
+    return;
+  }
+  const int missing = total - u.existing;
+  std::fprintf(stderr, "walkthrough: --resume: %s kept, %s missing",
+               plural(u.kept, "frame", "frames").c_str(),
+               plural(missing, "frame", "frames").c_str());
+  if (u.other_run > 0)
+    std::fprintf(stderr, ", %d made by another run", u.other_run);
+  if (u.unmarked > 0)
+    std::fprintf(stderr, ", %d without a fingerprint (another program's or an older one's)",
+                 u.unmarked);
+  std::fprintf(stderr, "; rendering %d, from frame %d\n", total - u.kept, u.first_missing);
+  if (u.other_run > 0) {
+    std::fprintf(stderr, "  frame %d was made with other options:", u.first_other_run);
+    for (const std::string& d : u.differences) std::fprintf(stderr, "\n    %s", d.c_str());
+    std::fprintf(stderr, "\n");
+  }
 }
 
 void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
@@ -152,7 +178,14 @@ void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
 int run_render(const RenderSettings& s) {
   const RunOptions options = run_options(s);
   RenderRun run(options);
-  if (!s.quiet) print_setup(run.setup(), s, options);
+  if (run.setup().nothing_to_do) {
+    if (!s.quiet) print_existing(run.setup(), s);
+    return 0;
+  }
+  if (!s.quiet) {
+    print_setup(run.setup(), s, options);
+    print_existing(run.setup(), s);
+  }
   install_stop_signals();
   Progress progress(run.setup().last - run.setup().first + 1, s.quiet);
   RunHooks hooks;
@@ -298,8 +331,12 @@ void add_render_command(CLI::App& app, int* status) {
       ->check(finite_number());
   cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
   cmd->add_flag("--resume", s.resume,
-                "keep the frames whose files exist; render the rest (and the neighbours "
-                "they need)");
+                "keep the frames on disk that this run's options made (their "
+                "fingerprint matches); render the rest (and the neighbours they need); "
+                "--stats is appended to");
+  cmd->add_flag("--overwrite,!--no-overwrite", s.overwrite,
+                "without --resume: replace frame files that exist (the default, said "
+                "on stderr), or refuse the run before any work (--no-overwrite)");
   cmd->add_flag("--quiet", s.quiet, "no progress line or summary");
   cmd->callback([settings, status] { *status = run_render(*settings); });
 }

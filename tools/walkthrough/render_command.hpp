@@ -40,6 +40,7 @@ struct RenderSettings {
   float exposure = 1.0f;
   std::string stats_file;
   bool resume = false;
+  bool overwrite = true;
   std::string filter = "coverage";
   bool no_filter = false;
   float sigma_space = 0.65f;

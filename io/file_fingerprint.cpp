@@ -1,0 +1,63 @@
+#include "io/file_fingerprint.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "engine/util/error.hpp"
+
+namespace wt {
+
+std::uint64_t content_hash(std::string_view bytes, std::uint64_t seed) {
+  std::uint64_t h = seed;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string hex64(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("'" + path + "': cannot be read");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error("'" + path + "': cannot be read");
+  return bytes;
+}
+
+}  // namespace
+
+std::uint64_t file_hash(const std::string& path) { return content_hash(read_all(path)); }
+
+std::uint64_t obj_scene_hash(const std::string& obj_path) {
+  const std::string obj = read_all(obj_path);
+  std::uint64_t h = content_hash(obj);
+  const std::filesystem::path folder = std::filesystem::path(obj_path).parent_path();
+  std::istringstream lines(obj);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword) || keyword != "mtllib") continue;
+    std::string name;
+    while (words >> name) {
+      h = content_hash(name, h);
+      const std::filesystem::path mtl = folder / name;
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(mtl, ec)) h = content_hash(read_all(mtl), h);
+    }
+  }
+  return h;
+}
+
+}  // namespace wt
