@@ -3,6 +3,7 @@
 #include "engine/util/error.hpp"
 
 #include <unistd.h>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,51 @@
 namespace wt {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The temporary paths being written, in fixed slots that a signal handler can read: a
+// slot's state is 0 free, 1 claimed (its path being copied), 2 holding a path.
+constexpr int kSlots = 16;
+constexpr std::size_t kPathBytes = 4096;
+struct InProgress {
+  std::atomic<int> state{0};
+  char path[kPathBytes];
+};
+InProgress g_in_progress[kSlots];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+// Registers `path` for the time of its write (an unregistered write, when all slots are
+// taken or the path is too long, is only not cleaned up by an abort).
+class Registration {
+ public:
+  explicit Registration(const std::string& path) {
+    if (path.size() >= kPathBytes) return;
+    for (InProgress& slot : g_in_progress) {
+      int expected = 0;
+      if (!slot.state.compare_exchange_strong(expected, 1)) continue;
+      std::memcpy(slot.path, path.c_str(), path.size() + 1);
+      slot.state.store(2);
+      slot_ = &slot;
+      return;
+    }
+  }
+  ~Registration() {
+    if (slot_) slot_->state.store(0);
+  }
+  Registration(const Registration&) = delete;
+  Registration& operator=(const Registration&) = delete;
+
+ private:
+  InProgress* slot_ = nullptr;
+};
+
+}  // namespace
+
+void remove_files_in_progress() noexcept {
+  for (InProgress& slot : g_in_progress)
+    if (slot.state.load() == 2) ::unlink(slot.path);
+}
 
 static std::string temporary_name(const std::string& final_path) {
   const fs::path p(final_path);
@@ -22,6 +68,7 @@ static std::string temporary_name(const std::string& final_path) {
 void write_atomically(const std::string& final_path,
                       const std::function<void(const std::string&)>& write) {
   const std::string tmp = temporary_name(final_path);
+  const Registration registered(tmp);
   try {
     write(tmp);
   } catch (const std::exception& e) {

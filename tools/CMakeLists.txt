@@ -4,6 +4,7 @@ add_executable(walkthrough
   walkthrough/render_command.cpp
   walkthrough/aqm_command.cpp
   walkthrough/heat_map.cpp
+  walkthrough/progress.cpp
   walkthrough/info_command.cpp
   walkthrough/bench_command.cpp walkthrough/bench_child.cpp walkthrough/bench_stats.cpp walkthrough/bench_quality.cpp walkthrough/bench_report.cpp
   walkthrough/signals.cpp)

@@ -73,6 +73,14 @@ std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exp
 }  // namespace
 
 struct RenderRun::State {
+  // The folders this run created for its frames, deepest first: removed again when they
+  // are still empty at the end (a run that failed or stopped before its first frame).
+  std::vector<std::filesystem::path> created_folders;
+  ~State() {
+    std::error_code ec;
+    for (const auto& folder : created_folders)
+      if (std::filesystem::is_empty(folder, ec)) std::filesystem::remove(folder, ec);
+  }
   RunOptions o;
   std::optional<OutputPattern> pattern;
   bool write_images = false, exr = false;
@@ -110,7 +118,14 @@ std::map<std::string, std::string> frame_text(const std::string& path, bool exr)
 
 }  // namespace
 
-RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>()) {
+RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
+    : state_(std::make_unique<State>()) {
+  const auto begins = [&](const char* what) {
+    if (stages.begins) stages.begins(what);
+  };
+  const auto ends = [&](const char* what, double seconds) {
+    if (stages.ends) stages.ends(what, seconds);
+  };
   State& st = *state_;
   st.o = options;
   st.o.placement.key_every =
@@ -130,8 +145,9 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   if (st.write_images) {
     const auto folder = std::filesystem::path(st.pattern->path(0)).parent_path();
     std::error_code ec;
-    if (!folder.empty() && !std::filesystem::exists(folder))
-      std::filesystem::create_directories(folder, ec);
+    for (auto f = folder; !f.empty() && !std::filesystem::exists(f, ec); f = f.parent_path())
+      st.created_folders.push_back(f);
+    if (!st.created_folders.empty()) std::filesystem::create_directories(folder, ec);
     check_writable_folder(st.pattern->path(0));
   }
   if (!o.stats_file.empty()) {
@@ -143,6 +159,7 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
   }
 
   const auto load_start = Clock::now();
+  begins("loading the scene and the path");
   st.source = load_scene(o.scene, o.obj, o.path_file);
   st.walk = std::make_unique<Walkthrough>(st.source.path, o.length, o.repeat);
   const Walkthrough& walk = *st.walk;
@@ -159,6 +176,7 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
                 "': the walkthrough has frames 0-" +
                 std::to_string(walk.frame_count() - 1));
   const double load_seconds = seconds_since(load_start);
+  ends("loading the scene and the path", load_seconds);
 
   st.viewing = o.viewing;
   if (!(st.viewing.fps > 0))
@@ -215,9 +233,11 @@ RenderRun::RenderRun(const RunOptions& options) : state_(std::make_unique<State>
       st.account.get(),
       std::max<std::int64_t>(0, shape.lighting_setup_bytes - shape.lighting_bytes),
       "the lighting's set-up");
+  begins("building the BVH and the lighting");
   st.tracer = std::make_unique<Tracer>(
       st.source.scene, topt,
       st.account.get());            // the BVH is counted by Embree's memory monitor
+  ends("building the BVH and the lighting", st.tracer->setup_seconds());
   st.lighting_setup_bytes.reset();  // its work buffers are gone: the frames may use them
 
   fill_setup(first, last, load_seconds);

@@ -113,6 +113,13 @@ struct RunSummary {
   bool stopped = false;
 };
 
+// The set-up's stages as they begin and end (loading the scene and the path; the BVH
+// and the lighting), for a caller that reports them while they run.
+struct SetupHooks {
+  std::function<void(const std::string& stage)> begins;
+  std::function<void(const std::string& stage, double seconds)> ends;
+};
+
 // A run in two steps: the constructor does the set-up (scene, path, memory plan, tracer),
 // run() renders. Callers that need the tracer or the walkthrough between the two (to
 // compare the frames with traces of the same cameras) take them from here.
@@ -120,7 +127,7 @@ class RenderRun {
  public:
   // Throws wt::Error (UsageError for options wrong by themselves) naming the option, file
   // or line; a budget below the plan is refused before the BVH is built.
-  explicit RenderRun(const RunOptions& options);
+  explicit RenderRun(const RunOptions& options, const SetupHooks& stages = {});
   ~RenderRun();
   RenderRun(const RenderRun&) = delete;
   RenderRun& operator=(const RenderRun&) = delete;

@@ -71,8 +71,12 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
       rendered;                // source -> filter; an empty handle ends the stream
   StageQueue<OutputJob> jobs;  // filter -> output
   Failure failure;
+  // A stop starts no new frame; the frames already rendered are still filtered and
+  // written where their neighbours are there (a frame without them would differ from
+  // the uninterrupted run's). A failure ends every stage at once.
   const auto stopping = [&] { return config_.stop && config_.stop(); };
   const auto give_up = [&] { return failure.failed() || stopping(); };
+  const auto failed = [&] { return failure.failed(); };
   StreamReport report;
   std::atomic<long long> source_ns{0}, filter_ns{0};
 
@@ -113,7 +117,7 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
         }
         for (const FramePool::Handle& h : window)
           if (h->frame.index == c) job.frame = h;
-        job.buffer = outputs.acquire(give_up);
+        job.buffer = outputs.acquire(failed);
         if (!job.buffer) return false;
         const auto t0 = clock_type::now();
         const Frame& f = job.frame->frame;
@@ -160,10 +164,10 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
         }
       };
       for (;;) {
-        std::optional<FramePool::Handle> h = rendered.pop(give_up);
+        std::optional<FramePool::Handle> h = rendered.pop(failed);
         if (!h) break;
         if (!*h) {
-          if (!give_up()) emit_due(true);
+          if (!give_up()) emit_due(true);  // after a stop, the neighbours may be missing
           break;
         }
         window.push_back(std::move(*h));
@@ -190,7 +194,6 @@ StreamReport FrameStream::run(const Render& render, const Write& write) {
       write(*job);
       report.output_busy += seconds_since(t0);
       ++report.written;
-      if (stopping()) break;  // the frame in hand is whole; the rest is dropped
     }
   } catch (...) {
     failure.record(std::current_exception());

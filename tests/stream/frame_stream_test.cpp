@@ -144,18 +144,33 @@ TEST(FrameStream, SkippedFramesAreNotWrittenButStillServeAsNeighbours) {
   for (int i : written) EXPECT_NE(i % 3, 0);
 }
 
-TEST(FrameStream, AStopEndsTheRunWithWholeFramesOnly) {
-  MemoryAccount account;
-  StreamConfig c = config_for(0, 1000, 4);
-  std::atomic<int> written{0};
-  c.stop = [&] { return written.load() >= 5; };
-  const StreamReport r =
-      FrameStream(c, kW, kH, account).run(render_stamp, [&](const OutputJob&) {
-        ++written;
-      });
-  EXPECT_TRUE(r.stopped);
-  EXPECT_EQ(written.load(), 5);
-  EXPECT_EQ(account.current(), 0);
+// A stop starts no new frame, but every frame already rendered whose neighbours are
+// there too is still filtered and written (an interrupted render keeps all it can).
+TEST(FrameStream, AStopWritesEveryFrameWhoseNeighboursWereRendered) {
+  for (int round = 0; round < 20; ++round) {
+    MemoryAccount account;
+    StreamConfig c = config_for(0, 1000, 4);
+    std::atomic<int> written{0}, last_rendered{-1};
+    std::vector<int> order;
+    c.stop = [&] { return written.load() >= 5; };
+    const StreamReport r = FrameStream(c, kW, kH, account)
+                               .run(
+                                   [&](int i, StreamFrame& slot) {
+                                     render_stamp(i, slot);
+                                     last_rendered = i;
+                                   },
+                                   [&](const OutputJob& job) {
+                                     order.push_back(job.index);
+                                     ++written;
+                                   });
+    EXPECT_TRUE(r.stopped);
+    ASSERT_GE(written.load(), 5);
+    for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(order[k], static_cast<int>(k));
+    // Exactly the frames whose 4 neighbours after them were rendered.
+    EXPECT_EQ(written.load(), last_rendered.load() - 4 + 1) << "round " << round;
+    EXPECT_LT(written.load(), 1001);
+    EXPECT_EQ(account.current(), 0);
+  }
 }
 
 TEST(FrameStream, AFailureInAnyStageIsRethrownWithoutAHang) {

@@ -1,5 +1,6 @@
 // walkthrough: renders camera walkthroughs with ray-traced keyframes and image-based
 // in-betweens (see README.md).
+#include "engine/run/run_fingerprint.hpp"
 #include "engine/util/error.hpp"
 #include "tools/walkthrough/aqm_command.hpp"
 #include "tools/walkthrough/bench_command.hpp"
@@ -9,9 +10,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <string>
 
 int main(int argc, char** argv) {
   CLI::App app{"walkthrough: perception-guided hybrid rendering of camera walkthroughs"};
+  app.set_version_flag("--version", std::string("walkthrough ") + wt::program_version());
   app.require_subcommand(1);
   int status = 0;
   wt::add_render_command(app, &status);

@@ -177,28 +177,44 @@ void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
 
 int run_render(const RenderSettings& s) {
   const RunOptions options = run_options(s);
-  RenderRun run(options);
-  if (run.setup().nothing_to_do) {
-    if (!s.quiet) print_existing(run.setup(), s);
+  const ProgressStyle style =
+      s.quiet ? ProgressStyle::None : parse_progress_style(s.progress);
+  // Before the set-up: a first Ctrl-C there stops before the first frame, a second one
+  // aborts the set-up at once.
+  install_stop_signals();
+  Progress setup_progress(style, 0, 0, s.progress_every, options.memory_budget);
+  SetupHooks stages;
+  stages.begins = [&](const std::string& what) { setup_progress.stage_begins(what); };
+  stages.ends = [&](const std::string& what, double seconds) {
+    setup_progress.stage_ends(what, seconds);
+  };
+  RenderRun run(options, stages);
+  const RunSetup& u = run.setup();
+  if (u.nothing_to_do) {
+    if (!s.quiet) print_existing(u, s);
     return 0;
   }
   if (!s.quiet) {
-    print_setup(run.setup(), s, options);
-    print_existing(run.setup(), s);
+    print_setup(u, s, options);
+    print_existing(u, s);
   }
-  install_stop_signals();
-  Progress progress(run.setup().last - run.setup().first + 1, s.quiet);
+  Progress progress(style, u.last - u.first + 1, u.kept, s.progress_every,
+                    options.memory_budget);
   RunHooks hooks;
   hooks.progress = [&](int done, int, std::int64_t memory) {
-    progress.update(done, memory + kProgramBaselineBytes, options.memory_budget);
+    progress.update(done, memory + kProgramBaselineBytes);
   };
   hooks.stop = [] { return stop_requested(); };
+  progress.start();
   const RunSummary r = run.run(hooks);
-  progress.finish();
+  progress.finish(u.kept + r.written, r.stopped);
   if (!s.quiet) print_summary(r, options.mode, options.width * options.height);
   if (r.stopped) {
-    std::fprintf(stderr, "walkthrough: stopped by signal %d after %d whole frames\n",
-                 stop_signal(), r.written);
+    std::fprintf(stderr,
+                 "walkthrough: stopped by signal %d after %s written by this run (%d of "
+                 "the range's %d on disk); --resume renders the rest\n",
+                 stop_signal(), plural(r.written, "whole frame", "whole frames").c_str(),
+                 u.kept + r.written, u.last - u.first + 1);
     return 128 + stop_signal();
   }
   return 0;
@@ -337,7 +353,18 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_flag("--overwrite,!--no-overwrite", s.overwrite,
                 "without --resume: replace frame files that exist (the default, said "
                 "on stderr), or refuse the run before any work (--no-overwrite)");
-  cmd->add_flag("--quiet", s.quiet, "no progress line or summary");
+  cmd->add_flag("--quiet", s.quiet, "no progress, set-up report or summary");
+  cmd->add_option("--progress", s.progress,
+                  "progress on stderr: bar (rewritten in place), lines (plain, for logs), "
+                  "json (one object per line), none; auto: bar on a terminal, lines "
+                  "otherwise")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "bar", "lines", "json", "none"}));
+  cmd->add_option("--progress-every", s.progress_every,
+                  "lines: seconds between two progress lines")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0))
+      ->check(finite_number());
   cmd->callback([settings, status] { *status = run_render(*settings); });
 }
 

@@ -46,6 +46,8 @@ struct RenderSettings {
   float sigma_space = 0.65f;
   float sigma_time = 2.0f;
   bool quiet = false;
+  std::string progress = "auto";
+  double progress_every = 10;
 };
 
 // Adds `render` to the program; the callback stores the exit status in *status.

@@ -1,6 +1,8 @@
 #pragma once
-// SIGINT / SIGTERM ask the run to stop after the frame in progress; files are only ever
-// renamed into place whole, so what is on disk stays valid.
+// The first SIGINT / SIGTERM asks the run to stop after the frame in progress (it says
+// so on stderr); the second aborts at once, removing the temporary files of the writes
+// in progress. Files are only ever renamed into place whole, so what is on disk under a
+// frame's name stays valid either way.
 #include <atomic>
 
 namespace wt {
