@@ -16,12 +16,13 @@ ChunkIndex parse_chunk(const std::string& text) {
   static const std::regex re(R"(\s*(\d{1,9})\s*/\s*(\d{1,9})\s*)");
   std::smatch m;
   const std::string what = "--chunk '" + text + "'";
+  // Wrong by itself (malformed, or i outside 1..N): a usage error, exit status 2.
   if (!std::regex_match(text, m, re))
-    throw Error(what + ": expected i/N, 1-based, e.g. 2/3");
+    throw UsageError(what + ": expected i/N, 1-based, e.g. 2/3");
   const ChunkIndex c{std::stoi(m[1].str()), std::stoi(m[2].str())};
-  if (c.count < 1) throw Error(what + ": N must be at least 1");
+  if (c.count < 1) throw UsageError(what + ": N must be at least 1");
   if (c.index < 1 || c.index > c.count)
-    throw Error(what + ": i must be between 1 and N (1-based)");
+    throw UsageError(what + ": i must be between 1 and N (1-based)");
   return c;
 }
 

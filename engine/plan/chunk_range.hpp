@@ -20,7 +20,7 @@ struct ChunkRange {
   int first = 0, last = 0;  // frames, 0-based and inclusive
 };
 
-// "i/N" with 1 <= i <= N; throws wt::Error naming --chunk otherwise.
+// "i/N" with 1 <= i <= N; throws wt::UsageError naming --chunk otherwise.
 ChunkIndex parse_chunk(const std::string& text);
 
 // The initial segments of the spacing (a one-frame walkthrough has one, [0, 0]).

@@ -126,26 +126,31 @@ TEST_F(AqmCli, RefusesMismatchedMissingCorruptAndNonFiniteInputs) {
     std::fputs("junk", f);
     std::fclose(f);
   }
+  // 1: a refused file; 2: an option wrong by itself (the README's table of statuses).
   const struct {
     std::string args, message;
+    int status;
   } cases[] = {
-      {"aqm " + path("a.exr") + " " + path("small.exr"), "32x48"},
-      {"aqm " + path("a.exr") + " " + path("none.exr"), "none.exr"},
-      {"aqm " + path("a.exr") + " " + path("junk.exr"), "junk.exr"},
-      {"aqm " + path("a.exr") + " " + path("nan.exr"), "finite"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --velocity fast", "--velocity"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --tracking sometimes", "pursuit"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --ppd 0", "ppd"},
+      {"aqm " + path("a.exr") + " " + path("small.exr"), "32x48", 1},
+      {"aqm " + path("a.exr") + " " + path("none.exr"), "none.exr", 1},
+      {"aqm " + path("a.exr") + " " + path("junk.exr"), "junk.exr", 1},
+      {"aqm " + path("a.exr") + " " + path("nan.exr"), "finite", 1},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --velocity fast", "--velocity", 2},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --velocity 1,2,3", "--velocity", 2},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --tracking sometimes", "pursuit", 2},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --ppd 0", "ppd", 2},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --black-level 200", "black", 2},
       {"aqm " + path("a.exr") + " " + path("b.exr") + " --flow " + path("a.exr"),
-       "no channel"},
-      {"aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("map.tif"),
-       "--out"},
-      {"aqm " + path("a.exr"), "TEST"},
+       "no channel", 1},
+      {"aqm " + path("a.exr") + " " + path("b.exr") + " --out " + path("map.tif"), "--out",
+       2},
+      {"aqm " + path("a.exr"), "TEST", 2},
   };
   for (const auto& c : cases) {
     const CommandResult r = run(c.args, dir_);
-    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("walkthrough: error: ", 0), 0u) << c.args << "\n" << r.err;
   }
 }
 

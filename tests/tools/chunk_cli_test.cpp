@@ -283,11 +283,12 @@ TEST_P(ChunkCliRefuses, WithAMessage) {
 INSTANTIATE_TEST_SUITE_P(Cases, ChunkCliRefuses,
                          ::testing::Values(Refusal{"--chunk 1/3 --frames 0-9", 2,
                                                    "excludes"},
-                                           Refusal{"--chunk 0/3", 1, "between 1 and N"},
-                                           Refusal{"--chunk 4/3", 1, "between 1 and N"},
-                                           Refusal{"--chunk 1/0", 1, "at least 1"},
+                                           Refusal{"--chunk 0/3", 2, "between 1 and N"},
+                                           Refusal{"--chunk 4/3", 2, "between 1 and N"},
+                                           Refusal{"--chunk 1/0", 2, "at least 1"},
+                                           // the walkthrough's, not the option's fault
                                            Refusal{"--chunk 1/7", 1, "6 segments"},
-                                           Refusal{"--chunk two/3", 1, "expected i/N"}),
+                                           Refusal{"--chunk two/3", 2, "expected i/N"}),
                          [](const ::testing::TestParamInfo<Refusal>& p) {
                            return "Case" + std::to_string(p.index);
                          });

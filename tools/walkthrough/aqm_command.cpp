@@ -54,22 +54,30 @@ V2f parse_velocity(const std::string& text) {
       R"(\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*,\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*)");
   std::smatch m;
   if (!std::regex_match(text, m, re))
-    throw Error("--velocity '" + text +
-                "': expected vx,vy in pixels per frame, e.g. 2.5,0");
+    throw UsageError("--velocity '" + text +
+                     "': expected vx,vy in pixels per frame, e.g. 2.5,0");
   const V2f v(std::stof(m[1].str()), std::stof(m[2].str()));
   if (!std::isfinite(v.x) || !std::isfinite(v.y))
-    throw Error("--velocity '" + text + "': not finite");
+    throw UsageError("--velocity '" + text + "': not finite");
   return v;
 }
 
 int run_aqm(AqmSettings s) {
-  s.viewing.tracking = parse_tracking(s.tracking);
-  validate(s.viewing);
+  // The options by themselves, before any file is read: usage errors (exit status 2).
+  try {
+    s.viewing.tracking = parse_tracking(s.tracking);
+    validate(s.viewing);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
   if (!s.flow.empty() && !s.velocity.empty())
-    throw Error("give --flow or --velocity, not both");
+    throw UsageError("give --flow or --velocity, not both");
   if (!s.out.empty() && !has_extension(s.out, ".exr") && !has_extension(s.out, ".png"))
-    throw Error("--out '" + s.out +
-                "': the map is written as .exr (probability, float) or .png (heat map)");
+    throw UsageError("--out '" + s.out +
+                     "': the map is written as .exr (probability, float) or .png (heat map)");
+  if (!s.velocity.empty()) parse_velocity(s.velocity);
   const Plane<V3f> ref = read_image(s.reference), test = read_image(s.test);
   if (ref.width() != test.width() || ref.height() != test.height())
     throw Error("'" + s.reference + "' is " + std::to_string(ref.width()) + "x" +

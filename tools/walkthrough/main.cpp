@@ -23,8 +23,18 @@ int main(int argc, char** argv) {
   wt::add_bench_command(app, &status);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    // The parser's own refusals read like the program's: one prefix, exit status 2.
+    std::fprintf(stderr,
+                 "walkthrough: error: %s\nRun with --help for more information.\n",
+                 e.what());
+    return 2;
   } catch (const wt::UsageError& e) {
     std::fprintf(stderr,
                  "walkthrough: error: %s\nRun with --help for more information.\n",

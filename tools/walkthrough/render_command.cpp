@@ -140,12 +140,14 @@ void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
   const int written = r.written;
   if (mode == RenderMode::Hybrid)
     std::fprintf(stderr,
-                 "walkthrough: hybrid: %d keyframes and %d derived frames written; %d "
-                 "segment analyses, %d split; "
+                 "walkthrough: hybrid: %s and %s written; %s, %d split; "
                  "specular analysis skipped in %d (no view-dependent pixel in view); "
-                 "camera at rest in %d (%d frames reused)\n",
-                 r.keyframes, written - r.keyframes, r.analyses, r.splits,
-                 r.specular_skipped, r.at_rest, r.reused);
+                 "camera at rest in %d (%s reused)\n",
+                 plural(r.keyframes, "keyframe", "keyframes").c_str(),
+                 plural(written - r.keyframes, "derived frame", "derived frames").c_str(),
+                 plural(r.analyses, "segment analysis", "segment analyses").c_str(),
+                 r.splits, r.specular_skipped, r.at_rest,
+                 plural(r.reused, "frame", "frames").c_str());
   std::fprintf(stderr,
                "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
                "filter %.3f s/frame, %.1f %% of pixels traced, "
