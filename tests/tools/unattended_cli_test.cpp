@@ -1,7 +1,8 @@
 // A render left alone with its stderr in a log: progress lines there (and JSON lines for
 // render managers), the set-up announced as it runs, a first signal that stops after the
 // frame in progress and says so, a second that aborts at once without leaving a
-// half-written file, no empty folder after a failure, and --version.
+// half-written file, no empty folder after a failure, the encoder's container checked
+// before any work, and --version.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -173,6 +174,25 @@ TEST_F(UnattendedCli, AFailedRunLeavesNoEmptyFolder) {
   const ProcessResult range = render({"--frames", "5-900", "--out", file("other/%04d.png")});
   EXPECT_FALSE(range.exited(0));
   EXPECT_FALSE(fs::exists(dir_ / "other"));
+}
+
+// The encoder's container is checked before any work (ffmpeg used to fail at its first
+// frame, after the BVH), and an odd size for 4:2:0 video is padded with a message.
+TEST_F(UnattendedCli, TheEncodersContainerAndSizeAreCheckedBeforeAnyWork) {
+  for (const char* name : {"x.webm", "x.gif", "x"}) {
+    const ProcessResult r = render({"--frames", "0-2", "--encode", file(name)});
+    EXPECT_TRUE(r.exited(2)) << name << r.describe();
+    EXPECT_NE(r.err.find("H.264 is written into .mp4"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("BVH"), std::string::npos) << "refused before the set-up";
+    EXPECT_FALSE(fs::exists(file(name)));
+  }
+  const ProcessResult odd = run_process({WT_BINARY, "render", "--scene", "cornell", "--size",
+                                         "49x37", "--frames", "0-2", "--mode", "trace",
+                                         "--encode", file("odd.mp4")});
+  ASSERT_TRUE(odd.exited(0)) << odd.describe();
+  EXPECT_NE(odd.err.find("49x37 is padded with black to 50x38"), std::string::npos)
+      << odd.err;
+  EXPECT_TRUE(fs::exists(file("odd.mp4")));
 }
 
 TEST_F(UnattendedCli, VersionNamesTheProgramAndItsCommit) {

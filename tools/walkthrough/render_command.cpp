@@ -11,7 +11,13 @@
 #include "tools/walkthrough/progress.hpp"
 #include "tools/walkthrough/signals.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
 #include <memory>
 
 namespace wt {
@@ -35,7 +41,23 @@ RunOptions run_options(const RenderSettings& s) {
   if (s.pipe == "y4m") o.video = VideoKind::Y4m;
   if (s.pipe == "rgb24") o.video = VideoKind::Rgb24;
   if (s.pipe == "rgb48le") o.video = VideoKind::Rgb48le;
+  if (!s.pipe.empty() && ::isatty(STDOUT_FILENO))
+    throw UsageError("--pipe " + s.pipe +
+                     ": stdout is a terminal; pipe the video into a program "
+                     "(... | ffmpeg -i - out.mp4) or redirect it to a file");
   if (!s.encode.empty()) {
+    // The encoder writes H.264: refuse a container that cannot hold it before any work
+    // (ffmpeg would fail only at its first frame, after the BVH).
+    std::string ext = std::filesystem::path(s.encode).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    static const char* const kContainers[] = {".mp4", ".m4v", ".mov", ".mkv", ".avi", ".ts"};
+    if (std::find(std::begin(kContainers), std::end(kContainers), ext) ==
+        std::end(kContainers))
+      throw UsageError("--encode '" + s.encode +
+                       "': H.264 is written into .mp4, .m4v, .mov, .mkv, .avi or .ts" +
+                       (ext.empty() ? std::string(" (the name has no extension)")
+                                    : " (not " + ext + ")"));
     o.video = VideoKind::Encode;
     o.video_file = s.encode;
   }
@@ -199,6 +221,12 @@ int run_render(const RenderSettings& s) {
   if (!s.quiet) {
     print_setup(u, s, options);
     print_existing(u, s);
+    if (options.video == VideoKind::Encode && (options.width % 2 || options.height % 2))
+      std::fprintf(stderr,
+                   "walkthrough: --encode: %dx%d is padded with black to %dx%d (4:2:0 "
+                   "video needs even sizes)\n",
+                   options.width, options.height, options.width + options.width % 2,
+                   options.height + options.height % 2);
   }
   Progress progress(style, u.last - u.first + 1, u.kept, s.progress_every,
                     options.memory_budget);
