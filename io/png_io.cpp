@@ -76,9 +76,11 @@ bool write_rows(std::FILE* f, int w, int h, int bits, const unsigned char* data,
 }
 
 // `rows` belongs to the caller: a vector local to this function would leak when libpng
-// longjmps out of it (found by tools/fuzz/fuzz_png).
+// longjmps out of it (found by tools/fuzz/fuzz_png). With `text`, only the text chunks
+// before the image data are read into it, and no pixel.
 bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels,
-               std::vector<png_bytep>& rows, int& w, int& h, int& bits, PngError& err) {
+               std::vector<png_bytep>& rows, int& w, int& h, int& bits, PngError& err,
+               std::map<std::string, std::string>* text = nullptr) {
   png_structp png =
       png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
   if (!png) return false;
@@ -89,6 +91,14 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels,
   }
   png_init_io(png, f);
   png_read_info(png, info);
+  if (text) {
+    png_textp chunks = nullptr;
+    const int n = png_get_text(png, info, &chunks, nullptr);
+    for (int i = 0; i < n; ++i)
+      (*text)[chunks[i].key] = std::string(chunks[i].text, chunks[i].text_length);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
+  }
   // A header may claim up to a million on a side (libpng's limit); refuse what no frame
   // is before allocating for it.
   const png_uint_32 iw = png_get_image_width(png, info),
@@ -120,25 +130,6 @@ bool read_rows(std::FILE* f, std::vector<unsigned char>& pixels,
   png_destroy_read_struct(&png, &info, nullptr);
   return true;
 }
-// The text chunks before IDAT, into `out` (owned by the caller, as for read_rows).
-bool read_text(std::FILE* f, std::map<std::string, std::string>& out, PngError& err) {
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, on_error, on_warning);
-  if (!png) return false;
-  png_infop info = png_create_info_struct(png);
-  if (!info || setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    return false;
-  }
-  png_init_io(png, f);
-  png_read_info(png, info);
-  png_textp text = nullptr;
-  const int n = png_get_text(png, info, &text, nullptr);
-  for (int i = 0; i < n; ++i)
-    out[text[i].key] = std::string(text[i].text, text[i].text_length);
-  png_destroy_read_struct(&png, &info, nullptr);
-  return true;
-}
 }  // namespace
 
 std::map<std::string, std::string> read_png_text(const std::string& path) {
@@ -146,7 +137,10 @@ std::map<std::string, std::string> read_png_text(const std::string& path) {
   if (!f) throw Error("'" + path + "': " + std::strerror(errno));
   PngError err;
   std::map<std::string, std::string> out;
-  if (!read_text(f.get(), out, err))
+  std::vector<unsigned char> pixels;
+  std::vector<png_bytep> rows;
+  int w = 0, h = 0, bits = 0;
+  if (!read_rows(f.get(), pixels, rows, w, h, bits, err, &out))
     throw Error("'" + path + "': not a readable PNG (" +
                 (err.message[0] ? std::string(err.message) : std::string("libpng failed")) +
                 ")");
