@@ -53,9 +53,34 @@ class Registration {
 
 }  // namespace
 
+namespace {
+// The run's created folders, for the same handler (state 2: holding a path).
+constexpr int kFolderSlots = 8;
+InProgress g_created_folders[kFolderSlots];
+}  // namespace
+
+void remove_folders_on_abort(const std::vector<std::string>& folders) noexcept {
+  forget_folders_on_abort();
+  int k = 0;
+  for (const std::string& f : folders) {
+    if (k == kFolderSlots) break;
+    if (f.size() + 1 > kPathBytes) continue;
+    InProgress& slot = g_created_folders[k++];
+    slot.state.store(1);
+    std::memcpy(slot.path, f.c_str(), f.size() + 1);
+    slot.state.store(2);
+  }
+}
+
+void forget_folders_on_abort() noexcept {
+  for (InProgress& slot : g_created_folders) slot.state.store(0);
+}
+
 void remove_files_in_progress() noexcept {
   for (InProgress& slot : g_in_progress)
     if (slot.state.load() == 2) ::unlink(slot.path);
+  for (InProgress& slot : g_created_folders)
+    if (slot.state.load() == 2) ::rmdir(slot.path);
 }
 
 static std::string temporary_name(const std::string& final_path) {

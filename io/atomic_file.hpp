@@ -3,6 +3,7 @@
 // temporary name in the same folder and renamed (rename is atomic within a file system).
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace wt {
 
@@ -15,6 +16,12 @@ void write_atomically(const std::string& final_path,
 // reads fixed slots and calls unlink): for a handler that aborts the program, so that
 // nothing half-written is left behind.
 void remove_files_in_progress() noexcept;
+
+// Folders a run created for its output: remove_files_in_progress() removes them too when
+// they are empty (rmdir is async-signal-safe and refuses a folder with files), so an
+// abort before the first frame leaves no empty folder. Deepest first; at most 8 kept.
+void remove_folders_on_abort(const std::vector<std::string>& folders) noexcept;
+void forget_folders_on_abort() noexcept;
 
 // Throws wt::Error when a file cannot be created in the folder of `path`.
 void check_writable_folder(const std::string& path);

@@ -9,8 +9,9 @@ enum class ImageFormat { Exr, Png };
 
 class OutputPattern {
  public:
-  // Throws wt::Error when the pattern has no frame number (%0Nd, %d or a run of #) or
-  // more than one, or an extension other than .exr / .png.
+  // The frame number (%0Nd, %d or a run of #) is in the file name, once; the folders may
+  // hold % and # as they are. Throws wt::UsageError when the file name has no frame
+  // number or more than one, or an extension other than .exr / .png.
   explicit OutputPattern(std::string pattern);
   std::string path(int frame) const;
   ImageFormat format() const { return format_; }

@@ -27,6 +27,12 @@ struct ProcessOptions {
   bool discard_stdout = false;        // stdout to /dev/null (a long video stream)
 };
 
+inline ProcessOptions with_timeout(double seconds) {
+  ProcessOptions o;
+  o.timeout_seconds = seconds;
+  return o;
+}
+
 struct ProcessResult {
   int status = -1;         // exit status, -1 when killed by a signal
   int signal = 0;          // the signal that ended it, 0 when it exited

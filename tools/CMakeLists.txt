@@ -1,15 +1,18 @@
+add_subdirectory(cli)
 add_executable(walkthrough
   walkthrough/main.cpp
-  walkthrough/options.cpp
   walkthrough/render_command.cpp
   walkthrough/aqm_command.cpp
   walkthrough/heat_map.cpp
+  walkthrough/pixel_font.cpp
+  walkthrough/contact_sheet.cpp
+  walkthrough/sheet_command.cpp
   walkthrough/progress.cpp
   walkthrough/info_command.cpp
   walkthrough/bench_command.cpp walkthrough/bench_child.cpp walkthrough/bench_stats.cpp walkthrough/bench_quality.cpp walkthrough/bench_report.cpp
   walkthrough/signals.cpp)
 target_include_directories(walkthrough PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(walkthrough PRIVATE wt_run CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(walkthrough PRIVATE wt_run wt_cli nlohmann_json::nlohmann_json)
 add_subdirectory(trace_bench)
 add_subdirectory(aqm_bench)
 add_subdirectory(warp_bench)

@@ -1,5 +1,6 @@
 # The engine's entry point: a whole render (scene, memory plan, stream, outputs) as one call.
 wt_library(wt_run render_run.cpp run_memory.cpp frame_stats_json.cpp hybrid_evaluation.cpp
+  frame_selection.cpp
   run_fingerprint.cpp)
 # The commit the build was configured at goes into every frame's fingerprint.
 execute_process(COMMAND git describe --always --dirty --abbrev=12

@@ -29,8 +29,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <map>
+#include <memory>
 #include <optional>
 
 namespace wt {
@@ -77,6 +77,7 @@ struct RenderRun::State {
   // are still empty at the end (a run that failed or stopped before its first frame).
   std::vector<std::filesystem::path> created_folders;
   ~State() {
+    forget_folders_on_abort();
     std::error_code ec;
     for (const auto& folder : created_folders)
       if (std::filesystem::is_empty(folder, ec)) std::filesystem::remove(folder, ec);
@@ -96,7 +97,9 @@ struct RenderRun::State {
   std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes, lighting_setup_bytes;
   std::unique_ptr<Tracer> tracer;
   ViewingConditions viewing;
-  std::vector<bool> complete;
+  std::vector<int> selected;  // the frames to write, increasing
+  std::vector<bool>
+      complete;  // of first..last: on disk already (resume), or not selected
   RunFingerprint fingerprint;
   RunSetup setup;
 };
@@ -105,6 +108,21 @@ namespace {
 
 constexpr const char* kFingerprintKey = "walkthrough:fingerprint";
 constexpr const char* kRunKey = "walkthrough:run";
+// Each frame's own: what made it, for a contact sheet of the folder (walkthrough sheet).
+constexpr const char* kKindKey = "walkthrough:kind";      // key or derived
+constexpr const char* kTracedKey = "walkthrough:traced";  // share of pixels ray traced
+
+std::map<std::string, std::string> frame_metadata(const RunFingerprint& run,
+                                                  const FrameStats& fs) {
+  char traced[32];
+  std::snprintf(
+      traced, sizeof(traced), "%.4f",
+      fs.pixels ? static_cast<double>(fs.traced) / static_cast<double>(fs.pixels) : 1.0);
+  return {{kFingerprintKey, run.hash},
+          {kRunKey, run.text},
+          {kKindKey, fs.key ? "key" : "derived"},
+          {kTracedKey, traced}};
+}
 
 // The string metadata of a frame file already on disk; empty when it has none or cannot
 // be read (a file of another program, or a damaged one: it is rendered again).
@@ -135,7 +153,8 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   st.write_images = st.pattern.has_value();
   if (o.resume && o.video != VideoKind::None)
     throw UsageError(
-        "--resume with --pipe or --encode: the encoder would get only the missing frames. "
+        "--resume with --pipe or --encode: the encoder would get only the missing "
+        "frames. "
         "Render the images with --out ... --resume, then encode them "
         "(ffmpeg -i out/%04d.png out.mp4)");
   if (o.resume && !st.write_images)
@@ -145,9 +164,15 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   if (st.write_images) {
     const auto folder = std::filesystem::path(st.pattern->path(0)).parent_path();
     std::error_code ec;
-    for (auto f = folder; !f.empty() && !std::filesystem::exists(f, ec); f = f.parent_path())
+    for (auto f = folder; !f.empty() && !std::filesystem::exists(f, ec);
+         f = f.parent_path())
       st.created_folders.push_back(f);
-    if (!st.created_folders.empty()) std::filesystem::create_directories(folder, ec);
+    if (!st.created_folders.empty()) {
+      std::filesystem::create_directories(folder, ec);
+      std::vector<std::string> paths;
+      for (const auto& f : st.created_folders) paths.push_back(f.string());
+      remove_folders_on_abort(paths);  // a second Ctrl-C leaves no empty folder either
+    }
     check_writable_folder(st.pattern->path(0));
   }
   if (!o.stats_file.empty()) {
@@ -163,18 +188,20 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   st.source = load_scene(o.scene, o.obj, o.path_file);
   st.walk = std::make_unique<Walkthrough>(st.source.path, o.length, o.repeat);
   const Walkthrough& walk = *st.walk;
-  int first = o.first_frame,
-      last = o.last_frame < 0 ? walk.frame_count() - 1 : o.last_frame;
+  FrameSelection selection = o.frames;
   if (o.chunk_count > 0) {
     const ChunkRange c = chunk_range(KeySpacing(walk.frame_count(), o.key_every),
                                      ChunkIndex{o.chunk_index, o.chunk_count});
-    first = c.first;
-    last = c.last;
+    selection = FrameSelection::range(c.first, c.last);
   }
-  if (last >= walk.frame_count())
-    throw Error("--frames '" + std::to_string(first) + "-" + std::to_string(last) +
-                "': the walkthrough has frames 0-" +
-                std::to_string(walk.frame_count() - 1));
+  st.selected = selection.frames(walk.frame_count());  // throws past the last frame
+  if (st.selected.empty()) throw Error("the walkthrough has no frames");
+  const int first = st.selected.front(), last = st.selected.back();
+  st.setup.selected = static_cast<int>(st.selected.size());
+  st.setup.selection =
+      selection.all() || static_cast<int>(st.selected.size()) == last - first + 1
+          ? std::to_string(first) + "-" + std::to_string(last)
+          : selection.text();
   const double load_seconds = seconds_since(load_start);
   ends("loading the scene and the path", load_seconds);
 
@@ -236,7 +263,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   begins("building the BVH and the lighting");
   st.tracer = std::make_unique<Tracer>(
       st.source.scene, topt,
-      st.account.get());            // the BVH is counted by Embree's memory monitor
+      st.account.get());  // the BVH is counted by Embree's memory monitor
   ends("building the BVH and the lighting", st.tracer->setup_seconds());
   st.lighting_setup_bytes.reset();  // its work buffers are gone: the frames may use them
 
@@ -252,10 +279,13 @@ void RenderRun::scan_existing_frames(int first, int last) {
   const RunOptions& o = st.o;
   RunSetup& setup = st.setup;
   setup.fingerprint = st.fingerprint.hash;
-  st.complete.assign(static_cast<std::size_t>(last - first + 1), false);
+  // Frames between the selected ones count as complete: nothing writes them.
+  st.complete.assign(static_cast<std::size_t>(last - first + 1), true);
+  for (const int i : st.selected)
+    st.complete[static_cast<std::size_t>(i - first)] = false;
   if (!st.write_images) return;
   std::string first_existing;
-  for (int i = first; i <= last; ++i) {
+  for (const int i : st.selected) {
     const std::string path = st.pattern->path(i);
     if (!std::filesystem::exists(path)) continue;
     ++setup.existing;
@@ -285,8 +315,10 @@ void RenderRun::scan_existing_frames(int first, int last) {
                      first_existing +
                      "'); --resume keeps those this run would make, --overwrite "
                      "replaces them");
-  setup.kept = static_cast<int>(std::count(st.complete.begin(), st.complete.end(), true));
-  setup.nothing_to_do = o.resume && setup.kept == last - first + 1;
+  setup.kept =
+      static_cast<int>(std::count(st.complete.begin(), st.complete.end(), true)) -
+      (last - first + 1 - setup.selected);
+  setup.nothing_to_do = o.resume && setup.kept == setup.selected;
 }
 
 void RenderRun::fill_setup(int first, int last, double load_seconds) {
@@ -312,7 +344,8 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
   setup.keyframes_held = st.memory.keyframes_held;
   if (o.mode == RenderMode::Hybrid) setup.viewing = describe(st.viewing);
   int first_missing = first;
-  while (first_missing <= last && st.complete[static_cast<std::size_t>(first_missing - first)])
+  while (first_missing <= last &&
+         st.complete[static_cast<std::size_t>(first_missing - first)])
     ++first_missing;
   setup.first_missing = first_missing;
 }
@@ -340,9 +373,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   MemoryAccount& account = *st.account;
   const ViewingConditions& viewing = st.viewing;
   const MemoryPlan& plan = st.memory;
-  const int first = st.setup.first, last = st.setup.last,
-            first_missing = st.setup.first_missing;
-  const int total = last - first + 1, halo = st.halo;
+  const int first = st.setup.first, last = st.setup.last;
+  const int total = st.setup.selected, halo = st.halo;
   const bool exr = st.exr, write_images = st.write_images;
   // The video stream, a stage after the filter like the image files.
   std::unique_ptr<VideoSink> video =
@@ -359,13 +391,13 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                      viewing, &account);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
-  // them. The neighbours just outside the range are rendered but not written, so that a
-  // range's frames equal those of a whole run.
+  // them. The neighbours outside the selection are rendered but not written, so that the
+  // selection's frames equal those of a whole run; a gap wider than the neighbours is
+  // not rendered (the stream starts again after it).
+  std::vector<int> to_write;
+  for (const int i : st.selected)
+    if (!st.complete[static_cast<std::size_t>(i - first)]) to_write.push_back(i);
   StreamConfig config;
-  config.render_first = std::max(0, first_missing - halo);
-  config.render_last = std::min(walk.frame_count() - 1, last + halo);
-  config.emit_first = first_missing;
-  config.emit_last = last;
   config.halo = halo;
   FilterWorkspace paper_workspace;
   if (st.antialiasing == Antialiasing::Paper) {
@@ -418,15 +450,13 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
       eo.float_color = o.float_color;
       eo.color = &job.color();
       planes.add_to(eo);
-      eo.text[kFingerprintKey] = st.fingerprint.hash;
-      eo.text[kRunKey] = st.fingerprint.text;
+      eo.text = frame_metadata(st.fingerprint, fs);
       write_exr(st.pattern->path(f.index), f, eo);
     } else if (write_images) {
       PngWriteOptions po;
       po.bits = o.png16 ? 16 : 8;
       po.exposure = static_cast<float>(viewing.exposure);
-      po.text[kFingerprintKey] = st.fingerprint.hash;
-      po.text[kRunKey] = st.fingerprint.text;
+      po.text = frame_metadata(st.fingerprint, fs);
       write_png(st.pattern->path(f.index), job.color(), po);
     }
     if (hooks.frame) hooks.frame(RunFrame{f, job.color(), fs});
@@ -455,16 +485,31 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     ++r.written;
     if (hooks.progress) hooks.progress(done, total, account.current());
   };
-  FrameStream stream(config, o.width, o.height, account);
-  const StreamReport report = stream.run(render, write);
-  if (video && !report.stopped) video->finish();
-  r.stopped = report.stopped;
-  r.source_busy = report.source_busy;
+  for (const RenderStretch& stretch :
+       render_stretches(to_write, halo, walk.frame_count())) {
+    if (hooks.stop && hooks.stop()) {
+      r.stopped = true;
+      break;
+    }
+    config.render_first = stretch.render_first;
+    config.render_last = stretch.render_last;
+    config.emit_first = stretch.emit_first;
+    config.emit_last = stretch.emit_last;
+    FrameStream stream(config, o.width, o.height, account);
+    const StreamReport report = stream.run(render, write);
+    ++r.stretches;
+    r.source_busy += report.source_busy;
+    r.filter_busy += report.filter_busy;
+    r.output_busy += report.output_busy;
+    r.source_waited += report.source_waited;
+    r.wall += report.wall;
+    if (report.stopped) {
+      r.stopped = true;
+      break;
+    }
+  }
+  if (video && !r.stopped) video->finish();
   r.keyframe_busy = frames.keyframe_busy_seconds();
-  r.filter_busy = report.filter_busy;
-  r.output_busy = report.output_busy;
-  r.source_waited = report.source_waited;
-  r.wall = report.wall;
   r.peak_accounted = account.peak();
   return r;
 }

@@ -8,6 +8,7 @@
 #include "engine/aqm/viewing_conditions.hpp"
 #include "engine/frame/frame.hpp"
 #include "engine/plan/segment_analysis.hpp"
+#include "engine/run/frame_selection.hpp"
 #include "engine/run/run_memory.hpp"
 #include "engine/stream/frame_source.hpp"
 #include "io/obj_reader.hpp"
@@ -33,9 +34,9 @@ struct RunOptions {
   std::string path_file;
   int length = 0;  // > 0: the path resampled to this many frames
   int repeat = 1;  // the path played forth and back this many times
-  // Frames first..last (0-based, inclusive); last < 0: to the end. chunk_count > 0: the
-  // chunk_index-th (1-based) of chunk_count ranges of whole keyframe segments instead.
-  int first_frame = 0, last_frame = -1;
+  // The frames to write (default: all). chunk_count > 0: the chunk_index-th (1-based) of
+  // chunk_count ranges of whole keyframe segments instead.
+  FrameSelection frames;
   int chunk_index = 0, chunk_count = 0;
   int width = 640, height = 480;
   RenderMode mode = RenderMode::Hybrid;
@@ -63,15 +64,19 @@ struct RunOptions {
 struct RunSetup {
   std::string scene_name;
   std::size_t triangles = 0, objects = 0;
-  int first = 0, last = 0, frame_count = 0;  // the range and the walkthrough's length
+  int first = 0, last = 0, frame_count = 0;  // the first and last frame to write, and
+                                             // the walkthrough's length
+  int selected = 0;       // frames the run writes (first..last, or fewer with a step or
+                          // a list)
+  std::string selection;  // as the user wrote it: "0-199", "0-100x2,150"
   double load_seconds = 0, tracer_seconds = 0;
   std::size_t bvh_bytes = 0, bvh_build_peak_bytes = 0;
   int light_samples = 0;
   std::int64_t plan_bytes = 0;
   int pool_frames = 0, window_frames = 0, keyframes_held = 0;
-  std::string viewing;    // the metric's conditions (hybrid only; empty otherwise)
-  int first_missing = 0;  // with resume: the first frame to render
-  int kept = 0;           // with resume: frames of the range kept
+  std::string viewing;      // the metric's conditions (hybrid only; empty otherwise)
+  int first_missing = 0;    // with resume: the first frame to render
+  int kept = 0;             // with resume: frames of the selection kept
   std::string fingerprint;  // this run's (run_fingerprint.hpp), in every frame it writes
   int existing = 0;         // frame files of the range already on disk
   // With resume, the existing frames that are rendered again: made by another run (its
@@ -98,9 +103,11 @@ struct RunHooks {
 };
 
 struct RunSummary {
-  int first = 0, last = 0;  // the range
+  int first = 0, last = 0;  // the first and last frame of the selection
   int written = 0;          // frames written by this run
-  int rendered = 0;         // frames rendered, the halo outside the range included
+  int rendered = 0;         // frames rendered, the neighbours outside the selection
+                            // included
+  int stretches = 0;        // runs of consecutive frames the stream rendered
   int keyframes = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0,
       at_rest = 0;
   double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0;

@@ -131,6 +131,16 @@ TEST(OutputPattern, ExpandsPrintfAndHashFields) {
   EXPECT_EQ(OutputPattern("a/b/%06d.exr").format(), ImageFormat::Exr);
 }
 
+// The frame number is the file name's: folders may hold # and % as they are.
+TEST(OutputPattern, FoldersMayHoldHashesAndPercents) {
+  EXPECT_EQ(OutputPattern("take#2/%04d.png").path(7), "take#2/0007.png");
+  EXPECT_EQ(OutputPattern("take#2/f####.exr").path(7), "take#2/f0007.exr");
+  EXPECT_EQ(OutputPattern("100%/b#/%03d.png").path(5), "100%/b#/005.png");
+  EXPECT_EQ(OutputPattern("a%04d/##.png").path(3), "a%04d/03.png");
+  EXPECT_THROW(OutputPattern("take#2/frame.png"), UsageError);  // none in the name
+  EXPECT_THROW(OutputPattern("%04d/frame.png"), UsageError);
+}
+
 TEST(OutputPattern, RefusesPatternsWithoutOneFrameNumberOrAKnownExtension) {
   EXPECT_THROW(OutputPattern("out/frame.exr"), Error);
   EXPECT_THROW(OutputPattern("out/%04d_%04d.exr"), Error);

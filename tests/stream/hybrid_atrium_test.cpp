@@ -17,8 +17,7 @@ TEST(HybridAtrium, WithinFivePercentOfTheTraceTracingFewerPixelsThanThePaper) {
   options.scene = "atrium";
   options.width = 320;
   options.height = 240;
-  options.first_frame = 100;
-  options.last_frame = 199;
+  options.frames = FrameSelection::range(100, 199);
   options.threads = 2;
   options.antialiasing = Antialiasing::None;  // the frames before antialiasing
   const HybridEvaluation e = evaluate_hybrid(options);

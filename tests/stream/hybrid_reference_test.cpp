@@ -29,8 +29,7 @@ Frames render(RenderMode mode, Antialiasing aa) {
   o.scene = "atrium";
   o.width = kW;
   o.height = kH;
-  o.first_frame = kFirst;
-  o.last_frame = kLast;
+  o.frames = FrameSelection::range(kFirst, kLast);
   o.mode = mode;
   o.antialiasing = aa;
   o.threads = 2;

@@ -17,3 +17,21 @@ wt_cli_test(memory_cli_test TIMEOUT 1500)
 wt_cli_test(hybrid_cli_test)
 wt_cli_test(resume_cli_test)
 wt_cli_test(unattended_cli_test)
+wt_cli_test(frames_cli_test)
+wt_cli_test(sheet_cli_test)
+wt_cli_test(tools_cli_test)
+target_compile_definitions(tools_cli_test PRIVATE
+  WT_TRACE_BENCH="$<TARGET_FILE:trace_bench>" WT_FILTER_BENCH="$<TARGET_FILE:filter_bench>"
+  WT_WARP_BENCH="$<TARGET_FILE:warp_bench>" WT_FIXED_QUALITY="$<TARGET_FILE:fixed_quality>"
+  WT_AQM_BENCH="$<TARGET_FILE:aqm_bench>" WT_HYBRID_QUALITY="$<TARGET_FILE:hybrid_quality>"
+  WT_SEGMENT_FIGURE="$<TARGET_FILE:segment_figure>"
+  WT_ERROR_BREAKDOWN="$<TARGET_FILE:error_breakdown>")
+add_dependencies(tools_cli_test trace_bench filter_bench warp_bench fixed_quality aqm_bench
+  hybrid_quality segment_figure error_breakdown)
+
+# The contact sheet's layout and thumbnails, from the program's own sources.
+wt_test(contact_sheet_test contact_sheet_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/walkthrough/contact_sheet.cpp
+  ${PROJECT_SOURCE_DIR}/tools/walkthrough/pixel_font.cpp)
+target_include_directories(contact_sheet_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(contact_sheet_test PRIVATE wt_util)

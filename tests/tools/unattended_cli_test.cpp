@@ -39,8 +39,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 class UnattendedCli : public testing::TempDirTest {
  protected:
   ProcessResult render(const std::vector<std::string>& args) const {
-    std::vector<std::string> argv{WT_BINARY, "render", "--scene", "cornell", "--size",
-                                  "48x36"};
+    std::vector<std::string> argv{WT_BINARY, "render", "--scene",
+                                  "cornell", "--size", "48x36"};
     argv.insert(argv.end(), args.begin(), args.end());
     return run_process(argv);
   }
@@ -50,7 +50,8 @@ class UnattendedCli : public testing::TempDirTest {
 TEST_F(UnattendedCli, ALogGetsTheSetUpAsItRunsAndPlainProgressLines) {
   const ProcessResult r = render({"--frames", "0-9", "--out", file("o/%04d.png")});
   ASSERT_TRUE(r.exited(0)) << r.describe();
-  const auto bvh = r.err.find("walkthrough: set-up: building the BVH and the lighting ...");
+  const auto bvh =
+      r.err.find("walkthrough: set-up: building the BVH and the lighting ...");
   const auto bvh_done = r.err.find("building the BVH and the lighting done in");
   EXPECT_NE(bvh, std::string::npos) << r.err;
   EXPECT_LT(bvh, bvh_done);
@@ -63,7 +64,8 @@ TEST_F(UnattendedCli, ALogGetsTheSetUpAsItRunsAndPlainProgressLines) {
 }
 
 TEST_F(UnattendedCli, JsonProgressIsOneObjectPerLineAndCountsOnlyThisRunsFrames) {
-  ASSERT_TRUE(render({"--frames", "0-7", "--out", file("o/%04d.png"), "--quiet"}).exited(0));
+  ASSERT_TRUE(
+      render({"--frames", "0-7", "--out", file("o/%04d.png"), "--quiet"}).exited(0));
   fs::remove(file("o/0006.png"));
   fs::remove(file("o/0007.png"));
   const ProcessResult r = render(
@@ -91,7 +93,8 @@ TEST_F(UnattendedCli, JsonProgressIsOneObjectPerLineAndCountsOnlyThisRunsFrames)
 
 TEST_F(UnattendedCli, NoneAndQuietPrintNoProgress) {
   for (const char* flag : {"--quiet", "--progress=none"}) {
-    const ProcessResult r = render({"--frames", "0-3", "--out", file("o/%04d.png"), flag});
+    const ProcessResult r =
+        render({"--frames", "0-3", "--out", file("o/%04d.png"), flag});
     ASSERT_TRUE(r.exited(0)) << r.describe();
     EXPECT_EQ(r.err.find("walkthrough: frame "), std::string::npos) << flag << r.err;
   }
@@ -107,8 +110,8 @@ TEST_F(UnattendedCli, OneSignalStopsAfterTheFrameTwoAbortAtOnce) {
   const auto start = [&](const std::string& scene, const std::string& size) {
     const pid_t pid = ::fork();
     if (pid == 0) {
-      const std::string cmd = std::string("exec ") + WT_BINARY +
-                              " render --scene " + scene + " --mode reference --size " + size +
+      const std::string cmd = std::string("exec ") + WT_BINARY + " render --scene " +
+                              scene + " --mode reference --size " + size +
                               " --frames 0-40 --out " + file("o/%04d.exr") + " 2> " + log;
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
@@ -122,7 +125,8 @@ TEST_F(UnattendedCli, OneSignalStopsAfterTheFrameTwoAbortAtOnce) {
   };
   const auto read_log = [&] {
     std::ifstream in(log);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return std::string((std::istreambuf_iterator<char>(in)),
+                       std::istreambuf_iterator<char>());
   };
 
   pid_t pid = start("cornell", "96x72");
@@ -165,13 +169,51 @@ TEST_F(UnattendedCli, OneSignalStopsAfterTheFrameTwoAbortAtOnce) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "left: " << e.path();
 }
 
+// An abort (the second signal) during the set-up leaves no folder the run created: the
+// handler removes them when they are empty, as a failed run does.
+TEST_F(UnattendedCli, AnAbortBeforeTheFirstFrameLeavesNoEmptyFolder) {
+  const std::string log = file("log.txt");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string cmd =
+        std::string("exec ") + WT_BINARY +
+        " render --scene atrium --mode reference --size 320x240 --out " +
+        file("new/deeper/%04d.png") + " --progress lines 2> " + log;
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Signal once the set-up has begun (the BVH of the atrium takes seconds here).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)),
+                           std::istreambuf_iterator<char>());
+    if (text.find("building the BVH") != std::string::npos ||
+        std::chrono::steady_clock::now() > deadline)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "new" / "deeper"))
+      << "the folder is made before the set-up";
+  ::kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ::kill(pid, SIGINT);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_FALSE(fs::exists(dir_ / "new")) << "the aborted run's empty folders are gone";
+}
+
 TEST_F(UnattendedCli, AFailedRunLeavesNoEmptyFolder) {
   const ProcessResult missing =
       run_process({WT_BINARY, "render", "--scene", file("nope.obj"), "--out",
                    file("new/deeper/%04d.png")});
   EXPECT_TRUE(missing.exited(1)) << missing.describe();
   EXPECT_FALSE(fs::exists(dir_ / "new")) << "the folders it made for the frames are gone";
-  const ProcessResult range = render({"--frames", "5-900", "--out", file("other/%04d.png")});
+  const ProcessResult range =
+      render({"--frames", "5-900", "--out", file("other/%04d.png")});
   EXPECT_FALSE(range.exited(0));
   EXPECT_FALSE(fs::exists(dir_ / "other"));
 }
@@ -186,9 +228,9 @@ TEST_F(UnattendedCli, TheEncodersContainerAndSizeAreCheckedBeforeAnyWork) {
     EXPECT_EQ(r.err.find("BVH"), std::string::npos) << "refused before the set-up";
     EXPECT_FALSE(fs::exists(file(name)));
   }
-  const ProcessResult odd = run_process({WT_BINARY, "render", "--scene", "cornell", "--size",
-                                         "49x37", "--frames", "0-2", "--mode", "trace",
-                                         "--encode", file("odd.mp4")});
+  const ProcessResult odd =
+      run_process({WT_BINARY, "render", "--scene", "cornell", "--size", "49x37",
+                   "--frames", "0-2", "--mode", "trace", "--encode", file("odd.mp4")});
   ASSERT_TRUE(odd.exited(0)) << odd.describe();
   EXPECT_NE(odd.err.find("49x37 is padded with black to 50x38"), std::string::npos)
       << odd.err;

@@ -21,6 +21,7 @@
 #include "engine/aqm/global_contrast.hpp"
 #include "engine/aqm/human_thresholds.hpp"
 #include "engine/aqm/spatio_velocity_csf.hpp"
+#include "tools/cli/tool_main.hpp"
 
 namespace {
 
@@ -239,13 +240,14 @@ void orientation_grid() {
           if (!std::isnan(e)) worst = std::max(worst, std::abs(e));
         }
         std::printf("  %+6.3f/%.3f", rest, worst);
-        (peak ? worst_peak : worst_between) = std::max(peak ? worst_peak : worst_between,
-                                                       worst);
+        (peak ? worst_peak : worst_between) =
+            std::max(peak ? worst_peak : worst_between, worst);
       }
       std::printf("\n");
     }
-    std::printf("  largest |error|: band peaks %.3f (goal <= 0.15), between bands %.3f\n\n",
-                worst_peak, worst_between);
+    std::printf(
+        "  largest |error|: band peaks %.3f (goal <= 0.15), between bands %.3f\n\n",
+        worst_peak, worst_between);
   }
 }
 
@@ -337,22 +339,16 @@ int main(int argc, char** argv) {
   bool quick = false, orientations_only = false;
   int runs = 9;
   std::string data = "../shared/data/csf-thresholds.csv";
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--quick")) {
-      quick = true;
-    } else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--orientations")) {
-      orientations_only = true;
-    } else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
-      data = argv[++i];
-    } else {
-      std::fprintf(stderr,
-                   "usage: aqm_bench [--quick] [--orientations] [--runs N] [--data FILE.csv]\n");
-      return 2;
-    }
-  }
-  try {
+  CLI::App app{"The AQM's cost per pair and its calibration report", "aqm_bench"};
+  app.add_flag("--quick", quick, "timing only");
+  app.add_flag("--orientations", orientations_only,
+               "the grid of thresholds over orientations only");
+  app.add_option("--runs", runs, "timed runs (medians)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--data", data, "human detection thresholds (CSV)")
+      ->capture_default_str();
+  return wt::run_tool(app, argc, argv, [&]() -> int {
     std::printf("viewing conditions (defaults): %s\n\n",
                 describe(ViewingConditions{}).c_str());
     if (orientations_only) {
@@ -365,9 +361,6 @@ int main(int argc, char** argv) {
     calibration();
     orientation_grid();
     human_data(data);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aqm_bench: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

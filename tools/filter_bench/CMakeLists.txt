@@ -1,3 +1,3 @@
 add_executable(filter_bench filter_bench.cpp)
 target_include_directories(filter_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(filter_bench PRIVATE wt_filter wt_aqm wt_trace)
+target_link_libraries(filter_bench PRIVATE wt_filter wt_aqm wt_trace wt_cli)

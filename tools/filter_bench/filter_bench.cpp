@@ -7,8 +7,7 @@
 // Gaussian widths (how the defaults were chosen, engine/filter/README.md).
 // Filter times are medians of wall time, with the process's CPU time (both threads)
 // beside.
-//   filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] [--sweep]
-//   [--time-only]
+//   filter_bench --help
 #include "engine/aqm/animation_quality_metric.hpp"
 #include "engine/filter/filter_quality.hpp"
 #include "engine/filter/motion_compensated_filter.hpp"
@@ -16,6 +15,8 @@
 #include "engine/texture/retexture.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/pixel_flow.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -41,13 +42,6 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: filter_bench [--size WxH] [--frames A-B] [--runs N] [--threads N] "
-               "[--sweep] [--time-only]\n");
-  return 2;
-}
-
 struct Config {
   const char* name;
   FilterOptions options;
@@ -61,31 +55,28 @@ struct Totals {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int width = 640, height = 480, first = 100, last = 104, runs = 9, threads = 2;
-  bool sweep = false, quality = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--size" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 ||
-          height <= 0)
-        return usage();
-    } else if (arg == "--frames" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%d-%d", &first, &last) != 2 || first < 0 ||
-          last < first)
-        return usage();
-    } else if (arg == "--runs" && i + 1 < argc) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (arg == "--threads" && i + 1 < argc) {
-      threads = std::max(1, std::atoi(argv[++i]));
-    } else if (arg == "--time-only") {
-      quality = false;
-    } else if (arg == "--sweep") {
-      sweep = true;
-    } else {
-      return usage();
-    }
-  }
-  try {
+  std::string size = "640x480", frames_text = "100-104";
+  int runs = 9, threads = 2;
+  bool sweep = false, time_only = false;
+  CLI::App app{
+      "The motion-compensated filter on a stretch of the atrium: time and quality",
+      "filter_bench"};
+  app.add_option("--size", size, "image size WxH")->capture_default_str();
+  app.add_option("--frames", frames_text, "frames A-B")->capture_default_str();
+  app.add_option("--runs", runs, "timed runs (medians)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, "threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  app.add_flag("--sweep", sweep, "rows for other Gaussian widths");
+  app.add_flag("--time-only", time_only, "times only, no quality rows");
+  return wt::run_tool(app, argc, argv, [&]() -> int {
+    const ImageSize image = parse_size(size);
+    const int width = image.width, height = image.height;
+    const FrameRange range = parse_frame_range(frames_text);
+    int first = range.first, last = range.last;
+    const bool quality = !time_only;
     const Scene scene = make_atrium();
     const CameraPath path = atrium_path();
     last = std::min(last, path.frame_count() - 1);
@@ -253,8 +244,5 @@ int main(int argc, char** argv) {
         100 * (m.share - u.share) / m.n,
         u.flicker > 0 ? 100 * (1 - m.flicker / u.flicker) : 0.0);
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "filter_bench: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -11,6 +11,8 @@
 #include "io/exr_io.hpp"
 #include "io/output_pattern.hpp"
 #include "io/scene_source.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 #include "tools/walkthrough/exr_velocity.hpp"
 
 #include <CLI/CLI.hpp>
@@ -60,23 +62,24 @@ Plane<std::uint8_t> classify(const Plane<std::uint32_t>& id, const Scene& scene)
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "error_breakdown: the share above 1 JND against the reference, by pixel class"};
+  CLI::App app{"The share above 1 JND against the reference, by pixel class",
+               "error_breakdown"};
   std::string scene_name = "atrium", frames = "0-49";
   double scale = 1;
   std::vector<std::string> patterns;
   app.add_option("--scene", scene_name, "the scene the frames show")
       ->capture_default_str();
-  app.add_option("--scale", scale, "OBJ scale")->capture_default_str();
+  app.add_option("--scale", scale, "OBJ scale")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(finite_number());
   app.add_option("--frames", frames, "A-B")->capture_default_str();
   app.add_option("patterns", patterns, "the reference pattern, then each test's")
       ->required()
       ->expected(2, 64);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    int first = 0, last = 0;
-    if (std::sscanf(frames.c_str(), "%d-%d", &first, &last) != 2 || last < first)
-      throw UsageError("--frames '" + frames + "': expected A-B");
+  return run_tool(app, argc, argv, [&]() -> int {
+    const FrameRange range = parse_frame_range(frames);
+    const int first = range.first, last = range.last;
     ObjOptions obj;
     obj.scale = scale;
     const SceneSource src = load_scene(scene_name, obj, "");
@@ -123,12 +126,6 @@ int main(int argc, char** argv) {
                     in[t][k] > 0 ? 100 * above[t][k] / in[t][k] : 0.0);
       std::printf("\n");
     }
-  } catch (const wt::UsageError& e) {
-    std::fprintf(stderr, "error_breakdown: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error_breakdown: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -3,10 +3,10 @@
 // 1 JND of the hybrid frame (before antialiasing) against the trace of its camera; then
 // the keyframes, the mean and maximum traced share, the mean share above 1 JND and the
 // wall time per frame of each pass.
-//   hybrid_quality [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--frames
-//   A-B]
-//                  [--threads N] [--key-every N] [--split-share X] [--quiet 1]
+//   hybrid_quality --help
 #include "engine/run/hybrid_evaluation.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -15,42 +15,38 @@
 
 int main(int argc, char** argv) {
   using namespace wt;
-  std::string scene_name = "atrium";
-  double scale = 1;
+  SceneArgs scene;
+  std::string frames_text;
   PlacementOptions plan;
-  int width = 640, height = 480, first = 0, last = -1, threads = 2;
+  int threads = 2;
   bool quiet = false;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene")
-      scene_name = v;
-    else if (k == "--scale")
-      scale = std::atof(v.c_str());
-    else if (k == "--size")
-      std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--frames")
-      std::sscanf(v.c_str(), "%d-%d", &first, &last);
-    else if (k == "--threads")
-      threads = std::atoi(v.c_str());
-    else if (k == "--key-every")
-      plan.key_every = std::atoi(v.c_str());
-    else if (k == "--split-share")
-      plan.split_share = std::atof(v.c_str());
-    else if (k == "--quiet")
-      quiet = v == "1";
-    else {
-      std::fprintf(stderr, "hybrid_quality: unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  try {
+  CLI::App app{"The hybrid against ray tracing every frame, in one run",
+               "hybrid_quality"};
+  add_scene_options(app, scene);
+  app.add_option("--frames", frames_text, "frames A-B (default: all)");
+  app.add_option("--threads", threads, "threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--key-every", plan.key_every, "initial keyframe spacing")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--split-share", plan.split_share, "split above this share above 1 JND")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_number());
+  app.add_flag("--quiet", quiet, "no per-frame table");
+  return run_tool(app, argc, argv, [&]() -> int {
+    const ImageSize image = parse_size(scene.size);
+    const int width = image.width, height = image.height;
+    FrameRange range;
+    if (!frames_text.empty()) range = parse_frame_range(frames_text);
+    int first = range.first, last = range.last;
     RunOptions options;
-    options.scene = scene_name;
-    options.obj.scale = scale;
+    options.scene = scene.scene;
+    options.obj.scale = scene.scale;
     options.width = width;
     options.height = height;
-    options.first_frame = first;
-    options.last_frame = last;
+    if (last >= 0) options.frames = FrameSelection::range(first, last);
     options.threads = threads;
     options.key_every = plan.key_every;
     options.placement = plan;
@@ -82,9 +78,6 @@ int main(int argc, char** argv) {
     std::printf("wall per frame: hybrid %.3f s, trace %.3f s (hybrid / trace %.2f)\n",
                 e.hybrid_seconds / frames, e.trace_seconds / frames,
                 e.hybrid_seconds / e.trace_seconds);
-  } catch (const std::exception& ex) {
-    std::fprintf(stderr, "hybrid_quality: %s\n", ex.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -4,10 +4,8 @@
 // animation played 3x faster), the mean Pixel Flow speed at the middle frame in deg/s,
 // and, for the segments the pursuit decision splits, the shares of the two halves'
 // middle frames (after splitting).
-//   segment_figure [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH]
-//   [--key-every N]
-//                  [--segments K] [--diagnose DIR] [--plain-warp 1]
-// --plain-warp 1: the warps carry colour as it is (no re-texturing), for comparison.
+//   segment_figure --help
+// --plain-warp: the warps carry colour as it is (no re-texturing), for comparison.
 // --diagnose DIR: also traces each middle frame and prints the share above 1 JND of each
 // warp against it (what the warps get wrong, not only where they disagree), and writes
 // the two warps, the trace and the probability map of the middle frame as EXR into DIR.
@@ -21,6 +19,8 @@
 #include "io/exr_io.hpp"
 #include "io/png_io.hpp"
 #include "io/scene_source.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -112,35 +112,31 @@ void write_probability(const std::string& path, const Frame& like,
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene_name = "atrium", diagnose;
-  double scale = 1;
+  SceneArgs scene;
+  std::string diagnose;
   bool plain_warp = false;
-  int width = 640, height = 480, key_every = 25, segments = 1 << 30;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene")
-      scene_name = v;
-    else if (k == "--scale")
-      scale = std::atof(v.c_str());
-    else if (k == "--size")
-      std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--key-every")
-      key_every = std::atoi(v.c_str());
-    else if (k == "--segments")
-      segments = std::atoi(v.c_str());
-    else if (k == "--diagnose")
-      diagnose = v;
-    else if (k == "--plain-warp")
-      plain_warp = v == "1";
-    else {
-      std::fprintf(stderr, "segment_figure: unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  try {
+  int key_every = 25, segments = 1 << 30;
+  CLI::App app{
+      "The paper's Figure 3b: per initial segment, the AQM between its two warps",
+      "segment_figure"};
+  add_scene_options(app, scene);
+  app.add_option("--key-every", key_every, "initial keyframe spacing")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--segments", segments, "at most this many segments")
+      ->check(CLI::Range(1, 1 << 30));
+  app.add_option(
+      "--diagnose", diagnose,
+      "trace each middle frame, and write the warps, the trace and the map into "
+      "this folder");
+  app.add_flag("--plain-warp", plain_warp,
+               "warps carry colour as it is (no re-texturing)");
+  return run_tool(app, argc, argv, [&]() -> int {
+    const ImageSize image = parse_size(scene.size);
+    const int width = image.width, height = image.height;
     ObjOptions obj;
-    obj.scale = scale;
-    SceneSource src = load_scene(scene_name, obj, "");
+    obj.scale = scene.scale;
+    SceneSource src = load_scene(scene.scene, obj, "");
     const Walkthrough walk(src.path, 0, 1);
     const Tracer tracer(src.scene, TraceOptions{});
     const KeySpacing spacing(walk.frame_count(), key_every);
@@ -253,9 +249,6 @@ int main(int argc, char** argv) {
       std::printf("\n");
       std::fflush(stdout);
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "segment_figure: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

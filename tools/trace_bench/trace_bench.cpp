@@ -1,10 +1,11 @@
 // Prints the tracer's figures for a scene: set-up, primary-ray throughput per thread
 // (G-buffer only, 16-wide coherent packets), and the time of a shaded frame at one sample
 // per pixel and of a reference frame, with 1 and 2 threads, as medians over frames of the
-// scene's path. Usage: trace_bench [--scene atrium|cornell|FILE.obj] [--scale S]
-//                                  [--size WxH] [--frames N] [--reference-frames N]
+// scene's path. Options: trace_bench --help.
 #include "engine/trace/tracer.hpp"
 #include "io/scene_source.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -24,30 +25,25 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene_name = "atrium";
-  double scale = 1;
-  int width = 640, height = 480, frames = 5, reference_frames = 2;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene")
-      scene_name = v;
-    else if (k == "--scale")
-      scale = std::atof(v.c_str());
-    else if (k == "--size")
-      std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--frames")
-      frames = std::atoi(v.c_str());
-    else if (k == "--reference-frames")
-      reference_frames = std::atoi(v.c_str());
-    else {
-      std::fprintf(stderr, "trace_bench: unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  try {
+  wt::SceneArgs scene;
+  int frames = 5, reference_frames = 2;
+  CLI::App app{
+      "Tracer figures: set-up, primary rays per thread, shaded and reference frames",
+      "trace_bench"};
+  wt::add_scene_options(app, scene);
+  app.add_option("--frames", frames, "frames of the path timed (evenly spaced)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--reference-frames", reference_frames,
+                 "of those, reference frames timed")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  return wt::run_tool(app, argc, argv, [&] {
+    const wt::ImageSize image = wt::parse_size(scene.size);
+    const int width = image.width, height = image.height;
     wt::ObjOptions obj;
-    obj.scale = scale;
-    const wt::SceneSource src = wt::load_scene(scene_name, obj, "");
+    obj.scale = scene.scale;
+    const wt::SceneSource src = wt::load_scene(scene.scene, obj, "");
     const wt::Walkthrough walk(src.path, 0, 1);
     std::printf("scene %s: %zu triangles, %zu objects, %dx%d, %d frames of %d\n",
                 src.scene.name.c_str(), src.scene.triangle_count(),
@@ -83,9 +79,6 @@ int main(int argc, char** argv) {
           median(shaded), median(reference),
           ref_rays / (width * static_cast<double>(height)));
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "trace_bench: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -4,11 +4,11 @@
 #include "engine/util/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/output_pattern.hpp"
+#include "tools/cli/option_values.hpp"
 #include "tools/walkthrough/bench_child.hpp"
 #include "tools/walkthrough/bench_quality.hpp"
 #include "tools/walkthrough/bench_report.hpp"
 #include "tools/walkthrough/bench_stats.hpp"
-#include "tools/walkthrough/options.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -146,7 +146,7 @@ int run_bench(BenchSettings s) {
     if (!s.frames_given) s.frames = "0-11";
   }
   const ImageSize size = parse_size(s.size);
-  const FrameRange range = parse_frames(s.frames);
+  const FrameRange range = parse_frame_range(s.frames);
   const std::vector<ModeSpec> specs = modes(s);  // refuses an unknown --modes first
   const fs::path dir(s.out);
   std::error_code ec;

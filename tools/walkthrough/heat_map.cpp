@@ -2,56 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
-#include <string_view>
 
 #include "engine/frame/display.hpp"
+#include "tools/walkthrough/pixel_font.hpp"
 
 namespace wt {
 namespace {
-
-// A 3x5 pixel font for the legend's few characters, one row per byte (bits 2..0 = left to
-// right); '.' is one column wide.
-struct Glyph {
-  char c;
-  int width;
-  std::array<std::uint8_t, 5> rows;
-};
-constexpr std::array<Glyph, 6> kGlyphs = {{{'0', 3, {7, 5, 5, 5, 7}},
-                                           {'1', 3, {2, 6, 2, 2, 7}},
-                                           {'5', 3, {7, 4, 7, 1, 7}},
-                                           {'7', 3, {7, 1, 2, 2, 2}},
-                                           {'9', 3, {7, 5, 7, 1, 7}},
-                                           {'.', 1, {0, 0, 0, 0, 1}}}};
-
-const Glyph& glyph(char c) {
-  for (const Glyph& g : kGlyphs)
-    if (g.c == c) return g;
-  return kGlyphs.back();
-}
-
-int text_width(std::string_view text, int scale) {
-  int w = 0;
-  for (char c : text) w += (glyph(c).width + 1) * scale;
-  return w > 0 ? w - scale : 0;
-}
-
-void draw_text(Plane<V3f>& image, std::string_view text, int x0, int y0, int scale) {
-  for (char c : text) {
-    const Glyph& g = glyph(c);
-    for (int row = 0; row < 5; ++row)
-      for (int col = 0; col < g.width; ++col) {
-        if (!((g.rows[static_cast<std::size_t>(row)] >> (g.width - 1 - col)) & 1)) continue;
-        for (int dy = 0; dy < scale; ++dy)
-          for (int dx = 0; dx < scale; ++dx) {
-            const int x = x0 + col * scale + dx, y = y0 + row * scale + dy;
-            if (x >= 0 && x < image.width() && y >= 0 && y < image.height())
-              image(x, y) = V3f(1, 1, 1);
-          }
-      }
-    x0 += (g.width + 1) * scale;
-  }
-}
 
 int legend_scale(int width) { return width >= 400 ? 2 : 1; }
 
@@ -98,15 +54,16 @@ Plane<V3f> heat_map(const Plane<V3f>& reference, const Plane<float>& p, float ex
   };
   for (int x = 0; x < w; ++x) {
     const float prob = w > 1 ? static_cast<float>(x) / static_cast<float>(w - 1) : 1.0f;
-    for (int y = bar_top; y < bar_top + bar_rows; ++y) out(x, y) = heat_colour(prob) * prob;
+    for (int y = bar_top; y < bar_top + bar_rows; ++y)
+      out(x, y) = heat_colour(prob) * prob;
   }
   struct Mark {
     double p;
     const char* label;
   };
   const int text_top = bar_top + bar_rows + tick_rows + s;
-  for (const Mark m : {Mark{0, "0"}, Mark{0.5, ".5"}, Mark{0.75, ".75"}, Mark{0.95, ".95"},
-                       Mark{1, "1"}}) {
+  for (const Mark m : {Mark{0, "0"}, Mark{0.5, ".5"}, Mark{0.75, ".75"},
+                       Mark{0.95, ".95"}, Mark{1, "1"}}) {
     const int x = column_of(m.p);
     for (int y = bar_top; y < bar_top + bar_rows + tick_rows; ++y)
       for (int dx = 0; dx < s; ++dx)

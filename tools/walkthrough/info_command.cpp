@@ -9,7 +9,7 @@
 #include "engine/texture/retexture.hpp"
 #include "engine/trace/tracer.hpp"
 #include "io/scene_source.hpp"
-#include "tools/walkthrough/options.hpp"
+#include "tools/cli/option_values.hpp"
 
 #include <cmath>
 #include <cstdio>

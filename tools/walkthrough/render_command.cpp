@@ -7,7 +7,7 @@
 #include "engine/run/render_run.hpp"
 #include "engine/util/error.hpp"
 #include "io/output_pattern.hpp"
-#include "tools/walkthrough/options.hpp"
+#include "tools/cli/option_values.hpp"
 #include "tools/walkthrough/progress.hpp"
 #include "tools/walkthrough/signals.hpp"
 
@@ -51,7 +51,8 @@ RunOptions run_options(const RenderSettings& s) {
     std::string ext = std::filesystem::path(s.encode).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    static const char* const kContainers[] = {".mp4", ".m4v", ".mov", ".mkv", ".avi", ".ts"};
+    static const char* const kContainers[] = {".mp4", ".m4v", ".mov",
+                                              ".mkv", ".avi", ".ts"};
     if (std::find(std::begin(kContainers), std::end(kContainers), ext) ==
         std::end(kContainers))
       throw UsageError("--encode '" + s.encode +
@@ -68,11 +69,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.path_file = s.path_file;
   o.length = s.length;
   o.repeat = s.repeat;
-  if (!s.frames.empty()) {
-    const FrameRange r = parse_frames(s.frames);
-    o.first_frame = r.first;
-    o.last_frame = r.last;
-  }
+  if (!s.frames.empty()) o.frames = FrameSelection::parse(s.frames);
   if (!s.chunk.empty()) {
     const ChunkIndex c = parse_chunk(s.chunk);
     o.chunk_index = c.index;
@@ -104,12 +101,12 @@ RunOptions run_options(const RenderSettings& s) {
 
 void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o) {
   std::fprintf(stderr,
-               "walkthrough: scene '%s', %zu triangles, %zu objects; frames %d-%d of %d "
+               "walkthrough: scene '%s', %zu triangles, %zu objects; frames %s of %d "
                "at %dx%d, mode %s\n"
                "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f "
                "MiB), %d light samples\n"
                "  memory: budget %s, plan %s (frame pool %d, window %d, keyframes %d)\n",
-               u.scene_name.c_str(), u.triangles, u.objects, u.first, u.last,
+               u.scene_name.c_str(), u.triangles, u.objects, u.selection.c_str(),
                u.frame_count, o.width, o.height, s.mode.c_str(), u.load_seconds,
                u.tracer_seconds, static_cast<double>(u.bvh_bytes) / (1 << 20),
                static_cast<double>(u.bvh_build_peak_bytes) / (1 << 20), u.light_samples,
@@ -124,20 +121,20 @@ std::string plural(int n, const char* one, const char* many) {
 
 // What --resume keeps and renders again, and why; or which frames a run overwrites.
 void print_existing(const RunSetup& u, const RenderSettings& s) {
-  const int total = u.last - u.first + 1;
+  const int total = u.selected;
   if (!s.resume) {
     if (u.existing > 0)
       std::fprintf(stderr,
-                   "walkthrough: overwriting %s of %d-%d that exist already "
+                   "walkthrough: overwriting %s of %s that exist already "
                    "(--resume keeps them, --no-overwrite refuses)\n",
-                   plural(u.existing, "frame", "frames").c_str(), u.first, u.last);
+                   plural(u.existing, "frame", "frames").c_str(), u.selection.c_str());
     return;
   }
   if (u.nothing_to_do) {
     std::fprintf(stderr,
-                 "walkthrough: --resume: all %s of %d-%d are complete (fingerprint %s); "
+                 "walkthrough: --resume: all %s of %s are complete (fingerprint %s); "
                  "nothing to render\n",
-                 plural(total, "frame", "frames").c_str(), u.first, u.last,
+                 plural(total, "frame", "frames").c_str(), u.selection.c_str(),
                  u.fingerprint.c_str());
     return;
   }
@@ -145,20 +142,22 @@ void print_existing(const RunSetup& u, const RenderSettings& s) {
   std::fprintf(stderr, "walkthrough: --resume: %s kept, %s missing",
                plural(u.kept, "frame", "frames").c_str(),
                plural(missing, "frame", "frames").c_str());
-  if (u.other_run > 0)
-    std::fprintf(stderr, ", %d made by another run", u.other_run);
+  if (u.other_run > 0) std::fprintf(stderr, ", %d made by another run", u.other_run);
   if (u.unmarked > 0)
-    std::fprintf(stderr, ", %d without a fingerprint (another program's or an older one's)",
+    std::fprintf(stderr,
+                 ", %d without a fingerprint (another program's or an older one's)",
                  u.unmarked);
-  std::fprintf(stderr, "; rendering %d, from frame %d\n", total - u.kept, u.first_missing);
+  std::fprintf(stderr, "; rendering %d, from frame %d\n", total - u.kept,
+               u.first_missing);
   if (u.other_run > 0) {
     std::fprintf(stderr, "  frame %d was made with other options:", u.first_other_run);
-    for (const std::string& d : u.differences) std::fprintf(stderr, "\n    %s", d.c_str());
+    for (const std::string& d : u.differences)
+      std::fprintf(stderr, "\n    %s", d.c_str());
     std::fprintf(stderr, "\n");
   }
 }
 
-void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
+void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int pixels) {
   const int written = r.written;
   if (mode == RenderMode::Hybrid)
     std::fprintf(stderr,
@@ -195,7 +194,7 @@ void print_summary(const RunSummary& r, RenderMode mode, int pixels) {
                "walkthrough: range %d-%d: %d frames rendered for %d of the range, %llu "
                "primary rays in whole-frame traces "
                "(keyframes, trace and reference frames)\n",
-               r.first, r.last, r.rendered, written,
+               u.first, u.last, r.rendered, written,
                static_cast<unsigned long long>(r.all_primary_rays));
 }
 
@@ -228,8 +227,7 @@ int run_render(const RenderSettings& s) {
                    options.width, options.height, options.width + options.width % 2,
                    options.height + options.height % 2);
   }
-  Progress progress(style, u.last - u.first + 1, u.kept, s.progress_every,
-                    options.memory_budget);
+  Progress progress(style, u.selected, u.kept, s.progress_every, options.memory_budget);
   RunHooks hooks;
   hooks.progress = [&](int done, int, std::int64_t memory) {
     progress.update(done, memory + kProgramBaselineBytes);
@@ -238,13 +236,13 @@ int run_render(const RenderSettings& s) {
   progress.start();
   const RunSummary r = run.run(hooks);
   progress.finish(u.kept + r.written, r.stopped);
-  if (!s.quiet) print_summary(r, options.mode, options.width * options.height);
+  if (!s.quiet) print_summary(r, u, options.mode, options.width * options.height);
   if (r.stopped) {
     std::fprintf(stderr,
                  "walkthrough: stopped by signal %d after %s written by this run (%d of "
-                 "the range's %d on disk); --resume renders the rest\n",
+                 "the selection's %d on disk); --resume renders the rest\n",
                  stop_signal(), plural(r.written, "whole frame", "whole frames").c_str(),
-                 u.kept + r.written, u.last - u.first + 1);
+                 u.kept + r.written, u.selected);
     return 128 + stop_signal();
   }
   return 0;
@@ -275,7 +273,9 @@ void add_render_command(CLI::App& app, int* status) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   CLI::Option* frames_option = cmd->add_option(
-      "--frames", s.frames, "frames A-B, 0-based and inclusive (default: all)");
+      "-f,--frames", s.frames,
+      "frames, 0-based and inclusive: A-B, A-BxSTEP (every STEP-th), lists A,B,C-D "
+      "(default: all)");
   cmd->add_option("--chunk", s.chunk,
                   "render farms: the i-th of N ranges of whole keyframe segments, "
                   "1-based, e.g. 2/3")
@@ -339,10 +339,11 @@ void add_render_command(CLI::App& app, int* status) {
                   "memory budget (e.g. 256M, 2G): the run is planned to fit, and refused "
                   "before any work when it cannot")
       ->capture_default_str();
-  cmd->add_option("--threads", s.threads, "threads (0 = all cores)")
+  cmd->add_option("-j,--threads", s.threads, "threads (0 = all cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
-  cmd->add_option("--out", s.out, "output PATTERN with %04d or ####; .exr or .png")
+  cmd->add_option("-o,--out", s.out,
+                  "output PATTERN with %04d or #### in the file name; .exr or .png")
       ->capture_default_str()
       ->each([&s](const std::string&) { s.out_given = true; });
   cmd->add_option(
@@ -383,11 +384,12 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_flag("--overwrite,!--no-overwrite", s.overwrite,
                 "without --resume: replace frame files that exist (the default, said "
                 "on stderr), or refuse the run before any work (--no-overwrite)");
-  cmd->add_flag("--quiet", s.quiet, "no progress, set-up report or summary");
-  cmd->add_option("--progress", s.progress,
-                  "progress on stderr: bar (rewritten in place), lines (plain, for logs), "
-                  "json (one object per line), none; auto: bar on a terminal, lines "
-                  "otherwise")
+  cmd->add_flag("-q,--quiet", s.quiet, "no progress, set-up report or summary");
+  cmd->add_option(
+         "--progress", s.progress,
+         "progress on stderr: bar (rewritten in place), lines (plain, for logs), "
+         "json (one object per line), none; auto: bar on a terminal, lines "
+         "otherwise")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "bar", "lines", "json", "none"}));
   cmd->add_option("--progress-every", s.progress_every,

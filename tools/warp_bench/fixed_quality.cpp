@@ -2,10 +2,8 @@
 // against a ray trace of the same camera (one sample per pixel, the same shading), per
 // frame: display-referred PSNR over all pixels and over the pixels that were warped (not
 // traced), and the share of pixels that were holes.
-//   fixed_quality [--scene atrium|cornell|FILE.obj] [--scale S] [--size WxH] [--key-every
-//   N] [--frames A-B]
-//                 [--diffuse 1]
-// --diffuse 1 makes every material diffuse and the floor plain, as the warp's accuracy
+//   fixed_quality --help
+// --diffuse makes every material diffuse and the floor plain, as the warp's accuracy
 // tests do: what remains is the error of the warp itself, not of reflections that do not
 // move with the surfaces, nor of a 1-sample pattern's aliasing, which any resampling
 // turns into a different pattern (the filter stage's job).
@@ -14,6 +12,8 @@
 #include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
 #include "io/scene_source.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -53,33 +53,29 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene_name = "atrium";
-  double scale = 1;
-  int width = 640, height = 480, key_every = 25, first = 0, last = -1;
+  SceneArgs scene;
+  std::string frames_text;
+  int key_every = 25;
   bool diffuse = false;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--scene")
-      scene_name = v;
-    else if (k == "--scale")
-      scale = std::atof(v.c_str());
-    else if (k == "--size")
-      std::sscanf(v.c_str(), "%dx%d", &width, &height);
-    else if (k == "--key-every")
-      key_every = std::atoi(v.c_str());
-    else if (k == "--frames")
-      std::sscanf(v.c_str(), "%d-%d", &first, &last);
-    else if (k == "--diffuse")
-      diffuse = v == "1";
-    else {
-      std::fprintf(stderr, "fixed_quality: unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  try {
+  CLI::App app{"Every frame of --mode fixed against a trace of the same camera",
+               "fixed_quality"};
+  add_scene_options(app, scene);
+  app.add_option("--key-every", key_every, "keyframe spacing")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--frames", frames_text, "frames A-B (default: all)");
+  app.add_flag("--diffuse", diffuse,
+               "every material diffuse and the floor plain (the warp's own error)");
+  return run_tool(app, argc, argv, [&]() -> int {
+    const ImageSize image = parse_size(scene.size);
+    const int width = image.width, height = image.height;
+    FrameRange range;
+    if (!frames_text.empty()) range = parse_frame_range(frames_text);
+    const int first = range.first;
+    int last = range.last;
     ObjOptions obj;
-    obj.scale = scale;
-    SceneSource src = load_scene(scene_name, obj, "");
+    obj.scale = scene.scale;
+    SceneSource src = load_scene(scene.scene, obj, "");
     if (diffuse)
       for (Material& m : src.scene.materials) {
         if (is_view_dependent(m.kind)) {
@@ -140,9 +136,6 @@ int main(int argc, char** argv) {
         warped_db.empty() ? 0 : *std::min_element(warped_db.begin(), warped_db.end()),
         100 * mean_holes,
         holes.empty() ? 0 : 100 * *std::max_element(holes.begin(), holes.end()));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fixed_quality: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -1,13 +1,16 @@
 // Prints the warp stage's cost per frame on the atrium, with a keyframe's full trace in
 // the same run for comparison (TARGETS.md, "Stages"): warp of one keyframe, blend of two
 // warps, pixel flow, hole tracing, and the trace. Medians of several runs.
-//   warp_bench [--size WxH] [--keys A B] [--runs N] [--threads N]
+//   warp_bench --help
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
+#include "engine/util/error.hpp"
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
+#include "tools/cli/option_values.hpp"
+#include "tools/cli/tool_main.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -48,35 +51,30 @@ void row(const char* name, const std::vector<double>& t, const char* note = "") 
               *std::min_element(t.begin(), t.end()), t.size(), note);
 }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: warp_bench [--size WxH] [--keys A B] [--runs N] [--threads N]\n");
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  int width = 640, height = 480, key_a = 100, key_b = 108, runs = 15, threads = 2;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--size" && i + 1 < argc) {
-      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width <= 0 ||
-          height <= 0)
-        return usage();
-    } else if (arg == "--keys" && i + 2 < argc) {
-      key_a = std::atoi(argv[++i]);
-      key_b = std::atoi(argv[++i]);
-      if (key_a < 0 || key_b <= key_a + 1) return usage();
-    } else if (arg == "--runs" && i + 1 < argc) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (arg == "--threads" && i + 1 < argc) {
-      threads = std::max(1, std::atoi(argv[++i]));
-    } else {
-      return usage();
-    }
-  }
-  try {
+  std::string size = "640x480";
+  std::vector<int> keys = {100, 108};
+  int runs = 15, threads = 2;
+  CLI::App app{"The warp stage's cost per frame on the atrium beside a keyframe's trace",
+               "warp_bench"};
+  app.add_option("--size", size, "image size WxH")->capture_default_str();
+  app.add_option("--keys", keys, "the two keyframes A B (B > A + 1)")
+      ->expected(2)
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--runs", runs, "timed runs (medians)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, "threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  return wt::run_tool(app, argc, argv, [&]() -> int {
+    const ImageSize image = parse_size(size);
+    const int width = image.width, height = image.height;
+    const int key_a = keys[0], key_b = keys[1];
+    if (key_b <= key_a + 1) throw UsageError("--keys A B: B must be above A + 1");
     const Scene scene = make_atrium();
     const CameraPath path = atrium_path();
     TraceOptions topt;
@@ -183,8 +181,5 @@ int main(int argc, char** argv) {
         "keyframe's trace\n",
         derived_no_holes, median(trace) / derived_no_holes);
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "warp_bench: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -1,4 +1,4 @@
-#include "tools/walkthrough/options.hpp"
+#include "tools/cli/option_values.hpp"
 
 #include "engine/util/error.hpp"
 
@@ -25,7 +25,7 @@ ImageSize parse_size(const std::string& text) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
-FrameRange parse_frames(const std::string& text) {
+FrameRange parse_frame_range(const std::string& text) {
   static const std::regex range(R"(\s*(\d+)\s*-\s*(\d+)\s*)"), single(R"(\s*(\d+)\s*)");
   std::smatch m;
   const std::string what = "--frames '" + text + "'";
@@ -55,6 +55,16 @@ CLI::Validator finite_number() {
         return std::string("expected a finite number, got '") + text + "'";
       },
       "FINITE");
+}
+
+void add_scene_options(CLI::App& app, SceneArgs& args) {
+  app.add_option("--scene", args.scene, "atrium, cornell or an OBJ file")
+      ->capture_default_str();
+  app.add_option("--scale", args.scale, "OBJ: scale to metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(finite_number());
+  app.add_option("--size", args.size, "image size WxH")->capture_default_str();
 }
 
 }  // namespace wt

@@ -1,0 +1,2 @@
+wt_test(frame_selection_test frame_selection_test.cpp)
+target_link_libraries(frame_selection_test PRIVATE wt_run)
