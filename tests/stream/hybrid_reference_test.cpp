@@ -24,15 +24,19 @@ struct Frames {
   std::vector<bool> key;
 };
 
-Frames render(RenderMode mode, Antialiasing aa) {
+// The run users get: RunOptions' defaults (the command line's are the same, checked by
+// RenderCli.TheCommandLinesDefaultsAreTheEngines) with the scene, size and frames set.
+RunOptions default_options() {
   RunOptions o;
   o.scene = "atrium";
   o.width = kW;
   o.height = kH;
   o.frames = FrameSelection::range(kFirst, kLast);
-  o.mode = mode;
-  o.antialiasing = aa;
   o.threads = 2;
+  return o;
+}
+
+Frames render(const RunOptions& o) {
   Frames f;
   RunHooks hooks;
   hooks.frame = [&](const RunFrame& r) {
@@ -42,6 +46,13 @@ Frames render(RenderMode mode, Antialiasing aa) {
   };
   render_walkthrough(o, hooks);
   return f;
+}
+
+Frames render(RenderMode mode, Antialiasing aa) {
+  RunOptions o = default_options();
+  o.mode = mode;
+  o.antialiasing = aa;
+  return render(o);
 }
 
 TEST(HybridAgainstTheReference, TheDefaultHybridIsWithinFivePercentAndBelowOneSample) {
@@ -70,7 +81,7 @@ TEST(HybridAgainstTheReference, TheDefaultHybridIsWithinFivePercentAndBelowOneSa
     return sum / static_cast<double>(ref.color.size());
   };
   double hybrid_derived = 0, paper_derived = 0;
-  const Frames hybrid = render(RenderMode::Hybrid, Antialiasing::Coverage);
+  const Frames hybrid = render(default_options());  // the defaults, whatever they are
   const double trace = shares(render(RenderMode::Trace, Antialiasing::None), nullptr);
   const double h = shares(hybrid, &hybrid_derived);
   const double paper =

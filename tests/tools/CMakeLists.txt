@@ -9,6 +9,7 @@ function(wt_cli_test name)
 endfunction()
 
 wt_cli_test(render_cli_test)
+target_link_libraries(render_cli_test PRIVATE wt_run)  # the engine's defaults
 wt_cli_test(aqm_cli_test)
 wt_cli_test(chunk_cli_test)
 wt_cli_test(bench_cli_test)

@@ -35,20 +35,22 @@ class FramesCli : public testing::TempDirTest {
     argv.insert(argv.end(), args.begin(), args.end());
     return run_process(argv, testing::with_timeout(300));
   }
-  std::string frame(const std::string& folder, int i) const {
+  std::string frame(const std::string& folder, int i, const char* ext = "png") const {
     char name[32];
-    std::snprintf(name, sizeof(name), "/%04d.png", i);
+    std::snprintf(name, sizeof(name), "/%04d.%s", i, ext);
     return file(folder + name);
   }
 };
 
 // A hybrid selection: the keyframes it needs are traced, the segments planned as in the
-// whole run, and only the frames listed are written.
+// whole run, and only the frames listed are written. EXR, so that the flow channels (to
+// the neighbouring frames) are compared too: a frame rendered without its neighbours
+// would differ there.
 TEST_F(FramesCli, AStepAndAListGiveTheWholeRunsFramesByteForByte) {
   ASSERT_TRUE(
-      render({"--frames", "0-40", "-o", file("whole#1/%04d.png"), "-q"}).exited(0));
+      render({"--frames", "0-40", "-o", file("whole#1/%04d.exr"), "-q"}).exited(0));
   const ProcessResult r =
-      render({"-f", "0-40x10,13,14", "-o", file("sel/%04d.png"), "-j", "2"});
+      render({"-f", "0-40x10,13,14", "-o", file("sel/%04d.exr"), "-j", "2"});
   ASSERT_TRUE(r.exited(0)) << r.describe();
   const std::vector<int> listed{0, 10, 13, 14, 20, 30, 40};
   int files = 0;
@@ -59,8 +61,9 @@ TEST_F(FramesCli, AStepAndAListGiveTheWholeRunsFramesByteForByte) {
   EXPECT_EQ(files, static_cast<int>(listed.size()))
       << "only the listed frames are written";
   for (const int i : listed) {
-    ASSERT_TRUE(fs::exists(frame("sel", i))) << i;
-    EXPECT_EQ(bytes_of(frame("sel", i)), bytes_of(frame("whole#1", i))) << "frame " << i;
+    ASSERT_TRUE(fs::exists(frame("sel", i, "exr"))) << i;
+    EXPECT_TRUE(bytes_of(frame("sel", i, "exr")) == bytes_of(frame("whole#1", i, "exr")))
+        << "frame " << i << " differs from the whole run's";
   }
   // The gaps are not rendered: each listed frame and its one neighbour on each side (the
   // flow and the antialiasing need them): 0-1, 9-11, 12-15, 19-21, 29-31, 39-41.
@@ -85,7 +88,8 @@ TEST_F(FramesCli, ResumingAStepRendersOnlyItsMissingFrames) {
   EXPECT_NE(r.err.find("range 0-20: 3 frames rendered for 1 of the range"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(bytes_of(frame("o", 10)), before) << "the resumed frame is the first run's";
+  EXPECT_TRUE(bytes_of(frame("o", 10)) == before)
+      << "the resumed frame is the first run's";
 }
 
 TEST_F(FramesCli, EveryFrameSaysWhatMadeIt) {

@@ -1,4 +1,6 @@
 // The walkthrough program as users run it: exit status, messages, files on disk.
+#include "engine/run/render_run.hpp"
+#include "engine/run/run_fingerprint.hpp"
 #include "io/exr_io.hpp"
 #include "io/png_io.hpp"
 
@@ -49,6 +51,21 @@ class RenderCli : public ::testing::Test {
   std::string out(const std::string& pattern) const { return (dir_ / pattern).string(); }
   fs::path dir_;
 };
+
+// The command line's defaults are the engine's (RunOptions{}), so the engine's tests of
+// the defaults (HybridAgainstTheReference) test what `walkthrough render` runs. The truth
+// is the frame's own record of every option that changes pixels.
+TEST_F(RenderCli, TheCommandLinesDefaultsAreTheEngines) {
+  const CommandResult r =
+      run("render --size 64x48 --frames 0 --quiet --out " + out("d/%04d.png"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  RunOptions defaults;
+  defaults.width = 64;
+  defaults.height = 48;
+  const double fps = 30;  // the built-in path's rate, the default --fps
+  EXPECT_EQ(read_png_text(out("d/0000.png")).at("walkthrough:run"),
+            run_fingerprint(defaults, fps).text);
+}
 
 TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
   const CommandResult r =
