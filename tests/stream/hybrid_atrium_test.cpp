@@ -27,12 +27,12 @@ TEST(HybridAtrium, WithinFivePercentOfTheTraceTracingFewerPixelsThanThePaper) {
       "trace %.2f %% (derived %.2f %%)\n",
       e.keyframes(), 100 * e.mean_traced_share(), 100 * e.max_traced_share(),
       100 * e.mean_above_1jnd(), 100 * e.mean_above_1jnd_derived());
-  // Keyframes are traces (0 by construction) and dilute this mean; the derived frames
-  // alone measured 4.23 % with one bounce of indirect light and 5.08 % with every bounce
-  // (brighter frames: the one-sample trace against the reference rose alike, 3.75 % ->
-  // 4.73 %), so their bound is not asserted here. The criterion that matters, against the
-  // reference with the defaults users run: hybrid_reference_test.
+  // Keyframes are traces (0 by construction) and dilute the first mean, so the derived
+  // frames are held to the bound alone too (4.19 % measured since the metric's fixed
+  // adapting level, issue 18; 5.08 % before it, when the bound was left unasserted). The
+  // criterion against the reference with the defaults users run: hybrid_reference_test.
   EXPECT_LE(e.mean_above_1jnd(), 0.05);
+  EXPECT_LE(e.mean_above_1jnd_derived(), 0.05);
   EXPECT_LT(e.mean_traced_share(), 0.439);
   // The hybrid derives most frames (and a derived frame is not a trace in disguise).
   EXPECT_LT(e.keyframes(), 25);
