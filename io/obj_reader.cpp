@@ -162,20 +162,60 @@ void prescan(const std::string& text, const std::string& file) {
   check_total(vn, file);
 }
 
-// What the renderer reads from an MTL must be numbers: tinyobjloader reads "abc" as 0 and
-// keeps 1e400 as inf. Texture maps are not rendered; say so rather than ignore them.
-void prescan_mtl(const std::string& text, const std::string& file) {
+// The numeric prefix of a token with trailing garbage ("0.0000c" -> "0.0000"), when it
+// is a finite float; empty otherwise.
+std::string_view number_prefix(std::string_view s) {
+  std::string_view t = s;
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end == t.data() || !std::isfinite(v) ||
+      std::abs(v) > std::numeric_limits<float>::max())
+    return {};
+  return s.substr(0, static_cast<std::size_t>(end - s.data()));
+}
+
+// The statements of the MTL format (and this renderer's two_sided); anything else is
+// ignored with a warning.
+bool known_mtl_statement(const std::string& key) {
+  static const char* const kKnown[] = {
+      "newmtl", "Ka",    "Kd",   "Ks",    "Ke",     "Tf",   "Ns",        "Ni", "d",
+      "Tr",     "illum", "bump", "disp",  "decal",  "refl", "sharpness", "Pr", "Pm",
+      "Ps",     "Pc",    "Pcr",  "aniso", "anisor", "norm", "two_sided"};
+  if (key.rfind("map_", 0) == 0) return true;
+  return std::find(std::begin(kKnown), std::end(kKnown), key) != std::end(kKnown);
+}
+
+// What exporters really write, read as they meant it, each with a warning naming the
+// file and line: a number with trailing garbage ("0.0000c": its numeric prefix), a name
+// after extra spaces ("newmtl  Name": Name), an unknown statement (ignored). What the
+// renderer reads must still be numbers: a word where a number belongs, NaN, a value past
+// a float, or a colour of two numbers is refused (tinyobjloader reads "abc" as 0, keeps
+// 1e400 as inf, and "Kd r g" as (r, g, 0)). "Kd r" is the format's grey (r, r, r).
+// Returns the text tinyobjloader is to parse, one line for each of the file's.
+std::string prescan_mtl(const std::string& text, const std::string& file) {
   refuse_binary(text, file, "MTL");
-  std::size_t maps = 0;
-  std::string first_map;
+  std::size_t maps = 0, forgiven = 0, unknown = 0;
+  std::string first_map, first_forgiven, first_unknown;
+  std::string out;
+  out.reserve(text.size() + 64);
+  std::size_t emitted = 0;  // lines written to `out`
   for_each_line(text, [&](std::size_t line, const std::vector<std::string_view>& tok) {
-    const std::string key(tok[0]);
-    std::size_t first = 1;
-    std::size_t min = 0, max = 0;
+    while (emitted + 1 < line) {  // the empty and comment lines before this one
+      out += '\n';
+      ++emitted;
+    }
+    std::vector<std::string> words(tok.begin(), tok.end());
+    const std::string& key = words[0];
+    std::size_t first = 1, min = 0, max = 0;
+    bool colour = false;
     if (key == "Ka" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Tf") {
-      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz"))
-        return;       // not read
-      min = max = 3;  // "Kd r" would be read as (r, 0, 0), not as a grey
+      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz")) {
+        min = 0, max = 1u << 30;  // not read
+        first = words.size();
+      } else {
+        min = 1, max = 3, colour = true;
+      }
     } else if (key == "Ns" || key == "Ni" || key == "d" || key == "Tr" ||
                key == "illum") {
       if (key == "d" && tok.size() > 1 && tok[1] == "-halo") first = 2;
@@ -184,19 +224,46 @@ void prescan_mtl(const std::string& text, const std::string& file) {
                key == "decal" || key == "refl") {
       if (maps++ == 0)
         first_map = at(file, line) + key + " '" + std::string(tok.back()) + "'";
-      return;
+      min = 0, max = 1u << 30, first = words.size();
+    } else if (key == "newmtl") {
+      min = 0, max = 1u << 30, first = words.size();
+      // tinyobjloader keeps the spaces after the keyword in the name ("newmtl  Name" is
+      // then not found by "usemtl Name"): the name is the rest of the line, trimmed,
+      // inner spaces kept.
+      if (tok.size() > 1)
+        words = {key, std::string(tok[1].data(), static_cast<std::size_t>(
+                                                     tok.back().data() +
+                                                     tok.back().size() - tok[1].data()))};
     } else {
-      return;
+      if (!known_mtl_statement(key) && unknown++ == 0)
+        first_unknown = at(file, line) + "unknown statement '" + key + "'";
+      min = 0, max = 1u << 30, first = words.size();
     }
-    const std::size_t n = tok.size() - first;
-    if (n < min || n > max)
+    const std::size_t n = words.size() - std::min(first, words.size());
+    if (max != (1u << 30) && (n < min || n > max || (colour && n == 2)))
       throw Error(at(file, line) + "'" + key + "' needs " +
-                  (max == 3 ? "3 numbers (r g b)" : "1 number") + ", got " +
-                  std::to_string(n));
-    for (std::size_t i = first; i < tok.size(); ++i)
-      if (!finite_number(tok[i]) || !float_number(tok[i]))
-        throw Error(at(file, line) + "'" + key + "' value '" + std::string(tok[i]) +
+                  (colour ? "3 numbers (r g b), or 1 for a grey" : "1 number") +
+                  ", got " + std::to_string(n));
+    for (std::size_t i = first; i < words.size(); ++i) {
+      if (finite_number(words[i]) && float_number(words[i])) continue;
+      const std::string_view prefix = number_prefix(words[i]);
+      if (prefix.empty())  // a word, NaN, or past a float: it cannot mean a number
+        throw Error(at(file, line) + "'" + key + "' value '" + words[i] +
                     "' is not a finite number");
+      if (forgiven++ == 0)
+        first_forgiven = at(file, line) + "'" + key + "' value '" + words[i] +
+                         "' read as " + std::string(prefix);
+      words[i] = std::string(prefix);
+    }
+    if (colour && n == 1) words.insert(words.end(), {words[1], words[1]});
+    // One space between the words: a name keeps no leading spaces, trailing ones or a
+    // comment after it.
+    for (std::size_t i = 0; i < words.size(); ++i) {
+      if (i) out += ' ';
+      out += words[i];
+    }
+    out += '\n';
+    ++emitted;
   });
   if (maps > 0)
     std::cerr << "warning: " << first_map
@@ -204,6 +271,17 @@ void prescan_mtl(const std::string& text, const std::string& file) {
                            : std::string())
               << ": texture maps are not rendered (materials use their Kd, Ks and Ke "
                  "colours)\n";
+  if (forgiven > 0)
+    std::cerr << "warning: " << first_forgiven << " (trailing characters ignored"
+              << (forgiven > 1 ? "; " + std::to_string(forgiven - 1) + " more such values"
+                               : std::string())
+              << ")\n";
+  if (unknown > 0)
+    std::cerr << "warning: " << first_unknown << " ignored"
+              << (unknown > 1 ? " (and " + std::to_string(unknown - 1) + " more)"
+                              : std::string())
+              << "\n";
+  return out;
 }
 
 // ---- MTL
@@ -227,13 +305,14 @@ class MtlLibrary : public tinyobj::MaterialReader {
     std::ostringstream text;
     text << in.rdbuf();
     // An exception would have to cross tinyobjloader; it is kept and thrown after it.
+    std::string cleaned;
     try {
-      prescan_mtl(text.str(), path);
+      cleaned = prescan_mtl(text.str(), path);
     } catch (const Error& e) {
       if (refused_.empty()) refused_ = e.what();
       return false;
     }
-    std::istringstream parsed(text.str());
+    std::istringstream parsed(cleaned);
     tinyobj::LoadMtl(names, materials, &parsed, warn, err);
     return true;
   }

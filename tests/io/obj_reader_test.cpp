@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <sstream>
+
 #include "tests/temp_dir.hpp"
 
 #include <unistd.h>
@@ -111,6 +114,41 @@ TEST_F(ObjReader, ReadsCrlfLineEndings) {
   const Material& m = s.materials[s.objects[0].material];
   EXPECT_EQ(m.name, "red");
   EXPECT_FLOAT_EQ(m.diffuse.x, 0.8f);
+}
+
+// What exporters really write, read as they meant it (the issue's own examples): a
+// number with trailing garbage, a name after two spaces, an unknown statement, the
+// format's one-number grey. The truth is the same material written cleanly.
+TEST_F(ObjReader, ForgivesWhatExportersWriteAndReadsItAsMeant) {
+  write("messy.mtl",
+        "# exported\n"
+        "newmtl  Red   \n"
+        "Ka 0.0000c 0 0\n"
+        "Kd 0.8 0.1x 0.1\n"
+        "sheen 0.3\n"
+        "newmtl plain # a comment\n"
+        "Kd 0.5\n");
+  std::ostringstream warnings;  // the reader's warnings go to stderr
+  std::streambuf* const stderr_buffer = std::cerr.rdbuf(warnings.rdbuf());
+  const Scene s = load(std::string("mtllib messy.mtl\n") + kSquare +
+                       "g a\nusemtl Red\nf 1 2 3\ng b\nusemtl plain\nf 1 3 4\n");
+  std::cerr.rdbuf(stderr_buffer);
+  ASSERT_EQ(s.objects.size(), 2u);
+  const Material& red = s.materials[s.objects[0].material];
+  EXPECT_EQ(red.name, "Red") << "the name after two spaces is found by usemtl";
+  EXPECT_FLOAT_EQ(red.diffuse.x, 0.8f);
+  EXPECT_FLOAT_EQ(red.diffuse.y, 0.1f) << "'0.1x' read as 0.1";
+  EXPECT_FLOAT_EQ(red.diffuse.z, 0.1f);
+  const Material& plain = s.materials[s.objects[1].material];
+  EXPECT_EQ(plain.name, "plain");
+  EXPECT_EQ(plain.diffuse, V3f(0.5f, 0.5f, 0.5f)) << "'Kd r' is the grey (r, r, r)";
+  // Each forgiven reading is said, with its file and line.
+  const std::string err = warnings.str();
+  EXPECT_NE(err.find("messy.mtl:3: 'Ka' value '0.0000c' read as 0.0000"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("1 more such values"), std::string::npos) << err;
+  EXPECT_NE(err.find("messy.mtl:5: unknown statement 'sheen' ignored"), std::string::npos)
+      << err;
 }
 
 TEST_F(ObjReader, ResolvesNegativeIndices) {
