@@ -1,6 +1,7 @@
 #pragma once
 // Wavefront OBJ/MTL (tinyobjloader) into a wt::Scene.
 #include "engine/scene/scene.hpp"
+#include "engine/scene/scene_light.hpp"
 
 #include <string>
 
@@ -11,6 +12,7 @@ enum class UpAxis { Y, Z };
 struct ObjOptions {
   double scale = 1.0;     // --scale: the conference room needs 0.003 to be in metres
   UpAxis up = UpAxis::Y;  // --up z rotates a z-up file into the engine's y-up world
+  SceneLight light = SceneLight::Auto;  // --light (engine/scene/scene_light.hpp)
 };
 
 // Every OBJ group or shape becomes one object (split further by material), ids in file

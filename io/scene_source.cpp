@@ -19,8 +19,11 @@ SceneSource load_scene(const std::string& name, const ObjOptions& obj,
     has_path = true;
   } else {
     s.scene = read_obj(name, obj);
-    add_default_lights(s.scene);
   }
+  // A scene from a file gets light that shows it; a built-in one is lit as designed
+  // unless --light asks otherwise.
+  s.light = apply_scene_light(
+      s.scene, has_path && obj.light == SceneLight::Auto ? SceneLight::Scene : obj.light);
   if (!path_file.empty())
     s.path = read_path(path_file);
   else if (!has_path)

@@ -12,6 +12,7 @@ namespace wt {
 struct SceneSource {
   Scene scene;
   CameraPath path;
+  LightChoice light;  // what --light did (scenes from files; built-ins on request)
 };
 
 SceneSource load_scene(const std::string& scene_name, const ObjOptions& obj,

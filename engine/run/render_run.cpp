@@ -326,6 +326,7 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
   const RunOptions& o = st.o;
   RunSetup& setup = st.setup;
   setup.scene_name = st.source.scene.name;
+  setup.light = st.source.light.note;
   setup.triangles = st.source.scene.triangle_count();
   setup.objects = st.source.scene.objects.size();
   setup.first = first;

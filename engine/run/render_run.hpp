@@ -75,6 +75,7 @@ struct RunSetup {
   std::int64_t plan_bytes = 0;
   int pool_frames = 0, window_frames = 0, keyframes_held = 0;
   std::string viewing;      // the metric's conditions (hybrid only; empty otherwise)
+  std::string light;        // what --light did to the scene, and why; empty: nothing
   int first_missing = 0;    // with resume: the first frame to render
   int kept = 0;             // with resume: frames of the selection kept
   std::string fingerprint;  // this run's (run_fingerprint.hpp), in every frame it writes

@@ -51,18 +51,20 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
   t << "program=walkthrough " << program_version() << '\n';
   std::error_code ec;
   if (std::filesystem::is_regular_file(o.scene, ec))
-    t << "scene=obj " << hex64(obj_scene_hash(o.scene)) << " scale " << number(o.obj.scale)
-      << " up " << (o.obj.up == UpAxis::Z ? 'z' : 'y') << '\n';
+    t << "scene=obj " << hex64(obj_scene_hash(o.scene)) << " scale "
+      << number(o.obj.scale) << " up " << (o.obj.up == UpAxis::Z ? 'z' : 'y') << '\n';
   else
     t << "scene=" << o.scene << '\n';
-  t << "path=" << (o.path_file.empty() ? "the scene's own" : hex64(file_hash(o.path_file)))
+  t << "light=" << to_string(o.obj.light) << '\n';
+  t << "path="
+    << (o.path_file.empty() ? "the scene's own" : hex64(file_hash(o.path_file)))
     << " length " << o.length << " repeat " << o.repeat << '\n';
   t << "mode=" << mode_name(o.mode) << '\n';
   t << "size=" << o.width << 'x' << o.height << '\n';
   t << "key_every=" << o.key_every << '\n';
   t << "placement=split " << number(o.placement.split_share) << " holes "
-    << number(o.placement.split_hole_share) << " object " << number(o.placement.object_share)
-    << " group " << o.placement.min_group << '\n';
+    << number(o.placement.split_hole_share) << " object "
+    << number(o.placement.object_share) << " group " << o.placement.min_group << '\n';
   const ViewingConditions& v = o.viewing;
   t << "viewing=ppd " << number(v.ppd) << " fps " << number(fps) << " peak "
     << number(v.peak_luminance) << " black " << number(v.black_level) << " ambient "

@@ -1,5 +1,6 @@
 wt_library(wt_scene
   scene.cpp
+  scene_light.cpp
   camera.cpp
   camera_path.cpp
   atrium.cpp

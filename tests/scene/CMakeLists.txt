@@ -1,2 +1,4 @@
 wt_test(camera_path_test camera_path_test.cpp)
 target_link_libraries(camera_path_test PRIVATE wt_scene)
+wt_test(scene_light_test scene_light_test.cpp)
+target_link_libraries(scene_light_test PRIVATE wt_scene)

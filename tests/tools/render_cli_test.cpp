@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -65,6 +66,43 @@ TEST_F(RenderCli, TheCommandLinesDefaultsAreTheEngines) {
   const double fps = 30;  // the built-in path's rate, the default --fps
   EXPECT_EQ(read_png_text(out("d/0000.png")).at("walkthrough:run"),
             run_fingerprint(defaults, fps).text);
+}
+
+// A room whose only light is a dim lamp (Ke 0.3 on 0.25 m^2, as the lava of the
+// downloaded voxel scene): auto adds the default ceiling lights and says so; --light
+// scene keeps it as the file says, near black. The truth: the frames' mean brightness.
+TEST_F(RenderCli, ADimSceneGetsTheDefaultLightAndSaysSo) {
+  {
+    std::ofstream mtl(out("room.mtl"));
+    mtl << "newmtl wall\nKd 0.6 0.6 0.6\nnewmtl lamp\nKe 0.3 0.3 0.3\nKd 0.5 0.5 0.5\n";
+    std::ofstream obj(out("room.obj"));
+    obj << "mtllib room.mtl\n"
+           "v 0 0 0\nv 4 0 0\nv 4 0 4\nv 0 0 4\nv 0 3 0\nv 4 3 0\nv 4 3 4\nv 0 3 4\n"
+           "v 1.75 2.9 1.75\nv 2.25 2.9 1.75\nv 2.25 2.9 2.25\nv 1.75 2.9 2.25\n"
+           "g room\nusemtl wall\n"
+           "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\n"
+           "g lamp\nusemtl lamp\nf 9 10 11 12\n";
+  }
+  const auto mean_of = [](const Plane<V3f>& p) {
+    double sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) sum += luminance(p[i]);
+    return sum / static_cast<double>(p.size());
+  };
+  const CommandResult lit =
+      run("render --scene " + out("room.obj") + " --mode trace --size 48x36 --frames 0 " +
+          "--out " + out("lit/%04d.png"));
+  ASSERT_EQ(lit.status, 0) << lit.output;
+  EXPECT_NE(lit.output.find("light: the scene's own light is dim"), std::string::npos)
+      << lit.output;
+  const CommandResult own =
+      run("render --scene " + out("room.obj") + " --mode trace --size 48x36 --frames 0 " +
+          "--light scene --quiet --out " + out("own/%04d.png"));
+  ASSERT_EQ(own.status, 0) << own.output;
+  const double lit_mean = mean_of(read_png(out("lit/0000.png")));
+  const double own_mean = mean_of(read_png(out("own/0000.png")));
+  EXPECT_GT(lit_mean, 0.1) << "the default lights show the room";
+  EXPECT_LT(own_mean, 0.02) << "the file's own light leaves it near black";
+  EXPECT_GT(lit_mean, 10 * own_mean);
 }
 
 TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {

@@ -19,7 +19,7 @@ namespace wt {
 
 namespace {
 struct InfoSettings {
-  std::string scene = "atrium", up = "y", path_file, size = "640x480";
+  std::string scene = "atrium", up = "y", path_file, size = "640x480", light = "auto";
   double scale = 1;
   int length = 0, repeat = 1, key_every = 25;
   std::string memory = kDefaultMemory;
@@ -30,6 +30,7 @@ int run_info(const InfoSettings& s) {
   ObjOptions obj;
   obj.scale = s.scale;
   obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
+  obj.light = parse_scene_light(s.light);
   const SceneSource src = load_scene(s.scene, obj, s.path_file);
   const Walkthrough walk(src.path, s.length, s.repeat);
   const Scene& scene = src.scene;
@@ -46,6 +47,11 @@ int run_info(const InfoSettings& s) {
       "%zu; %zu point lights\n",
       by_class[0], by_class[1], by_class[2], by_class[3], by_class[4],
       scene.point_lights.size());
+  std::printf(
+      "  light: the scene's own emitters give %.3g %% of the default ceiling "
+      "lights' power (dim below %.0f %%)%s%s\n",
+      100 * src.light.power_share, 100 * kDimLightShare,
+      src.light.note.empty() ? "" : "; ", src.light.note.c_str());
 
   // The path: length and the frames where the camera rests.
   double length = 0;
@@ -131,6 +137,9 @@ void add_info_command(CLI::App& app, int* status) {
   cmd->add_option("--up", s.up, "OBJ: up axis")
       ->capture_default_str()
       ->check(CLI::IsMember({"y", "z"}));
+  cmd->add_option("--light", s.light, "auto, scene, default or both (as render)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "scene", "default", "both"}));
   cmd->add_option("--path", s.path_file, "camera path (JSON)");
   cmd->add_option("--length", s.length, "resample the path to N frames")
       ->check(CLI::Range(2, 100000000));

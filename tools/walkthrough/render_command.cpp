@@ -66,6 +66,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.scene = s.scene;
   o.obj.scale = s.scale;
   o.obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
+  o.obj.light = parse_scene_light(s.light);
   o.path_file = s.path_file;
   o.length = s.length;
   o.repeat = s.repeat;
@@ -113,6 +114,7 @@ void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o
                format_bytes(o.memory_budget).c_str(), format_bytes(u.plan_bytes).c_str(),
                u.pool_frames, u.window_frames, u.keyframes_held);
   if (!u.viewing.empty()) std::fprintf(stderr, "  metric: %s\n", u.viewing.c_str());
+  if (!u.light.empty()) std::fprintf(stderr, "  light: %s\n", u.light.c_str());
 }
 
 std::string plural(int n, const char* one, const char* many) {
@@ -264,6 +266,13 @@ void add_render_command(CLI::App& app, int* status) {
   cmd->add_option("--up", s.up, "OBJ: up axis")
       ->capture_default_str()
       ->check(CLI::IsMember({"y", "z"}));
+  cmd->add_option(
+         "--light", s.light,
+         "auto (a scene from a file gets the default ceiling lights too when its "
+         "own are dim or missing), scene (its own only), default (the default "
+         "lights only), both")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "scene", "default", "both"}));
   cmd->add_option(
       "--path", s.path_file,
       "camera path (JSON); default: the scene's own, or a walk inside its bounds");
