@@ -1,6 +1,7 @@
 wt_library(wt_io
   obj_reader.cpp
   path_reader.cpp
+  path_writer.cpp
   exr_io.cpp
   png_io.cpp
   output_pattern.cpp

@@ -13,6 +13,8 @@ struct SceneSource {
   Scene scene;
   CameraPath path;
   LightChoice light;  // what --light did (scenes from files; built-ins on request)
+  // The path's origin: "file", "built-in", or the default path's kind ("walk", "orbit").
+  std::string path_kind = "file";
 };
 
 SceneSource load_scene(const std::string& scene_name, const ObjOptions& obj,

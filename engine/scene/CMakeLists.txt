@@ -1,6 +1,7 @@
 wt_library(wt_scene
   scene.cpp
   scene_light.cpp
+  free_space.cpp
   camera.cpp
   camera_path.cpp
   atrium.cpp

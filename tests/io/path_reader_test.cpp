@@ -1,4 +1,5 @@
 #include "io/path_reader.hpp"
+#include "io/path_writer.hpp"
 
 #include "engine/util/error.hpp"
 
@@ -36,6 +37,30 @@ class PathReader : public wt::testing::TempDirTest {
 const char* const kTwoKeys = R"({"fps": 24, "keys": [
   {"frame": 0,  "eye": [0, 1.6, 0], "target": [0, 1.6, 1], "up": [0, 2, 0], "fov": 50},
   {"frame": 60, "eye": [2, 1.6, 5], "target": [3, 1.5, 6]}]})";
+
+// `walkthrough path` writes what the reader reads: the same keys, poses and rate.
+TEST_F(PathReader, AWrittenPathReadsBackAsTheSamePath) {
+  std::vector<PathKey> keys(3);
+  for (int k = 0; k < 3; ++k) {
+    keys[static_cast<std::size_t>(k)].frame = 10.0 * k;
+    keys[static_cast<std::size_t>(k)].eye = Imath::V3d(0.1 * k, 1.6, -0.3 * k);
+    keys[static_cast<std::size_t>(k)].target = Imath::V3d(1.0 / 3.0, 1.5, 2.0 + k);
+    keys[static_cast<std::size_t>(k)].fov = 50.0 + k;
+  }
+  const CameraPath path(keys, 24.0, "test");
+  write_path(file("p.json"), path);
+  const CameraPath back = read_path(file("p.json"));
+  EXPECT_EQ(back.fps(), 24.0);
+  ASSERT_EQ(back.keys().size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(back.keys()[k].frame, path.keys()[k].frame);
+    EXPECT_EQ(back.keys()[k].eye, path.keys()[k].eye) << "doubles written exactly";
+    EXPECT_EQ(back.keys()[k].target, path.keys()[k].target);
+    EXPECT_EQ(back.keys()[k].up, path.keys()[k].up);
+    EXPECT_EQ(back.keys()[k].fov, path.keys()[k].fov);
+  }
+  EXPECT_THROW(write_path(file("no/such/folder/p.json"), path), Error);
+}
 
 TEST_F(PathReader, ReadsKeysAndDefaultsUpAndFov) {
   const CameraPath path = read_path(write("walk.json", kTwoKeys));

@@ -105,6 +105,25 @@ TEST_F(RenderCli, ADimSceneGetsTheDefaultLightAndSaysSo) {
   EXPECT_GT(lit_mean, 10 * own_mean);
 }
 
+// `walkthrough path` writes the path a render would use, as a file render reads back to
+// the same frames.
+TEST_F(RenderCli, ThePathCommandWritesTheFileARenderUses) {
+  const CommandResult p = run("path --scene cornell -o " + out("p.json"));
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_NE(p.output.find("the scene's own path"), std::string::npos) << p.output;
+  const std::string common =
+      "render --scene cornell --mode trace --size 32x24 --frames 7 "
+      "--quiet ";
+  ASSERT_EQ(run(common + "--out " + out("own/%04d.exr")).status, 0);
+  ASSERT_EQ(
+      run(common + "--path " + out("p.json") + " --out " + out("file/%04d.exr")).status,
+      0);
+  const ExrImage a = read_exr(out("own/0007.exr")), b = read_exr(out("file/0007.exr"));
+  ASSERT_TRUE(a.camera && b.camera);
+  EXPECT_EQ(a.camera->eye, b.camera->eye);
+  EXPECT_EQ(run("path --scene cornell").status, 2) << "-o is required";
+}
+
 TEST_F(RenderCli, RendersExrFramesWithDepthAndIds) {
   const CommandResult r =
       run("render --scene cornell --frames 3-4 --size 33x17 --quiet --out " +

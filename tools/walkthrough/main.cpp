@@ -5,6 +5,7 @@
 #include "tools/walkthrough/aqm_command.hpp"
 #include "tools/walkthrough/bench_command.hpp"
 #include "tools/walkthrough/info_command.hpp"
+#include "tools/walkthrough/path_command.hpp"
 #include "tools/walkthrough/render_command.hpp"
 #include "tools/walkthrough/sheet_command.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   wt::add_info_command(app, &status);
   wt::add_bench_command(app, &status);
   wt::add_sheet_command(app, &status);
+  wt::add_path_command(app, &status);
   // The commands run in their callbacks, inside the parse.
   return wt::run_tool(app, argc, argv, [&] { return status; });
 }
