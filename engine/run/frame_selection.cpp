@@ -45,18 +45,48 @@ FrameSelection FrameSelection::parse(const std::string& text) {
   return s;
 }
 
+void FrameSelection::check(int frame_count) const {
+  for (const FrameSpan& s : spans_)
+    if (s.last >= frame_count)
+      throw Error("--frames '" + text() + "': the walkthrough has frames 0-" +
+                  std::to_string(frame_count - 1));
+  if (frame_count < 1) throw Error("the walkthrough has no frames");
+}
+
+bool FrameSelection::contains(int frame) const {
+  if (all()) return frame >= 0;
+  for (const FrameSpan& s : spans_)
+    if (frame >= s.first && frame <= s.last && (frame - s.first) % s.step == 0)
+      return true;
+  return false;
+}
+
+int FrameSelection::first_frame(int frame_count) const {
+  check(frame_count);
+  if (all()) return 0;
+  int first = spans_.front().first;
+  for (const FrameSpan& s : spans_) first = std::min(first, s.first);
+  return first;
+}
+
+int FrameSelection::last_frame(int frame_count) const {
+  check(frame_count);
+  if (all()) return frame_count - 1;
+  int last = 0;
+  for (const FrameSpan& s : spans_)
+    last = std::max(last, s.first + (s.last - s.first) / s.step * s.step);
+  return last;
+}
+
 std::vector<int> FrameSelection::frames(int frame_count) const {
+  check(frame_count);
   std::vector<int> out;
   if (all()) {
     for (int i = 0; i < frame_count; ++i) out.push_back(i);
     return out;
   }
-  for (const FrameSpan& s : spans_) {
-    if (s.last >= frame_count)
-      throw Error("--frames '" + text() + "': the walkthrough has frames 0-" +
-                  std::to_string(frame_count - 1));
+  for (const FrameSpan& s : spans_)
     for (int i = s.first; i <= s.last; i += s.step) out.push_back(i);
-  }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -74,19 +104,43 @@ std::string FrameSelection::text() const {
   return out;
 }
 
-std::vector<RenderStretch> render_stretches(const std::vector<int>& to_write, int halo,
-                                            int frame_count) {
-  std::vector<RenderStretch> out;
-  for (const int f : to_write) {
+void for_each_stretch(int first, int last, const std::function<bool(int)>& writes,
+                      int halo, int frame_count,
+                      const std::function<bool(const RenderStretch&)>& run) {
+  bool open = false;
+  RenderStretch current;
+  for (int f = first; f <= last; ++f) {
+    if (!writes(f)) continue;
     const RenderStretch s{std::max(0, f - halo), std::min(frame_count - 1, f + halo), f,
                           f};
-    if (!out.empty() && s.render_first <= out.back().render_last + 1) {
-      out.back().render_last = s.render_last;
-      out.back().emit_last = f;
-    } else {
-      out.push_back(s);
+    if (open && s.render_first <= current.render_last + 1) {
+      current.render_last = s.render_last;
+      current.emit_last = f;
+      continue;
     }
+    if (open && !run(current)) return;
+    current = s;
+    open = true;
   }
+  if (open) run(current);
+}
+
+std::vector<RenderStretch> render_stretches(const std::vector<int>& to_write, int halo,
+                                            int frame_count) {
+  if (to_write.empty()) return {};
+  std::vector<bool> listed(
+      static_cast<std::size_t>(to_write.back() - to_write.front() + 1));
+  for (const int f : to_write)
+    listed[static_cast<std::size_t>(f - to_write.front())] = true;
+  std::vector<RenderStretch> out;
+  for_each_stretch(
+      to_write.front(), to_write.back(),
+      [&](int f) { return listed[static_cast<std::size_t>(f - to_write.front())]; }, halo,
+      frame_count,
+      [&](const RenderStretch& r) {
+        out.push_back(r);
+        return true;
+      });
   return out;
 }
 

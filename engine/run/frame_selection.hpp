@@ -4,6 +4,7 @@
 // "1,5,9-12"). Every frame is rendered as it is in a run over the whole walkthrough (the
 // stream renders the neighbours it needs and plans each segment the same way), so a
 // selection's frames equal the whole run's.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,15 @@ class FrameSelection {
 
   bool all() const { return spans_.empty(); }
   const std::vector<FrameSpan>& spans() const { return spans_; }
-  // The frames, increasing and without repeats. Throws wt::Error when a frame is past
-  // the walkthrough's last (frame_count - 1).
+  // Throws wt::Error when a frame is past the walkthrough's last (frame_count - 1).
+  void check(int frame_count) const;
+  bool contains(int frame) const;
+  // The first and last frame selected of a walkthrough of frame_count frames (checked).
+  int first_frame(int frame_count) const;
+  int last_frame(int frame_count) const;
+  // The frames, increasing and without repeats (checked). A long walkthrough's frames are
+  // better walked with contains() between first_frame() and last_frame(): this holds
+  // them all.
   std::vector<int> frames(int frame_count) const;
   // As the user would write it: "0-100x2,7"; "all" for the whole walkthrough.
   std::string text() const;
@@ -41,9 +49,15 @@ struct RenderStretch {
   int emit_first = 0, emit_last = 0;
 };
 
-// The stretches that give the frames to write (increasing) with `halo` rendered
-// neighbours on each side inside 0..frame_count-1: stretches that overlap or touch are
-// one, so no frame is rendered twice.
+// The stretches that give the frames to write with `halo` rendered neighbours on each
+// side inside 0..frame_count-1: stretches that overlap or touch are one, so no frame is
+// rendered twice. writes(i) says whether frame i of first..last is to be written. Each
+// stretch is handed to `run` as soon as it is whole, so nothing but the current one is
+// held (a walkthrough of any length); `run` returns false to stop.
+void for_each_stretch(int first, int last, const std::function<bool(int)>& writes,
+                      int halo, int frame_count,
+                      const std::function<bool(const RenderStretch&)>& run);
+// The stretches of a list of frames (increasing), all at once.
 std::vector<RenderStretch> render_stretches(const std::vector<int>& to_write, int halo,
                                             int frame_count);
 

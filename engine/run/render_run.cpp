@@ -97,7 +97,7 @@ struct RenderRun::State {
   std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes, lighting_setup_bytes;
   std::unique_ptr<Tracer> tracer;
   ViewingConditions viewing;
-  std::vector<int> selected;  // the frames to write, increasing
+  FrameSelection selection;  // the frames to write
   std::vector<bool>
       complete;  // of first..last: on disk already (resume), or not selected
   RunFingerprint fingerprint;
@@ -194,14 +194,17 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
                                      ChunkIndex{o.chunk_index, o.chunk_count});
     selection = FrameSelection::range(c.first, c.last);
   }
-  st.selected = selection.frames(walk.frame_count());  // throws past the last frame
-  if (st.selected.empty()) throw Error("the walkthrough has no frames");
-  const int first = st.selected.front(), last = st.selected.back();
-  st.setup.selected = static_cast<int>(st.selected.size());
-  st.setup.selection =
-      selection.all() || static_cast<int>(st.selected.size()) == last - first + 1
-          ? std::to_string(first) + "-" + std::to_string(last)
-          : selection.text();
+  // Throws past the last frame. Frames are walked with contains(), never listed: a
+  // walkthrough of any length holds one bit a frame (`complete`).
+  const int first = selection.first_frame(walk.frame_count()),
+            last = selection.last_frame(walk.frame_count());
+  st.selection = selection;
+  int count = 0;
+  for (int i = first; i <= last; ++i) count += selection.contains(i) ? 1 : 0;
+  st.setup.selected = count;
+  st.setup.selection = count == last - first + 1
+                           ? std::to_string(first) + "-" + std::to_string(last)
+                           : selection.text();
   const double load_seconds = seconds_since(load_start);
   ends("loading the scene and the path", load_seconds);
 
@@ -281,11 +284,13 @@ void RenderRun::scan_existing_frames(int first, int last) {
   setup.fingerprint = st.fingerprint.hash;
   // Frames between the selected ones count as complete: nothing writes them.
   st.complete.assign(static_cast<std::size_t>(last - first + 1), true);
-  for (const int i : st.selected)
-    st.complete[static_cast<std::size_t>(i - first)] = false;
+  for (int i = first; i <= last; ++i)
+    if (st.selection.contains(i))
+      st.complete[static_cast<std::size_t>(i - first)] = false;
   if (!st.write_images) return;
   std::string first_existing;
-  for (const int i : st.selected) {
+  for (int i = first; i <= last; ++i) {
+    if (!st.selection.contains(i)) continue;
     const std::string path = st.pattern->path(i);
     if (!std::filesystem::exists(path)) continue;
     ++setup.existing;
@@ -395,9 +400,6 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   // them. The neighbours outside the selection are rendered but not written, so that the
   // selection's frames equal those of a whole run; a gap wider than the neighbours is
   // not rendered (the stream starts again after it).
-  std::vector<int> to_write;
-  for (const int i : st.selected)
-    if (!st.complete[static_cast<std::size_t>(i - first)]) to_write.push_back(i);
   StreamConfig config;
   config.halo = halo;
   FilterWorkspace paper_workspace;
@@ -486,29 +488,30 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     ++r.written;
     if (hooks.progress) hooks.progress(done, total, account.current());
   };
-  for (const RenderStretch& stretch :
-       render_stretches(to_write, halo, walk.frame_count())) {
-    if (hooks.stop && hooks.stop()) {
-      r.stopped = true;
-      break;
-    }
-    config.render_first = stretch.render_first;
-    config.render_last = stretch.render_last;
-    config.emit_first = stretch.emit_first;
-    config.emit_last = stretch.emit_last;
-    FrameStream stream(config, o.width, o.height, account);
-    const StreamReport report = stream.run(render, write);
-    ++r.stretches;
-    r.source_busy += report.source_busy;
-    r.filter_busy += report.filter_busy;
-    r.output_busy += report.output_busy;
-    r.source_waited += report.source_waited;
-    r.wall += report.wall;
-    if (report.stopped) {
-      r.stopped = true;
-      break;
-    }
-  }
+  const auto to_write = [&](int i) {
+    return !st.complete[static_cast<std::size_t>(i - first)];
+  };
+  for_each_stretch(first, last, to_write, halo, walk.frame_count(),
+                   [&](const RenderStretch& stretch) {
+                     if (hooks.stop && hooks.stop()) {
+                       r.stopped = true;
+                       return false;
+                     }
+                     config.render_first = stretch.render_first;
+                     config.render_last = stretch.render_last;
+                     config.emit_first = stretch.emit_first;
+                     config.emit_last = stretch.emit_last;
+                     FrameStream stream(config, o.width, o.height, account);
+                     const StreamReport report = stream.run(render, write);
+                     ++r.stretches;
+                     r.source_busy += report.source_busy;
+                     r.filter_busy += report.filter_busy;
+                     r.output_busy += report.output_busy;
+                     r.source_waited += report.source_waited;
+                     r.wall += report.wall;
+                     r.stopped = report.stopped;
+                     return !report.stopped;
+                   });
   if (video && !r.stopped) video->finish();
   r.keyframe_busy = frames.keyframe_busy_seconds();
   r.peak_accounted = account.peak();

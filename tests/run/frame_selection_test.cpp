@@ -55,6 +55,43 @@ TEST(FrameSelection, AFramePastTheEndIsTheWalkthroughsFaultNotTheOptions) {
   EXPECT_EQ(s.frames(251).back(), 250);
 }
 
+TEST(FrameSelection, ContainsAndItsEndsAgreeWithTheListedFrames) {
+  for (const char* text : {"5", "0-99", "3-100x7", "1,5,9-12", "40-50x3,7,0-2"}) {
+    const FrameSelection s = FrameSelection::parse(text);
+    const std::vector<int> listed = s.frames(200);
+    EXPECT_EQ(s.first_frame(200), listed.front()) << text;
+    EXPECT_EQ(s.last_frame(200), listed.back()) << text;  // 3-100x7 ends at 94
+    for (int i = 0; i < 200; ++i)
+      EXPECT_EQ(s.contains(i), std::binary_search(listed.begin(), listed.end(), i))
+          << text << " frame " << i;
+  }
+  EXPECT_EQ(FrameSelection().last_frame(7), 6);
+  EXPECT_THROW(FrameSelection::parse("3-9").last_frame(5), Error);
+}
+
+// A walkthrough of any length: the stretches come one at a time, nothing per frame is
+// held, and the caller can stop them.
+TEST(RenderStretches, ComeOneAtATimeOverALongWalkthroughAndStopWhenAsked) {
+  const int n = 10'000'000;
+  long long stretches = 0;
+  RenderStretch last;
+  for_each_stretch(
+      0, n - 1, [](int f) { return f % 10 == 0; }, 1, n,
+      [&](const RenderStretch& r) {
+        ++stretches;
+        last = r;
+        return true;
+      });
+  EXPECT_EQ(stretches, n / 10);
+  EXPECT_EQ(last.emit_first, n - 10);
+  EXPECT_EQ(last.render_last, n - 9);
+  int seen = 0;
+  for_each_stretch(
+      0, n - 1, [](int f) { return f % 10 == 0; }, 1, n,
+      [&](const RenderStretch&) { return ++seen < 3; });
+  EXPECT_EQ(seen, 3);
+}
+
 TEST(FrameSelection, TextReadsBackAsTheSameFrames) {
   for (const char* text : {"5", "0-99", "0-100x2", "1,5,9-12", "7,3-4"}) {
     const FrameSelection s = FrameSelection::parse(text);
