@@ -205,62 +205,57 @@ std::string prescan_mtl(const std::string& text, const std::string& file) {
       out += '\n';
       ++emitted;
     }
-    std::vector<std::string> words(tok.begin(), tok.end());
-    const std::string& key = words[0];
-    std::size_t first = 1, min = 0, max = 0;
-    bool colour = false;
+    // The line as written from its first word to its last (a comment dropped).
+    const auto span = [&](std::size_t from) {
+      return std::string(tok[from].data(),
+                         static_cast<std::size_t>(tok.back().data() + tok.back().size() -
+                                                  tok[from].data()));
+    };
+    const std::string key(tok[0]);
+    // The statements read as numbers: a colour (3 numbers, or 1 for a grey) or one value.
+    bool colour = false, scalar = false;
+    std::size_t first = 1;
     if (key == "Ka" || key == "Kd" || key == "Ks" || key == "Ke" || key == "Tf") {
-      if (tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz")) {
-        min = 0, max = 1u << 30;  // not read
-        first = words.size();
-      } else {
-        min = 1, max = 3, colour = true;
-      }
+      colour =
+          !(tok.size() > 1 && (tok[1] == "spectral" || tok[1] == "xyz"));  // not read
     } else if (key == "Ns" || key == "Ni" || key == "d" || key == "Tr" ||
                key == "illum") {
+      scalar = true;
       if (key == "d" && tok.size() > 1 && tok[1] == "-halo") first = 2;
-      min = max = 1;
     } else if (key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" ||
                key == "decal" || key == "refl") {
       if (maps++ == 0)
         first_map = at(file, line) + key + " '" + std::string(tok.back()) + "'";
-      min = 0, max = 1u << 30, first = words.size();
-    } else if (key == "newmtl") {
-      min = 0, max = 1u << 30, first = words.size();
+    } else if (key != "newmtl" && !known_mtl_statement(key) && unknown++ == 0) {
+      first_unknown = at(file, line) + "unknown statement '" + key + "'";
+    }
+    if (key == "newmtl" && tok.size() > 1) {
       // tinyobjloader keeps the spaces after the keyword in the name ("newmtl  Name" is
       // then not found by "usemtl Name"): the name is the rest of the line, trimmed,
       // inner spaces kept.
-      if (tok.size() > 1)
-        words = {key, std::string(tok[1].data(), static_cast<std::size_t>(
-                                                     tok.back().data() +
-                                                     tok.back().size() - tok[1].data()))};
+      out += "newmtl " + span(1);
+    } else if (colour || scalar) {
+      const std::size_t n = tok.size() - std::min(first, tok.size());
+      if (scalar ? n != 1 : (n != 1 && n != 3))
+        throw Error(at(file, line) + "'" + key + "' needs " +
+                    (colour ? "3 numbers (r g b), or 1 for a grey" : "1 number") +
+                    ", got " + std::to_string(n));
+      std::vector<std::string> words(tok.begin(), tok.end());
+      for (std::size_t i = first; i < words.size(); ++i) {
+        if (finite_number(words[i]) && float_number(words[i])) continue;
+        const std::string_view prefix = number_prefix(words[i]);
+        if (prefix.empty())  // a word, NaN, or past a float: it cannot mean a number
+          throw Error(at(file, line) + "'" + key + "' value '" + words[i] +
+                      "' is not a finite number");
+        if (forgiven++ == 0)
+          first_forgiven = at(file, line) + "'" + key + "' value '" + words[i] +
+                           "' read as " + std::string(prefix);
+        words[i] = std::string(prefix);
+      }
+      if (colour && n == 1) words.insert(words.end(), {words[1], words[1]});
+      for (std::size_t i = 0; i < words.size(); ++i) out += (i ? " " : "") + words[i];
     } else {
-      if (!known_mtl_statement(key) && unknown++ == 0)
-        first_unknown = at(file, line) + "unknown statement '" + key + "'";
-      min = 0, max = 1u << 30, first = words.size();
-    }
-    const std::size_t n = words.size() - std::min(first, words.size());
-    if (max != (1u << 30) && (n < min || n > max || (colour && n == 2)))
-      throw Error(at(file, line) + "'" + key + "' needs " +
-                  (colour ? "3 numbers (r g b), or 1 for a grey" : "1 number") +
-                  ", got " + std::to_string(n));
-    for (std::size_t i = first; i < words.size(); ++i) {
-      if (finite_number(words[i]) && float_number(words[i])) continue;
-      const std::string_view prefix = number_prefix(words[i]);
-      if (prefix.empty())  // a word, NaN, or past a float: it cannot mean a number
-        throw Error(at(file, line) + "'" + key + "' value '" + words[i] +
-                    "' is not a finite number");
-      if (forgiven++ == 0)
-        first_forgiven = at(file, line) + "'" + key + "' value '" + words[i] +
-                         "' read as " + std::string(prefix);
-      words[i] = std::string(prefix);
-    }
-    if (colour && n == 1) words.insert(words.end(), {words[1], words[1]});
-    // One space between the words: a name keeps no leading spaces, trailing ones or a
-    // comment after it.
-    for (std::size_t i = 0; i < words.size(); ++i) {
-      if (i) out += ' ';
-      out += words[i];
+      out += span(0);  // as written (a texture's file name keeps its spaces)
     }
     out += '\n';
     ++emitted;

@@ -8,6 +8,7 @@ add_executable(walkthrough
   walkthrough/contact_sheet.cpp
   walkthrough/sheet_command.cpp
   walkthrough/path_command.cpp
+  walkthrough/scene_file_options.cpp
   walkthrough/progress.cpp
   walkthrough/info_command.cpp
   walkthrough/bench_command.cpp walkthrough/bench_child.cpp walkthrough/bench_stats.cpp walkthrough/bench_quality.cpp walkthrough/bench_report.cpp

@@ -106,12 +106,6 @@ struct RenderRun::State {
 
 namespace {
 
-constexpr const char* kFingerprintKey = "walkthrough:fingerprint";
-constexpr const char* kRunKey = "walkthrough:run";
-// Each frame's own: what made it, for a contact sheet of the folder (walkthrough sheet).
-constexpr const char* kKindKey = "walkthrough:kind";      // key or derived
-constexpr const char* kTracedKey = "walkthrough:traced";  // share of pixels ray traced
-
 std::map<std::string, std::string> frame_metadata(const RunFingerprint& run,
                                                   const FrameStats& fs) {
   char traced[32];

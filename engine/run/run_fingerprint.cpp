@@ -44,6 +44,10 @@ std::map<std::string, std::string> parse_lines(const std::string& text,
 
 }  // namespace
 
+std::map<std::string, std::string> fingerprint_fields(const std::string& text) {
+  return parse_lines(text, nullptr);
+}
+
 const char* program_version() { return WT_VERSION " (git " WT_GIT_COMMIT ")"; }
 
 RunFingerprint run_fingerprint(const RunOptions& o, double fps) {

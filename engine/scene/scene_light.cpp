@@ -67,8 +67,10 @@ double default_light_power(const Imath::Box3f& bounds) {
 
 LightChoice apply_scene_light(Scene& scene, SceneLight light) {
   LightChoice c;
-  const double own = emitted_power(scene);
-  const double panels = default_light_power(scene.bounds());
+  // The panels for this scene, built once: their power decides, and they are what is
+  // appended.
+  Scene stand_in = default_panels(scene.bounds());
+  const double own = emitted_power(scene), panels = emitted_power(stand_in);
   c.power_share = panels > 0 ? own / panels : 0;
   const bool has_own = scene.has_emitters() || !scene.point_lights.empty();
   char share[64];
@@ -84,12 +86,11 @@ LightChoice apply_scene_light(Scene& scene, SceneLight light) {
     c.scene_emitters_off = true;
   }
   const bool dim = has_own && c.power_share < kDimLightShare;
-  const bool add = !has_own || light == SceneLight::Default || light == SceneLight::Both ||
-                   (light == SceneLight::Auto && dim);
+  const bool add = !has_own || light == SceneLight::Default ||
+                   light == SceneLight::Both || (light == SceneLight::Auto && dim);
   if (add) {
     // add_default_lights adds panels only to a scene without emitters; the choice is
     // made here, so they are appended whatever the scene holds.
-    Scene stand_in = default_panels(scene.bounds());
     if (stand_in.objects.size() > 1) {
       scene.materials.push_back(stand_in.materials.back());
       Mesh lights = std::move(stand_in.objects.back());
@@ -107,11 +108,13 @@ LightChoice apply_scene_light(Scene& scene, SceneLight light) {
              " %): the default ceiling lights are added (--light scene renders without "
              "them)";
   else if (light == SceneLight::Default)
-    c.note = "--light default: the scene's emitters are diffuse, the default ceiling "
-             "lights light it";
+    c.note =
+        "--light default: the scene's emitters are diffuse, the default ceiling "
+        "lights light it";
   else if (light == SceneLight::Both)
-    c.note = std::string("--light both: the default ceiling lights are added to the "
-                         "scene's own (") +
+    c.note = std::string(
+                 "--light both: the default ceiling lights are added to the "
+                 "scene's own (") +
              share + " of their power)";
   return c;
 }

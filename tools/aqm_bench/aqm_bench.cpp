@@ -21,6 +21,7 @@
 #include "engine/aqm/global_contrast.hpp"
 #include "engine/aqm/human_thresholds.hpp"
 #include "engine/aqm/spatio_velocity_csf.hpp"
+#include "tools/cli/option_values.hpp"
 #include "tools/cli/tool_main.hpp"
 
 namespace {
@@ -343,9 +344,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick, "timing only");
   app.add_flag("--orientations", orientations_only,
                "the grid of thresholds over orientations only");
-  app.add_option("--runs", runs, "timed runs (medians)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+  wt::add_runs_option(app, runs);
   app.add_option("--data", data, "human detection thresholds (CSV)")
       ->capture_default_str();
   return wt::run_tool(app, argc, argv, [&]() -> int {

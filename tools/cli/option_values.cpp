@@ -57,6 +57,18 @@ CLI::Validator finite_number() {
       "FINITE");
 }
 
+void add_runs_option(CLI::App& app, int& runs) {
+  app.add_option("--runs", runs, "timed runs (medians)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+}
+
+void add_threads_option(CLI::App& app, int& threads) {
+  app.add_option("--threads", threads, "threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+}
+
 void add_scene_options(CLI::App& app, SceneArgs& args) {
   app.add_option("--scene", args.scene, "atrium, cornell or an OBJ file")
       ->capture_default_str();

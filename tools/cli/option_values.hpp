@@ -29,6 +29,10 @@ struct SceneArgs {
 };
 void add_scene_options(CLI::App& app, SceneArgs& args);
 
+// A bench's --runs (timed runs for the medians, 1-1000) and --threads (1-1024).
+void add_runs_option(CLI::App& app, int& runs);
+void add_threads_option(CLI::App& app, int& threads);
+
 // A CLI11 check that refuses NaN and infinities (its range checks let NaN through).
 CLI::Validator finite_number();
 

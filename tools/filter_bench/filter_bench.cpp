@@ -63,12 +63,8 @@ int main(int argc, char** argv) {
       "filter_bench"};
   app.add_option("--size", size, "image size WxH")->capture_default_str();
   app.add_option("--frames", frames_text, "frames A-B")->capture_default_str();
-  app.add_option("--runs", runs, "timed runs (medians)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--threads", threads, "threads")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+  add_runs_option(app, runs);
+  add_threads_option(app, threads);
   app.add_flag("--sweep", sweep, "rows for other Gaussian widths");
   app.add_flag("--time-only", time_only, "times only, no quality rows");
   return wt::run_tool(app, argc, argv, [&]() -> int {

@@ -24,9 +24,7 @@ int main(int argc, char** argv) {
                "hybrid_quality"};
   add_scene_options(app, scene);
   app.add_option("--frames", frames_text, "frames A-B (default: all)");
-  app.add_option("--threads", threads, "threads")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+  add_threads_option(app, threads);
   app.add_option("--key-every", plan.key_every, "initial keyframe spacing")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

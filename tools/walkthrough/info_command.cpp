@@ -10,6 +10,7 @@
 #include "engine/trace/tracer.hpp"
 #include "io/scene_source.hpp"
 #include "tools/cli/option_values.hpp"
+#include "tools/walkthrough/scene_file_options.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -19,19 +20,15 @@ namespace wt {
 
 namespace {
 struct InfoSettings {
-  std::string scene = "atrium", up = "y", path_file, size = "640x480", light = "auto";
-  double scale = 1;
+  std::string scene = "atrium", path_file, size = "640x480";
+  SceneFileArgs file;
   int length = 0, repeat = 1, key_every = 25;
   std::string memory = kDefaultMemory;
 };
 
 int run_info(const InfoSettings& s) {
   const ImageSize size = parse_size(s.size);
-  ObjOptions obj;
-  obj.scale = s.scale;
-  obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
-  obj.light = parse_scene_light(s.light);
-  const SceneSource src = load_scene(s.scene, obj, s.path_file);
+  const SceneSource src = load_scene(s.scene, obj_options(s.file), s.path_file);
   const Walkthrough walk(src.path, s.length, s.repeat);
   const Scene& scene = src.scene;
 
@@ -131,15 +128,7 @@ void add_info_command(CLI::App& app, int* status) {
       "info", "What a render will do and skip, and the memory it needs");
   cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")
       ->capture_default_str();
-  cmd->add_option("--scale", s.scale, "OBJ: scale to metres")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--up", s.up, "OBJ: up axis")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"y", "z"}));
-  cmd->add_option("--light", s.light, "auto, scene, default or both (as render)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "scene", "default", "both"}));
+  add_scene_file_options(cmd, s.file);
   cmd->add_option("--path", s.path_file, "camera path (JSON)");
   cmd->add_option("--length", s.length, "resample the path to N frames")
       ->check(CLI::Range(2, 100000000));

@@ -3,7 +3,7 @@
 #include "engine/scene/scene_light.hpp"
 #include "io/path_writer.hpp"
 #include "io/scene_source.hpp"
-#include "tools/cli/option_values.hpp"
+#include "tools/walkthrough/scene_file_options.hpp"
 
 #include <cstdio>
 #include <memory>
@@ -13,16 +13,12 @@ namespace wt {
 namespace {
 
 struct PathSettings {
-  std::string scene = "atrium", up = "y", light = "auto", out;
-  double scale = 1;
+  std::string scene = "atrium", out;
+  SceneFileArgs file;
 };
 
 int run_path(const PathSettings& s) {
-  ObjOptions obj;
-  obj.scale = s.scale;
-  obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
-  obj.light = parse_scene_light(s.light);
-  const SceneSource src = load_scene(s.scene, obj, "");
+  const SceneSource src = load_scene(s.scene, obj_options(s.file), "");
   write_path(s.out, src.path);
   const char* what = src.path_kind == "orbit"
                          ? "an orbit from outside (the scene is open above, or no walk "
@@ -45,20 +41,12 @@ void add_path_command(CLI::App& app, int* status) {
   auto settings = std::make_shared<PathSettings>();
   PathSettings& s = *settings;
   CLI::App* cmd = app.add_subcommand(
-      "path", "Write the camera path a render would use (the default one of a scene "
-              "without a path: in free space) as a path file to edit");
+      "path",
+      "Write the camera path a render would use (the default one of a scene "
+      "without a path: in free space) as a path file to edit");
   cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")
       ->capture_default_str();
-  cmd->add_option("--scale", s.scale, "OBJ: scale to metres")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber)
-      ->check(finite_number());
-  cmd->add_option("--up", s.up, "OBJ: up axis")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"y", "z"}));
-  cmd->add_option("--light", s.light, "as render (the default lights are geometry too)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "scene", "default", "both"}));
+  add_scene_file_options(cmd, s.file);  // the default lights are geometry the path avoids
   cmd->add_option("-o,--out", s.out, "the path file (.json)")->required();
   cmd->callback([settings, status] { *status = run_path(*settings); });
 }

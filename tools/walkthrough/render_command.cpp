@@ -64,9 +64,7 @@ RunOptions run_options(const RenderSettings& s) {
   }
   o.y4m_420 = s.y4m420;
   o.scene = s.scene;
-  o.obj.scale = s.scale;
-  o.obj.up = s.up == "z" ? UpAxis::Z : UpAxis::Y;
-  o.obj.light = parse_scene_light(s.light);
+  o.obj = obj_options(s.file);
   o.path_file = s.path_file;
   o.length = s.length;
   o.repeat = s.repeat;
@@ -258,21 +256,7 @@ void add_render_command(CLI::App& app, int* status) {
   RenderSettings& s = *settings;
   cmd->add_option("--scene", s.scene, "atrium, cornell, or an OBJ file")
       ->capture_default_str();
-  cmd->add_option("--scale", s.scale,
-                  "OBJ: scale to metres (the conference room needs 0.003)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber)
-      ->check(finite_number());
-  cmd->add_option("--up", s.up, "OBJ: up axis")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"y", "z"}));
-  cmd->add_option(
-         "--light", s.light,
-         "auto (a scene from a file gets the default ceiling lights too when its "
-         "own are dim or missing), scene (its own only), default (the default "
-         "lights only), both")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "scene", "default", "both"}));
+  add_scene_file_options(cmd, s.file);
   cmd->add_option(
       "--path", s.path_file,
       "camera path (JSON); default: the scene's own, or a walk inside its bounds");

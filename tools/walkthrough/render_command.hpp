@@ -1,5 +1,6 @@
 #pragma once
 #include "engine/run/run_memory.hpp"
+#include "tools/walkthrough/scene_file_options.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -9,8 +10,7 @@ namespace wt {
 
 struct RenderSettings {
   std::string scene = "atrium";
-  double scale = 1.0;
-  std::string up = "y";
+  SceneFileArgs file;  // --scale, --up, --light
   std::string path_file;
   int length = 0;
   int repeat = 1;
@@ -42,7 +42,6 @@ struct RenderSettings {
   bool resume = false;
   bool overwrite = true;
   std::string filter = "coverage";
-  std::string light = "auto";
   bool no_filter = false;
   float sigma_space = 0.65f;
   float sigma_time = 2.0f;

@@ -2,6 +2,7 @@
 
 #include "engine/frame/display.hpp"
 #include "engine/run/frame_selection.hpp"
+#include "engine/run/run_fingerprint.hpp"
 #include "engine/util/error.hpp"
 #include "io/exr_io.hpp"
 #include "io/output_pattern.hpp"
@@ -14,7 +15,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <sstream>
 
 namespace wt {
 
@@ -109,17 +109,6 @@ std::vector<FrameFile> find_frames(const std::string& where, const fs::path& out
   return frames;
 }
 
-// key=value lines of the run fingerprint's text (run_fingerprint.cpp).
-std::map<std::string, std::string> run_lines(const std::string& text) {
-  std::map<std::string, std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t eq = line.find('=');
-    if (eq != std::string::npos) out[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  return out;
-}
-
 std::string value(const std::map<std::string, std::string>& m, const std::string& key) {
   const auto it = m.find(key);
   return it == m.end() ? std::string() : it->second;
@@ -147,7 +136,7 @@ int run_sheet(const SheetSettings& s) {
 
   // The run: the fingerprint most frames carry.
   std::map<std::string, int> runs;
-  for (const FrameFile& f : frames) ++runs[value(f.text, "walkthrough:fingerprint")];
+  for (const FrameFile& f : frames) ++runs[value(f.text, kFingerprintKey)];
   std::string run_hash;
   int run_count = 0;
   for (const auto& [hash, n] : runs)
@@ -157,8 +146,8 @@ int run_sheet(const SheetSettings& s) {
     }
   std::map<std::string, std::string> run;
   for (const FrameFile& f : frames)
-    if (value(f.text, "walkthrough:fingerprint") == run_hash && !run_hash.empty()) {
-      run = run_lines(value(f.text, "walkthrough:run"));
+    if (value(f.text, kFingerprintKey) == run_hash && !run_hash.empty()) {
+      run = fingerprint_fields(value(f.text, kRunKey));
       break;
     }
   const std::string mode = value(run, "mode");
@@ -174,10 +163,10 @@ int run_sheet(const SheetSettings& s) {
   double traced = 0;
   int with_share = 0;
   for (const FrameFile& f : frames) {
-    const std::string kind = value(f.text, "walkthrough:kind");
+    const std::string kind = value(f.text, kKindKey);
     keys += kind == "key";
     derived += kind == "derived";
-    const std::string t = value(f.text, "walkthrough:traced");
+    const std::string t = value(f.text, kTracedKey);
     if (!t.empty()) {
       traced += std::atof(t.c_str());
       ++with_share;
@@ -221,8 +210,8 @@ int run_sheet(const SheetSettings& s) {
     t.image = thumbnail(display, s.width);
     thumb_w = t.image.width();
     thumb_h = t.image.height();
-    const std::string kind = value(f.text, "walkthrough:kind");
-    const std::string share = value(f.text, "walkthrough:traced");
+    const std::string kind = value(f.text, kKindKey);
+    const std::string share = value(f.text, kTracedKey);
     t.caption = std::to_string(f.number);
     if (mode == "trace" || mode == "reference") {
       t.caption += " " + mode;
@@ -233,7 +222,7 @@ int run_sheet(const SheetSettings& s) {
       t.caption += " derived";
       if (!share.empty()) t.caption += " " + percent(std::atof(share.c_str()));
     }
-    if (!run_hash.empty() && value(f.text, "walkthrough:fingerprint") != run_hash)
+    if (!run_hash.empty() && value(f.text, kFingerprintKey) != run_hash)
       t.caption += " other run";
     thumbnails.push_back(std::move(t));
   }

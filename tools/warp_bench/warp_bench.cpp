@@ -64,12 +64,8 @@ int main(int argc, char** argv) {
       ->expected(2)
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--runs", runs, "timed runs (medians)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--threads", threads, "threads")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+  add_runs_option(app, runs);
+  add_threads_option(app, threads);
   return wt::run_tool(app, argc, argv, [&]() -> int {
     const ImageSize image = parse_size(size);
     const int width = image.width, height = image.height;
