@@ -29,10 +29,12 @@ float fresnel_dielectric(float cos_i, float eta) {
 }
 
 Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
-                       const IndirectLight& indirect, int max_depth, bool prefilter)
+                       const DirectLight& secondary, const IndirectLight& indirect,
+                       int max_depth, bool prefilter)
     : scene_(scene),
       rtc_(rtc),
       direct_(direct),
+      secondary_(secondary),
       indirect_(indirect),
       max_depth_(max_depth),
       prefilter_(prefilter) {}
@@ -70,7 +72,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
-    direct_.evaluate(s.position, n, e, &m, &wo, &highlight);
+    (depth > 0 ? secondary_ : direct_).evaluate(s.position, n, e, &m, &wo, &highlight);
     if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
     result += highlight;
   }

@@ -22,8 +22,10 @@ struct RayCone {
 class Integrator {
  public:
   // prefilter: patterns over the ray cone's footprint (TraceOptions::prefilter_textures).
+  // secondary: the direct light at the hits of mirror and glass rays (depth >= 1).
   Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
-             const IndirectLight& indirect, int max_depth, bool prefilter = true);
+             const DirectLight& secondary, const IndirectLight& indirect, int max_depth,
+             bool prefilter = true);
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
@@ -36,6 +38,7 @@ class Integrator {
   const Scene& scene_;
   RTCScene rtc_;
   const DirectLight& direct_;
+  const DirectLight& secondary_;
   const IndirectLight& indirect_;
   int max_depth_;
   bool prefilter_ = true;

@@ -95,33 +95,49 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
   embree_ = std::make_unique<EmbreeScene>(scene, options.threads, account);
   direct_ =
       std::make_unique<DirectLight>(scene, embree_->handle(), options.light_samples);
+  if (options.secondary_light_samples != options.light_samples)
+    secondary_direct_ = std::make_unique<DirectLight>(scene, embree_->handle(),
+                                                      options.secondary_light_samples);
   indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(),
                                               options.indirect_rays, options.threads);
   integrator_ =
-      std::make_unique<Integrator>(scene, embree_->handle(), *direct_, *indirect_,
-                                   options.max_depth, options.prefilter_textures);
+      std::make_unique<Integrator>(scene, embree_->handle(), *direct_,
+                                   secondary_direct_ ? *secondary_direct_ : *direct_,
+                                   *indirect_, options.max_depth,
+                                   options.prefilter_textures);
   setup_seconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 Tracer::~Tracer() = default;
 
+namespace {
+std::size_t light_samples_upper_bound(const Scene& scene, const TraceOptions& options) {
+  return DirectLight::bytes_upper_bound(scene, options.light_samples) +
+         (options.secondary_light_samples != options.light_samples
+              ? DirectLight::bytes_upper_bound(scene, options.secondary_light_samples)
+              : 0);
+}
+}  // namespace
+
 std::size_t Tracer::lighting_bytes_upper_bound(const Scene& scene,
                                                const TraceOptions& options) {
-  return DirectLight::bytes_upper_bound(scene, options.light_samples) +
+  return light_samples_upper_bound(scene, options) +
          (options.indirect_rays > 0 ? IndirectLight::stored_bytes(scene) : 0);
 }
 
 std::size_t Tracer::lighting_setup_bytes_upper_bound(const Scene& scene,
                                                      const TraceOptions& options) {
-  return DirectLight::bytes_upper_bound(scene, options.light_samples) +
+  return light_samples_upper_bound(scene, options) +
          (options.indirect_rays > 0
               ? IndirectLight::setup_bytes(scene, options.indirect_rays)
               : 0);
 }
 
 std::size_t Tracer::lighting_bytes() const {
-  return (direct_ ? direct_->bytes() : 0) + (indirect_ ? indirect_->bytes() : 0);
+  return (direct_ ? direct_->bytes() : 0) +
+         (secondary_direct_ ? secondary_direct_->bytes() : 0) +
+         (indirect_ ? indirect_->bytes() : 0);
 }
 
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
