@@ -60,6 +60,7 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("scene geometry", s.scene_bytes, always);
   add("BVH (build peak, upper bound)", s.bvh_bytes, always);
   add("light samples and indirect light", s.lighting_bytes, always);
+  add("texture maps: tile cache (capped) and tables", s.texture_bytes, always);
   add("lighting set-up: gather hits and bounce buffers",
       s.lighting_setup_bytes - s.lighting_bytes, MemoryPhase::SetUp);
   add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +
@@ -73,6 +74,11 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("output: " + std::to_string(plan.output_jobs) + " jobs in flight",
       plan.output_jobs * s.output_bytes);
   return plan;
+}
+
+std::int64_t texture_cache_bytes(std::int64_t budget_bytes) {
+  return std::clamp<std::int64_t>(budget_bytes / 16, std::int64_t{8} << 20,
+                                  std::int64_t{256} << 20);
 }
 
 void require_budget(const MemoryPlan& plan, std::int64_t budget_bytes) {

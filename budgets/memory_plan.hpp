@@ -29,6 +29,9 @@ struct RunShape {
   // The lighting's set-up peak (the kept store included): its work buffers are freed
   // before the first frame's buffers exist, so they share those bytes.
   std::int64_t lighting_setup_bytes = 0;
+  // The texture maps' tile cache at its cap and the texture system's own tables (0: the
+  // scene has no texture maps).
+  std::int64_t texture_bytes = 0;
 };
 
 // When an item is held: for the whole run, only while the scene is set up (before any
@@ -72,6 +75,10 @@ inline constexpr std::int64_t kBvhBytesPerObject = 16 << 10;
 int keyframes_pending(int key_every);
 
 MemoryPlan plan_memory(const RunShape& shape);
+
+// The cap of the texture maps' tile cache for a run of `budget_bytes`: a sixteenth of it,
+// 8 to 256 MiB. The frames do not depend on it (a smaller cache re-reads tiles).
+std::int64_t texture_cache_bytes(std::int64_t budget_bytes);
 
 // Throws wt::Error naming --memory and the minimum when the budget is below the plan.
 void require_budget(const MemoryPlan& plan, std::int64_t budget_bytes);

@@ -54,7 +54,22 @@ std::uint64_t obj_scene_hash(const std::string& obj_path) {
       h = content_hash(name, h);
       const std::filesystem::path mtl = folder / name;
       std::error_code ec;
-      if (std::filesystem::is_regular_file(mtl, ec)) h = content_hash(read_all(mtl), h);
+      if (!std::filesystem::is_regular_file(mtl, ec)) continue;
+      const std::string text = read_all(mtl);
+      h = content_hash(text, h);
+      // The images of its texture maps change the pixels too (the name is the last word;
+      // the reader's other readings of a name find the same files in practice).
+      std::istringstream mtl_lines(text);
+      std::string l;
+      while (std::getline(mtl_lines, l)) {
+        std::istringstream w(l);
+        std::string key, word, last;
+        if (!(w >> key) || key != "map_Kd") continue;
+        while (w >> word) last = word;
+        const std::filesystem::path image = folder / last;
+        if (!last.empty() && std::filesystem::is_regular_file(image, ec))
+          h = content_hash(read_all(image), h);
+      }
     }
   }
   return h;

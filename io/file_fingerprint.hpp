@@ -16,7 +16,8 @@ std::string hex64(std::uint64_t value);  // 16 lower-case hex digits
 // Hash of the file's bytes; throws wt::Error naming the file when it cannot be read.
 std::uint64_t file_hash(const std::string& path);
 // The OBJ's bytes and those of every `mtllib` file beside it that exists (a missing one
-// counts as its name only: the reader warns about it and uses defaults).
+// counts as its name only: the reader warns about it and uses defaults), and of the
+// images their map_Kd statements name.
 std::uint64_t obj_scene_hash(const std::string& obj_path);
 
 }  // namespace wt

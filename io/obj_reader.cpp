@@ -61,6 +61,41 @@ std::string at(const std::string& file, std::size_t line) {
   return file + ":" + std::to_string(line) + ": ";
 }
 
+// The image file a texture statement names ("map_Kd [options] name"), found in `dir`;
+// empty when it is not there. Exporters write options before the name, names with
+// spaces, and Windows separators ("textures\\wood.png"): each reading is tried in turn.
+std::string texture_file(const fs::path& dir, const std::string& arguments) {
+  // MTL texture options and how many values follow each.
+  static const std::pair<const char*, int> kOptions[] = {
+      {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1},   {"-boost", 1}, {"-cc", 1},
+      {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},  {"-o", 3},     {"-s", 3},
+      {"-t", 3},      {"-texres", 1},  {"-type", 1}};
+  std::vector<std::string_view> tok = split_ws(arguments);
+  std::size_t i = 0;
+  while (i < tok.size()) {
+    const auto it = std::find_if(std::begin(kOptions), std::end(kOptions),
+                                 [&](const auto& o) { return tok[i] == o.first; });
+    if (it == std::end(kOptions)) break;
+    i += 1 + static_cast<std::size_t>(it->second);
+  }
+  if (i >= tok.size()) return {};
+  const std::string rest(tok[i].data(), static_cast<std::size_t>(tok.back().data() +
+                                                                tok.back().size() -
+                                                                tok[i].data()));
+  std::vector<std::string> names{rest, std::string(tok.back())};
+  for (std::size_t k = 0, n = names.size(); k < n; ++k) {
+    std::string s = names[k];
+    std::replace(s.begin(), s.end(), '\\', '/');
+    names.push_back(s);
+  }
+  for (const std::string& name : names) {
+    std::error_code ec;
+    const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : dir / name;
+    if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
+  }
+  return {};
+}
+
 // A NUL byte never occurs in an OBJ or MTL text; say "binary" rather than whatever the
 // parser makes of the bytes.
 void refuse_binary(const std::string& text, const std::string& file, const char* kind) {
@@ -222,6 +257,13 @@ std::string prescan_mtl(const std::string& text, const std::string& file) {
                key == "illum") {
       scalar = true;
       if (key == "d" && tok.size() > 1 && tok[1] == "-halo") first = 2;
+    } else if (key == "map_Kd" && tok.size() > 1) {
+      // Rendered (engine/texture/texture_maps.hpp); a file that is not there is the
+      // material's Kd alone.
+      if (texture_file(fs::path(file).parent_path(), span(1)).empty())
+        std::cerr << "warning: " << at(file, line) << "texture '"
+                  << std::string(tok.back())
+                  << "' not found: the material uses its Kd colour alone\n";
     } else if (key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" ||
                key == "decal" || key == "refl") {
       if (maps++ == 0)
@@ -264,8 +306,8 @@ std::string prescan_mtl(const std::string& text, const std::string& file) {
     std::cerr << "warning: " << first_map
               << (maps > 1 ? " and " + std::to_string(maps - 1) + " more texture maps"
                            : std::string())
-              << ": texture maps are not rendered (materials use their Kd, Ks and Ke "
-                 "colours)\n";
+              << ": only map_Kd is rendered (the others' materials use their Ks, Ke and "
+                 "d values)\n";
   if (forgiven > 0)
     std::cerr << "warning: " << first_forgiven << " (trailing characters ignored"
               << (forgiven > 1 ? "; " + std::to_string(forgiven - 1) + " more such values"
@@ -400,36 +442,48 @@ struct VertexKey {
   int position;
   int normal;  // -1: flat
   int qx, qy, qz;
+  int texcoord = -1;  // kept on textured meshes only
   bool operator==(const VertexKey&) const = default;
 };
 
 struct VertexKeyHash {
   std::size_t operator()(const VertexKey& k) const {
     std::size_t h = std::hash<int>()(k.position);
-    for (int v : {k.normal, k.qx, k.qy, k.qz}) h = h * 1000003u ^ std::hash<int>()(v);
+    for (int v : {k.normal, k.qx, k.qy, k.qz, k.texcoord}) h = h * 1000003u ^ std::hash<int>()(v);
     return h;
   }
 };
 
 class MeshBuilder {
  public:
-  explicit MeshBuilder(std::string name, std::uint32_t material) {
+  // textured: the material has a texture map, so corners keep texture coordinates.
+  MeshBuilder(std::string name, std::uint32_t material, bool textured)
+      : textured_(textured) {
     mesh_.name = std::move(name);
     mesh_.material = material;
   }
-  void corner(const VertexKey& key, const V3d& p, const V3d& n) {
+  bool textured() const { return textured_; }
+  void corner(const VertexKey& key, const V3d& p, const V3d& n, const V2f& uv = {0, 0}) {
     const auto [it, added] =
         index_.try_emplace(key, static_cast<std::uint32_t>(mesh_.positions.size()));
     if (added) {
       mesh_.positions.emplace_back(float(p.x), float(p.y), float(p.z));
       mesh_.normals.emplace_back(float(n.x), float(n.y), float(n.z));
+      if (textured_) mesh_.texcoords.push_back(uv);
     }
+    any_texcoord_ |= key.texcoord >= 0;
     mesh_.indices.push_back(it->second);
   }
-  Mesh take() { return std::move(mesh_); }
+  // Faces without texture coordinates show the material's Kd alone.
+  Mesh take() {
+    if (!any_texcoord_) mesh_.texcoords.clear();
+    return std::move(mesh_);
+  }
 
  private:
   Mesh mesh_;
+  bool textured_ = false;
+  bool any_texcoord_ = false;
   std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> index_;
 };
 
@@ -453,6 +507,7 @@ std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m,
                       const std::string& object) {
   const int nv = static_cast<int>(in.attrib.vertices.size() / 3);
   const int nn = static_cast<int>(in.attrib.normals.size() / 3);
+  const int nt = static_cast<int>(in.attrib.texcoords.size() / 2);
   std::size_t dropped = 0;
   for (std::size_t base : faces) {
     tinyobj::index_t idx[3];
@@ -480,14 +535,28 @@ std::size_t add_faces(MeshBuilder& mb, const tinyobj::mesh_t& m,
     const bool has_normals =
         idx[0].normal_index >= 0 && idx[1].normal_index >= 0 && idx[2].normal_index >= 0;
     for (int c = 0; c < 3; ++c) {
+      int vt = -1;
+      V2f uv(0, 0);
+      if (mb.textured() && idx[c].texcoord_index >= 0) {
+        vt = idx[c].texcoord_index;
+        if (vt >= nt)
+          throw Error(in.file + ": object '" + object + "': texture coordinate index " +
+                      std::to_string(vt + 1) + " out of range (the file has " +
+                      std::to_string(nt) + ")");
+        const auto k = static_cast<std::size_t>(vt) * 2;
+        uv = V2f(float(in.attrib.texcoords[k]), float(in.attrib.texcoords[k + 1]));
+        if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+          throw Error(in.file + ": object '" + object + "': texture coordinate " +
+                      std::to_string(vt + 1) + " is not a finite number");
+      }
       if (has_normals) {
         V3d n = in.xf.rotate(attrib3(in.attrib.normals, idx[c].normal_index));
         n = n.length() > 0 ? n.normalized() : flat;  // a zero vn has no direction to give
-        mb.corner({idx[c].vertex_index, idx[c].normal_index, 0, 0, 0}, p[c], n);
+        mb.corner({idx[c].vertex_index, idx[c].normal_index, 0, 0, 0, vt}, p[c], n, uv);
       } else {
         mb.corner({idx[c].vertex_index, -1, quantise(flat.x), quantise(flat.y),
-                   quantise(flat.z)},
-                  p[c], flat);
+                   quantise(flat.z), vt},
+                  p[c], flat, uv);
       }
     }
   }
@@ -585,6 +654,18 @@ Scene read_obj(const std::string& path, const ObjOptions& options) {
   Scene scene;
   scene.name = fs::path(path).stem().string();
   for (const tinyobj::material_t& m : mtl) scene.materials.push_back(convert(m, path));
+  // map_Kd files, each once (prescan_mtl warned about the ones not found).
+  for (std::size_t k = 0; k < mtl.size(); ++k) {
+    Material& m = scene.materials[k];
+    if (mtl[k].diffuse_texname.empty() || m.kind == MaterialClass::Emissive) continue;
+    const std::string file =
+        texture_file(fs::path(path).parent_path(), mtl[k].diffuse_texname);
+    if (file.empty()) continue;
+    const auto it =
+        std::find(scene.texture_files.begin(), scene.texture_files.end(), file);
+    m.diffuse_map = static_cast<std::int32_t>(it - scene.texture_files.begin());
+    if (it == scene.texture_files.end()) scene.texture_files.push_back(file);
+  }
   const auto default_material = static_cast<std::uint32_t>(scene.materials.size());
   bool default_used = false;
 
@@ -604,7 +685,9 @@ Scene read_obj(const std::string& path, const ObjOptions& options) {
           groups.size() == 1
               ? group
               : group + "/" + (id < 0 ? std::string("default") : mtl[id].name);
-      MeshBuilder mb(name, material);
+      MeshBuilder mb(name, material,
+                     material < scene.materials.size() &&
+                         scene.materials[material].diffuse_map >= 0);
       dropped += add_faces(mb, m, faces, loaded, name);
       Mesh mesh = mb.take();
       if (!mesh.indices.empty()) scene.objects.push_back(std::move(mesh));

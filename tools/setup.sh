@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config
   libembree-dev libopenexr-dev libpng-dev libconcurrentqueue-dev libreaderwriterqueue-dev
   libgtest-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libfftw3-dev
+  libopenimageio-dev
   ffmpeg gnuplot-nox)
 # Not installed here: fuzzing (tools/fuzz/run-fuzzers.sh) also needs clang libclang-rt-14-dev.
 missing=()

@@ -245,6 +245,8 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
       Tracer::lighting_bytes_upper_bound(st.source.scene, topt));
   shape.lighting_setup_bytes = static_cast<std::int64_t>(
       Tracer::lighting_setup_bytes_upper_bound(st.source.scene, topt));
+  topt.texture_cache_bytes = static_cast<std::size_t>(texture_cache_bytes(o.memory_budget));
+  shape.texture_bytes = texture_plan_bytes(st.source.scene, topt);
   st.memory = plan_memory(render_shape(shape));
   require_budget(st.memory,
                  o.memory_budget);  // before any work: nothing is built or traced yet

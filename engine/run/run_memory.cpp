@@ -73,6 +73,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
   }
   s.lighting_bytes = in.lighting_bytes;
   s.lighting_setup_bytes = std::max(in.lighting_setup_bytes, in.lighting_bytes);
+  s.texture_bytes = in.texture_bytes;
   return s;
 }
 

@@ -29,7 +29,9 @@ std::size_t Scene::bytes() const {
                   point_lights.capacity() * sizeof(PointLight);
   for (const Mesh& m : objects)
     b += (m.positions.capacity() + m.normals.capacity()) * sizeof(V3f) +
-         m.indices.capacity() * sizeof(std::uint32_t);
+         m.indices.capacity() * sizeof(std::uint32_t) +
+         m.texcoords.capacity() * sizeof(V2f);
+  for (const std::string& f : texture_files) b += f.capacity();
   return b;
 }
 
@@ -73,6 +75,15 @@ void Scene::validate() const {
       if (!finite(m.normals[i]))
         throw Error(obj + ": normal " + std::to_string(i) + " is not finite");
     }
+    if (!m.texcoords.empty() && m.texcoords.size() != m.positions.size())
+      throw Error(obj + ": texture coordinates and positions differ in count");
+    for (std::size_t i = 0; i < m.texcoords.size(); ++i)
+      if (!std::isfinite(m.texcoords[i].x) || !std::isfinite(m.texcoords[i].y))
+        throw Error(obj + ": texture coordinate " + std::to_string(i) +
+                    " is not finite");
+    const std::int32_t map = materials[m.material].diffuse_map;
+    if (map >= 0 && static_cast<std::size_t>(map) >= texture_files.size())
+      throw Error(obj + ": texture map index out of range");
     for (std::uint32_t idx : m.indices)
       if (idx >= m.positions.size())
         throw Error(obj + ": vertex index " + std::to_string(idx) + " out of range");

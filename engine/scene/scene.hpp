@@ -45,9 +45,19 @@ struct Material {
   // of a one-sided emitter is a diffuse surface of albedo Kd.
   bool two_sided = false;
   Pattern pattern = Pattern::None;
+  // MTL map_Kd: an image texture, the index of its file in Scene::texture_files (-1:
+  // none). The albedo is Kd times the map's linear colour (the MTL rule), at the texture
+  // coordinates of the object's Mesh::texcoords.
+  std::int32_t diffuse_map = -1;
   float pattern_period = 0.05f;         // tile size in metres for Pattern::Tiles
   V3f pattern_color{0.1f, 0.1f, 0.1f};  // second colour of the pattern
 };
+
+// An albedo that varies over the surface (a pattern or a texture map): filtered over each
+// sample's footprint, so the tracer computes footprints for it.
+inline bool has_albedo_detail(const Material& m) {
+  return m.pattern != Pattern::None || m.diffuse_map >= 0;
+}
 
 // One object of the scene. Its id is its index in Scene::objects plus one (0 =
 // background).
@@ -57,6 +67,9 @@ struct Mesh {
   std::vector<V3f> positions;
   std::vector<V3f> normals;            // one per position, unit length (shading normals)
   std::vector<std::uint32_t> indices;  // three per triangle
+  // OBJ texture coordinates (v up), one per position; empty unless the material has a
+  // texture map.
+  std::vector<V2f> texcoords;
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
@@ -72,6 +85,8 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Mesh> objects;
   std::vector<PointLight> point_lights;
+  // The image files of the materials' texture maps (paths as found beside the MTL).
+  std::vector<std::string> texture_files;
 
   std::size_t triangle_count() const;
   Imath::Box3f bounds() const;

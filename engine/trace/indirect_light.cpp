@@ -309,7 +309,7 @@ void smooth(const std::vector<PointRef>& pts, float cell, std::vector<V3f>& valu
 }  // namespace
 
 IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
-                             int threads)
+                             int threads, const TextureMaps* maps)
     : scene_(scene) {
   const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
   stores_.resize(scene.objects.size());
@@ -394,9 +394,15 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
   std::vector<GatherHit> hits(items.size() * kept);
   // The diffuse reflectance over pi of each object, as the gather weights it.
   std::vector<V3f> reflectance(scene.objects.size());
-  for (std::size_t o = 0; o < scene.objects.size(); ++o)
-    reflectance[o] = mean_albedo(scene.materials[scene.objects[o].material]) *
-                     std::numbers::inv_pi_v<float>;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const Material& m = scene.materials[scene.objects[o].material];
+    V3f albedo = mean_albedo(m);
+    if (maps && m.diffuse_map >= 0 && !scene.objects[o].texcoords.empty()) {
+      const V3f mean = maps->mean(static_cast<std::size_t>(m.diffuse_map));
+      albedo = V3f(albedo.x * mean.x, albedo.y * mean.y, albedo.z * mean.z);
+    }
+    reflectance[o] = albedo * std::numbers::inv_pi_v<float>;
+  }
   for_items([&](const Item& it) {
     const PointRef& p = points[it.object][it.point()];
     const V3f nrm = it.back() ? -p.normal : p.normal;

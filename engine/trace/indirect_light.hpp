@@ -11,6 +11,7 @@
 // so that large surfaces still get a smoothly varying indirect light. The geometry that
 // is traced is left as it is (no T-junction cracks).
 #include "engine/trace/direct_light.hpp"
+#include "engine/texture/texture_maps.hpp"
 #include "engine/trace/surface.hpp"
 
 #include <embree3/rtcore.h>
@@ -23,7 +24,9 @@ class IndirectLight {
  public:
   // rays_per_point = 0 turns indirect light off; fewer are used when the scene has many
   // points (a fixed budget of gather rays).
-  IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads);
+  // maps: the scene's texture maps (null: none), whose mean colours the bounces see.
+  IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads,
+                const TextureMaps* maps = nullptr);
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }

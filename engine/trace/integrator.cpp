@@ -30,14 +30,29 @@ float fresnel_dielectric(float cos_i, float eta) {
 
 Integrator::Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
                        const DirectLight& secondary, const IndirectLight& indirect,
-                       int max_depth, bool prefilter)
+                       int max_depth, bool prefilter, const TextureMaps* maps)
     : scene_(scene),
       rtc_(rtc),
       direct_(direct),
       secondary_(secondary),
       indirect_(indirect),
       max_depth_(max_depth),
-      prefilter_(prefilter) {}
+      prefilter_(prefilter),
+      maps_(maps) {}
+
+V3f Integrator::albedo(const SurfacePoint& s) const {
+  const Material& m = *s.material;
+  if (m.diffuse_map >= 0 && maps_) {
+    const Mesh& mesh = scene_.objects[s.object];
+    if (!mesh.texcoords.empty()) {
+      const V3f t = maps_->lookup(
+          static_cast<std::size_t>(m.diffuse_map),
+          texture_coordinates(mesh, s.primitive, s.u, s.v, s.footprint));
+      return V3f(m.diffuse.x * t.x, m.diffuse.y * t.y, m.diffuse.z * t.z);
+    }
+  }
+  return albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
+}
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight,
                          const RayCone& cone) const {
@@ -49,7 +64,7 @@ V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weig
   // widens again (a negative width); the footprint takes its size.
   s.cone_width = cone.width + rh.ray.tfar * cone.spread;
   s.cone_spread = cone.spread;
-  if (prefilter_ && s.material->pattern != Pattern::None)
+  if (prefilter_ && has_albedo_detail(*s.material))
     s.footprint = cone_footprint(wi, s.geometric_normal, std::abs(s.cone_width));
   return shade(s, wi, depth, weight);
 }
@@ -65,10 +80,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   V3f result = emits ? m.emission : V3f(0, 0, 0);
 
   // The diffuse part, shared by every class (mirrors and glass have little of it).
-  const V3f albedo =
-      s.has_albedo
-          ? s.albedo
-          : albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);
+  const V3f albedo = s.has_albedo ? s.albedo : this->albedo(s);
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;

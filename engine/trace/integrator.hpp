@@ -4,6 +4,7 @@
 // depth limit. Deterministic: no random numbers anywhere.
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/indirect_light.hpp"
+#include "engine/texture/texture_maps.hpp"
 #include "engine/trace/surface.hpp"
 
 #include <embree3/rtcore.h>
@@ -22,10 +23,14 @@ struct RayCone {
 class Integrator {
  public:
   // prefilter: patterns over the ray cone's footprint (TraceOptions::prefilter_textures).
-  // secondary: the direct light at the hits of mirror and glass rays (depth >= 1).
+  // secondary: the direct light at the hits of mirror and glass rays (depth >= 1);
+  // maps: the scene's texture maps (null: none, materials use Kd alone).
   Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
              const DirectLight& secondary, const IndirectLight& indirect, int max_depth,
-             bool prefilter = true);
+             bool prefilter = true, const TextureMaps* maps = nullptr);
+  // The diffuse albedo at s: Kd, its pattern or Kd times its texture map, filtered over
+  // s.footprint.
+  V3f albedo(const SurfacePoint& s) const;
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
@@ -42,6 +47,7 @@ class Integrator {
   const IndirectLight& indirect_;
   int max_depth_;
   bool prefilter_ = true;
+  const TextureMaps* maps_ = nullptr;
 };
 
 // Fresnel reflectance of a dielectric interface for unpolarised light; cos_i >= 0,

@@ -78,7 +78,7 @@ SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p,
                               p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
   const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  if (prefilter && s.material->pattern != Pattern::None)
+  if (prefilter && has_albedo_detail(*s.material))
     s.footprint = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
   // The cone of secondary rays: as wide across the ray as a sample spacing at this depth,
   // spreading by the angle between neighbouring primary rays.
@@ -98,18 +98,32 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
   if (options.secondary_light_samples != options.light_samples)
     secondary_direct_ = std::make_unique<DirectLight>(scene, embree_->handle(),
                                                       options.secondary_light_samples);
+  if (!scene.texture_files.empty()) {
+    TextureMapOptions maps;
+    maps.cache_bytes = options.texture_cache_bytes;
+    maps.threads = options.threads;
+    textures_ = std::make_unique<TextureMaps>(scene.texture_files, maps);
+  }
   indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(),
-                                              options.indirect_rays, options.threads);
+                                              options.indirect_rays, options.threads,
+                                              textures_.get());
   integrator_ =
       std::make_unique<Integrator>(scene, embree_->handle(), *direct_,
                                    secondary_direct_ ? *secondary_direct_ : *direct_,
                                    *indirect_, options.max_depth,
-                                   options.prefilter_textures);
+                                   options.prefilter_textures, textures_.get());
   setup_seconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 Tracer::~Tracer() = default;
+
+std::int64_t texture_plan_bytes(const Scene& scene, const TraceOptions& options) {
+  if (scene.texture_files.empty()) return 0;
+  return static_cast<std::int64_t>(
+      options.texture_cache_bytes +
+      TextureMaps::overhead_bytes(scene.texture_files.size(), options.threads));
+}
 
 namespace {
 std::size_t light_samples_upper_bound(const Scene& scene, const TraceOptions& options) {

@@ -6,6 +6,7 @@
 #include "engine/frame/primary_hit.hpp"
 #include "engine/scene/scene.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -18,6 +19,7 @@ class EmbreeScene;
 class DirectLight;
 class IndirectLight;
 class Integrator;
+class TextureMaps;
 
 struct TraceOptions {
   int threads = 0;         // 0 = all cores
@@ -36,12 +38,19 @@ struct TraceOptions {
   // Procedural patterns averaged over each sample's footprint (ray differentials, ray
   // cones); false: point-sampled, as a renderer without texture filtering (they alias).
   bool prefilter_textures = true;
+  // The cap of the texture maps' tile cache (budgets/ sizes it; the images do not change
+  // with it, only how often tiles are re-read).
+  std::size_t texture_cache_bytes = std::size_t{64} << 20;
 };
 
 struct TraceStats {
   std::uint64_t primary_rays = 0;
   std::uint64_t pixels = 0;
 };
+
+// What the tracer's texture maps hold for `scene`: the tile cache at its cap and the
+// texture system's tables; 0 without texture maps.
+std::int64_t texture_plan_bytes(const Scene& scene, const TraceOptions& options);
 
 class Tracer {
  public:
@@ -72,6 +81,7 @@ class Tracer {
   double setup_seconds() const { return setup_seconds_; }
   int light_sample_count() const;
   const IndirectLight& indirect_light() const { return *indirect_; }
+  const TextureMaps* texture_maps() const { return textures_.get(); }
   // The bytes of the light samples and the indirect light store (the BVH is counted
   // through Embree's memory monitor).
   std::size_t lighting_bytes() const;
@@ -91,6 +101,7 @@ class Tracer {
   std::unique_ptr<EmbreeScene> embree_;
   std::unique_ptr<DirectLight> direct_;
   std::unique_ptr<DirectLight> secondary_direct_;  // null: direct_ serves every depth
+  std::unique_ptr<TextureMaps> textures_;  // null: the scene has none
   std::unique_ptr<IndirectLight> indirect_;
   std::unique_ptr<Integrator> integrator_;
   double setup_seconds_ = 0;

@@ -151,6 +151,58 @@ TEST_F(ObjReader, ForgivesWhatExportersWriteAndReadsItAsMeant) {
       << err;
 }
 
+// map_Kd as exporters write it: options before the name, Windows separators, a name
+// with spaces; each texture file listed once; corners split where their vt differ; a
+// missing file warned with its line, the material then Kd alone; faces without vt Kd
+// alone; a vt index past the file's refused.
+TEST_F(ObjReader, ReadsDiffuseTextureMapsAndTheirCoordinates) {
+  fs::create_directories(dir_ / "tex");
+  write("tex/wood grain.png", "image bytes: the reader only finds the file");
+  write("tex/stone.png", "image bytes");
+  write("maps.mtl",
+        "newmtl wood\nKd 1 1 1\nmap_Kd -s 2 2 1 -bm 0.5 tex/wood grain.png\n"
+        "newmtl stone\nKd 0.5 0.5 0.5\nmap_Kd tex\\stone.png\n"
+        "newmtl again\nmap_Kd tex/stone.png\n"
+        "newmtl lost\nKd 0.3 0.3 0.3\nmap_Kd tex/lost.png\n");
+  std::ostringstream warnings;
+  std::streambuf* const stderr_buffer = std::cerr.rdbuf(warnings.rdbuf());
+  const Scene s = load(std::string("mtllib maps.mtl\n") + kSquare +
+                       "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                       "g w\nusemtl wood\nf 1/1 2/2 3/3\nf 1/5 3/3 4/4\n"
+                       "g s\nusemtl stone\nf 1/1 2/2 3/3\n"
+                       "g a\nusemtl again\nf 1 2 3\n"
+                       "g l\nusemtl lost\nf 1/1 2/2 3/3\n");
+  std::cerr.rdbuf(stderr_buffer);
+  ASSERT_EQ(s.texture_files.size(), 2u) << "stone.png is listed once";
+  EXPECT_NE(s.texture_files[0].find("wood grain.png"), std::string::npos);
+  EXPECT_NE(s.texture_files[1].find("stone.png"), std::string::npos);
+  ASSERT_EQ(s.objects.size(), 4u);
+  const Mesh& wood = s.objects[0];
+  EXPECT_EQ(s.materials[wood.material].diffuse_map, 0);
+  // Corner 1 has two vt (1 and 5): two vertices; 3 shared.
+  EXPECT_EQ(wood.positions.size(), 5u);
+  ASSERT_EQ(wood.texcoords.size(), wood.positions.size());
+  EXPECT_EQ(wood.texcoords[wood.indices[1]], V2f(1, 0));
+  EXPECT_EQ(wood.texcoords[wood.indices[3]], V2f(0.5f, 0.5f));
+  EXPECT_EQ(s.materials[s.objects[1].material].diffuse_map, 1);
+  EXPECT_EQ(s.materials[s.objects[2].material].diffuse_map, 1);
+  EXPECT_TRUE(s.objects[2].texcoords.empty()) << "faces without vt: Kd alone";
+  EXPECT_EQ(s.materials[s.objects[3].material].diffuse_map, -1);
+  const std::string err = warnings.str();
+  EXPECT_NE(err.find("maps.mtl:11: texture 'tex/lost.png' not found: the material uses "
+                     "its Kd colour alone"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("stone.png"), std::string::npos) << err;
+  // A vt index the file does not have cannot mean anything.
+  write("bad.mtl", "newmtl wood\nmap_Kd tex/stone.png\n");
+  const std::string msg =
+      error_for(std::string("mtllib bad.mtl\n") + kSquare + "vt 0 0\nusemtl wood\nf 1/1 2/1 3/7\n");
+  EXPECT_NE(msg.find("texture coordinate index 7 out of range (the file has 1)"),
+            std::string::npos)
+      << msg;
+}
+
 TEST_F(ObjReader, ResolvesNegativeIndices) {
   const Scene s = load(
       "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 "

@@ -244,10 +244,14 @@ TEST_F(BadInput, AMissingTextureIsNamedAndTheColoursAreRendered) {
         "newmtl a\nKd 0.6 0.5 0.4\nmap_Kd textures/missing.png\nmap_Bump "
         "textures/missing_bump.png\n");
   const ProcessResult r = run(std::string(kRender) + "--scene {d}/s.obj");
-  EXPECT_NE(r.err.find("m.mtl:3: map_Kd 'textures/missing.png' and 1 more texture maps"),
+  EXPECT_NE(r.err.find("m.mtl:3: texture 'textures/missing.png' not found: the material "
+                       "uses its Kd colour alone"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("not rendered"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("m.mtl:4: map_Bump 'textures/missing_bump.png': only map_Kd is "
+                       "rendered"),
+            std::string::npos)
+      << r.err;
   expect_frames(r, 2);
 }
 

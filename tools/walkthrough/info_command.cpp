@@ -109,6 +109,10 @@ int run_info(const InfoSettings& s) {
         Tracer::lighting_bytes_upper_bound(scene, TraceOptions{}));
     in.lighting_setup_bytes = static_cast<std::int64_t>(
         Tracer::lighting_setup_bytes_upper_bound(scene, TraceOptions{}));
+    TraceOptions topt;
+    topt.texture_cache_bytes = static_cast<std::size_t>(
+        texture_cache_bytes(parse_byte_size(s.memory, "--memory")));
+    in.texture_bytes = texture_plan_bytes(scene, topt);
     const MemoryPlan plan = plan_memory(render_shape(in));
     std::printf("  %-9s %s minimum%s\n", mode_name(mode),
                 format_bytes(plan.total()).c_str(),

@@ -1,0 +1,274 @@
+#include "engine/texture/texture_maps.hpp"
+
+#include "engine/util/error.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+namespace wt {
+
+namespace fs = std::filesystem;
+
+float srgb_to_linear(float e) {
+  if (!(e > 0.0f)) return 0.0f;
+  if (e <= 0.04045f) return e / 12.92f;
+  return std::pow((e + 0.055f) / 1.055f, 2.4f);
+}
+
+namespace {
+
+// Bumped when the conversion changes, so that older cached files are not reused.
+constexpr const char* kConversion = "walkthrough-texture-1";
+
+std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 0xcbf29ce484222325ull) {
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string hex(std::uint64_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) s[static_cast<std::size_t>(i)] = digits[v & 15];
+  return s;
+}
+
+std::string default_folder() {
+  if (const char* e = std::getenv("WALKTHROUGH_TEXTURE_CACHE"); e && *e) return e;
+  if (const char* e = std::getenv("XDG_CACHE_HOME"); e && *e)
+    return (fs::path(e) / "walkthrough" / "textures").string();
+  if (const char* e = std::getenv("HOME"); e && *e)
+    return (fs::path(e) / ".cache" / "walkthrough" / "textures").string();
+  return (fs::temp_directory_path() / "walkthrough-textures").string();
+}
+
+// The source converted: linear light, tiled 64 x 64, MIP-mapped, half floats, repeating.
+// Written under a temporary name and renamed, so that runs converting the same file at
+// once (chunks rendered side by side) never read a half-written one.
+bool convert(const std::string& source, const std::string& target, int threads,
+             std::string& why) {
+  OIIO::ImageBuf in(source);
+  if (!in.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    why = in.geterror();
+    return false;
+  }
+  const OIIO::ImageSpec& spec = in.spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    why = "no pixels";
+    return false;
+  }
+  // Integer images are display-encoded (sRGB); float images hold light already.
+  const bool encoded = !in.nativespec().format.is_floating_point();
+  const int colour = std::min(spec.nchannels, spec.alpha_channel == 1 ? 1 : 3);
+  const int keep = spec.nchannels >= 3 ? 3 : 1;
+  const auto n = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height);
+  const auto nc = static_cast<std::size_t>(spec.nchannels);
+  std::vector<float> pixels(n * nc);
+  if (!in.get_pixels(in.roi(), OIIO::TypeDesc::FLOAT, pixels.data())) {
+    why = in.geterror();
+    return false;
+  }
+  OIIO::ImageBuf lin(OIIO::ImageSpec(spec.width, spec.height, keep, OIIO::TypeDesc::FLOAT));
+  std::vector<float> out(n * static_cast<std::size_t>(keep));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < keep; ++c) {
+      float v = pixels[i * nc + static_cast<std::size_t>(std::min(c, colour - 1))];
+      if (!std::isfinite(v)) v = 0.0f;
+      out[i * static_cast<std::size_t>(keep) + static_cast<std::size_t>(c)] =
+          encoded ? srgb_to_linear(v) : std::max(v, 0.0f);
+    }
+  lin.set_pixels(lin.roi(), OIIO::TypeDesc::FLOAT, out.data());
+  OIIO::ImageSpec config;
+  config.set_format(OIIO::TypeDesc::HALF);
+  config.tile_width = config.tile_height = 64;
+  config.attribute("wrapmodes", "periodic,periodic");
+  config.attribute("compression", "zip");
+  config.attribute("maketx:fileformatname", "openexr");
+  config.attribute("maketx:filtername", "box");
+  config.attribute("maketx:threads", threads);
+  const std::string temporary =
+      target + ".tmp" + std::to_string(static_cast<long>(::getpid())) + ".exr";
+  std::stringstream log;
+  if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, lin, temporary,
+                                        config, &log)) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    why = OIIO::geterror();
+    if (why.empty()) why = log.str();
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    why = "cannot rename into " + target;
+    return false;
+  }
+  return true;
+}
+
+std::string read_bytes(const std::string& path, bool& ok) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream b;
+  b << f.rdbuf();
+  ok = static_cast<bool>(f) || f.eof();
+  return b.str();
+}
+
+}  // namespace
+
+TextureCoordinates texture_coordinates(const Mesh& mesh, std::uint32_t primitive, float u,
+                                       float v, const Footprint& footprint) {
+  TextureCoordinates out;
+  const std::uint32_t* tri = &mesh.indices[3 * static_cast<std::size_t>(primitive)];
+  const V2f &t0 = mesh.texcoords[tri[0]], &t1 = mesh.texcoords[tri[1]],
+            &t2 = mesh.texcoords[tri[2]];
+  out.uv = t0 * (1.0f - u - v) + t1 * u + t2 * v;
+  // A move d in the triangle's plane is a e1 + b e2; solving the 2 x 2 Gram system for
+  // (a, b) gives the texture-space move a (t1 - t0) + b (t2 - t0).
+  const V3f &p0 = mesh.positions[tri[0]];
+  const V3f e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
+  const double g11 = e1.dot(e1), g12 = e1.dot(e2), g22 = e2.dot(e2);
+  const double det = g11 * g22 - g12 * g12;
+  if (!(det > 1e-12 * g11 * g22) || !std::isfinite(det)) return out;
+  const V2f d1 = t1 - t0, d2 = t2 - t0;
+  auto map = [&](const V3f& d) {
+    const double r1 = e1.dot(d), r2 = e2.dot(d);
+    const auto a = static_cast<float>((g22 * r1 - g12 * r2) / det);
+    const auto b = static_cast<float>((g11 * r2 - g12 * r1) / det);
+    const V2f m = d1 * a + d2 * b;
+    return std::isfinite(m.x) && std::isfinite(m.y) ? m : V2f(0, 0);
+  };
+  out.duv_dx = map(footprint.dpdx);
+  out.duv_dy = map(footprint.dpdy);
+  return out;
+}
+
+struct TextureMaps::System {
+  OIIO::TextureSystem* ts = nullptr;
+  ~System() {
+    if (ts) OIIO::TextureSystem::destroy(ts);
+  }
+};
+
+struct TextureMaps::Map {
+  std::string source, converted;
+  OIIO::TextureSystem::TextureHandle* handle = nullptr;
+  int channels = 0;
+  V3f mean{1, 1, 1};
+};
+
+TextureMaps::TextureMaps(const std::vector<std::string>& files,
+                         const TextureMapOptions& options)
+    : system_(std::make_unique<System>()),
+      cache_bytes_(options.cache_bytes),
+      folder_(options.cache_folder.empty() ? default_folder() : options.cache_folder) {
+  maps_.resize(files.size());
+  if (files.empty()) return;
+  std::error_code ec;
+  fs::create_directories(folder_, ec);
+  if (!fs::is_directory(folder_, ec))
+    throw Error("texture cache folder '" + folder_ +
+                "' cannot be created (set WALKTHROUGH_TEXTURE_CACHE to another folder)");
+  const int threads =
+      options.threads > 0
+          ? options.threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  system_->ts = OIIO::TextureSystem::create(false);
+  OIIO::TextureSystem& ts = *system_->ts;
+  ts.attribute("max_memory_MB",
+               std::max(1.0f, static_cast<float>(static_cast<double>(cache_bytes_) /
+                                                 (1 << 20))));
+  ts.attribute("autotile", 0);
+  ts.attribute("automip", 0);
+  ts.attribute("accept_untiled", 1);
+  ts.attribute("max_open_files", 64);
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    Map& m = maps_[k];
+    m.source = files[k];
+    bool read = false;
+    const std::string bytes = read_bytes(files[k], read);
+    if (!read || bytes.empty()) {
+      std::cerr << "warning: texture '" << files[k]
+                << "' cannot be read: its material uses its Kd colour alone\n";
+      continue;
+    }
+    m.converted =
+        (fs::path(folder_) / (hex(fnv1a(bytes, fnv1a(kConversion))) + ".exr")).string();
+    if (!fs::is_regular_file(m.converted, ec)) {
+      std::string why;
+      if (!convert(files[k], m.converted, threads, why)) {
+        std::cerr << "warning: texture '" << files[k] << "' cannot be read ("
+                  << why.substr(0, why.find('\n'))
+                  << "): its material uses its Kd colour alone\n";
+        m.converted.clear();
+        continue;
+      }
+    }
+    converted_bytes_ += static_cast<std::size_t>(fs::file_size(m.converted, ec));
+    m.handle = ts.get_texture_handle(OIIO::ustring(m.converted));
+    const OIIO::ImageSpec* spec = m.handle ? ts.imagespec(m.handle, nullptr, 0) : nullptr;
+    if (!spec) {
+      std::cerr << "warning: texture '" << files[k] << "' cannot be read ("
+                << ts.geterror() << "): its material uses its Kd colour alone\n";
+      m.handle = nullptr;
+      continue;
+    }
+    m.channels = std::min(spec->nchannels, 3);
+    // A footprint as large as the texture reads its coarsest level: the mean.
+    m.mean = lookup(k, {{0.5f, 0.5f}, {1.0f, 0.0f}, {0.0f, 1.0f}});
+  }
+}
+
+TextureMaps::~TextureMaps() = default;
+
+std::size_t TextureMaps::size() const { return maps_.size(); }
+
+bool TextureMaps::loaded(std::size_t k) const {
+  return k < maps_.size() && maps_[k].handle != nullptr;
+}
+
+V3f TextureMaps::lookup(std::size_t k, const TextureCoordinates& at) const {
+  if (!loaded(k)) return V3f(1, 1, 1);
+  const Map& m = maps_[k];
+  OIIO::TextureSystem& ts = *system_->ts;
+  OIIO::TextureOpt opt;
+  opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
+  opt.mipmode = OIIO::TextureOpt::MipModeAniso;
+  opt.interpmode = OIIO::TextureOpt::InterpBilinear;
+  float r[3] = {1, 1, 1};
+  // OBJ's v points up the image, the TextureSystem's t down.
+  const bool ok = ts.texture(m.handle, ts.get_perthread_info(), opt, at.uv.x,
+                             1.0f - at.uv.y, at.duv_dx.x, -at.duv_dx.y, at.duv_dy.x,
+                             -at.duv_dy.y, m.channels, r);
+  if (!ok) return V3f(1, 1, 1);
+  if (m.channels == 1) return V3f(r[0], r[0], r[0]);
+  return V3f(r[0], r[1], r[2]);
+}
+
+V3f TextureMaps::mean(std::size_t k) const {
+  return loaded(k) ? maps_[k].mean : V3f(1, 1, 1);
+}
+
+std::size_t TextureMaps::overhead_bytes(std::size_t files, int threads) {
+  // Per file: its spec and MIP tables; per thread: the micro-cache and tile pointers.
+  return (files * 16 + static_cast<std::size_t>(std::max(threads, 1)) * 64) << 10;
+}
+
+}  // namespace wt
