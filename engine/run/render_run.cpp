@@ -1,5 +1,6 @@
 #include "engine/run/render_run.hpp"
 
+#include "budgets/byte_size.hpp"
 #include "budgets/memory_account.hpp"
 #include "budgets/memory_plan.hpp"
 #include "engine/filter/coverage_antialiasing.hpp"
@@ -12,6 +13,7 @@
 #include "engine/run/run_memory.hpp"
 #include "engine/stream/frame_stream.hpp"
 #include "engine/texture/retexture.hpp"
+#include "engine/texture/texture_maps.hpp"
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/util/error.hpp"
@@ -339,6 +341,15 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
     setup.bvh_bytes = st.tracer->embree().bytes();
     setup.bvh_build_peak_bytes = st.tracer->embree().build_peak_bytes();
     setup.light_samples = st.tracer->light_sample_count();
+    if (const TextureMaps* maps = st.tracer->texture_maps()) {
+      std::size_t loaded = 0;
+      for (std::size_t k = 0; k < maps->size(); ++k) loaded += maps->loaded(k);
+      setup.textures = std::to_string(loaded) + " of " + std::to_string(maps->size()) +
+                       " map_Kd images read, " +
+                       format_bytes(static_cast<std::int64_t>(maps->converted_bytes())) +
+                       " as textures in " + maps->cache_folder() + ", tile cache " +
+                       format_bytes(static_cast<std::int64_t>(maps->cache_bytes()));
+    }
   }
   setup.plan_bytes = st.memory.total();
   setup.pool_frames = st.memory.pool_frames;

@@ -76,6 +76,7 @@ struct RunSetup {
   int pool_frames = 0, window_frames = 0, keyframes_held = 0;
   std::string viewing;      // the metric's conditions (hybrid only; empty otherwise)
   std::string light;        // what --light did to the scene, and why; empty: nothing
+  std::string textures;     // the texture maps and their cache; empty: none
   int first_missing = 0;    // with resume: the first frame to render
   int kept = 0;             // with resume: frames of the selection kept
   std::string fingerprint;  // this run's (run_fingerprint.hpp), in every frame it writes

@@ -1,5 +1,7 @@
 #include "engine/stream/derive_frame.hpp"
 
+#include "engine/texture/retexture.hpp"
+
 #include <algorithm>
 #include "engine/util/timing.hpp"
 
@@ -72,6 +74,11 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
   base.textures = &tracer.scene();
   base.prefilter_textures = tracer.options().prefilter_textures;
+  if (RetexturedObjects(&tracer.scene()).any_image())
+    base.image_albedo = [&tracer](const Camera& camera, const Plane<std::uint32_t>& id,
+                                  const Plane<std::uint8_t>* skip, Plane<V3f>& albedo) {
+      tracer.image_albedo(camera, id, skip, albedo);
+    };
   return base;
 }
 

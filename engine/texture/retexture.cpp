@@ -12,15 +12,22 @@ namespace wt {
 RetexturedObjects::RetexturedObjects(const Scene* scene) {
   if (!scene) return;
   by_id_.assign(scene->objects.size() + 1, nullptr);
+  image_.assign(scene->objects.size() + 1, 0);
   bool any = false;
   for (std::size_t k = 0; k < scene->objects.size(); ++k) {
     const Material& m = scene->materials[scene->objects[k].material];
     if (is_retextured(m)) {
       by_id_[k + 1] = &m;
       any = true;
+    } else if (is_image_retextured(m, scene->objects[k])) {
+      image_[k + 1] = 1;
+      any = any_image_ = true;
     }
   }
-  if (!any) by_id_.clear();
+  if (!any) {
+    by_id_.clear();
+    image_.clear();
+  }
 }
 
 namespace {
@@ -108,7 +115,9 @@ std::vector<std::uint8_t> antialiased_texture_objects(const Scene& scene,
   by_id.assign(scene.objects.size() + 1, 0);
   bool any = false;
   for (std::size_t k = 0; k < scene.objects.size(); ++k)
-    if (is_retextured(scene.materials[scene.objects[k].material])) {
+    if (is_retextured(scene.materials[scene.objects[k].material]) ||
+        is_image_retextured(scene.materials[scene.objects[k].material],
+                            scene.objects[k])) {
       by_id[k + 1] = 1;
       any = true;
     }

@@ -23,8 +23,17 @@ inline bool is_retextured(const Material& m) {
   return m.pattern != Pattern::None && m.kind == MaterialClass::Diffuse;
 }
 
+// An image texture map on a diffuse surface with texture coordinates: its colour is
+// exactly albedo x shading as well, but the albedo needs the hit's triangle, which the
+// G-buffer does not keep: a primary ray through the pixel centre finds it
+// (WarpOptions::image_albedo), the value the tracer gave that pixel.
+inline bool is_image_retextured(const Material& m, const Mesh& mesh) {
+  return m.diffuse_map >= 0 && m.kind == MaterialClass::Diffuse && !mesh.texcoords.empty();
+}
+
 // The re-textured material of each object id of a scene (null: its colour is warped as it
-// is). Empty when the scene has none, so that a scene without patterns pays nothing.
+// is, or the object has an image map: image()). Empty when the scene has neither, so that
+// a scene without them pays nothing.
 class RetexturedObjects {
  public:
   RetexturedObjects() = default;
@@ -33,9 +42,14 @@ class RetexturedObjects {
   const Material* operator[](std::uint32_t id) const {
     return id < by_id_.size() ? by_id_[id] : nullptr;
   }
+  // Whether object `id` has an image texture map (is_image_retextured).
+  bool image(std::uint32_t id) const { return id < image_.size() && image_[id] != 0; }
+  bool any_image() const { return any_image_; }
 
  private:
   std::vector<const Material*> by_id_;
+  std::vector<std::uint8_t> image_;
+  bool any_image_ = false;
 };
 
 // The albedo the tracer gives the primary sample through image point (u, v) of `camera`

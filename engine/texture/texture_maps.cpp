@@ -160,11 +160,11 @@ TextureCoordinates texture_coordinates(const Mesh& mesh, std::uint32_t primitive
   return out;
 }
 
+// The process's shared TextureSystem, never destroyed: OpenImageIO 2.4's destroy() of a
+// private one deletes it through a mismatched type (AddressSanitizer's
+// new-delete-type-mismatch). A run has one set of maps; each sets the shared cache's cap.
 struct TextureMaps::System {
   OIIO::TextureSystem* ts = nullptr;
-  ~System() {
-    if (ts) OIIO::TextureSystem::destroy(ts);
-  }
 };
 
 struct TextureMaps::Map {
@@ -190,7 +190,7 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
       options.threads > 0
           ? options.threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  system_->ts = OIIO::TextureSystem::create(false);
+  system_->ts = OIIO::TextureSystem::create(true);
   OIIO::TextureSystem& ts = *system_->ts;
   ts.attribute("max_memory_MB",
                std::max(1.0f, static_cast<float>(static_cast<double>(cache_bytes_) /
@@ -260,6 +260,13 @@ V3f TextureMaps::lookup(std::size_t k, const TextureCoordinates& at) const {
   if (!ok) return V3f(1, 1, 1);
   if (m.channels == 1) return V3f(r[0], r[0], r[0]);
   return V3f(r[0], r[1], r[2]);
+}
+
+std::size_t TextureMaps::cache_bytes_in_use() const {
+  long long used = 0;
+  if (system_->ts)
+    system_->ts->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used);
+  return static_cast<std::size_t>(std::max(used, 0LL));
 }
 
 V3f TextureMaps::mean(std::size_t k) const {

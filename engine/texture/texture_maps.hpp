@@ -65,6 +65,8 @@ class TextureMaps {
   // Bytes of the converted files (at most what the cache may be asked to hold).
   std::size_t converted_bytes() const { return converted_bytes_; }
   std::size_t cache_bytes() const { return cache_bytes_; }
+  // The tile cache's bytes in use now (the shared cache's, as OpenImageIO reports it).
+  std::size_t cache_bytes_in_use() const;
   // The folder the converted files are kept in.
   const std::string& cache_folder() const { return folder_; }
 

@@ -241,6 +241,58 @@ void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing
   });
 }
 
+void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,
+                          const Plane<std::uint8_t>* skip, Plane<V3f>& albedo) const {
+  const int w = cam.width, h = cam.height;
+  if (id.width() != w || id.height() != h || (skip && (skip->width() != w ||
+                                                       skip->height() != h)))
+    throw std::invalid_argument("Tracer::image_albedo: planes differ from the camera");
+  if (albedo.width() != w || albedo.height() != h) albedo = Plane<V3f>(w, h, V3f(1, 1, 1));
+  const RetexturedObjects retex(&scene_);
+  if (!retex.any_image()) return;
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  RTCScene rtc = embree_->handle();
+  parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Packet p;
+    const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
+      for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
+        const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
+          const int x = bx + k % kBlock, y = by + k / kBlock;
+          u = x + 0.5;
+          v = y + 0.5;
+          return x < w && y < h && retex.image(id(x, y)) && (!skip || (*skip)(x, y) == 0);
+        });
+        if (n == 0) continue;
+        rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+        for (int k = 0; k < 16; ++k) {
+          if (!p.valid[k]) continue;
+          const int x = bx + k % kBlock, y = by + k / kBlock;
+          if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+            const Mesh& mesh = scene_.objects[id(x, y) - 1];
+            const Material& m = scene_.materials[mesh.material];
+            const V3f mean =
+                textures_ ? textures_->mean(static_cast<std::size_t>(m.diffuse_map))
+                          : V3f(1, 1, 1);
+            albedo(x, y) = V3f(m.diffuse.x * mean.x, m.diffuse.y * mean.y,
+                               m.diffuse.z * mean.z);
+            continue;
+          }
+          SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
+          // As trace() gives it: a pattern from the G-buffer's functions, else Kd or the map.
+          albedo(x, y) =
+              s.material->pattern != Pattern::None
+                  ? primary_albedo(*s.material, cam, x + 0.5, y + 0.5, p.rh.ray.tfar[k],
+                                   s.shading_normal, options_.prefilter_textures)
+                  : integrator_->albedo(s);
+        }
+      }
+  });
+}
+
 TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const {
   const Camera& cam = frame.camera;
   const int w = cam.width, h = cam.height;

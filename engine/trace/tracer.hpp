@@ -74,6 +74,12 @@ class Tracer {
   // patterns filtered over a sample footprint of `spacing` pixels.
   void shade(const Camera& camera, std::span<const V2d> points, float spacing,
              std::span<V3f> colors) const;
+  // The diffuse albedo trace() gives the pixels of `camera` whose object in `id` has an
+  // image texture map and whose `skip` (may be null) is 0: a primary ray through each
+  // centre (the albedo of what it hits; a miss: the map's mean times Kd). Other pixels
+  // of `albedo` (resized to the camera's size if it differs) are left as they are.
+  void image_albedo(const Camera& camera, const Plane<std::uint32_t>& id,
+                    const Plane<std::uint8_t>* skip, Plane<V3f>& albedo) const;
 
   const Scene& scene() const { return scene_; }
   const TraceOptions& options() const { return options_; }

@@ -464,6 +464,18 @@ void shade_rows(const Frame& key, const RetexturedObjects& retex,
               : key.color[i];
     }
   });
+  if (!retex.any_image() || !options.image_albedo) return;
+  // Image maps: the albedo of the keyframe's own primary rays, then the same division.
+  Plane<V3f> albedo(sw, sh, V3f(1, 1, 1));
+  options.image_albedo(key.camera, key.id, nullptr, albedo);
+  parallel_for(sh, std::max(1, options.threads), [&](int y) {
+    for (int x = 0; x < sw; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(sw) +
+                            static_cast<std::size_t>(x);
+      if (retex.image(key.id[i]) && std::isfinite(key.depth[i]))
+        shading[i] = demodulate(key.color[i], albedo[i]);
+    }
+  });
 }
 }  // namespace
 
@@ -484,6 +496,13 @@ void apply_albedo(Plane<V3f>& color, const Camera& camera, const Plane<float>& d
   const RetexturedObjects retex(options.textures);
   if (retex.empty()) return;
   const int w = color.width(), h = color.height();
+  // Image maps: the albedo of this camera's primary rays (warps carried their shading only
+  // when the keyframes' was demodulated the same way: warp_shading with image_albedo).
+  Plane<V3f> image;
+  if (retex.any_image() && options.image_albedo) {
+    image = Plane<V3f>(w, h, V3f(1, 1, 1));
+    options.image_albedo(camera, id, mask, image);
+  }
   parallel_for(h, std::max(1, options.threads), [&](int y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
@@ -492,6 +511,8 @@ void apply_albedo(Plane<V3f>& color, const Camera& camera, const Plane<float>& d
       if (const Material* m = retex[id[i]]; m && std::isfinite(depth[i]))
         color[i] *= primary_albedo(*m, camera, x + 0.5, y + 0.5, depth[i], normal[i],
                                    options.prefilter_textures);
+      else if (!image.empty() && retex.image(id[i]) && std::isfinite(depth[i]))
+        color[i] *= image[i];
     }
   });
 }
@@ -636,8 +657,11 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out,
         o.depth[t] = kInf;
         o.slope[t] = 0;
       }
-      o.color[t] =
-          interpolate_color(key, in.color, in.delta, in.flags, c.sx, c.sy, ox, oy);
+      // A warp that remodulates carries image-textured colour as it is (its albedo needs
+      // rays, which apply_albedo traces for the blended frame).
+      const V3f* from = options.remodulate && retex.image(in.id[i]) ? key.color.data()
+                                                                    : in.color;
+      o.color[t] = interpolate_color(key, from, in.delta, in.flags, c.sx, c.sy, ox, oy);
       if (!retex.empty() && options.remodulate)
         if (const Material* m = retex[in.id[i]]; m && std::isfinite(o.depth[t]))
           o.color[t] *= primary_albedo(*m, target, px + 0.5, py + 0.5, o.depth[t],

@@ -18,6 +18,7 @@
 #include "engine/warp/warp_order.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace wt {
@@ -48,6 +49,14 @@ struct WarpOptions {
   // applies the albedo once (apply_albedo), after blending two warps, instead of each
   // warp evaluating the pattern at every pixel.
   bool remodulate = true;
+  // The albedo of image-textured surfaces (RetexturedObjects::image), which a G-buffer
+  // cannot give: for the pixel centres of `camera` whose object in `id` has an image map
+  // and whose `skip` (may be null) is 0, the albedo the tracer gives there (a primary
+  // ray); other pixels are left as they are. Null: image-textured colour is warped as it
+  // is. With remodulate, a warp carries their colour as it is too (no rays in a warp).
+  std::function<void(const Camera& camera, const Plane<std::uint32_t>& id,
+                     const Plane<std::uint8_t>* skip, Plane<V3f>& albedo)>
+      image_albedo;
   int threads = 2;  // results are bit-identical for any count
 };
 

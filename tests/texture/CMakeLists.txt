@@ -1,4 +1,4 @@
 wt_test(texture_filter_test texture_filter_test.cpp)
 target_link_libraries(texture_filter_test PRIVATE wt_texture wt_trace wt_filter)
 wt_test(texture_maps_test texture_maps_test.cpp)
-target_link_libraries(texture_maps_test PRIVATE wt_texture wt_trace wt_io)
+target_link_libraries(texture_maps_test PRIVATE wt_texture wt_trace wt_io wt_stream)

@@ -2,6 +2,7 @@
 // against brute-force supersampling, a capped cache, unreadable files, and a textured
 // OBJ rendered against its analytic texture.
 #include "engine/scene/builder.hpp"
+#include "engine/stream/derive_frame.hpp"
 #include "engine/texture/texture_maps.hpp"
 #include "engine/trace/tracer.hpp"
 #include "io/obj_reader.hpp"
@@ -153,18 +154,40 @@ TEST_F(TextureMapsTest, ACacheSmallerThanTheTexturesGivesTheSameValues) {
   const std::string f = png("noise.png", n, n, [&](int, int) {
     return V3f(u(noise), u(noise), u(noise));
   });
-  const TextureMaps small({f}, options(std::size_t{1} << 20));
-  const TextureMaps large({f}, options(std::size_t{256} << 20));
-  ASSERT_GT(small.converted_bytes(), std::size_t{4} << 20);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> pos(-2.0f, 2.0f), w(0.0f, 0.02f);
-  for (int i = 0; i < 4000; ++i) {
-    TextureCoordinates at;
-    at.uv = V2f(pos(rng), pos(rng));
-    at.duv_dx = V2f(w(rng), 0.3f * w(rng));
-    at.duv_dy = V2f(-0.2f * w(rng), w(rng));
-    ASSERT_EQ(small.lookup(0, at), large.lookup(0, at)) << "lookup " << i;
+  auto lookups = [](const TextureMaps& maps, std::size_t* peak) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> pos(-2.0f, 2.0f), w(0.0f, 0.02f);
+    std::vector<V3f> out;
+    for (int i = 0; i < 4000; ++i) {
+      TextureCoordinates at;
+      at.uv = V2f(pos(rng), pos(rng));
+      at.duv_dx = V2f(w(rng), 0.3f * w(rng));
+      at.duv_dy = V2f(-0.2f * w(rng), w(rng));
+      out.push_back(maps.lookup(0, at));
+      *peak = std::max(*peak, maps.cache_bytes_in_use());
+    }
+    return out;
+  };
+  // One after the other: the cache is the process's, its cap set by each.
+  std::size_t small_peak = 0, large_peak = 0;
+  std::vector<V3f> small_values, large_values;
+  {
+    const TextureMaps small({f}, options(std::size_t{1} << 20));
+    ASSERT_GT(small.converted_bytes(), std::size_t{4} << 20);
+    small_values = lookups(small, &small_peak);
   }
+  {
+    const TextureMaps large({f}, options(std::size_t{256} << 20));
+    large_values = lookups(large, &large_peak);
+  }
+  std::printf("tile cache in use at most: %.2f MiB capped at 1 MiB, %.2f MiB at 256\n",
+              static_cast<double>(small_peak) / (1 << 20),
+              static_cast<double>(large_peak) / (1 << 20));
+  EXPECT_LE(small_peak, std::size_t{3} << 19) << "the cap holds (within a tile or two)";
+  EXPECT_GT(large_peak, std::size_t{4} << 20) << "the textures are larger than the cap";
+  ASSERT_EQ(small_values.size(), large_values.size());
+  for (std::size_t i = 0; i < small_values.size(); ++i)
+    ASSERT_EQ(small_values[i], large_values[i]) << "lookup " << i;
 }
 
 TEST_F(TextureMapsTest, AnUnreadableImageLooksUpWhiteAndSaysSo) {
@@ -229,6 +252,66 @@ TEST_F(TextureMapsTest, ATexturedObjRendersItsAnalyticTexture) {
       ++checked;
     }
   EXPECT_GT(checked, 1000);
+}
+
+// A derived frame re-textures image maps at its own pixels (a primary ray finds the
+// texture coordinates): a wall of noise near one texel per pixel, derived between two
+// keyframes, keeps the trace's contrast and values. Warping its colour instead resamples
+// the noise and blurs it (measured when this test was written: 0.83 of the trace's
+// contrast and a mean error of 10.6 %; re-textured 1.000 and 0.00 %).
+TEST_F(TextureMapsTest, DerivedFramesReTextureImageMapsAsTheTraceDoes) {
+  std::mt19937 noise(2);
+  std::uniform_real_distribution<float> u(0.05f, 0.95f);
+  png("noise.png", 128, 128, [&](int, int) {
+    const float g = u(noise);
+    return V3f(g, g, g);
+  });
+  write("wall.mtl", "newmtl wall\nKd 0.9 0.9 0.9\nmap_Kd noise.png\n");
+  write("wall.obj",
+        "mtllib wall.mtl\nv -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\n"
+        "vt 0 0\nvt 1.5 0\nvt 1.5 1.5\nvt 0 1.5\nusemtl wall\nf 1/1 2/2 3/3 4/4\n");
+  ObjOptions oo;
+  oo.light = SceneLight::Scene;
+  Scene scene = read_obj(file("wall.obj"), oo);
+  scene.point_lights.push_back({V3f(0.3f, 0.5f, 3), V3f(30, 30, 30)});
+  TraceOptions topt;
+  topt.indirect_rays = 0;
+  ::setenv("WALKTHROUGH_TEXTURE_CACHE", file("cache").c_str(), 1);
+  const Tracer tracer(scene, topt);
+  const int w = 160, h = 120;
+  auto camera = [&](double x) {
+    return Camera::look_at({x, 0.1, 3}, {x * 0.5, 0, 0}, {0, 1, 0}, 50, w, h);
+  };
+  Frame a(0, camera(-0.3)), b(10, camera(0.3));
+  tracer.trace(a);
+  tracer.trace(b);
+  Frame traced(3, camera(-0.12));
+  tracer.trace(traced);
+  DeriveStats stats;
+  const Frame derived = derive_frame(3, traced.camera, a, b, tracer, DeriveOptions{}, &stats);
+  double mean_t = 0, mean_d = 0, err = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < derived.color.size(); ++i) {
+    if (derived.traced[i] || traced.id[i] != 1 || derived.id[i] != 1) continue;
+    mean_t += traced.color[i].x;
+    mean_d += derived.color[i].x;
+    err += std::abs(derived.color[i].x - traced.color[i].x);
+    ++n;
+  }
+  ASSERT_GT(n, w * h / 2);
+  mean_t /= n;
+  mean_d /= n;
+  double var_t = 0, var_d = 0;
+  for (std::size_t i = 0; i < derived.color.size(); ++i) {
+    if (derived.traced[i] || traced.id[i] != 1 || derived.id[i] != 1) continue;
+    var_t += std::pow(traced.color[i].x - mean_t, 2);
+    var_d += std::pow(derived.color[i].x - mean_d, 2);
+  }
+  const double contrast = std::sqrt(var_d / var_t);
+  std::printf("derived against the trace: contrast %.3f, mean abs error %.2f %% of the mean\n",
+              contrast, 100 * err / n / mean_t);
+  EXPECT_NEAR(contrast, 1.0, 0.05);
+  EXPECT_LT(err / n, 0.02 * mean_t);
 }
 
 }  // namespace

@@ -89,6 +89,16 @@ int run_info(const InfoSettings& s) {
   if (resting > 0)
     std::printf(
         "  segments where the camera rests reuse their keyframe: no warp, no metric\n");
+  if (!scene.texture_files.empty()) {
+    std::size_t textured = 0;
+    for (const Mesh& mesh : scene.objects)
+      textured += scene.materials[mesh.material].diffuse_map >= 0 && !mesh.texcoords.empty();
+    std::printf(
+        "textures: %zu map_Kd image%s on %zu object%s (filtered over each sample's "
+        "footprint; warps carry their colour)\n",
+        scene.texture_files.size(), scene.texture_files.size() == 1 ? "" : "s", textured,
+        textured == 1 ? "" : "s");
+  }
 
   // Memory: the plan `render` enforces, for each mode, with PNG output and the filter on.
   std::printf(

@@ -113,6 +113,7 @@ void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o
                u.pool_frames, u.window_frames, u.keyframes_held);
   if (!u.viewing.empty()) std::fprintf(stderr, "  metric: %s\n", u.viewing.c_str());
   if (!u.light.empty()) std::fprintf(stderr, "  light: %s\n", u.light.c_str());
+  if (!u.textures.empty()) std::fprintf(stderr, "  textures: %s\n", u.textures.c_str());
 }
 
 std::string plural(int n, const char* one, const char* many) {
