@@ -29,8 +29,8 @@ struct RunShape {
   // The lighting's set-up peak (the kept store included): its work buffers are freed
   // before the first frame's buffers exist, so they share those bytes.
   std::int64_t lighting_setup_bytes = 0;
-  // The texture maps' tile cache at its cap and the texture system's own tables (0: the
-  // scene has no texture maps).
+  // The texture maps' tile cache at its cap, the texture system's own tables and its
+  // libraries (kTextureLibraryBytes) (0: the scene has no texture maps).
   std::int64_t texture_bytes = 0;
 };
 
@@ -67,6 +67,10 @@ inline constexpr std::int64_t kProgramBaselineBytes = std::int64_t{48} << 20;
 // Embree's BVH build peak per triangle, an upper bound (measured: 153 B on the atrium,
 // 74k triangles, high build quality) plus a fixed part per geometry.
 inline constexpr std::int64_t kBvhBytesPerTriangle = 256;
+// What loading the texture module (OpenImageIO and its ~250 libraries) adds to the
+// process's resident memory, for scenes with texture maps: measured 116 MiB (a textured
+// room against the same room without its maps, 320x240, peak RSS 177 against 61 MiB).
+inline constexpr std::int64_t kTextureLibraryBytes = std::int64_t{128} << 20;
 inline constexpr std::int64_t kBvhBytesPerObject = 16 << 10;
 
 // Keyframes the hybrid's depth-first recursion holds at once for an initial segment of

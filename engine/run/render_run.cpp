@@ -347,7 +347,8 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
       setup.textures = std::to_string(loaded) + " of " + std::to_string(maps->size()) +
                        " map_Kd images read, " +
                        format_bytes(static_cast<std::int64_t>(maps->converted_bytes())) +
-                       " as textures in " + maps->cache_folder() + ", tile cache " +
+                       " of texels, converted in " + maps->cache_folder() +
+                       ", tile cache " +
                        format_bytes(static_cast<std::int64_t>(maps->cache_bytes()));
     }
   }

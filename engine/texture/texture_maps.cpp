@@ -2,11 +2,9 @@
 
 #include "engine/util/error.hpp"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/texture.h>
+#include "engine/texture/texture_backend.hpp"
 
-#include <unistd.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -58,71 +57,6 @@ std::string default_folder() {
   return (fs::temp_directory_path() / "walkthrough-textures").string();
 }
 
-// The source converted: linear light, tiled 64 x 64, MIP-mapped, half floats, repeating.
-// Written under a temporary name and renamed, so that runs converting the same file at
-// once (chunks rendered side by side) never read a half-written one.
-bool convert(const std::string& source, const std::string& target, int threads,
-             std::string& why) {
-  OIIO::ImageBuf in(source);
-  if (!in.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-    why = in.geterror();
-    return false;
-  }
-  const OIIO::ImageSpec& spec = in.spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
-    why = "no pixels";
-    return false;
-  }
-  // Integer images are display-encoded (sRGB); float images hold light already.
-  const bool encoded = !in.nativespec().format.is_floating_point();
-  const int colour = std::min(spec.nchannels, spec.alpha_channel == 1 ? 1 : 3);
-  const int keep = spec.nchannels >= 3 ? 3 : 1;
-  const auto n = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height);
-  const auto nc = static_cast<std::size_t>(spec.nchannels);
-  std::vector<float> pixels(n * nc);
-  if (!in.get_pixels(in.roi(), OIIO::TypeDesc::FLOAT, pixels.data())) {
-    why = in.geterror();
-    return false;
-  }
-  OIIO::ImageBuf lin(OIIO::ImageSpec(spec.width, spec.height, keep, OIIO::TypeDesc::FLOAT));
-  std::vector<float> out(n * static_cast<std::size_t>(keep));
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < keep; ++c) {
-      float v = pixels[i * nc + static_cast<std::size_t>(std::min(c, colour - 1))];
-      if (!std::isfinite(v)) v = 0.0f;
-      out[i * static_cast<std::size_t>(keep) + static_cast<std::size_t>(c)] =
-          encoded ? srgb_to_linear(v) : std::max(v, 0.0f);
-    }
-  lin.set_pixels(lin.roi(), OIIO::TypeDesc::FLOAT, out.data());
-  OIIO::ImageSpec config;
-  config.set_format(OIIO::TypeDesc::HALF);
-  config.tile_width = config.tile_height = 64;
-  config.attribute("wrapmodes", "periodic,periodic");
-  config.attribute("compression", "zip");
-  config.attribute("maketx:fileformatname", "openexr");
-  config.attribute("maketx:filtername", "box");
-  config.attribute("maketx:threads", threads);
-  const std::string temporary =
-      target + ".tmp" + std::to_string(static_cast<long>(::getpid())) + ".exr";
-  std::stringstream log;
-  if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, lin, temporary,
-                                        config, &log)) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    why = OIIO::geterror();
-    if (why.empty()) why = log.str();
-    return false;
-  }
-  std::error_code ec;
-  fs::rename(temporary, target, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    why = "cannot rename into " + target;
-    return false;
-  }
-  return true;
-}
-
 std::string read_bytes(const std::string& path, bool& ok) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream b;
@@ -160,16 +94,47 @@ TextureCoordinates texture_coordinates(const Mesh& mesh, std::uint32_t primitive
   return out;
 }
 
-// The process's shared TextureSystem, never destroyed: OpenImageIO 2.4's destroy() of a
-// private one deletes it through a mismatched type (AddressSanitizer's
-// new-delete-type-mismatch). A run has one set of maps; each sets the shared cache's cap.
 struct TextureMaps::System {
-  OIIO::TextureSystem* ts = nullptr;
+  TextureBackend* backend = nullptr;
 };
+
+namespace {
+// The module is found where the build put it (WT_TEXTURE_MODULE), else beside the
+// program, else by the loader's search path; loaded once, never unloaded.
+TextureBackend* load_backend() {
+  static TextureBackend* backend = nullptr;
+  static std::string failure;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::vector<std::string> candidates{WT_TEXTURE_MODULE};
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back((self.parent_path() / "libwt_texture_oiio.so").string());
+    candidates.push_back("libwt_texture_oiio.so");
+    for (const std::string& path : candidates) {
+      void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!module) {
+        if (failure.empty()) failure = ::dlerror();
+        continue;
+      }
+      using Entry = TextureBackend* (*)();
+      auto entry = reinterpret_cast<Entry>(::dlsym(module, "wt_texture_backend"));
+      if (entry) {
+        backend = entry();
+        return;
+      }
+    }
+  });
+  if (!backend)
+    throw Error("the scene has texture maps, but the texture module cannot be loaded (" +
+                failure + ")");
+  return backend;
+}
+}  // namespace
 
 struct TextureMaps::Map {
   std::string source, converted;
-  OIIO::TextureSystem::TextureHandle* handle = nullptr;
+  void* handle = nullptr;
   int channels = 0;
   V3f mean{1, 1, 1};
 };
@@ -190,15 +155,9 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
       options.threads > 0
           ? options.threads
           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  system_->ts = OIIO::TextureSystem::create(true);
-  OIIO::TextureSystem& ts = *system_->ts;
-  ts.attribute("max_memory_MB",
-               std::max(1.0f, static_cast<float>(static_cast<double>(cache_bytes_) /
-                                                 (1 << 20))));
-  ts.attribute("autotile", 0);
-  ts.attribute("automip", 0);
-  ts.attribute("accept_untiled", 1);
-  ts.attribute("max_open_files", 64);
+  system_->backend = load_backend();
+  TextureBackend& ts = *system_->backend;
+  ts.set_cache_bytes(cache_bytes_);
   for (std::size_t k = 0; k < files.size(); ++k) {
     Map& m = maps_[k];
     m.source = files[k];
@@ -213,7 +172,7 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
         (fs::path(folder_) / (hex(fnv1a(bytes, fnv1a(kConversion))) + ".exr")).string();
     if (!fs::is_regular_file(m.converted, ec)) {
       std::string why;
-      if (!convert(files[k], m.converted, threads, why)) {
+      if (!ts.convert(files[k], m.converted, threads, why)) {
         std::cerr << "warning: texture '" << files[k] << "' cannot be read ("
                   << why.substr(0, why.find('\n'))
                   << "): its material uses its Kd colour alone\n";
@@ -221,16 +180,15 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
         continue;
       }
     }
-    converted_bytes_ += static_cast<std::size_t>(fs::file_size(m.converted, ec));
-    m.handle = ts.get_texture_handle(OIIO::ustring(m.converted));
-    const OIIO::ImageSpec* spec = m.handle ? ts.imagespec(m.handle, nullptr, 0) : nullptr;
-    if (!spec) {
-      std::cerr << "warning: texture '" << files[k] << "' cannot be read ("
-                << ts.geterror() << "): its material uses its Kd colour alone\n";
-      m.handle = nullptr;
+    std::string why;
+    std::size_t texels = 0;
+    m.handle = ts.open(m.converted, m.channels, texels, why);
+    converted_bytes_ += texels;
+    if (!m.handle) {
+      std::cerr << "warning: texture '" << files[k] << "' cannot be read (" << why
+                << "): its material uses its Kd colour alone\n";
       continue;
     }
-    m.channels = std::min(spec->nchannels, 3);
     // A footprint as large as the texture reads its coarsest level: the mean.
     m.mean = lookup(k, {{0.5f, 0.5f}, {1.0f, 0.0f}, {0.0f, 1.0f}});
   }
@@ -247,26 +205,18 @@ bool TextureMaps::loaded(std::size_t k) const {
 V3f TextureMaps::lookup(std::size_t k, const TextureCoordinates& at) const {
   if (!loaded(k)) return V3f(1, 1, 1);
   const Map& m = maps_[k];
-  OIIO::TextureSystem& ts = *system_->ts;
-  OIIO::TextureOpt opt;
-  opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-  opt.mipmode = OIIO::TextureOpt::MipModeAniso;
-  opt.interpmode = OIIO::TextureOpt::InterpBilinear;
   float r[3] = {1, 1, 1};
   // OBJ's v points up the image, the TextureSystem's t down.
-  const bool ok = ts.texture(m.handle, ts.get_perthread_info(), opt, at.uv.x,
-                             1.0f - at.uv.y, at.duv_dx.x, -at.duv_dx.y, at.duv_dy.x,
-                             -at.duv_dy.y, m.channels, r);
+  const bool ok = system_->backend->lookup(m.handle, m.channels, at.uv.x, 1.0f - at.uv.y,
+                                           at.duv_dx.x, -at.duv_dx.y, at.duv_dy.x,
+                                           -at.duv_dy.y, r);
   if (!ok) return V3f(1, 1, 1);
   if (m.channels == 1) return V3f(r[0], r[0], r[0]);
   return V3f(r[0], r[1], r[2]);
 }
 
 std::size_t TextureMaps::cache_bytes_in_use() const {
-  long long used = 0;
-  if (system_->ts)
-    system_->ts->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used);
-  return static_cast<std::size_t>(std::max(used, 0LL));
+  return system_->backend ? system_->backend->cache_bytes_in_use() : 0;
 }
 
 V3f TextureMaps::mean(std::size_t k) const {

@@ -62,7 +62,8 @@ class TextureMaps {
   V3f lookup(std::size_t k, const TextureCoordinates& at) const;
   // The map's mean colour (its coarsest level): what the indirect light sees.
   V3f mean(std::size_t k) const;
-  // Bytes of the converted files (at most what the cache may be asked to hold).
+  // Bytes of the converted maps' texels over all their MIP levels (what caching all of
+  // them would hold; the files on disk are compressed).
   std::size_t converted_bytes() const { return converted_bytes_; }
   std::size_t cache_bytes() const { return cache_bytes_; }
   // The tile cache's bytes in use now (the shared cache's, as OpenImageIO reports it).

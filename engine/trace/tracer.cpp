@@ -1,5 +1,7 @@
 #include "engine/trace/tracer.hpp"
 
+#include "budgets/memory_plan.hpp"
+
 #include "engine/frame/subpixel_pattern.hpp"
 #include "engine/texture/retexture.hpp"
 #include "engine/trace/direct_light.hpp"
@@ -121,8 +123,9 @@ Tracer::~Tracer() = default;
 std::int64_t texture_plan_bytes(const Scene& scene, const TraceOptions& options) {
   if (scene.texture_files.empty()) return 0;
   return static_cast<std::int64_t>(
-      options.texture_cache_bytes +
-      TextureMaps::overhead_bytes(scene.texture_files.size(), options.threads));
+             options.texture_cache_bytes +
+             TextureMaps::overhead_bytes(scene.texture_files.size(), options.threads)) +
+         kTextureLibraryBytes;
 }
 
 namespace {

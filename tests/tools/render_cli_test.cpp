@@ -13,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -66,6 +67,56 @@ TEST_F(RenderCli, TheCommandLinesDefaultsAreTheEngines) {
   const double fps = 30;  // the built-in path's rate, the default --fps
   EXPECT_EQ(read_png_text(out("d/0000.png")).at("walkthrough:run"),
             run_fingerprint(defaults, fps).text);
+}
+
+// A textured scene rendered with a texture cache far smaller than its texture (the cap is
+// a sixteenth of --memory: 16 MiB at 256M, 256 MiB at 4G; the converted texture about
+// 32 MiB with its MIP levels) gives the same frames bit for bit, and the set-up report
+// names the maps.
+TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
+  ::setenv("WALKTHROUGH_TEXTURE_CACHE", out("cache").c_str(), 1);
+  Plane<V3f> noise(2048, 2048);
+  std::uint32_t state = 12345;
+  for (std::size_t i = 0; i < noise.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const float g = 0.1f + 0.8f * static_cast<float>(state >> 8) / 16777216.0f;
+    noise[i] = V3f(g, 0.5f * g + 0.2f, 0.6f);
+  }
+  write_png(out("noise.png"), noise);
+  {
+    std::ofstream mtl(out("room.mtl"));
+    mtl << "newmtl wall\nKd 0.8 0.8 0.8\nmap_Kd noise.png\n";
+    std::ofstream obj(out("room.obj"));
+    obj << "mtllib room.mtl\n"
+           "v 0 0 0\nv 4 0 0\nv 4 0 4\nv 0 0 4\nv 0 3 0\nv 4 3 0\nv 4 3 4\nv 0 3 4\n"
+           "vt 0 0\nvt 3 0\nvt 3 3\nvt 0 3\n"
+           "g room\nusemtl wall\n"
+           "f 1/1 2/2 3/3 4/4\nf 5/1 8/2 7/3 6/4\nf 1/1 5/2 6/3 2/4\nf 2/1 6/2 7/3 3/4\n"
+           "f 3/1 7/2 8/3 4/4\nf 4/1 8/2 5/3 1/4\n";
+  }
+  const std::string common = "render --scene " + out("room.obj") +
+                             " --size 96x72 --frames 0-5 --out ";
+  const CommandResult small = run(common + out("small/%04d.exr") + " --memory 256M");
+  ASSERT_EQ(small.status, 0) << small.output;
+  EXPECT_NE(small.output.find("textures: 1 of 1 map_Kd images read"), std::string::npos)
+      << small.output;
+  EXPECT_NE(small.output.find("tile cache 16.0 MiB"), std::string::npos) << small.output;
+  const auto converted = small.output.find(" MiB of texels");
+  ASSERT_NE(converted, std::string::npos) << small.output;
+  EXPECT_GT(std::stod(small.output.substr(small.output.rfind(", ", converted) + 2)), 24.0)
+      << small.output;
+  const CommandResult large = run(common + out("large/%04d.exr") + " --memory 4G");
+  ASSERT_EQ(large.status, 0) << large.output;
+  EXPECT_NE(large.output.find("tile cache 256.0 MiB"), std::string::npos) << large.output;
+  for (int f = 0; f <= 5; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%04d.exr", f);
+    const ExrImage a = read_exr(out("small/") + name), b = read_exr(out("large/") + name);
+    ASSERT_EQ(a.color.size(), b.color.size());
+    EXPECT_EQ(std::memcmp(a.color.data(), b.color.data(), a.color.bytes()), 0)
+        << "frame " << f;
+  }
+  ::unsetenv("WALKTHROUGH_TEXTURE_CACHE");
 }
 
 // A room whose only light is a dim lamp (Ke 0.3 on 0.25 m^2, as the lava of the

@@ -95,7 +95,7 @@ int run_info(const InfoSettings& s) {
       textured += scene.materials[mesh.material].diffuse_map >= 0 && !mesh.texcoords.empty();
     std::printf(
         "textures: %zu map_Kd image%s on %zu object%s (filtered over each sample's "
-        "footprint; warps carry their colour)\n",
+        "footprint; derived frames re-texture them, a primary ray a pixel)\n",
         scene.texture_files.size(), scene.texture_files.size() == 1 ? "" : "s", textured,
         textured == 1 ? "" : "s");
   }
