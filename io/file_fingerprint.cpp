@@ -35,6 +35,19 @@ std::string read_all(const std::string& path) {
   return bytes;
 }
 
+// A large file (a texture image) hashed a block at a time, not held whole.
+std::uint64_t streamed_hash(const std::string& path, std::uint64_t h) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("'" + path + "': cannot be read");
+  std::string block(std::size_t{1} << 20, '\0');
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    h = content_hash(std::string_view(block.data(), static_cast<std::size_t>(in.gcount())), h);
+  }
+  if (in.bad()) throw Error("'" + path + "': cannot be read");
+  return h;
+}
+
 }  // namespace
 
 std::uint64_t file_hash(const std::string& path) { return content_hash(read_all(path)); }
@@ -68,7 +81,7 @@ std::uint64_t obj_scene_hash(const std::string& obj_path) {
         while (w >> word) last = word;
         const std::filesystem::path image = folder / last;
         if (!last.empty() && std::filesystem::is_regular_file(image, ec))
-          h = content_hash(read_all(image), h);
+          h = streamed_hash(image.string(), h);
       }
     }
   }

@@ -51,7 +51,8 @@ class OiioBackend final : public wt::TextureBackend {
       why = "no pixels";
       return false;
     }
-    // Integer images are display-encoded (sRGB); float images hold light already.
+    // Integer images are display-encoded (sRGB); float images hold light already. An
+    // albedo above 1 would make interreflection gain energy: clamped, as Kd is.
     const bool encoded = !in.nativespec().format.is_floating_point();
     const int colour = std::min(spec.nchannels, spec.alpha_channel == 1 ? 1 : 3);
     const int keep = spec.nchannels >= 3 ? 3 : 1;
@@ -71,7 +72,7 @@ class OiioBackend final : public wt::TextureBackend {
         float v = pixels[i * nc + static_cast<std::size_t>(std::min(c, colour - 1))];
         if (!std::isfinite(v)) v = 0.0f;
         out[i * static_cast<std::size_t>(keep) + static_cast<std::size_t>(c)] =
-            encoded ? srgb_decode(v) : std::max(v, 0.0f);
+            encoded ? srgb_decode(v) : std::clamp(v, 0.0f, 1.0f);
       }
     lin.set_pixels(lin.roi(), OIIO::TypeDesc::FLOAT, out.data());
     OIIO::ImageSpec config;

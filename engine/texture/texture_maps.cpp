@@ -5,6 +5,7 @@
 #include "engine/texture/texture_backend.hpp"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -31,9 +33,9 @@ float srgb_to_linear(float e) {
 namespace {
 
 // Bumped when the conversion changes, so that older cached files are not reused.
-constexpr const char* kConversion = "walkthrough-texture-1";
+constexpr const char* kConversion = "walkthrough-texture-2";
 
-std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 0xcbf29ce484222325ull) {
+std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ull) {
   for (const unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ull;
@@ -48,21 +50,41 @@ std::string hex(std::uint64_t v) {
   return s;
 }
 
-std::string default_folder() {
-  if (const char* e = std::getenv("WALKTHROUGH_TEXTURE_CACHE"); e && *e) return e;
+// The cache folders to try, in order (texture_maps.hpp): the user's choice alone when set,
+// else the user's cache, then the system's temporary folder (a home that cannot be
+// written still renders).
+std::vector<std::string> default_folders() {
+  if (const char* e = std::getenv("WALKTHROUGH_TEXTURE_CACHE"); e && *e) return {e};
+  std::vector<std::string> folders;
   if (const char* e = std::getenv("XDG_CACHE_HOME"); e && *e)
-    return (fs::path(e) / "walkthrough" / "textures").string();
-  if (const char* e = std::getenv("HOME"); e && *e)
-    return (fs::path(e) / ".cache" / "walkthrough" / "textures").string();
-  return (fs::temp_directory_path() / "walkthrough-textures").string();
+    folders.push_back((fs::path(e) / "walkthrough" / "textures").string());
+  else if (const char* h = std::getenv("HOME"); h && *h)
+    folders.push_back((fs::path(h) / ".cache" / "walkthrough" / "textures").string());
+  folders.push_back((fs::temp_directory_path() / "walkthrough-textures").string());
+  return folders;
 }
 
-std::string read_bytes(const std::string& path, bool& ok) {
+bool writable_folder(const std::string& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  return fs::is_directory(folder, ec) && ::access(folder.c_str(), W_OK) == 0;
+}
+
+// The hash of a file's bytes, read in blocks (a texture may be large; the set-up holds
+// one block). False when it cannot be read or is empty.
+bool hash_file(const std::string& path, std::uint64_t& h) {
   std::ifstream f(path, std::ios::binary);
-  std::ostringstream b;
-  b << f.rdbuf();
-  ok = static_cast<bool>(f) || f.eof();
-  return b.str();
+  if (!f) return false;
+  std::string block(std::size_t{1} << 20, '\0');
+  std::size_t total = 0;
+  while (f) {
+    f.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(f.gcount());
+    if (got == 0) break;
+    h = fnv1a(std::string_view(block.data(), got), h);
+    total += got;
+  }
+  return (f.eof() || f.good()) && total > 0;
 }
 
 }  // namespace
@@ -141,16 +163,21 @@ struct TextureMaps::Map {
 
 TextureMaps::TextureMaps(const std::vector<std::string>& files,
                          const TextureMapOptions& options)
-    : system_(std::make_unique<System>()),
-      cache_bytes_(options.cache_bytes),
-      folder_(options.cache_folder.empty() ? default_folder() : options.cache_folder) {
+    : system_(std::make_unique<System>()), cache_bytes_(options.cache_bytes) {
   maps_.resize(files.size());
   if (files.empty()) return;
+  const std::vector<std::string> folders =
+      options.cache_folder.empty() ? default_folders()
+                                   : std::vector<std::string>{options.cache_folder};
+  for (const std::string& f : folders)
+    if (writable_folder(f)) {
+      folder_ = f;
+      break;
+    }
+  if (folder_.empty())
+    throw Error("texture cache folder '" + folders.front() +
+                "' cannot be written (set WALKTHROUGH_TEXTURE_CACHE to another folder)");
   std::error_code ec;
-  fs::create_directories(folder_, ec);
-  if (!fs::is_directory(folder_, ec))
-    throw Error("texture cache folder '" + folder_ +
-                "' cannot be created (set WALKTHROUGH_TEXTURE_CACHE to another folder)");
   const int threads =
       options.threads > 0
           ? options.threads
@@ -161,15 +188,14 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
   for (std::size_t k = 0; k < files.size(); ++k) {
     Map& m = maps_[k];
     m.source = files[k];
-    bool read = false;
-    const std::string bytes = read_bytes(files[k], read);
-    if (!read || bytes.empty()) {
+    std::uint64_t hash = fnv1a(kConversion);
+    if (!hash_file(files[k], hash)) {
       std::cerr << "warning: texture '" << files[k]
                 << "' cannot be read: its material uses its Kd colour alone\n";
       continue;
     }
     m.converted =
-        (fs::path(folder_) / (hex(fnv1a(bytes, fnv1a(kConversion))) + ".exr")).string();
+        (fs::path(folder_) / (hex(hash) + ".exr")).string();
     if (!fs::is_regular_file(m.converted, ec)) {
       std::string why;
       if (!ts.convert(files[k], m.converted, threads, why)) {

@@ -5,7 +5,7 @@
 //
 // The TextureSystem filters what it reads, so the images it reads are linear: each file
 // is converted once, as maketx does, into a tiled, MIP-mapped half-float OpenEXR file
-// (8- and 16-bit images decoded from sRGB, float images kept as they are), kept in a
+// (8- and 16-bit images decoded from sRGB, float images clamped to [0, 1]), kept in a
 // cache folder under the hash of the source's bytes. Lookups are deterministic and do
 // not depend on the cache's size (a small cache re-reads tiles, the values are the same).
 #include "engine/scene/scene.hpp"
@@ -36,9 +36,9 @@ TextureCoordinates texture_coordinates(const Mesh& mesh, std::uint32_t primitive
 
 struct TextureMapOptions {
   std::size_t cache_bytes = std::size_t{64} << 20;
-  // Where converted files are kept; empty: $WALKTHROUGH_TEXTURE_CACHE, else
-  // $XDG_CACHE_HOME/walkthrough/textures, else ~/.cache/walkthrough/textures, else the
-  // system's temporary folder.
+  // Where converted files are kept; empty: $WALKTHROUGH_TEXTURE_CACHE, else the first of
+  // $XDG_CACHE_HOME/walkthrough/textures (or ~/.cache/walkthrough/textures) and the
+  // system's temporary folder's walkthrough-textures that can be written.
   std::string cache_folder;
   int threads = 0;  // for the conversion; 0 = all cores
 };

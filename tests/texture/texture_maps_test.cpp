@@ -4,6 +4,7 @@
 #include "engine/scene/builder.hpp"
 #include "engine/stream/derive_frame.hpp"
 #include "engine/texture/texture_maps.hpp"
+#include "engine/util/error.hpp"
 #include "engine/trace/tracer.hpp"
 #include "io/obj_reader.hpp"
 #include "io/png_io.hpp"
@@ -188,6 +189,20 @@ TEST_F(TextureMapsTest, ACacheSmallerThanTheTexturesGivesTheSameValues) {
   ASSERT_EQ(small_values.size(), large_values.size());
   for (std::size_t i = 0; i < small_values.size(); ++i)
     ASSERT_EQ(small_values[i], large_values[i]) << "lookup " << i;
+}
+
+TEST_F(TextureMapsTest, ACacheFolderThatCannotBeWrittenIsNamed) {
+  const std::string f = png("one.png", 2, 2, [](int, int) { return V3f(0.5f, 0.5f, 0.5f); });
+  TextureMapOptions o = options();
+  o.cache_folder = "/proc/wt_no_such_folder";
+  try {
+    const TextureMaps maps({f}, o);
+    FAIL() << "no error for an unwritable cache folder";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/proc/wt_no_such_folder' cannot be written"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(TextureMapsTest, AnUnreadableImageLooksUpWhiteAndSaysSo) {
