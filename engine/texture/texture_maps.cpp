@@ -1,5 +1,6 @@
 #include "engine/texture/texture_maps.hpp"
 
+#include "engine/util/content_hash.hpp"
 #include "engine/util/error.hpp"
 
 #include "engine/texture/texture_backend.hpp"
@@ -35,21 +36,6 @@ namespace {
 // Bumped when the conversion changes, so that older cached files are not reused.
 constexpr const char* kConversion = "walkthrough-texture-2";
 
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ull) {
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-std::string hex(std::uint64_t v) {
-  static const char* digits = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int i = 15; i >= 0; --i, v >>= 4) s[static_cast<std::size_t>(i)] = digits[v & 15];
-  return s;
-}
-
 // The cache folders to try, in order (texture_maps.hpp): the user's choice alone when set,
 // else the user's cache, then the system's temporary folder (a home that cannot be
 // written still renders).
@@ -81,7 +67,7 @@ bool hash_file(const std::string& path, std::uint64_t& h) {
     f.read(block.data(), static_cast<std::streamsize>(block.size()));
     const auto got = static_cast<std::size_t>(f.gcount());
     if (got == 0) break;
-    h = fnv1a(std::string_view(block.data(), got), h);
+    h = content_hash(std::string_view(block.data(), got), h);
     total += got;
   }
   return (f.eof() || f.good()) && total > 0;
@@ -188,14 +174,14 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
   for (std::size_t k = 0; k < files.size(); ++k) {
     Map& m = maps_[k];
     m.source = files[k];
-    std::uint64_t hash = fnv1a(kConversion);
+    std::uint64_t hash = content_hash(kConversion);
     if (!hash_file(files[k], hash)) {
       std::cerr << "warning: texture '" << files[k]
                 << "' cannot be read: its material uses its Kd colour alone\n";
       continue;
     }
     m.converted =
-        (fs::path(folder_) / (hex(hash) + ".exr")).string();
+        (fs::path(folder_) / (hex64(hash) + ".exr")).string();
     if (!fs::is_regular_file(m.converted, ec)) {
       std::string why;
       if (!ts.convert(files[k], m.converted, threads, why)) {

@@ -397,10 +397,8 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const Material& m = scene.materials[scene.objects[o].material];
     V3f albedo = mean_albedo(m);
-    if (maps && m.diffuse_map >= 0 && !scene.objects[o].texcoords.empty()) {
-      const V3f mean = maps->mean(static_cast<std::size_t>(m.diffuse_map));
-      albedo = V3f(albedo.x * mean.x, albedo.y * mean.y, albedo.z * mean.z);
-    }
+    if (maps && m.diffuse_map >= 0 && !scene.objects[o].texcoords.empty())
+      albedo *= maps->mean(static_cast<std::size_t>(m.diffuse_map));
     reflectance[o] = albedo * std::numbers::inv_pi_v<float>;
   }
   for_items([&](const Item& it) {

@@ -45,10 +45,9 @@ V3f Integrator::albedo(const SurfacePoint& s) const {
   if (m.diffuse_map >= 0 && maps_) {
     const Mesh& mesh = scene_.objects[s.object];
     if (!mesh.texcoords.empty()) {
-      const V3f t = maps_->lookup(
-          static_cast<std::size_t>(m.diffuse_map),
-          texture_coordinates(mesh, s.primitive, s.u, s.v, s.footprint));
-      return V3f(m.diffuse.x * t.x, m.diffuse.y * t.y, m.diffuse.z * t.z);
+      return m.diffuse *
+             maps_->lookup(static_cast<std::size_t>(m.diffuse_map),
+                           texture_coordinates(mesh, s.primitive, s.u, s.v, s.footprint));
     }
   }
   return albedo_at(m, pattern_point(m, s.position, s.geometric_normal), s.footprint);

@@ -68,6 +68,32 @@ V3f lane_direction(const Packet& p, int k) {
   return V3f(p.rh.ray.dir_x[k], p.rh.ray.dir_y[k], p.rh.ray.dir_z[k]);
 }
 
+// The pixel centres of one tile where select(x, y), traced in 16-wide packets of 4 x 4
+// pixels: lane(p, k, x, y) for each selected pixel's hit (or miss). Returns the rays.
+template <class Select, class Lane>
+std::uint64_t trace_tile_centres(RTCScene rtc, RTCIntersectContext& context,
+                                 const Camera& cam, int x0, int y0, Select&& select,
+                                 Lane&& lane) {
+  const int w = cam.width, h = cam.height;
+  Packet p;
+  std::uint64_t rays = 0;
+  for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
+    for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
+      const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
+        const int x = bx + k % kBlock, y = by + k / kBlock;
+        u = x + 0.5;
+        v = y + 0.5;
+        return x < w && y < h && select(x, y);
+      });
+      if (n == 0) continue;
+      rtcIntersect16(p.valid, rtc, &context, &p.rh);
+      rays += static_cast<std::uint64_t>(n);
+      for (int k = 0; k < 16; ++k)
+        if (p.valid[k]) lane(p, k, bx + k % kBlock, by + k / kBlock);
+    }
+  return rays;
+}
+
 // A lane's hit with its footprint: `spacing` is the distance in pixels between the
 // frame's sample positions (1 at one sample per pixel, 1 / sqrt(n) for n samples in a
 // pixel).
@@ -259,40 +285,31 @@ void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    Packet p;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-    for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
-      for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
-        const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
-          const int x = bx + k % kBlock, y = by + k / kBlock;
-          u = x + 0.5;
-          v = y + 0.5;
-          return x < w && y < h && retex.image(id(x, y)) && (!skip || (*skip)(x, y) == 0);
-        });
-        if (n == 0) continue;
-        rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
-        for (int k = 0; k < 16; ++k) {
-          if (!p.valid[k]) continue;
-          const int x = bx + k % kBlock, y = by + k / kBlock;
+    trace_tile_centres(
+        rtc, coherent, cam, x0, y0,
+        [&](int x, int y) {
+          return retex.image(id(x, y)) && (!skip || (*skip)(x, y) == 0);
+        },
+        [&](const Packet& p, int k, int x, int y) {
           if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-            const Mesh& mesh = scene_.objects[id(x, y) - 1];
-            const Material& m = scene_.materials[mesh.material];
-            const V3f mean =
-                textures_ ? textures_->mean(static_cast<std::size_t>(m.diffuse_map))
-                          : V3f(1, 1, 1);
-            albedo(x, y) = V3f(m.diffuse.x * mean.x, m.diffuse.y * mean.y,
-                               m.diffuse.z * mean.z);
-            continue;
+            const Material& m = scene_.materials[scene_.objects[id(x, y) - 1].material];
+            albedo(x, y) =
+                m.diffuse *
+                (textures_ ? textures_->mean(static_cast<std::size_t>(m.diffuse_map))
+                           : V3f(1, 1, 1));
+            return;
           }
-          SurfacePoint s = primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
-          // As trace() gives it: a pattern from the G-buffer's functions, else Kd or the map.
+          SurfacePoint s =
+              primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
+          // As trace() gives it: a pattern from the G-buffer's functions, else Kd or the
+          // map.
           albedo(x, y) =
               s.material->pattern != Pattern::None
                   ? primary_albedo(*s.material, cam, x + 0.5, y + 0.5, p.rh.ray.tfar[k],
                                    s.shading_normal, options_.prefilter_textures)
                   : integrator_->albedo(s);
-        }
-      }
+        });
   });
 }
 
@@ -337,25 +354,15 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
     std::uint64_t tile_rays = 0, tile_pixels = 0;
     if (pass != Pass::Reference) {
-      for (int by = y0; by < std::min(h, y0 + kTile); by += kBlock)
-        for (int bx = x0; bx < std::min(w, x0 + kTile); bx += kBlock) {
-          const int n = fill_packet(p, cam, 16, [&](int k, double& u, double& v) {
-            const int x = bx + k % kBlock, y = by + k / kBlock;
-            u = x + 0.5;
-            v = y + 0.5;
-            return x < w && y < h && (!mask || (*mask)(x, y) != 0);
-          });
-          if (n == 0) continue;
-          rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
-          tile_rays += static_cast<std::uint64_t>(n);
-          for (int k = 0; k < 16; ++k) {
-            if (!p.valid[k]) continue;
-            const int x = bx + k % kBlock, y = by + k / kBlock;
+      tile_rays = trace_tile_centres(
+          rtc, coherent, cam, x0, y0,
+          [&](int x, int y) { return !mask || (*mask)(x, y) != 0; },
+          [&](const Packet& hits, int k, int x, int y) {
             ++tile_pixels;
-            if (!store_gbuffer(p, k, x, y)) continue;
-            const V3f wi = lane_direction(p, k).normalized();
+            if (!store_gbuffer(hits, k, x, y)) return;
+            const V3f wi = lane_direction(hits, k).normalized();
             SurfacePoint s =
-                primary_hit(scene_, cam, p, k, 1.0f, options_.prefilter_textures);
+                primary_hit(scene_, cam, hits, k, 1.0f, options_.prefilter_textures);
             frame.normal(x, y) = s.shading_normal;
             // A pixel's pattern as the warp re-textures it: from its G-buffer alone.
             if (s.material->pattern != Pattern::None) {
@@ -366,8 +373,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
             }
             if (pass == Pass::Shade)
               frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
-          }
-        }
+          });
     } else {
       const SubpixelPattern& sp = reference_subpixel_pattern();
       const int first = std::clamp(options_.reference_min_samples, 1, 15);
