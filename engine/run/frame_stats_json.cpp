@@ -38,6 +38,9 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
     j["antialiasing"] = {{"resolved_share", static_cast<double>(job.aa_pixels) / px},
                          {"shaded_samples", job.aa_shaded},
                          {"primary_rays", job.aa_rays}};
+  if (!st.key && !st.reused)
+    j["secondary_hits"] = {{"diffuse", st.secondary_hits},
+                           {"from_keyframes", st.secondary_hits_from_keyframes}};
   if (st.segment) j["segment"] = analysis_json(*st.segment);
   if (!st.decisions.empty()) {
     j["decisions"] = nlohmann::json::array();

@@ -403,6 +403,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
         };
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);
+  frames.set_keyframe_shading(o.keyframe_shading);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
   // them. The neighbours outside the selection are rendered but not written, so that the
@@ -476,6 +477,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.filter_seconds += job.filter_seconds;
     r.primary_rays += fs.primary_rays;
     r.traced_pixels += fs.traced;
+    r.secondary_hits += fs.secondary_hits;
+    r.secondary_hits_from_keyframes += fs.secondary_hits_from_keyframes;
     r.keyframes += fs.key ? 1 : 0;
     r.reused += fs.reused ? 1 : 0;
     for (const SegmentAnalysis& a : fs.decisions) {

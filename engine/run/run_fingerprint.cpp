@@ -76,6 +76,7 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
     << to_string(v.tracking) << '\n';
   t << "antialiasing=" << antialiasing_name(o.antialiasing) << " sigma "
     << number(o.sigma_space) << ' ' << number(o.sigma_time) << '\n';
+  t << "secondary_shading=" << (o.keyframe_shading ? "keyframes" : "trace") << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half") << ", png "
     << (o.png16 ? 16 : 8) << '\n';
   RunFingerprint f;

@@ -67,7 +67,12 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
   st.blend_seconds = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  if (st.traced > 0) tracer.trace_masked(frame, mask);
+  if (st.traced > 0) {
+    const KeyframeShading lookup(key_a, key_b, time, warp_options);
+    tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr);
+    st.secondary_hits = lookup.asked();
+    st.secondary_hits_from_keyframes = lookup.found();
+  }
   st.trace_seconds = seconds_since(start);
 }
 

@@ -8,6 +8,7 @@
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
+#include "engine/warp/keyframe_shading.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +27,10 @@ struct DeriveOptions {
   // Sparse primary rays that find surfaces neither keyframe saw in front (a thin wall,
   // the inside of a solid): the pixels around them are traced.
   VisibilityProbeOptions probe;
+  // Diffuse points that the traced pixels' mirror and glass rays hit take their shading
+  // from the keyframes that saw them (engine/warp/keyframe_shading.hpp); false: every
+  // hit is shaded (the bench's row `hybrid-shaded`).
+  bool keyframe_shading = true;
 };
 
 struct DeriveStats {
@@ -34,6 +39,9 @@ struct DeriveStats {
   std::size_t unseen = 0;   // pixels traced because a probe found another surface
   std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, unseen)
   std::size_t probes = 0, failed_probes = 0;
+  // Diffuse hits of the traced pixels' mirror and glass rays, and those of them whose
+  // shading a keyframe held.
+  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0;
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };
 

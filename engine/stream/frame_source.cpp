@@ -100,6 +100,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   const Frame& b = keys_->get(seg.b).frame;
   DeriveOptions options;
   if (leaf) options.retrace_objects = leaf->retrace_objects;
+  options.keyframe_shading = keyframe_shading_;
   DeriveStats ds;
   reset_frame(out, frame, walk_.camera(frame, width_, height_));
   derive_frame(a, b, tracer_, out, options, &ds, &workspace_);
@@ -107,6 +108,8 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.holes = ds.holes;
   stats.objects = ds.objects;
   stats.unseen = ds.unseen;
+  stats.secondary_hits = ds.secondary_hits;
+  stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
   stats.warp_seconds += ds.warp_seconds;
   stats.blend_seconds = ds.blend_seconds;
   stats.trace_seconds += ds.trace_seconds;

@@ -32,6 +32,9 @@ struct FrameStats {
   std::vector<SegmentAnalysis> decisions;  // the analyses made while this frame was due
   std::uint64_t primary_rays = 0;
   double trace_seconds = 0, warp_seconds = 0, blend_seconds = 0;
+  // Diffuse hits of the re-traced pixels' mirror and glass rays, and those whose shading
+  // came from the keyframes (DeriveStats).
+  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0;
 };
 
 class FrameSource {
@@ -43,6 +46,9 @@ class FrameSource {
   ~FrameSource();
   // Frames must come in increasing order (a new run of frames may start anywhere).
   void render(int frame, Frame& out, FrameStats& stats);
+  // Whether derived frames take the shading of their re-traced rays' diffuse hits from
+  // the keyframes (DeriveOptions::keyframe_shading; the default).
+  void set_keyframe_shading(bool on) { keyframe_shading_ = on; }
   // Seconds the keyframe stage spent tracing (on its own thread).
   double keyframe_busy_seconds() const { return keys_ ? keys_->busy_seconds() : 0.0; }
 
@@ -63,6 +69,7 @@ class FrameSource {
   PlacementOptions placement_;
   ViewingConditions viewing_;
   MemoryAccount* account_;
+  bool keyframe_shading_ = true;
   std::unique_ptr<KeyframeStage> keys_;
   DeriveWorkspace workspace_;
   AccountedBytes workspace_bytes_;

@@ -33,18 +33,29 @@ RetexturedObjects::RetexturedObjects(const Scene* scene) {
 namespace {
 
 // The reference's samples of a pixel on the plane that its centre sample hits: each
-// sample's ray meets the plane, and its pattern is filtered over its own footprint (a
+// sample's ray meets the plane, and its pattern is filtered over a footprint (a
 // sample spacing of 1 / sqrt(n) pixels for n samples, as the reference gives them). The
 // first four (the rooks) are refined to all sixteen where they differ by more than the
 // reference's contrast, on its refinement scale (the root of the clamped value; here of
 // the albedo, the shading being common to all).
 V3f reference_albedo(const Material& m, const Camera& camera, double u, double v,
-                     const Imath::V3d& point, const V3f& facing) {
+                     const Imath::V3d& point, const V3f& facing, const V3f& centre_wi,
+                     float centre_depth) {
   const SubpixelPattern& sp = reference_subpixel_pattern();
   const Imath::V3d n(facing.x, facing.y, facing.z);
+  constexpr int first = SubpixelPattern::kRooks, all = SubpixelPattern::kCount;
+  const float first_spacing = 1.0f / std::sqrt(static_cast<float>(first));
+  const float all_spacing = 1.0f / std::sqrt(static_cast<float>(all));
+  // One footprint per sample spacing, the centre's: across a pixel a sample's direction
+  // and depth change it by about a pixel over the focal length (0.2 % at 640 pixels),
+  // and computing it was a third of the re-texturing's cost.
+  const Footprint first_footprint =
+      primary_footprint(camera, centre_wi, facing, centre_depth, first_spacing);
+  const Footprint all_footprint =
+      primary_footprint(camera, centre_wi, facing, centre_depth, all_spacing);
   const double plane = n.dot(point - camera.eye);
   const double x0 = std::floor(u), y0 = std::floor(v);
-  auto sample = [&](int k, float spacing) {
+  auto sample = [&](int k, const Footprint& footprint) {
     const V2f o = sp.offsets[static_cast<std::size_t>(k)];
     const Imath::V3d d = camera.ray_direction(x0 + static_cast<double>(o.x),
                                               y0 + static_cast<double>(o.y));
@@ -52,21 +63,14 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
     double t = along != 0.0 ? plane / along : 0.0;
     // A sample that misses the plane (it grazes the horizon) reads the centre's point.
     if (!(t > 0.0) || !std::isfinite(t)) t = (point - camera.eye).dot(camera.forward());
-    const V3f dir(static_cast<float>(d.x), static_cast<float>(d.y),
-                  static_cast<float>(d.z));
-    const V3f wi = dir / dir.length();
-    const auto depth = static_cast<float>(t);
     const V3f p(static_cast<float>(camera.eye.x + d.x * t),
                 static_cast<float>(camera.eye.y + d.y * t),
                 static_cast<float>(camera.eye.z + d.z * t));
-    return albedo_at(m, pattern_point(m, p, facing),
-                     primary_footprint(camera, wi, facing, depth, spacing));
+    return albedo_at(m, pattern_point(m, p, facing), footprint);
   };
-  constexpr int first = SubpixelPattern::kRooks, all = SubpixelPattern::kCount;
   V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
-  const float first_spacing = 1.0f / std::sqrt(static_cast<float>(first));
   for (int k = 0; k < first; ++k) {
-    const V3f a = sample(k, first_spacing);
+    const V3f a = sample(k, first_footprint);
     sum += a;
     const V3f r(std::sqrt(std::clamp(a.x, 0.0f, 1.0f)),
                 std::sqrt(std::clamp(a.y, 0.0f, 1.0f)),
@@ -77,8 +81,7 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   const V3f range = hi - lo;
   if (!(std::max({range.x, range.y, range.z}) > SubpixelPattern::kRefineContrast))
     return sum / static_cast<float>(first);
-  const float all_spacing = 1.0f / std::sqrt(static_cast<float>(all));
-  for (int k = first; k < all; ++k) sum += sample(k, all_spacing);
+  for (int k = first; k < all; ++k) sum += sample(k, all_footprint);
   return sum / static_cast<float>(all);
 }
 
@@ -95,7 +98,7 @@ V3f primary_albedo(const Material& m, const Camera& camera, double u, double v,
   const V3f facing = n.dot(wi) < 0.0f ? n : -n;
   if (prefilter)
     return reference_albedo(m, camera, u, v, camera.eye + d * static_cast<double>(depth),
-                            facing);
+                            facing, wi, depth);
   return albedo_at(m, pattern_point(m,
                                     V3f(static_cast<float>(camera.eye.x + d.x * depth),
                                         static_cast<float>(camera.eye.y + d.y * depth),

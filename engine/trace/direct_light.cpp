@@ -1,6 +1,7 @@
 #include "engine/trace/direct_light.hpp"
 
 #include "engine/trace/sampling.hpp"
+#include "engine/util/vector_angle.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,79 +29,102 @@ float emitter_cosine(const V3f& normal, bool two_sided, const V3f& w) {
   const float c = -normal.dot(w);
   return two_sided ? std::abs(c) : std::max(c, 0.0f);
 }
-// The unoccluded irradiance from a uniform triangle of unit radiance at p with normal n:
-// the integral of the cosine over its solid angle above p's horizon, in closed form
-// (Lambert's polygon formula: half the sum over edges of the angle an edge subtends times
-// the cosine of its plane's normal with n), after clipping the triangle to the horizon.
-// Double precision and atan2: the angles of far, small emitters are tiny.
-double triangle_cosine_integral(const V3f& p, const V3f& n, const V3f (&vertex)[3]) {
+// The unoccluded irradiance from a uniform polygon (count 3 or 4 vertices, planar) of
+// unit radiance at p with normal n: the integral of the cosine over its solid angle above
+// p's horizon, in closed form (Lambert's polygon formula: half the sum over edges of the
+// angle an edge subtends times the cosine of its plane's normal with n), after clipping
+// the polygon to the horizon.
+// Double precision: the angles of far, small emitters are tiny.
+double polygon_cosine_integral(const V3f& p, const V3f& n, const V3f* vertex, int count) {
   using D3 = Imath::V3d;
   const D3 nd(n.x, n.y, n.z);
-  D3 q[3];
-  double h[3];
-  for (int i = 0; i < 3; ++i) {
+  D3 q[4];
+  double h[4];
+  for (int i = 0; i < count; ++i) {
     q[i] = D3(vertex[i].x - p.x, vertex[i].y - p.y, vertex[i].z - p.z);
     h[i] = nd.dot(q[i]);
   }
-  D3 poly[4];
-  int count = 0;
-  for (int i = 0; i < 3; ++i) {  // Sutherland-Hodgman against the plane h = 0
-    const int j = (i + 1) % 3;
-    if (h[i] >= 0) poly[count++] = q[i];
+  D3 poly[5];
+  int clipped = 0;
+  for (int i = 0; i < count; ++i) {  // Sutherland-Hodgman against the plane h = 0
+    const int j = (i + 1) % count;
+    if (h[i] >= 0) poly[clipped++] = q[i];
     if ((h[i] >= 0) != (h[j] >= 0))
-      poly[count++] = q[i] + (q[j] - q[i]) * (h[i] / (h[i] - h[j]));
+      poly[clipped++] = q[i] + (q[j] - q[i]) * (h[i] / (h[i] - h[j]));
   }
-  if (count < 3) return 0.0;
+  if (clipped < 3) return 0.0;
   double sum = 0;
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; i < clipped; ++i) {
     const D3& a = poly[i];
-    const D3& b = poly[(i + 1) % count];
+    const D3& b = poly[(i + 1) % clipped];
     const D3 c = a.cross(b);
     const double s = c.length();
     if (!(s > 0)) continue;  // an edge through p, or of zero length
-    sum += std::atan2(s, a.dot(b)) * nd.dot(c) / s;
+    sum += vector_angle(s, a.dot(b)) * nd.dot(c) / s;
   }
   return 0.5 * std::abs(sum);
+}
+
+// Whether triangles t and u (vertex positions) lie in one plane and share an edge, and if
+// so the quad they make, in t's winding: t's edge (i, i + 1) is u's reversed, and u's
+// third vertex goes between them.
+bool quad_of(const V3f (&t)[3], const V3f (&u)[3], V3f (&quad)[4]) {
+  const V3f nt = (t[1] - t[0]).cross(t[2] - t[0]), nu = (u[1] - u[0]).cross(u[2] - u[0]);
+  const float lt = nt.length(), lu = nu.length();
+  if (!(lt > 0) || !(lu > 0) || nt.dot(nu) < (1.0f - 1e-5f) * lt * lu) return false;
+  for (int i = 0; i < 3; ++i) {
+    const V3f &a = t[i], &b = t[(i + 1) % 3];
+    for (int k = 0; k < 3; ++k) {
+      if (!(u[k] == b && u[(k + 1) % 3] == a)) continue;
+      const V3f& q = u[(k + 2) % 3];
+      // In t's plane (the normals agree; a fold along the edge would not).
+      if (std::abs((q - a).dot(nt / lt)) > 1e-5f * std::sqrt(lt)) return false;
+      quad[0] = a;
+      quad[1] = q;
+      quad[2] = b;
+      quad[3] = t[(i + 2) % 3];
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
 
 DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
     : scene_(scene), rtc_(rtc) {
+  // Each emitting triangle gets its share of the budget's samples by power, at least one;
+  // two triangles of a quad then make one emitter, whose closed form has four edges
+  // instead of six (the shared diagonal's two terms cancel): the closed forms' arc
+  // tangents were a tenth of a frame's time.
+  struct Triangle {
+    V3f v[3];
+    float area;
+    V3f emission;
+    bool two_sided;
+  };
+  std::vector<std::vector<Triangle>> by_object;
   float total_power = 0;
   for (const Mesh& m : scene.objects) {
     const Material& mat = scene.materials[m.material];
     if (mat.kind != MaterialClass::Emissive) continue;
+    std::vector<Triangle>& tris = by_object.emplace_back();
     for (std::size_t t = 0; t < m.triangle_count(); ++t) {
       const V3f &a = m.positions[m.indices[3 * t]],
                 &b = m.positions[m.indices[3 * t + 1]],
                 &c = m.positions[m.indices[3 * t + 2]];
-      const V3f cr = (b - a).cross(c - a);
-      const float area = 0.5f * cr.length();
+      const float area = 0.5f * (b - a).cross(c - a).length();
       if (!(area > 0)) continue;
-      Emitter e;
-      e.vertex[0] = a;
-      e.vertex[1] = b;
-      e.vertex[2] = c;
-      e.centre = (a + b + c) / 3.0f;
-      e.normal = cr.normalized();
-      e.area = area;
-      e.emission = mat.emission;
-      e.two_sided = mat.two_sided;
-      // Vertices stored temporarily: samples are placed once the count is known.
-      e.samples = {a, b, c};
+      tris.push_back({{a, b, c}, area, mat.emission, mat.two_sided});
       total_power += area * luminance(mat.emission);
-      emitters_.push_back(std::move(e));
     }
   }
-  for (Emitter& e : emitters_) {
+  auto add_samples = [&](Emitter& e, const Triangle& t) {
     const float share =
-        total_power > 0 ? e.area * luminance(e.emission) / total_power : 0.0f;
+        total_power > 0 ? t.area * luminance(t.emission) / total_power : 0.0f;
     const auto n = static_cast<std::uint32_t>(
         std::clamp(std::lround(share * static_cast<float>(sample_budget)), 1l,
                    static_cast<long>(sample_budget)));
-    const V3f a = e.samples[0], b = e.samples[1], c = e.samples[2];
-    e.samples.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
       // Both coordinates centred in their strata: Hammersley's second one starts at 0,
       // which puts a sample on the triangle's edge, in the plane of whatever the
@@ -109,7 +133,37 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
       u.y = std::min(u.y + 0.5f / static_cast<float>(n),
                      1.0f - 0.5f / static_cast<float>(n));
       const Imath::V2f bc = uniform_triangle(u);
-      e.samples.push_back(a * (1.0f - bc.x - bc.y) + b * bc.x + c * bc.y);
+      e.samples.push_back({t.v[0] * (1.0f - bc.x - bc.y) + t.v[1] * bc.x + t.v[2] * bc.y,
+                           t.area / static_cast<float>(n)});
+    }
+  };
+  for (const std::vector<Triangle>& tris : by_object) {
+    for (std::size_t k = 0; k < tris.size(); ++k) {
+      const Triangle& t = tris[k];
+      Emitter e;
+      V3f quad[4];
+      const bool merged = k + 1 < tris.size() && quad_of(t.v, tris[k + 1].v, quad);
+      if (merged) {
+        std::copy(quad, quad + 4, e.vertex);
+        e.vertex_count = 4;
+      } else {
+        std::copy(t.v, t.v + 3, e.vertex);
+        e.vertex_count = 3;
+      }
+      e.normal = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized();
+      e.emission = t.emission;
+      e.two_sided = t.two_sided;
+      e.area = t.area;
+      e.centre = (t.v[0] + t.v[1] + t.v[2]) * (t.area / 3.0f);
+      add_samples(e, t);
+      if (merged) {
+        const Triangle& u = tris[++k];
+        e.area += u.area;
+        e.centre += (u.v[0] + u.v[1] + u.v[2]) * (u.area / 3.0f);
+        add_samples(e, u);
+      }
+      e.centre /= e.area;
+      emitters_.push_back(std::move(e));
     }
   }
 }
@@ -121,9 +175,9 @@ std::size_t DirectLight::bytes_upper_bound(const Scene& scene, int sample_budget
       emitters += m.triangle_count();
   // Each emitter gets at least one of the budget's samples; vectors grow to twice their
   // size.
-  return emitters * (2 * sizeof(Emitter) + 6 * sizeof(V3f)) +
+  return emitters * 2 * sizeof(Emitter) +
          2 * (static_cast<std::size_t>(std::max(sample_budget, 0)) + emitters) *
-             sizeof(V3f);
+             sizeof(Sample);
 }
 
 int DirectLight::sample_count() const {
@@ -236,28 +290,26 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     // would give unoccluded; the closed form says how much light that share is (a ratio
     // estimator: exact for an unoccluded emitter however near, where a fixed set of
     // samples is far off).
-    const float per_sample = e.area / static_cast<float>(e.samples.size());
-    // Keep the 1/d^2 of a sample finite right next to the emitter.
-    const float min_d2 = 0.25f * per_sample;
     // One pass over the samples: what each would give unoccluded, then the scale.
     thread_local std::vector<Seen> seen;
     seen.clear();
     float weights = 0;
-    for (const V3f& smp : e.samples) {
-      const V3f d = smp - p;
-      const float d2 = std::max(d.length2(), min_d2);
+    for (const Sample& smp : e.samples) {
+      const V3f d = smp.position - p;
+      // Keep the 1/d^2 of a sample finite right next to the emitter.
+      const float d2 = std::max(d.length2(), 0.25f * smp.area);
       const V3f w = d / std::sqrt(d2);
       const float cos_p = n.dot(w);
       if (cos_p <= 0.0f) continue;
       const float cos_l = emitter_cosine(e.normal, e.two_sided, w);
       if (cos_l <= 0.0f) continue;
-      const float g = cos_p * cos_l * per_sample / d2;
+      const float g = cos_p * cos_l * smp.area / d2;
       weights += g;
-      seen.push_back({&smp, w, g});
+      seen.push_back({&smp.position, w, g});
     }
     if (!(weights > 0)) continue;
-    const auto scale =
-        static_cast<float>(triangle_cosine_integral(p, n, e.vertex) / weights);
+    const auto scale = static_cast<float>(
+        polygon_cosine_integral(p, n, e.vertex, e.vertex_count) / weights);
     for (const Seen& s : seen) {
       // The ray ends a hair off the emitter, on p's side (and, in queue, short of it).
       const V3f lift = e.normal.dot(p - *s.sample) >= 0.0f ? e.normal : -e.normal;

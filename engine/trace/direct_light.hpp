@@ -30,18 +30,24 @@ class DirectLight {
   static std::size_t bytes_upper_bound(const Scene& scene, int sample_budget);
   std::size_t bytes() const {
     std::size_t b = emitters_.capacity() * sizeof(Emitter);
-    for (const Emitter& e : emitters_) b += e.samples.capacity() * sizeof(V3f);
+    for (const Emitter& e : emitters_) b += e.samples.capacity() * sizeof(Sample);
     return b;
   }
 
  private:
+  struct Sample {
+    V3f position;
+    float area;  // the share of the emitter's area it stands for
+  };
+  // A triangle, or a quad of two coplanar triangles that share an edge.
   struct Emitter {
-    V3f vertex[3];
+    V3f vertex[4];
+    int vertex_count = 3;
     V3f centre, normal;  // the normal of the winding's front face
     bool two_sided = false;
     float area = 0;
     V3f emission;
-    std::vector<V3f> samples;
+    std::vector<Sample> samples;
   };
 
   const Scene& scene_;

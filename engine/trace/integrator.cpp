@@ -4,6 +4,7 @@
 
 #include "engine/trace/single_ray.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -15,6 +16,11 @@ constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 // Branches of the mirror / glass recursion that would add less than this share to the
 // pixel are not followed.
 constexpr float kMinWeight = 0.01f;
+// A primary hit whose diffuse albedo is below this (a mirror's or a dark lacquer's) takes
+// its direct light from the secondary set of samples: what that light adds to the pixel
+// is a few per cent of it, and its soft shadows' steps with a quarter of the samples are
+// a few per cent of that.
+constexpr float kMinFullLightAlbedo = 0.1f;
 
 V3f reflect(const V3f& d, const V3f& n) { return d - n * (2.0f * d.dot(n)); }
 }  // namespace
@@ -54,7 +60,7 @@ V3f Integrator::albedo(const SurfacePoint& s) const {
 }
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-                         const RayCone& cone) const {
+                         const RayCone& cone, const ShadingLookup* lookup) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
   SurfacePoint s =
@@ -65,14 +71,23 @@ V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weig
   s.cone_spread = cone.spread;
   if (prefilter_ && has_albedo_detail(*s.material))
     s.footprint = cone_footprint(wi, s.geometric_normal, std::abs(s.cone_width));
-  return shade(s, wi, depth, weight);
+  return shade(s, wi, depth, weight, lookup);
 }
 
-V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
-                      float weight) const {
+V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float weight,
+                      const ShadingLookup* lookup) const {
   const Material& m = *s.material;
   const V3f& n = s.shading_normal;
   const V3f wo = -wi;
+  // A diffuse surface seen through a mirror or glass: what a keyframe saw of that point,
+  // if it did (only the albedo's footprint is this ray's own).
+  if (lookup && depth > 0 && m.kind == MaterialClass::Diffuse) {
+    V3f shading;
+    bool times_albedo = false;
+    if (lookup->lookup(s.object + 1, s.position, n, shading, times_albedo))
+      return times_albedo ? shading * (s.has_albedo ? s.albedo : this->albedo(s))
+                          : shading;
+  }
   // An emitter seen from its front (or a two-sided one) emits, and like its back it
   // reflects light as a diffuse surface of albedo Kd (MTL adds Ke to the shading).
   const bool emits = m.kind == MaterialClass::Emissive && (m.two_sided || s.entering);
@@ -83,7 +98,12 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
-    (depth > 0 ? secondary_ : direct_).evaluate(s.position, n, e, &m, &wo, &highlight);
+    // The full set where the diffuse light is a visible part of the pixel: at the primary
+    // hit, unless its diffuse albedo is a small share of it (a mirror's 2 %).
+    const bool full = depth == 0 && (m.kind == MaterialClass::Glossy ||
+                                     std::max({albedo.x, albedo.y, albedo.z}) >=
+                                         kMinFullLightAlbedo);
+    (full ? direct_ : secondary_).evaluate(s.position, n, e, &m, &wo, &highlight);
     if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
     result += highlight;
   }
@@ -100,7 +120,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
     if (w >= kMinWeight) {
       const V3f r = reflect(wi, n);
       result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r,
-                                      depth + 1, w, reflected);
+                                      depth + 1, w, reflected, lookup);
     }
   } else if (m.kind == MaterialClass::Glass) {
     const float eta = s.entering ? 1.0f / m.ior : m.ior;
@@ -108,7 +128,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
     const float f = fresnel_dielectric(cos_i, eta);
     if (weight * f >= kMinWeight) {
       result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n),
-                         depth + 1, weight * f, reflected) *
+                         depth + 1, weight * f, reflected, lookup) *
                 f;
     }
     const float t = 1.0f - f;
@@ -124,7 +144,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth,
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *
                 radiance(offset_origin(s.position, -s.geometric_normal), refracted,
-                         depth + 1, weight * t, cone) *
+                         depth + 1, weight * t, cone, lookup) *
                 t;
     }
   }

@@ -4,6 +4,7 @@
 // depth limit. Deterministic: no random numbers anywhere.
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/indirect_light.hpp"
+#include "engine/trace/shading_lookup.hpp"
 #include "engine/texture/texture_maps.hpp"
 #include "engine/trace/surface.hpp"
 
@@ -33,11 +34,14 @@ class Integrator {
   V3f albedo(const SurfacePoint& s) const;
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
-  V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight) const;
+  // lookup (may be null): where it holds a diffuse hit of a secondary ray (depth >= 1),
+  // its shading replaces the hit's shadow rays.
+  V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight,
+            const ShadingLookup* lookup = nullptr) const;
   // Radiance arriving at origin from direction wi (unit), the hit's pattern filtered over
   // the cone's footprint there (a zero cone: point samples).
   V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-               const RayCone& cone = {}) const;
+               const RayCone& cone = {}, const ShadingLookup* lookup = nullptr) const;
 
  private:
   const Scene& scene_;

@@ -186,8 +186,9 @@ std::size_t Tracer::lighting_bytes() const {
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
 
 TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }
-TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const {
-  return run(frame, &mask, Pass::Shade);
+TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
+                                const ShadingLookup* lookup) const {
+  return run(frame, &mask, Pass::Shade, lookup);
 }
 TraceStats Tracer::trace_reference(Frame& frame) const {
   return run(frame, nullptr, Pass::Reference);
@@ -313,7 +314,8 @@ void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,
   });
 }
 
-TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const {
+TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
+                       const ShadingLookup* lookup) const {
   const Camera& cam = frame.camera;
   const int w = cam.width, h = cam.height;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
@@ -372,7 +374,7 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass)
               s.has_albedo = true;
             }
             if (pass == Pass::Shade)
-              frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f);
+              frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f, lookup);
           });
     } else {
       const SubpixelPattern& sp = reference_subpixel_pattern();

@@ -20,6 +20,7 @@ class DirectLight;
 class IndirectLight;
 class Integrator;
 class TextureMaps;
+class ShadingLookup;
 
 struct TraceOptions {
   int threads = 0;         // 0 = all cores
@@ -60,8 +61,11 @@ class Tracer {
 
   // One sample per pixel through its centre, every pixel.
   TraceStats trace(Frame& frame) const;
-  // Only where mask != 0; other pixels are left as they are.
-  TraceStats trace_masked(Frame& frame, const Plane<std::uint8_t>& mask) const;
+  // Only where mask != 0; other pixels are left as they are. lookup (may be null): the
+  // shading of diffuse points that mirror and glass rays hit, where it has them
+  // (derived frames: their keyframes', engine/warp/keyframe_shading.hpp).
+  TraceStats trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
+                          const ShadingLookup* lookup = nullptr) const;
   // Adaptive supersampling; the G-buffer comes from the pixel centre.
   TraceStats trace_reference(Frame& frame) const;
   // Primary rays only: depth, id, material and normal, no shading (colour left as is).
@@ -100,7 +104,8 @@ class Tracer {
 
  private:
   enum class Pass { Shade, Reference, GBuffer };
-  TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass) const;
+  TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
+                 const ShadingLookup* lookup = nullptr) const;
 
   const Scene& scene_;
   TraceOptions options_;

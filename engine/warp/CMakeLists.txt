@@ -3,5 +3,6 @@ wt_library(wt_warp
   warp_order.cpp
   forward_warp.cpp
   blend.cpp
+  keyframe_shading.cpp
   pixel_flow.cpp)
 target_link_libraries(wt_warp PUBLIC wt_texture)

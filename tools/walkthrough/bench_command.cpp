@@ -100,7 +100,10 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       {"hybrid", {"--mode", "hybrid", "--key-every", every}},
       // The method's frames before the antialiasing, and with the paper's filter.
       {"hybrid-nofilter", {"--mode", "hybrid", "--key-every", every, "--filter", "none"}},
-      {"hybrid-paper", {"--mode", "hybrid", "--key-every", every, "--filter", "paper"}}};
+      {"hybrid-paper", {"--mode", "hybrid", "--key-every", every, "--filter", "paper"}},
+      // Every diffuse hit of the re-traced rays shaded, none taken from the keyframes.
+      {"hybrid-shaded",
+       {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "trace"}}};
   for (double share : s.split_shares)
     m.push_back(
         {"hybrid-s" + share_text(share),

@@ -90,6 +90,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.antialiasing = s.no_filter ? Antialiasing::None : parse_antialiasing(s.filter);
   o.sigma_space = s.sigma_space;
   o.sigma_time = s.sigma_time;
+  o.keyframe_shading = s.secondary_shading == "keyframes";
   o.float_color = s.float_color;
   o.png16 = s.png16;
   o.stats_file = s.stats_file;
@@ -170,6 +171,13 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                  plural(r.analyses, "segment analysis", "segment analyses").c_str(),
                  r.splits, r.specular_skipped, r.at_rest,
                  plural(r.reused, "frame", "frames").c_str());
+  if (r.secondary_hits > 0)
+    std::fprintf(stderr,
+                 "walkthrough: re-traced mirror and glass rays: %.1f %% of their %.2f M "
+                 "diffuse hits shaded from the keyframes\n",
+                 100.0 * static_cast<double>(r.secondary_hits_from_keyframes) /
+                     static_cast<double>(r.secondary_hits),
+                 static_cast<double>(r.secondary_hits) * 1e-6);
   std::fprintf(stderr,
                "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
                "filter %.3f s/frame, %.1f %% of pixels traced, "
@@ -353,6 +361,12 @@ void add_render_command(CLI::App& app, int* status) {
       ->capture_default_str()
       ->check(CLI::IsMember({"coverage", "paper", "none"}));
   cmd->add_flag("--no-filter", s.no_filter, "the same as --filter none");
+  cmd->add_option("--secondary-shading", s.secondary_shading,
+                  "derived frames (fixed, hybrid): diffuse surfaces that re-traced mirror "
+                  "and glass rays hit take their shading from the keyframes that saw "
+                  "them (keyframes) or are shaded by the tracer (trace)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"keyframes", "trace"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,
                   "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()

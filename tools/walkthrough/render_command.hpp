@@ -42,6 +42,7 @@ struct RenderSettings {
   bool resume = false;
   bool overwrite = true;
   std::string filter = "coverage";
+  std::string secondary_shading = "keyframes";
   bool no_filter = false;
   float sigma_space = 0.65f;
   float sigma_time = 2.0f;

@@ -1,0 +1,93 @@
+#include "engine/warp/keyframe_shading.hpp"
+
+#include "engine/frame/surface_match.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wt {
+
+KeyframeShading::KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
+                                 const WarpOptions& options,
+                                 const KeyframeShadingOptions& lookup)
+    : retexture_(options.textures),
+      // warp_shading demodulates image-mapped surfaces only with the tracer's albedo.
+      images_demodulated_(static_cast<bool>(options.image_albedo)),
+      options_(lookup) {
+  const float t = std::isfinite(time) ? static_cast<float>(std::clamp(time, 0.0, 1.0))
+                                      : 0.5f;
+  const Frame* frames[2] = {&key_a, &key_b};
+  const float weights[2] = {1.0f - t, t};
+  for (int k = 0; k < 2; ++k) {
+    const Frame& f = *frames[k];
+    keys_[k].frame = &f;
+    keys_[k].weight = weights[k];
+    if (f.shading.width() == f.width() && f.shading.height() == f.height())
+      keys_[k].shading = &f.shading;
+  }
+}
+
+bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p,
+                             const V3f& n, bool demodulated, V3f& out) const {
+  const Frame& f = *key.frame;
+  const Plane<V3f>* values = demodulated ? key.shading : &f.color;
+  if (!values) return false;
+  double z = 0;
+  const Imath::V2d uv = f.camera.project(Imath::V3d(p.x, p.y, p.z), &z);
+  const int w = f.width(), h = f.height();
+  // Outside the image by more than a pixel, behind the camera, or not a number.
+  if (!(z > 0) || !(uv.x > -1.0 && uv.x < w + 1.0 && uv.y > -1.0 && uv.y < h + 1.0))
+    return false;
+  const double fx = uv.x - 0.5, fy = uv.y - 0.5;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const auto ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
+  const auto depth = static_cast<float>(z);
+  V3f sum(0, 0, 0);
+  float weight = 0;
+  for (int dy = 0; dy < 2; ++dy)
+    for (int dx = 0; dx < 2; ++dx) {
+      const int x = x0 + dx, y = y0 + dy;
+      if (x < 0 || y < 0 || x >= w || y >= h) continue;
+      const float wgt = (dx ? ax : 1.0f - ax) * (dy ? ay : 1.0f - ay);
+      if (!(wgt > 0.0f) || f.id(x, y) != id) continue;
+      if (!(f.normal(x, y).dot(n) >= options_.min_normal_cosine)) continue;  // or NaN
+      const float d = f.depth(x, y);
+      if (is_background(d) ||
+          std::abs(d - depth) > options_.depth_tolerance * depth + surface_slope(f, x, y))
+        continue;
+      sum += (*values)(x, y) * wgt;
+      weight += wgt;
+    }
+  if (!(weight > 1e-6f)) return false;
+  out = sum / weight;
+  return true;
+}
+
+bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n, V3f& shading,
+                             bool& times_albedo) const {
+  asked_.fetch_add(1, std::memory_order_relaxed);
+  const bool pattern = retexture_[id] != nullptr;
+  const bool image = retexture_.image(id);
+  // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
+  // without it the keyframe's colour holds its own footprint's texels: shade instead.
+  if (image && !images_demodulated_) return false;
+  const bool demodulated = pattern || image;
+  V3f value[2];
+  bool seen[2] = {false, false};
+  float total = 0;
+  for (int k = 0; k < 2; ++k) {
+    seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
+    if (seen[k]) total += keys_[k].weight;
+  }
+  if (!seen[0] && !seen[1]) return false;
+  if (seen[0] && seen[1] && total > 0.0f) {
+    shading = (value[0] * keys_[0].weight + value[1] * keys_[1].weight) / total;
+  } else {
+    shading = seen[0] ? value[0] : value[1];
+  }
+  times_albedo = demodulated;
+  found_.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
+}  // namespace wt

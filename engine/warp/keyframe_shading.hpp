@@ -1,0 +1,64 @@
+#pragma once
+// The shading of a derived frame's re-traced diffuse hits, taken from its two keyframes
+// (engine/trace/shading_lookup.hpp says why). A hit point is projected into each
+// keyframe; the keyframe's pixel centres around it that show the same surface (the same
+// object, a normal on the same side, the depth the point has there within a tolerance
+// plus the surface's slope) are interpolated bilinearly; the two keyframes are weighed
+// by the frame's time between them, as the blend weighs them. A point that neither
+// keyframe saw (hidden, outside the view, seen from its other side) is shaded by the
+// tracer as before.
+//
+// The keyframes' shading planes carry what the warp carries (warp_shading): the colour
+// over the albedo on re-textured surfaces, whose albedo the tracer then takes over the
+// secondary ray's own footprint; the colour elsewhere.
+#include "engine/frame/frame.hpp"
+#include "engine/texture/retexture.hpp"
+#include "engine/trace/shading_lookup.hpp"
+#include "engine/warp/forward_warp.hpp"
+
+#include <atomic>
+#include <cstdint>
+
+namespace wt {
+
+struct KeyframeShadingOptions {
+  // A pixel centre lies on the point's surface when its depth is within this share of
+  // the point's depth in that keyframe, plus the surface's depth change over a pixel.
+  float depth_tolerance = 0.01f;
+  // ... and its normal within this cosine of the point's.
+  float min_normal_cosine = 0.95f;
+};
+
+class KeyframeShading final : public ShadingLookup {
+ public:
+  // key_a, key_b: the segment's keyframes; time: the frame's place between them (0 at
+  // key_a). options: the warp's, as the keyframes' shading planes were made with them
+  // (warp_shading); a keyframe without a shading plane of its size serves only the
+  // surfaces that are not re-textured, from its colour.
+  KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
+                  const WarpOptions& options, const KeyframeShadingOptions& lookup = {});
+
+  bool lookup(std::uint32_t id, const V3f& p, const V3f& n, V3f& shading,
+              bool& times_albedo) const override;
+
+  // Lookups asked for, and those a keyframe held (a statistic: relaxed counters).
+  std::uint64_t asked() const { return asked_.load(std::memory_order_relaxed); }
+  std::uint64_t found() const { return found_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Key {
+    const Frame* frame = nullptr;
+    const Plane<V3f>* shading = nullptr;  // the demodulated plane, else null
+    float weight = 0;
+  };
+  bool sample(const Key& key, std::uint32_t id, const V3f& p, const V3f& n,
+              bool demodulated, V3f& out) const;
+
+  Key keys_[2];
+  RetexturedObjects retexture_;
+  bool images_demodulated_ = false;
+  KeyframeShadingOptions options_;
+  mutable std::atomic<std::uint64_t> asked_{0}, found_{0};
+};
+
+}  // namespace wt

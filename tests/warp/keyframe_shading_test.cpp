@@ -1,0 +1,220 @@
+// The keyframes' shading at the diffuse hits of re-traced rays (engine/warp/
+// keyframe_shading.hpp): keyframes of a wall whose pixels hold known values, looked up at
+// points on it, off it, behind it, outside the view and from its other side; and the
+// derived frames of the atrium, whose mirror and glass pixels take their diffuse hits'
+// shading from the keyframes, against the same frames shaded hit by hit.
+#include "engine/warp/keyframe_shading.hpp"
+
+#include "engine/scene/builtin_scenes.hpp"
+#include "engine/stream/derive_frame.hpp"
+#include "engine/trace/tracer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace wt {
+namespace {
+
+constexpr int kW = 33, kH = 21;  // odd sizes
+constexpr float kWallDepth = 5.0f;
+
+// A keyframe looking down +z at a wall (object `id`) at z = 5 whose pixel (x, y) holds
+// colour (x, y, tag) and the shading plane (x, y, -tag); its normal faces the camera.
+Frame wall_keyframe(int index, float tag, std::uint32_t id = 1) {
+  const Camera cam =
+      Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, -1, 0}, 50.0, kW, kH);
+  Frame f(index, cam);
+  f.shading = Plane<V3f>(kW, kH);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      f.color(x, y) = V3f(static_cast<float>(x), static_cast<float>(y), tag);
+      f.shading(x, y) = V3f(static_cast<float>(x), static_cast<float>(y), -tag);
+      f.depth(x, y) = kWallDepth;
+      f.id(x, y) = id;
+      f.material(x, y) = static_cast<std::uint8_t>(MaterialClass::Diffuse);
+      f.normal(x, y) = V3f(0, 0, -1);
+    }
+  return f;
+}
+
+V3f on_wall(const Frame& key, double u, double v) {
+  const Imath::V3d p = key.camera.unproject(u, v, kWallDepth);
+  return V3f(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+}
+
+const V3f kFacing(0, 0, -1);
+
+TEST(KeyframeShading, APointAtAPixelCentreGivesThatPixelAndBetweenThemTheBilinearMix) {
+  const Frame a = wall_keyframe(0, 1.0f);
+  const KeyframeShading lookup(a, a, 0.0, WarpOptions{});
+  V3f s;
+  bool times_albedo = true;
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 7.5, 4.5), kFacing, s, times_albedo));
+  EXPECT_FALSE(times_albedo);  // no re-textured object: the colour itself
+  EXPECT_NEAR(s.x, 7.0f, 1e-3f);
+  EXPECT_NEAR(s.y, 4.0f, 1e-3f);
+  EXPECT_FLOAT_EQ(s.z, 1.0f);
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 10.25, 12.75), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.x, 9.75f, 1e-3f);
+  EXPECT_NEAR(s.y, 12.25f, 1e-3f);
+  // The image's last pixel centres and a quarter pixel past them: the pixels inside.
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, kW - 0.25, kH - 0.25), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.x, kW - 1.0f, 1e-3f);
+  EXPECT_NEAR(s.y, kH - 1.0f, 1e-3f);
+  EXPECT_EQ(lookup.asked(), 3u);
+  EXPECT_EQ(lookup.found(), 3u);
+}
+
+TEST(KeyframeShading, PointsNoKeyframeSawAreShadedInstead) {
+  const Frame a = wall_keyframe(0, 1.0f);
+  const KeyframeShading lookup(a, a, 0.0, WarpOptions{});
+  V3f s(-7, -7, -7);
+  bool times_albedo = false;
+  const V3f p = on_wall(a, 12.5, 8.5);
+  // Another object there.
+  EXPECT_FALSE(lookup.lookup(2, p, kFacing, s, times_albedo));
+  // The wall's other side (a thin wall seen from behind).
+  EXPECT_FALSE(lookup.lookup(1, p, -kFacing, s, times_albedo));
+  // A point behind the wall (hidden) and one in front of it (the wall is not there).
+  EXPECT_FALSE(lookup.lookup(1, p * 1.2f, kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p * 0.8f, kFacing, s, times_albedo));
+  // Behind the camera, outside the view, at infinity, not a number.
+  EXPECT_FALSE(lookup.lookup(1, -p, kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, on_wall(a, -3.0, 8.5), kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, on_wall(a, 12.5, kH + 2.0), kFacing, s, times_albedo));
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(lookup.lookup(1, V3f(0, 0, inf), kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, V3f(1e30f, 0, 1), kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, V3f(nan, 0, 5), kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p, V3f(nan, nan, nan), s, times_albedo));
+  EXPECT_EQ(s, V3f(-7, -7, -7));  // untouched
+  EXPECT_EQ(lookup.found(), 0u);
+}
+
+TEST(KeyframeShading, OnlyTheCornersOnThePointsSurfaceCount) {
+  Frame a = wall_keyframe(0, 1.0f);
+  // Between centres (7.5, 4.5) .. (8.5, 5.5): the right column shows another object, the
+  // lower left pixel the background.
+  a.id(8, 4) = a.id(8, 5) = 2;
+  a.depth(7, 5) = std::numeric_limits<float>::infinity();
+  a.id(7, 5) = 0;
+  const KeyframeShading lookup(a, a, 0.0, WarpOptions{});
+  V3f s;
+  bool times_albedo = false;
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 8.2, 5.1), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.x, 7.0f, 1e-3f);  // (7, 4) alone
+  EXPECT_NEAR(s.y, 4.0f, 1e-3f);
+}
+
+TEST(KeyframeShading, TwoKeyframesAreWeighedByTheFramesTime) {
+  const Frame a = wall_keyframe(0, 1.0f), b = wall_keyframe(8, 3.0f);
+  V3f s;
+  bool times_albedo = false;
+  const KeyframeShading quarter(a, b, 0.25, WarpOptions{});
+  ASSERT_TRUE(quarter.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.z, 0.75f * 1.0f + 0.25f * 3.0f, 1e-5f);
+  // Where only one keyframe sees the point, that one's value whatever the time.
+  Frame hidden_in_b = b;
+  hidden_in_b.id(5, 5) = 2;
+  const KeyframeShading one(a, hidden_in_b, 0.9, WarpOptions{});
+  ASSERT_TRUE(one.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.z, 1.0f, 1e-6f);
+  // A time that is not a number weighs both alike.
+  const KeyframeShading odd(a, b, std::numeric_limits<double>::quiet_NaN(), WarpOptions{});
+  ASSERT_TRUE(odd.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  EXPECT_NEAR(s.z, 2.0f, 1e-5f);
+}
+
+TEST(KeyframeShading, AReTexturedSurfaceGivesItsShadingOverTheAlbedo) {
+  Scene scene;
+  Material tiles;
+  tiles.pattern = Pattern::Tiles;
+  scene.materials.push_back(tiles);
+  scene.objects.emplace_back();
+  scene.objects.back().material = 0;
+  WarpOptions options;
+  options.textures = &scene;
+  const Frame a = wall_keyframe(0, 2.0f);
+  V3f s;
+  bool times_albedo = false;
+  const KeyframeShading lookup(a, a, 0.0, options);
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 3.5, 2.5), kFacing, s, times_albedo));
+  EXPECT_TRUE(times_albedo);
+  EXPECT_FLOAT_EQ(s.z, -2.0f);  // from the shading plane, not the colour
+  // A keyframe without its shading plane cannot serve it.
+  Frame bare = a;
+  bare.shading = Plane<V3f>();
+  const KeyframeShading without(bare, bare, 0.0, options);
+  EXPECT_FALSE(without.lookup(1, on_wall(a, 3.5, 2.5), kFacing, s, times_albedo));
+}
+
+// The atrium's mirror and glass pixels between two keyframes, derived with the keyframes'
+// shading and with every hit shaded: the same frame but for the diffuse hits, which
+// agree within a small error; and a large share of the hits came from the keyframes.
+TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
+  const Scene scene = make_atrium();
+  TraceOptions topt;
+  topt.light_samples = 16;
+  topt.secondary_light_samples = 16;  // one set: only the lookup differs
+  topt.indirect_rays = 16;
+  const Tracer tracer(scene, topt);
+  const CameraPath path = atrium_path();
+  const int w = 160, h = 120;
+  Frame a(40, path.pose(40).camera(w, h)), b(48, path.pose(48).camera(w, h));
+  tracer.trace(a);
+  tracer.trace(b);
+  const WarpOptions warp = retexturing_warp(tracer);
+  warp_shading(a, warp, a.shading);
+  warp_shading(b, warp, b.shading);
+  const Camera cam = path.pose(44).camera(w, h);
+  Frame full(44, cam);
+  tracer.trace(full);
+  DeriveOptions with, without;
+  for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
+    if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
+      with.retrace_objects.push_back(id);
+  without.retrace_objects = with.retrace_objects;
+  without.keyframe_shading = false;
+  DeriveStats s_with, s_without;
+  const Frame f_with = derive_frame(44, cam, a, b, tracer, with, &s_with);
+  const Frame f_without = derive_frame(44, cam, a, b, tracer, without, &s_without);
+  EXPECT_EQ(s_without.secondary_hits, 0u);
+  ASSERT_GT(s_with.secondary_hits, 1000u);
+  const double found = static_cast<double>(s_with.secondary_hits_from_keyframes) /
+                       static_cast<double>(s_with.secondary_hits);
+  std::printf("diffuse hits %llu, from the keyframes %.1f %%\n",
+              static_cast<unsigned long long>(s_with.secondary_hits), 100.0 * found);
+  EXPECT_GT(found, 0.1);
+  EXPECT_EQ(std::memcmp(f_with.traced.data(), f_without.traced.data(),
+                        f_with.traced.bytes()), 0);
+  // Mirror and glass pixels: the mean relative difference of the two small, and no
+  // larger than the shaded frame's own difference from the trace of the frame.
+  double diff = 0, shaded_vs_trace = 0, sum = 0;
+  std::size_t n = 0, changed = 0;
+  for (std::size_t i = 0; i < f_with.color.size(); ++i) {
+    if (!f_with.traced[i] || !is_view_dependent(static_cast<MaterialClass>(f_with.material[i])))
+      continue;
+    const V3f d = f_with.color[i] - f_without.color[i];
+    const V3f e = f_without.color[i] - full.color[i];
+    diff += std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+    shaded_vs_trace += std::abs(e.x) + std::abs(e.y) + std::abs(e.z);
+    sum += f_without.color[i].x + f_without.color[i].y + f_without.color[i].z;
+    changed += d != V3f(0, 0, 0);
+    ++n;
+  }
+  ASSERT_GT(n, 500u);
+  std::printf("%zu mirror and glass pixels, %zu changed, mean relative difference %.4f\n",
+              n, changed, diff / sum);
+  EXPECT_GT(changed, n / 10);  // the lookups did something
+  EXPECT_LT(diff / sum, 0.01);
+  // Shaded this way or that, the pixels are those of the trace (identical masks, the
+  // same rays): the shaded frame equals it exactly, the looked-up one nearly.
+  EXPECT_EQ(shaded_vs_trace, 0.0);
+}
+
+}  // namespace
+}  // namespace wt
