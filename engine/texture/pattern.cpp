@@ -72,7 +72,20 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
   const double fade =
       wide_box_fade(h, w.x) * wide_box_fade(h, w.y) * wide_box_fade(h, w.z);
   double v = 0.0;
-  if (fade > 0.0) {
+  // Where every tap's box lies inside one cell along each axis the filtered wave is the
+  // cell's value (the box mean of a constant): most samples on the near floor, and the
+  // sixteen small ones of a refined pixel away from the tile edges.
+  auto one_cell = [&](float centre, float a, float b, float width) {
+    const double reach = 0.5 * (std::abs(static_cast<double>(a)) +
+                                std::abs(static_cast<double>(b)) +
+                                static_cast<double>(width));
+    return std::floor((centre - reach) * wave.inv_h) ==
+           std::floor((centre + reach) * wave.inv_h);
+  };
+  if (fade == 1.0 && one_cell(p.x, f.dpdx.x, f.dpdy.x, w.x) &&
+      one_cell(p.y, f.dpdx.y, f.dpdy.y, w.y) && one_cell(p.z, f.dpdx.z, f.dpdy.z, w.z)) {
+    v = wave.point(p.x) * wave.point(p.y) * wave.point(p.z);
+  } else if (fade > 0.0) {
     const double point = kPointWidth * h;
     const int n = (w.x > point || w.y > point || w.z > point) ? kTaps : 1;
     const double sx = static_cast<double>(w.x) / n, sy = static_cast<double>(w.y) / n,
