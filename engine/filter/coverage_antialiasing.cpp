@@ -1,5 +1,6 @@
 #include "engine/filter/coverage_antialiasing.hpp"
 
+#include "engine/frame/bilinear_corners.hpp"
 #include "engine/frame/surface_match.hpp"
 #include "engine/util/error.hpp"
 #include "engine/util/parallel.hpp"
@@ -190,25 +191,17 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
                             tol, reach);
         };
         // Bilinear among the four centres around the sample that show its surface.
-        const double fx = u - 0.5, fy = v - 0.5;
-        const int cx = static_cast<int>(std::floor(fx)),
-                  cy = static_cast<int>(std::floor(fy));
-        const auto ax = static_cast<float>(fx - cx), ay = static_cast<float>(fy - cy);
         int qxs[4], qys[4];
         float wts[4];
         int used = 0;
         float weight = 0;
-        for (int j = 0; j < 2; ++j)
-          for (int l = 0; l < 2; ++l) {
-            const int qx = cx + l, qy = cy + j;
-            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-            const float wt = (l ? ax : 1.0f - ax) * (j ? ay : 1.0f - ay);
-            if (wt <= 0.0f || !matches(qx, qy, 1.5f)) continue;
-            qxs[used] = qx;
-            qys[used] = qy;
-            wts[used++] = wt;
-            weight += wt;
-          }
+        for_bilinear_corners(u, v, w, h, [&](int qx, int qy, float wt) {
+          if (!matches(qx, qy, 1.5f)) return;
+          qxs[used] = qx;
+          qys[used] = qy;
+          wts[used++] = wt;
+          weight += wt;
+        });
         auto slot = [&](std::size_t c) -> V3f& {
           return b.colors[(c * m + e) * stride + ks];
         };

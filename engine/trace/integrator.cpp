@@ -16,10 +16,11 @@ constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 // Branches of the mirror / glass recursion that would add less than this share to the
 // pixel are not followed.
 constexpr float kMinWeight = 0.01f;
-// A primary hit whose diffuse albedo is below this (a mirror's or a dark lacquer's) takes
-// its direct light from the secondary set of samples: what that light adds to the pixel
-// is a few per cent of it, and its soft shadows' steps with a quarter of the samples are
-// a few per cent of that.
+// A mirror or glass primary hit whose diffuse albedo is below this (the atrium mirror's
+// 2 %) takes its direct light from the secondary set of samples: next to what it reflects,
+// that light is a few per cent of the pixel, and its soft shadows' steps with a quarter of
+// the samples are a few per cent of that. (A dark diffuse surface keeps the full set:
+// there the diffuse light is the whole pixel.)
 constexpr float kMinFullLightAlbedo = 0.1f;
 
 V3f reflect(const V3f& d, const V3f& n) { return d - n * (2.0f * d.dot(n)); }
@@ -99,10 +100,11 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
     // The full set where the diffuse light is a visible part of the pixel: at the primary
-    // hit, unless its diffuse albedo is a small share of it (a mirror's 2 %).
-    const bool full = depth == 0 && (m.kind == MaterialClass::Glossy ||
-                                     std::max({albedo.x, albedo.y, albedo.z}) >=
-                                         kMinFullLightAlbedo);
+    // hit, unless a mirror's or glass's diffuse albedo is a small share of it.
+    const bool reflects = m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
+    const bool full =
+        depth == 0 &&
+        (!reflects || std::max({albedo.x, albedo.y, albedo.z}) >= kMinFullLightAlbedo);
     (full ? direct_ : secondary_).evaluate(s.position, n, e, &m, &wo, &highlight);
     if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
     result += highlight;

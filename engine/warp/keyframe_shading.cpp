@@ -1,5 +1,6 @@
 #include "engine/warp/keyframe_shading.hpp"
 
+#include "engine/frame/bilinear_corners.hpp"
 #include "engine/frame/surface_match.hpp"
 
 #include <algorithm>
@@ -38,26 +39,19 @@ bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p,
   // Outside the image by more than a pixel, behind the camera, or not a number.
   if (!(z > 0) || !(uv.x > -1.0 && uv.x < w + 1.0 && uv.y > -1.0 && uv.y < h + 1.0))
     return false;
-  const double fx = uv.x - 0.5, fy = uv.y - 0.5;
-  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-  const auto ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
   const auto depth = static_cast<float>(z);
   V3f sum(0, 0, 0);
   float weight = 0;
-  for (int dy = 0; dy < 2; ++dy)
-    for (int dx = 0; dx < 2; ++dx) {
-      const int x = x0 + dx, y = y0 + dy;
-      if (x < 0 || y < 0 || x >= w || y >= h) continue;
-      const float wgt = (dx ? ax : 1.0f - ax) * (dy ? ay : 1.0f - ay);
-      if (!(wgt > 0.0f) || f.id(x, y) != id) continue;
-      if (!(f.normal(x, y).dot(n) >= options_.min_normal_cosine)) continue;  // or NaN
-      const float d = f.depth(x, y);
-      if (is_background(d) ||
-          std::abs(d - depth) > options_.depth_tolerance * depth + surface_slope(f, x, y))
-        continue;
-      sum += (*values)(x, y) * wgt;
-      weight += wgt;
-    }
+  for_bilinear_corners(uv.x, uv.y, w, h, [&](int x, int y, float wgt) {
+    if (f.id(x, y) != id) return;
+    if (!(f.normal(x, y).dot(n) >= options_.min_normal_cosine)) return;  // or NaN
+    const float d = f.depth(x, y);
+    if (is_background(d) ||
+        std::abs(d - depth) > options_.depth_tolerance * depth + surface_slope(f, x, y))
+      return;
+    sum += (*values)(x, y) * wgt;
+    weight += wgt;
+  });
   if (!(weight > 1e-6f)) return false;
   out = sum / weight;
   return true;
