@@ -163,6 +163,7 @@ DirectLight::DirectLight(const Scene& scene, RTCScene rtc, int sample_budget)
         add_samples(e, u);
       }
       e.centre /= e.area;
+      e.root_area = std::sqrt(e.area);
       emitters_.push_back(std::move(e));
     }
   }
@@ -212,11 +213,12 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     const Emitter& e = emitters_[i];
     const V3f d = e.centre - p;
     const float d2 = std::max(d.length2(), 1e-8f);
-    const float cos_p = n.dot(d) / std::sqrt(d2);
-    const float cos_l = emitter_cosine(e.normal, e.two_sided, d) / std::sqrt(d2);
+    const float inv_d = 1.0f / std::sqrt(d2);  // one divide: this runs per emitter
+    const float cos_p = n.dot(d) * inv_d;
+    const float cos_l = emitter_cosine(e.normal, e.two_sided, d) * inv_d;
     const float near =
         std::max(cos_p, 0.0f) +
-        0.5f * std::sqrt(e.area / d2);  // emitters near the horizon still count
+        0.5f * e.root_area * inv_d;  // emitters near the horizon still count
     // Every sample lies in the emitter's plane: behind it, a one-sided one gives nothing.
     const bool behind = !e.two_sided && e.normal.dot(p - e.centre) <= 0.0f;
     estimate[i] = behind ? 0.0f
@@ -298,12 +300,13 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
       const V3f d = smp.position - p;
       // Keep the 1/d^2 of a sample finite right next to the emitter.
       const float d2 = std::max(d.length2(), 0.25f * smp.area);
-      const V3f w = d / std::sqrt(d2);
+      const float inv_d = 1.0f / std::sqrt(d2);  // one divide: this runs per sample
+      const V3f w = d * inv_d;
       const float cos_p = n.dot(w);
       if (cos_p <= 0.0f) continue;
       const float cos_l = emitter_cosine(e.normal, e.two_sided, w);
       if (cos_l <= 0.0f) continue;
-      const float g = cos_p * cos_l * smp.area / d2;
+      const float g = cos_p * cos_l * smp.area * (inv_d * inv_d);
       weights += g;
       seen.push_back({&smp.position, w, g});
     }

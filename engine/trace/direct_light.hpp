@@ -45,7 +45,7 @@ class DirectLight {
     int vertex_count = 3;
     V3f centre, normal;  // the normal of the winding's front face
     bool two_sided = false;
-    float area = 0;
+    float area = 0, root_area = 0;
     V3f emission;
     std::vector<Sample> samples;
   };
