@@ -51,8 +51,6 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   // and computing it was a third of the re-texturing's cost.
   const Footprint first_footprint =
       primary_footprint(camera, centre_wi, facing, centre_depth, first_spacing);
-  const Footprint all_footprint =
-      primary_footprint(camera, centre_wi, facing, centre_depth, all_spacing);
   const double plane = n.dot(point - camera.eye);
   const double x0 = std::floor(u), y0 = std::floor(v);
   auto sample = [&](int k, const Footprint& footprint) {
@@ -81,6 +79,9 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   const V3f range = hi - lo;
   if (!(std::max({range.x, range.y, range.z}) > SubpixelPattern::kRefineContrast))
     return sum / static_cast<float>(first);
+  // Only a refined pixel needs the smaller samples' footprint.
+  const Footprint all_footprint =
+      primary_footprint(camera, centre_wi, facing, centre_depth, all_spacing);
   for (int k = first; k < all; ++k) sum += sample(k, all_footprint);
   return sum / static_cast<float>(all);
 }
