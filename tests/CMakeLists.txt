@@ -15,6 +15,7 @@ function(wt_test name)
                        PROPERTIES TIMEOUT ${WT_TIMEOUT})
 endfunction()
 
+add_subdirectory(util)
 add_subdirectory(scene)
 add_subdirectory(io)
 add_subdirectory(trace)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config
-  libembree-dev libopenexr-dev libpng-dev libconcurrentqueue-dev libreaderwriterqueue-dev
+  libembree-dev libtbb-dev libopenexr-dev libpng-dev libconcurrentqueue-dev libreaderwriterqueue-dev
   libgtest-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libfftw3-dev
   libopenimageio-dev
   ffmpeg gnuplot-nox)

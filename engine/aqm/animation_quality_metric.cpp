@@ -5,7 +5,6 @@
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "engine/aqm/amplitude_nonlinearity.hpp"
@@ -17,6 +16,7 @@
 #include "engine/aqm/spatio_velocity_csf.hpp"
 #include "engine/aqm/threshold_elevation.hpp"
 #include "engine/util/error.hpp"
+#include "engine/util/parallel.hpp"
 
 namespace wt {
 namespace {
@@ -30,17 +30,10 @@ std::string size_text(int w, int h) {
   return std::to_string(w) + "x" + std::to_string(h);
 }
 
-// Runs task(0) and task(1), on two threads when asked.
+// Runs task(0) and task(1), on two threads of the pool when asked.
 template <class Task>
 void run_lanes(int threads, Task task) {
-  if (threads < 2) {
-    task(0);
-    task(1);
-    return;
-  }
-  std::thread other([&] { task(1); });
-  task(0);
-  other.join();
+  parallel_for(kLanes, std::max(1, std::min(threads, kLanes)), task);
 }
 
 struct Lane {

@@ -17,6 +17,7 @@
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/util/error.hpp"
+#include "engine/util/parallel.hpp"
 #include "engine/util/timing.hpp"
 #include "io/atomic_file.hpp"
 #include "io/exr_io.hpp"
@@ -75,6 +76,9 @@ std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exp
 }  // namespace
 
 struct RenderRun::State {
+  // First, so that it outlives every stage: the run's --threads caps the process's
+  // worker pool (the loops, Embree's builds) for the run's life.
+  std::optional<WorkerPool> pool;
   // The folders this run created for its frames, deepest first: removed again when they
   // are still empty at the end (a run that failed or stopped before its first frame).
   std::vector<std::filesystem::path> created_folders;
@@ -134,6 +138,7 @@ std::map<std::string, std::string> frame_text(const std::string& path, bool exr)
 
 RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
     : state_(std::make_unique<State>()) {
+  state_->pool.emplace(options.threads);
   const auto begins = [&](const char* what) {
     if (stages.begins) stages.begins(what);
   };
