@@ -69,8 +69,13 @@ MemoryPlan plan_memory(const RunShape& s) {
       plan.pool_frames * s.frame_bytes);
   add("keyframes held: " + std::to_string(plan.keyframes_held),
       plan.keyframes_held * (s.keyframe_bytes > 0 ? s.keyframe_bytes : s.frame_bytes));
-  if (s.keyframes) add("deriving a frame (two warps, blend)", s.derive_bytes);
-  if (s.recursion) add("segment analysis and the metric", s.analysis_bytes);
+  if (s.keyframes)
+    add(s.recursion ? "deriving a frame (two warps, blend; the segment analysis borrows "
+                      "the warps)"
+                    : "deriving a frame (two warps, blend)",
+        s.derive_bytes);
+  if (s.recursion)
+    add("segment analysis and the metric (besides the warps)", s.analysis_bytes);
   add("filter workspace", s.filter_bytes);
   add("output: " + std::to_string(plan.output_jobs) + " jobs in flight",
       plan.output_jobs * s.output_bytes);

@@ -18,8 +18,9 @@ struct RunShape {
   int key_every = 25;      // initial segment length (the recursion's depth follows)
   bool recursion = false;  // hybrid: keyframes pending in the segment recursion
   std::int64_t derive_bytes = 0;  // working set of deriving one frame (two warps, blend)
-  std::int64_t analysis_bytes =
-      0;                          // hybrid: the metric and the analysis of a middle frame
+  // hybrid: the metric and the analysis of a middle frame, besides the two warps it
+  // borrows from deriving (the source does one, then the other)
+  std::int64_t analysis_bytes = 0;
   std::int64_t filter_bytes = 0;  // the filter's workspace
   std::int64_t output_bytes =
       0;  // one output job: filtered colour, flow planes, encoder buffer

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
 
 namespace wt {
 
@@ -91,8 +92,7 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p,
 std::size_t analysis_working_set_bytes(int width, int height) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
-         n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+  return n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
@@ -106,7 +106,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                 const Frame& key_b, const Camera& camera_m,
                                 const Camera* camera_before, const Camera* camera_after,
                                 AnimationQualityMetric& metric,
-                                const PlacementOptions& options) {
+                                const PlacementOptions& options, WarpPair* warps) {
   SegmentAnalysis r;
   r.segment = segment;
   if (same_pose(key_a.camera, camera_m) && same_pose(key_b.camera, camera_m)) {
@@ -114,8 +114,11 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     return r;
   }
   auto t0 = std::chrono::steady_clock::now();
-  const WarpedImage wa = warp(key_a, camera_m, options.warp),
-                    wb = warp(key_b, camera_m, options.warp);
+  std::unique_ptr<WarpPair> own;
+  WarpPair& pair = warps ? *warps : *(own = std::make_unique<WarpPair>());
+  warp(key_a, camera_m, pair.from_a, options.warp, &pair.scratch);
+  warp(key_b, camera_m, pair.from_b, options.warp, &pair.scratch);
+  const WarpedImage &wa = pair.from_a, &wb = pair.from_b;
   // Frame m is never traced: its planes come from the warps (the nearer surface where
   // both cover a pixel). A pixel one warp covers is copied into the other (not a
   // difference); a pixel neither covers is a hole, equal in both and masked.

@@ -61,10 +61,12 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                 const Frame& key_b, const Camera& camera_m,
                                 const Camera* camera_before, const Camera* camera_after,
                                 AnimationQualityMetric& metric,
-                                const PlacementOptions& options);
+                                const PlacementOptions& options,
+                                WarpPair* warps = nullptr);
 
-// What analyse_segment holds besides the keyframes and the metric's own working set: two
-// warps (one scratch at a time) and the middle frame's planes.
+// What analyse_segment holds besides the keyframes, the metric's own working set and the
+// two warps (its `warps`, the derive workspace's in a run): the middle frame's planes,
+// the two colours and their antialiasing.
 std::size_t analysis_working_set_bytes(int width, int height);
 
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item

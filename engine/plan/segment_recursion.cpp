@@ -10,13 +10,14 @@ SegmentRecursion::SegmentRecursion(const Segment& initial,
                                    std::function<const Frame&(int)> keyframe,
                                    std::function<Camera(int)> camera, int frame_count,
                                    AnimationQualityMetric* metric,
-                                   const PlacementOptions& options)
+                                   const PlacementOptions& options, WarpPair* warps)
     : initial_(initial),
       keyframe_(std::move(keyframe)),
       camera_(std::move(camera)),
       frame_count_(frame_count),
       metric_(metric),
       options_(options),
+      warps_(warps),
       pending_{initial} {}
 
 std::vector<int> SegmentRecursion::pending_keyframes() const {
@@ -46,7 +47,8 @@ std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(
     const Camera before = camera_(m - 1), after = camera_(m + 1);
     SegmentAnalysis r =
         analyse_segment(seg, a, b, cm, m > 0 ? &before : nullptr,
-                        m + 1 < frame_count_ ? &after : nullptr, *metric_, options_);
+                        m + 1 < frame_count_ ? &after : nullptr, *metric_, options_,
+                        warps_);
     if (analyses) analyses->push_back(r);
     if (r.split) {
       pending_.push_back({m, seg.b});  // visited after the left half

@@ -15,10 +15,12 @@ namespace wt {
 class SegmentRecursion {
  public:
   // keyframe(f): the traced keyframe f (the caller traces and keeps it until the leaves
-  // have passed it); camera(f): frame f's camera, 0 <= f < frame_count.
+  // have passed it); camera(f): frame f's camera, 0 <= f < frame_count. warps (may be
+  // null: the analyses make their own) holds the analyses' two warps between calls.
   SegmentRecursion(const Segment& initial, std::function<const Frame&(int)> keyframe,
                    std::function<Camera(int)> camera, int frame_count,
-                   AnimationQualityMetric* metric, const PlacementOptions& options);
+                   AnimationQualityMetric* metric, const PlacementOptions& options,
+                   WarpPair* warps = nullptr);
 
   // The next segment to derive, in frame order (analysing and splitting on the way); none
   // once the initial segment is covered. The analyses made on the way are appended to
@@ -36,6 +38,7 @@ class SegmentRecursion {
   int frame_count_;
   AnimationQualityMetric* metric_;
   PlacementOptions options_;
+  WarpPair* warps_;
   std::vector<Segment> pending_;  // a stack: the next segment to visit on top
 };
 

@@ -29,15 +29,15 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
   // blend, at the blended pixel's depth and normal.
   WarpOptions warp_options = retexturing_warp(tracer, options.warp);
   warp_options.remodulate = false;
-  warp(key_a, camera, ws.from_a, warp_options, &ws.warp);
-  warp(key_b, camera, ws.from_b, warp_options, &ws.warp);
+  warp(key_a, camera, ws.warps.from_a, warp_options, &ws.warps.scratch);
+  warp(key_b, camera, ws.warps.from_b, warp_options, &ws.warps.scratch);
   st.warp_seconds = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
   const int span = key_b.index - key_a.index;
   const double time =
       span != 0 ? static_cast<double>(frame.index - key_a.index) / span : 0.5;
-  Plane<std::uint8_t> mask = blend(ws.from_a, ws.from_b, time, frame, options.blend);
+  Plane<std::uint8_t> mask = blend(ws.warps.from_a, ws.warps.from_b, time, frame, options.blend);
   const auto& retrace = options.retrace_objects;
   for (std::size_t i = 0; i < mask.size(); ++i) {
     st.holes += mask[i];
@@ -90,8 +90,7 @@ WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
 std::size_t derive_working_set_bytes(int width, int height, int probe_spacing) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height) +
-         2 * n * sizeof(std::uint8_t) +
+  return WarpPair::bytes_for(width, height) + 2 * n * sizeof(std::uint8_t) +
          visibility_probe_bytes(width, height, probe_spacing);
 }
 

@@ -48,8 +48,7 @@ struct DeriveStats {
 // The two warps and their scratch, kept between calls (a stream of derived frames then
 // allocates nothing but the hole mask).
 struct DeriveWorkspace {
-  WarpWorkspace warp;
-  WarpedImage from_a, from_b;
+  WarpPair warps;  // lent to the segment analysis between frames (FrameSource)
   VisibilityProbeWorkspace probe;
 };
 

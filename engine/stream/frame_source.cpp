@@ -66,7 +66,7 @@ FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer&
     keys_ = std::make_unique<KeyframeStage>(walk_, tracer_, width_, height_, account_);
     workspace_bytes_ = AccountedBytes(
         account_, static_cast<std::int64_t>(derive_working_set_bytes(width_, height_)),
-        "the derive workspace");
+        "the derive workspace (its two warps lent to the segment analysis)");
   }
 }
 
@@ -144,7 +144,7 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
     recursion_ = std::make_unique<SegmentRecursion>(
         initial, [this](int f) -> const Frame& { return keys_->get(f).frame; },
         [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(),
-        metric_.get(), placement_);
+        metric_.get(), placement_, &workspace_.warps);
     leaf_.reset();
   }
   // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the

@@ -94,6 +94,17 @@ class WarpWorkspace {
 // A warped image's planes at width x height.
 std::size_t warped_image_bytes(int width, int height);
 
+// Two warps into one frame and the scratch they take turns with: what deriving a frame
+// holds, and what a segment's analysis of its middle frame borrows (the source does one,
+// then the other, so one set serves both).
+struct WarpPair {
+  WarpWorkspace scratch;
+  WarpedImage from_a, from_b;
+  static std::size_t bytes_for(int width, int height) {
+    return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height);
+  }
+};
+
 // The colour a warp of `key` carries with these options: colour / albedo on re-textured
 // surfaces (the albedo recomputed from the G-buffer, as the tracer gave it), the colour
 // elsewhere. Computed once per keyframe into key.shading, every warp of it skips the
