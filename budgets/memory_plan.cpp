@@ -60,8 +60,8 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("scene geometry", s.scene_bytes, always);
   add("BVH (build peak, upper bound)", s.bvh_bytes, always);
   add("light samples and indirect light", s.lighting_bytes, always);
-  add("texture maps: tile cache (capped), tables, OpenImageIO's libraries", s.texture_bytes,
-      always);
+  add("texture maps: tile cache (capped), tables, OpenImageIO's libraries",
+      s.texture_bytes, always);
   add("lighting set-up: gather hits and bounce buffers",
       s.lighting_setup_bytes - s.lighting_bytes, MemoryPhase::SetUp);
   add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +

@@ -45,10 +45,9 @@ std::optional<SegmentAnalysis> SegmentRecursion::next_leaf(
     const Frame& b = keyframe_(seg.b);
     const Camera cm = camera_(m);
     const Camera before = camera_(m - 1), after = camera_(m + 1);
-    SegmentAnalysis r =
-        analyse_segment(seg, a, b, cm, m > 0 ? &before : nullptr,
-                        m + 1 < frame_count_ ? &after : nullptr, *metric_, options_,
-                        warps_);
+    SegmentAnalysis r = analyse_segment(seg, a, b, cm, m > 0 ? &before : nullptr,
+                                        m + 1 < frame_count_ ? &after : nullptr, *metric_,
+                                        options_, warps_);
     if (analyses) analyses->push_back(r);
     if (r.split) {
       pending_.push_back({m, seg.b});  // visited after the left half

@@ -101,7 +101,8 @@ struct WarpPair {
   WarpWorkspace scratch;
   WarpedImage from_a, from_b;
   static std::size_t bytes_for(int width, int height) {
-    return WarpWorkspace::bytes_for(width, height) + 2 * warped_image_bytes(width, height);
+    return WarpWorkspace::bytes_for(width, height) +
+           2 * warped_image_bytes(width, height);
   }
 };
 

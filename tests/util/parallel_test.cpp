@@ -89,9 +89,8 @@ TEST(ParallelFor, LoopsFromSeveralThreadsAndNestedLoopsAllFinish) {
   for (int s = 0; s < 4; ++s)
     stages.emplace_back([&] {
       for (int round = 0; round < 20; ++round)
-        parallel_for(16, 2, [&](int i) {
-          parallel_for(8, 2, [&](int j) { sum += i * 8 + j; });
-        });
+        parallel_for(
+            16, 2, [&](int i) { parallel_for(8, 2, [&](int j) { sum += i * 8 + j; }); });
     });
   for (auto& t : stages) t.join();
   // Each round sums 0 .. 127 once.
