@@ -146,9 +146,27 @@ int main(int argc, char** argv) {
       pixel_flow(cam, traced_holes.depth, prev, nullptr, both.backward, fopt);
       pixel_flow(cam, traced_holes.depth, next, nullptr, both.forward, fopt);
     });
+    // A derived frame as the hybrid makes it: the keyframes' shading planes made once (as
+    // the keyframe stage makes them; without them every warp re-textures its keyframe),
+    // then with the mirror and glass re-traced, their rays' diffuse hits shaded by the
+    // tracer or taken from the keyframes.
+    const WarpOptions retex = retexturing_warp(tracer, wopt);
+    warp_shading(a, retex, a.shading);
+    warp_shading(b, retex, b.shading);
     const std::vector<double> derive_t = stage([&] {
       derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}, {}}, &dstats, &dws);
     });
+    DeriveOptions hybrid{wopt, bopt, {}, {}};
+    for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
+      if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
+        hybrid.retrace_objects.push_back(id);
+    std::vector<double> retrace_t[2];
+    DeriveStats retrace_stats[2];
+    for (int k = 0; k < 2; ++k) {
+      hybrid.keyframe_shading = k == 1;
+      retrace_t[k] = stage(
+          [&] { derive_frame(a, b, tracer, out, hybrid, &retrace_stats[k], &dws); });
+    }
     std::size_t hole_count = 0;
     for (std::size_t i = 0; i < holes.size(); ++i) hole_count += holes[i];
 
@@ -167,6 +185,17 @@ int main(int argc, char** argv) {
     row("trace the holes (and copy the frame)", holes_t, note);
     row("trace a keyframe", trace);
     row("derive a frame (2 warps, blend, holes)", derive_t);
+    for (int k = 0; k < 2; ++k) {
+      const DeriveStats& s = retrace_stats[k];
+      std::snprintf(
+          note, sizeof note, "  %zu px traced, %llu diffuse hits, %.0f %% found",
+          s.traced, static_cast<unsigned long long>(s.secondary_hits),
+          100.0 * static_cast<double>(s.secondary_hits_from_keyframes) /
+              static_cast<double>(std::max<std::uint64_t>(s.secondary_hits, 1)));
+      row(k == 0 ? "... + mirror, glass; hits shaded"
+                 : "... + mirror, glass; keyframes' shading",
+          retrace_t[k], note);
+    }
     std::printf(
         "(warp: %d threads; 1 thread: the same work on one; all results are identical "
         "for any count)\n",
