@@ -156,20 +156,22 @@ void write_png(const std::string& path, const Plane<V3f>& rgb,
   const std::size_t row =
       static_cast<std::size_t>(w) * 3 * static_cast<std::size_t>(bytes);
   std::vector<unsigned char> data(row * static_cast<std::size_t>(h));
-  const float scale = options.bits == 16 ? 65535.0f : 255.0f;
-  for (std::size_t i = 0; i < rgb.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const float e = srgb_encode(display_value(rgb[i][c], options.exposure));
-      const auto q = static_cast<unsigned>(std::lround(e * scale));
-      unsigned char* out = data.data() + (3 * i + static_cast<std::size_t>(c)) *
-                                             static_cast<std::size_t>(bytes);
-      if (bytes == 1) {
-        out[0] = static_cast<unsigned char>(q);
-      } else {
+  if (bytes == 1) {
+    const Srgb8& srgb = Srgb8::table();
+    for (std::size_t i = 0; i < rgb.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        data[3 * i + static_cast<std::size_t>(c)] = static_cast<unsigned char>(
+            srgb.code(display_value(rgb[i][c], options.exposure)));
+  } else {
+    for (std::size_t i = 0; i < rgb.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const float e = srgb_encode(display_value(rgb[i][c], options.exposure));
+        const auto q = static_cast<unsigned>(std::lround(e * 65535.0f));
+        unsigned char* out = data.data() + 2 * (3 * i + static_cast<std::size_t>(c));
         out[0] = static_cast<unsigned char>(q & 0xFFu);
         out[1] = static_cast<unsigned char>(q >> 8u);
       }
-    }
+  }
   write_atomically(path, [&](const std::string& tmp) {
     File f(std::fopen(tmp.c_str(), "wb"));
     if (!f) throw Error(std::strerror(errno));

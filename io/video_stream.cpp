@@ -235,15 +235,16 @@ void RawVideoWriter::write_frame(const Plane<V3f>& linear_rgb) {
   buffer_.resize(frame_bytes());
   const std::size_t n = linear_rgb.size();
   std::uint8_t* out = buffer_.data();
+  const Srgb8& srgb8 = Srgb8::table();
   for (std::size_t i = 0; i < n; ++i) {
     const V3f& c = linear_rgb[i];
-    const float e[3] = {encoded(c.x, exposure_), encoded(c.y, exposure_),
-                        encoded(c.z, exposure_)};
-    for (float v : e) {
+    const float d[3] = {display_value(c.x, exposure_), display_value(c.y, exposure_),
+                        display_value(c.z, exposure_)};
+    for (float v : d) {
       if (format_ == Format::Rgb24) {
-        *out++ = quantize8(v);
+        *out++ = static_cast<std::uint8_t>(srgb8.code(v));
       } else {
-        const long q = std::clamp(std::lround(v * 65535.0f), 0L, 65535L);
+        const long q = std::clamp(std::lround(srgb_encode(v) * 65535.0f), 0L, 65535L);
         *out++ = static_cast<std::uint8_t>(q & 0xff);
         *out++ = static_cast<std::uint8_t>(q >> 8);
       }
