@@ -480,6 +480,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.trace_seconds += fs.trace_seconds;
     r.warp_seconds += fs.warp_seconds + fs.blend_seconds;
     r.filter_seconds += job.filter_seconds;
+    r.aqm_seconds += fs.aqm_seconds;
+    r.output_seconds += seconds_since(t1);
     r.primary_rays += fs.primary_rays;
     r.traced_pixels += fs.traced;
     r.secondary_hits += fs.secondary_hits;

@@ -115,7 +115,8 @@ struct RunSummary {
   int stretches = 0;        // runs of consecutive frames the stream rendered
   int keyframes = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0,
       at_rest = 0;
-  double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0;
+  double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0, aqm_seconds = 0,
+         output_seconds = 0;  // summed over the frames written
   std::uint64_t primary_rays = 0;      // of the frames written
   std::uint64_t all_primary_rays = 0;  // of every frame rendered
   std::size_t traced_pixels = 0;

@@ -180,15 +180,17 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                  static_cast<double>(r.secondary_hits) * 1e-6);
   std::fprintf(stderr,
                "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
-               "filter %.3f s/frame, %.1f %% of pixels traced, "
-               "%.2f M primary rays/s\n"
+               "AQM %.3f s/frame, filter %.3f s/frame, output %.3f s/frame, %.1f %% of "
+               "pixels traced, %.2f M primary rays/s\n"
                "  stages busy (s): source %.2f (keyframe trace %.2f on its own thread), "
                "filter+flow %.2f, output %.2f; "
                "source waited %.2f for a free frame; wall %.2f\n"
                "  memory: peak accounted %s + program %s of the budget %s; peak RSS %s\n",
                written, written ? r.trace_seconds / written : 0.0,
                written ? r.warp_seconds / written : 0.0,
+               written ? r.aqm_seconds / written : 0.0,
                written ? r.filter_seconds / written : 0.0,
+               written ? r.output_seconds / written : 0.0,
                written ? 100.0 * static_cast<double>(r.traced_pixels) /
                              (static_cast<double>(written) * pixels)
                        : 0.0,
