@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 
 namespace wt {
@@ -76,6 +77,50 @@ TEST_F(SegmentRecursionTest, LeavesComeInFrameOrderWithBoundedPendingKeyframes) 
   EXPECT_EQ(plan.leaves.size(), 16u);
   EXPECT_EQ(plan.keyframes.size(), 17u);
   EXPECT_EQ(plan.analyses.size(), analyses.size());
+}
+
+// The analyses borrow the derive workspace's two warps in a run (FrameSource): with a
+// borrowed pair, which derived frames scribble over between analyses, every decision is
+// the one the analyses make with warps of their own.
+TEST_F(SegmentRecursionTest, ABorrowedWarpPairChangesNoDecision) {
+  PlacementOptions o;
+  o.split_share = -1;  // every analysis splits: 24 of them
+  const Segment initial{0, 25};
+  auto run = [&](WarpPair* warps) {
+    SegmentRecursion r(
+        initial, [&](int f) -> const Frame& { return key(f); },
+        [&](int f) { return walk_->camera(f, kW, kH); }, walk_->frame_count(),
+        metric_.get(), o, warps);
+    std::vector<SegmentAnalysis> analyses;
+    while (r.next_leaf(&analyses)) {
+      if (!warps) continue;
+      // What a derived frame leaves in the pair: other values everywhere.
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      for (WarpedImage* w : {&warps->from_a, &warps->from_b}) {
+        w->color.fill(V3f(nan, nan, nan));
+        w->depth.fill(-1.0f);
+        w->id.fill(7u);
+        w->covered.fill(1);
+      }
+    }
+    return analyses;
+  };
+  const std::vector<SegmentAnalysis> own = run(nullptr);
+  WarpPair pair;
+  const std::vector<SegmentAnalysis> borrowed = run(&pair);
+  ASSERT_EQ(own.size(), 24u);
+  ASSERT_EQ(borrowed.size(), own.size());
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    EXPECT_EQ(borrowed[i].segment.a, own[i].segment.a);
+    EXPECT_EQ(borrowed[i].segment.b, own[i].segment.b);
+    EXPECT_EQ(borrowed[i].share_above_1jnd, own[i].share_above_1jnd) << i;
+    EXPECT_EQ(borrowed[i].share_above_1jnd_unmasked, own[i].share_above_1jnd_unmasked);
+    EXPECT_EQ(borrowed[i].max_probability, own[i].max_probability);
+    EXPECT_EQ(borrowed[i].hole_share, own[i].hole_share);
+    EXPECT_EQ(borrowed[i].retrace_objects, own[i].retrace_objects);
+    EXPECT_EQ(borrowed[i].split, own[i].split);
+  }
+  EXPECT_EQ(pair.from_a.color.width(), kW);  // the analyses warped into the pair
 }
 
 TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
