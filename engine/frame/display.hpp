@@ -28,8 +28,8 @@ inline float srgb_decode(float e) {
 // floats with that very formula): a table read and a comparison instead of a power and a
 // rounding per channel. The code rises by at most 3295 per unit of d (12.92 x 255 at
 // the linear part's end), so a bucket of 1/4096 holds at most one step: its code at the
-// bucket's start, plus one past the step. d as display_value gives it ([0, 1], never
-// NaN).
+// bucket's start, plus one past the step. d as display_value gives it, [0, 1]; outside
+// it (or NaN) d counts as the nearest end (NaN as 0), as display_value would make it.
 class Srgb8 {
  public:
   static const Srgb8& table() {
@@ -37,6 +37,7 @@ class Srgb8 {
     return t;
   }
   unsigned code(float d) const {
+    d = d > 0.0f ? std::min(d, 1.0f) : 0.0f;
     const unsigned base = base_[static_cast<unsigned>(d * kBuckets)];
     return base + (d >= step_[base + 1] ? 1u : 0u);
   }

@@ -48,6 +48,11 @@ TEST(Srgb8, GivesTheFormulasCodeAcrossZeroToOne) {
   EXPECT_EQ(t.code(display_value(std::numeric_limits<float>::infinity(), 1.0f)), 255u);
   EXPECT_EQ(t.code(display_value(-std::numeric_limits<float>::infinity(), 1.0f)), 0u);
   EXPECT_EQ(t.code(display_value(1e30f, 1.0f)), 255u);
+  // And given them directly.
+  EXPECT_EQ(t.code(std::numeric_limits<float>::quiet_NaN()), 0u);
+  EXPECT_EQ(t.code(-0.5f), 0u);
+  EXPECT_EQ(t.code(1.5f), 255u);
+  EXPECT_EQ(t.code(std::numeric_limits<float>::infinity()), 255u);
 }
 
 }  // namespace
