@@ -1,7 +1,9 @@
 // Prints the warp stage's cost per frame on the atrium, with a keyframe's full trace in
 // the same run for comparison (TARGETS.md, "Stages"): warp of one keyframe, blend of two
-// warps, pixel flow, hole tracing, and the trace. Medians of several runs.
+// warps, pixel flow, hole tracing, the trace, a whole derived frame, and its PNG write.
+// Medians of several runs.
 //   warp_bench --help
+#include "engine/frame/display.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
@@ -9,6 +11,7 @@
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
+#include "io/png_io.hpp"
 #include "tools/cli/option_values.hpp"
 #include "tools/cli/tool_main.hpp"
 
@@ -18,6 +21,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -167,6 +171,26 @@ int main(int argc, char** argv) {
       retrace_t[k] = stage(
           [&] { derive_frame(a, b, tracer, out, hybrid, &retrace_stats[k], &dws); });
     }
+    // The output stage's share: that frame written as an 8-bit PNG (into a temporary
+    // file), and its sRGB encoding alone, by the table write_png uses and by the formula
+    // the table reproduces bit for bit.
+    const std::string png =
+        (std::filesystem::temp_directory_path() / "warp_bench_frame.png").string();
+    const std::vector<double> png_t = stage([&] { write_png(png, out.color); });
+    std::filesystem::remove(png);
+    std::vector<unsigned char> codes(3 * out.color.size());
+    const std::vector<double> formula_t = stage([&] {
+      for (std::size_t i = 0; i < codes.size(); ++i)
+        codes[i] = static_cast<unsigned char>(std::lround(
+            srgb_encode(display_value(out.color[i / 3][static_cast<int>(i % 3)], 1.0f)) *
+            255.0f));
+    });
+    const Srgb8& srgb8 = Srgb8::table();
+    const std::vector<double> table_t = stage([&] {
+      for (std::size_t i = 0; i < codes.size(); ++i)
+        codes[i] = static_cast<unsigned char>(
+            srgb8.code(display_value(out.color[i / 3][static_cast<int>(i % 3)], 1.0f)));
+    });
     std::size_t hole_count = 0;
     for (std::size_t i = 0; i < holes.size(); ++i) hole_count += holes[i];
 
@@ -196,6 +220,9 @@ int main(int argc, char** argv) {
                  : "... + mirror, glass; keyframes' shading",
           retrace_t[k], note);
     }
+    row("write the frame as an 8-bit PNG", png_t);
+    row("... its sRGB encoding, the formula", formula_t);
+    row("... its sRGB encoding, the table", table_t);
     std::printf(
         "(warp: %d threads; 1 thread: the same work on one; all results are identical "
         "for any count)\n",
