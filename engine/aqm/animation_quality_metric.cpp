@@ -33,7 +33,7 @@ std::string size_text(int w, int h) {
 // Runs task(0) and task(1), on two threads of the pool when asked.
 template <class Task>
 void run_lanes(int threads, Task task) {
-  parallel_for(kLanes, std::max(1, std::min(threads, kLanes)), task);
+  parallel_for(kLanes, std::max(1, threads), task);  // (0 would mean every core)
 }
 
 struct Lane {

@@ -37,7 +37,8 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
   const int span = key_b.index - key_a.index;
   const double time =
       span != 0 ? static_cast<double>(frame.index - key_a.index) / span : 0.5;
-  Plane<std::uint8_t> mask = blend(ws.warps.from_a, ws.warps.from_b, time, frame, options.blend);
+  Plane<std::uint8_t> mask =
+      blend(ws.warps.from_a, ws.warps.from_b, time, frame, options.blend);
   const auto& retrace = options.retrace_objects;
   for (std::size_t i = 0; i < mask.size(); ++i) {
     st.holes += mask[i];

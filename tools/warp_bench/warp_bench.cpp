@@ -181,9 +181,8 @@ int main(int argc, char** argv) {
     std::vector<unsigned char> codes(3 * out.color.size());
     const std::vector<double> formula_t = stage([&] {
       for (std::size_t i = 0; i < codes.size(); ++i)
-        codes[i] = static_cast<unsigned char>(std::lround(
-            srgb_encode(display_value(out.color[i / 3][static_cast<int>(i % 3)], 1.0f)) *
-            255.0f));
+        codes[i] = static_cast<unsigned char>(
+            Srgb8::exact(display_value(out.color[i / 3][static_cast<int>(i % 3)], 1.0f)));
     });
     const Srgb8& srgb8 = Srgb8::table();
     const std::vector<double> table_t = stage([&] {
