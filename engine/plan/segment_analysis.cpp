@@ -2,6 +2,7 @@
 
 #include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/warp/blend.hpp"
+#include "engine/warp/depth_test.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
@@ -31,6 +32,63 @@ Plane<std::uint8_t> dilate(const Plane<std::uint8_t>& mask, int radius) {
         for (int dy = std::max(0, y - radius); dy <= std::min(h - 1, y + radius); ++dy)
           out(x, dy) = 1;
   return out;
+}
+
+V3f nonnegative(const V3f& c) {
+  return {std::max(c.x, 0.0f), std::max(c.y, 0.0f), std::max(c.z, 0.0f)};
+}
+
+// The glossy pixels of the two images the metric compares at m, as the derived frame
+// and m's own image would show their highlights: image_a takes the blend's highlight
+// (both keyframes' mixed as the blend mixes their colours where both warps show the
+// surface, else the one that does), image_b m's own, each in place of the highlight its
+// warp carries. The highlights are predicted without shadows; a shadowed one is zero in
+// the keyframe and predicted alike at every eye point only when it does not move, so a
+// shadow can only add to the difference (a re-trace that was not needed, never a
+// highlight missed).
+void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
+                        const Plane<std::uint8_t>& holes, const Camera& camera_a,
+                        const Camera& camera_b, const Camera& camera_m,
+                        const decltype(PlacementOptions::highlight)& highlight,
+                        Plane<V3f>& image_a, Plane<V3f>& image_b) {
+  const int w = camera_m.width, h = camera_m.height;
+  auto eye = [](const Camera& c) {
+    return V3f(static_cast<float>(c.eye.x), static_cast<float>(c.eye.y),
+               static_cast<float>(c.eye.z));
+  };
+  const V3f eye_a = eye(camera_a), eye_b = eye(camera_b), eye_m = eye(camera_m);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                            static_cast<std::size_t>(x);
+      if (holes[i]) continue;
+      const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
+      const bool take_a = ca && (!cb || wa.depth[i] <= wb.depth[i]);
+      const WarpedImage& near = take_a ? wa : wb;
+      if (static_cast<MaterialClass>(near.material[i]) != MaterialClass::Glossy) continue;
+      const Imath::V3d pd = camera_m.unproject(x + 0.5, y + 0.5, near.depth[i]);
+      const V3f p(static_cast<float>(pd.x), static_cast<float>(pd.y),
+                  static_cast<float>(pd.z));
+      const std::uint32_t id = near.id[i];
+      const V3f& n = near.normal[i];
+      const V3f ha = highlight(id, p, n, eye_a), hb = highlight(id, p, n, eye_b);
+      const V3f hm = highlight(id, p, n, eye_m);
+      // What each image carries now (a pixel one warp misses holds the other's colour).
+      const V3f carried_a = ca ? ha : hb, carried_b = cb ? hb : ha;
+      // The blend's own test and weights at m, where both keyframes weigh alike in time.
+      V3f blended = take_a ? ha : hb;
+      if (ca && cb) {
+        const float da = 1.0f / wa.depth[i], db = 1.0f / wb.depth[i];
+        if (same_surface_inverse(da, wa.depth_slope[i] * da * da, db,
+                                 wb.depth_slope[i] * db * db, DepthTolerance{})) {
+          const float sum = wa.confidence[i] + wb.confidence[i];
+          const float ka = sum > 0.0f ? wa.confidence[i] / sum : 0.5f;
+          blended = ha * ka + hb * (1.0f - ka);
+        }
+      }
+      image_a[i] = nonnegative(image_a[i] - carried_a + blended);
+      image_b[i] = nonnegative(image_b[i] - carried_b + hm);
+    }
 }
 }  // namespace
 
@@ -144,6 +202,9 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material[i] = near.material[i];
   }
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
+  if (options.highlight)
+    compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m,
+                       options.highlight, image_a, image_b);
   if (options.antialias) {
     // Both warps antialiased as the derived frames will be, on m's planes.
     Frame m(segment.middle(), camera_m);

@@ -17,7 +17,7 @@ namespace wt {
 
 struct PlacementOptions {
   int key_every = 25;
-  double split_share = 0.10;   // split when more of the unmasked pixels are above 1 JND
+  double split_share = 0.10;  // split when more of the unmasked pixels are above 1 JND
   // ... or when neither warp explains more than this share of m's pixels (holes, and
   // pixels one warp shows but the other's footprint hides: a wall the camera nears, the
   // inside of a solid): their derived frames would be mostly traced, and what the
@@ -40,6 +40,15 @@ struct PlacementOptions {
   std::function<void(const Frame& frame, std::span<const Plane<V3f>* const> colors,
                      const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out)>
       antialias;
+  // The highlight a glossy surface shows toward an eye point, from the run's lights with
+  // no shadows (Tracer::unshadowed_highlight; empty: not predicted). Both warps carry
+  // their keyframes' highlights, which stand where those keyframes saw them: at m a
+  // moving highlight is two faded copies in the derived frames while both warps can
+  // agree with each other. Where it is given, the glossy pixels of the comparison are
+  // the blend's highlight against m's own (predicted), so that the metric sees it.
+  std::function<V3f(std::uint32_t id, const V3f& position, const V3f& normal,
+                    const V3f& eye)>
+      highlight;
 };
 
 struct SegmentAnalysis {

@@ -252,7 +252,8 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
       Tracer::lighting_bytes_upper_bound(st.source.scene, topt));
   shape.lighting_setup_bytes = static_cast<std::int64_t>(
       Tracer::lighting_setup_bytes_upper_bound(st.source.scene, topt));
-  topt.texture_cache_bytes = static_cast<std::size_t>(texture_cache_bytes(o.memory_budget));
+  topt.texture_cache_bytes =
+      static_cast<std::size_t>(texture_cache_bytes(o.memory_budget));
   shape.texture_bytes = texture_plan_bytes(st.source.scene, topt);
   st.memory = plan_memory(render_shape(shape));
   require_budget(st.memory,
@@ -406,6 +407,10 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                    const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out) {
           coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
         };
+  placement.highlight = [&tracer](std::uint32_t id, const V3f& p, const V3f& n,
+                                  const V3f& eye) {
+    return tracer.unshadowed_highlight(id, p, n, eye);
+  };
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);
   frames.set_keyframe_shading(o.keyframe_shading);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace wt {
 
@@ -187,24 +188,11 @@ int DirectLight::sample_count() const {
   return static_cast<int>(n);
 }
 
-void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
-                           const Material* glossy, const V3f* wo, V3f* highlight) const {
-  irradiance = V3f(0, 0, 0);
-  if (highlight) *highlight = V3f(0, 0, 0);
-  const V3f origin = offset_origin(p, n);
-  const bool want_highlight =
-      glossy && wo && highlight && glossy->kind == MaterialClass::Glossy;
-  const float exponent = want_highlight ? glossy->exponent : 0.0f;
-  const float lobe_norm = (exponent + 8.0f) / (8.0f * kPi);
-  auto add = [&](const V3f& dir_unit, const V3f& e) {
-    irradiance += e;
-    if (want_highlight) {
-      const V3f h = (dir_unit + *wo).normalized();
-      const float c = std::max(0.0f, n.dot(h));
-      *highlight += glossy->specular * e * (lobe_norm * std::pow(c, exponent));
-    }
-  };
-
+// Calls visit(target, w, contribution) for every light sample that counts at p (normal
+// n): the point it is traced to, the unit direction toward it and what it gives
+// unoccluded.
+template <class Visit>
+void DirectLight::for_each_sample(const V3f& p, const V3f& n, Visit&& visit) const {
   // Unshadowed estimates first, to skip emitters that do not matter here.
   float total = 0;
   thread_local std::vector<float> estimate;
@@ -226,61 +214,6 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
                                std::max(cos_l, 0.05f) / (d2 + e.area);
     total += estimate[i];
   }
-  // Shadow rays leave from one point toward nearby samples: a coherent bundle, traced
-  // 16 at a time.
-  struct alignas(64) Bundle {
-    RTCRay16 rays;
-    int valid[16];
-    V3f dir[16];
-    V3f contribution[16];
-    int count = 0;
-  } bundle;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  auto flush = [&] {
-    if (bundle.count == 0) return;
-    // Inactive lanes hold a harmless ray as well: Embree's AVX2 build splits a 16-wide
-    // packet in two and asserts that every lane of a half it traverses is a valid ray.
-    for (int k = bundle.count; k < 16; ++k) {
-      bundle.valid[k] = 0;
-      bundle.rays.org_x[k] = bundle.rays.org_y[k] = bundle.rays.org_z[k] = 0.0f;
-      bundle.rays.dir_x[k] = bundle.rays.dir_y[k] = 0.0f;
-      bundle.rays.dir_z[k] = 1.0f;
-      bundle.rays.tnear[k] = 0.0f;
-      bundle.rays.tfar[k] = 0.0f;
-      bundle.rays.time[k] = 0.0f;
-      bundle.rays.mask[k] = 0;
-      bundle.rays.flags[k] = 0;
-      bundle.rays.id[k] = static_cast<unsigned>(k);
-    }
-    rtcOccluded16(bundle.valid, rtc_, &context, &bundle.rays);
-    for (int k = 0; k < bundle.count; ++k)
-      if (bundle.rays.tfar[k] >= 0.0f) add(bundle.dir[k], bundle.contribution[k]);
-    bundle.count = 0;
-  };
-  auto queue = [&](const V3f& target, const V3f& w, const V3f& contribution) {
-    const int k = bundle.count++;
-    const V3f d = target - origin;
-    bundle.valid[k] = -1;
-    bundle.rays.org_x[k] = origin.x;
-    bundle.rays.org_y[k] = origin.y;
-    bundle.rays.org_z[k] = origin.z;
-    bundle.rays.dir_x[k] = d.x;
-    bundle.rays.dir_y[k] = d.y;
-    bundle.rays.dir_z[k] = d.z;
-    bundle.rays.tnear[k] = 0.0f;
-    // Short of the target, which is lifted off the emitter: a sample on the emitter's
-    // edge may lie in the plane of the surface it touches.
-    bundle.rays.tfar[k] = 0.9995f;
-    bundle.rays.mask[k] = 0xFFFFFFFFu;
-    bundle.rays.time[k] = 0.0f;
-    bundle.rays.flags[k] = 0;
-    bundle.rays.id[k] = static_cast<unsigned>(k);
-    bundle.dir[k] = w;
-    bundle.contribution[k] = contribution;
-    if (bundle.count == 16) flush();
-  };
   // Each emitter below the mean share of the budget is skipped: at most kCullShare of
   // the total in all.
   const float cut =
@@ -316,7 +249,7 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     for (const Seen& s : seen) {
       // The ray ends a hair off the emitter, on p's side (and, in queue, short of it).
       const V3f lift = e.normal.dot(p - *s.sample) >= 0.0f ? e.normal : -e.normal;
-      queue(offset_origin(*s.sample, lift), s.w, e.emission * (s.g * scale));
+      visit(offset_origin(*s.sample, lift), s.w, e.emission * (s.g * scale));
     }
   }
   for (const PointLight& l : scene_.point_lights) {
@@ -326,9 +259,110 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     const V3f w = d / std::sqrt(d2);
     const float cos_p = n.dot(w);
     if (cos_p <= 0.0f) continue;
-    queue(l.position, w, l.intensity * (cos_p / d2));
+    visit(l.position, w, l.intensity * (cos_p / d2));
   }
+}
+
+namespace {
+// The glossy lobe's radiance toward wo per unit irradiance from unit direction w.
+struct GlossyLobe {
+  const Material& material;
+  V3f n, wo;
+  float norm;
+  GlossyLobe(const Material& m, const V3f& normal, const V3f& toward_viewer)
+      : material(m),
+        n(normal),
+        wo(toward_viewer),
+        norm((m.exponent + 8.0f) / (8.0f * kPi)) {}
+  V3f operator()(const V3f& w, const V3f& e) const {
+    const V3f h = (w + wo).normalized();
+    const float c = std::max(0.0f, n.dot(h));
+    return material.specular * e * (norm * std::pow(c, material.exponent));
+  }
+};
+}  // namespace
+
+void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
+                           const Material* glossy, const V3f* wo, V3f* highlight) const {
+  irradiance = V3f(0, 0, 0);
+  if (highlight) *highlight = V3f(0, 0, 0);
+  const V3f origin = offset_origin(p, n);
+  const bool want_highlight =
+      glossy && wo && highlight && glossy->kind == MaterialClass::Glossy;
+  std::optional<GlossyLobe> lobe;
+  if (want_highlight) lobe.emplace(*glossy, n, *wo);
+  auto add = [&](const V3f& dir_unit, const V3f& e) {
+    irradiance += e;
+    if (lobe) *highlight += (*lobe)(dir_unit, e);
+  };
+
+  // Shadow rays leave from one point toward nearby samples: a coherent bundle, traced
+  // 16 at a time.
+  struct alignas(64) Bundle {
+    RTCRay16 rays;
+    int valid[16];
+    V3f dir[16];
+    V3f contribution[16];
+    int count = 0;
+  } bundle;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  auto flush = [&] {
+    if (bundle.count == 0) return;
+    // Inactive lanes hold a harmless ray as well: Embree's AVX2 build splits a 16-wide
+    // packet in two and asserts that every lane of a half it traverses is a valid ray.
+    for (int k = bundle.count; k < 16; ++k) {
+      bundle.valid[k] = 0;
+      bundle.rays.org_x[k] = bundle.rays.org_y[k] = bundle.rays.org_z[k] = 0.0f;
+      bundle.rays.dir_x[k] = bundle.rays.dir_y[k] = 0.0f;
+      bundle.rays.dir_z[k] = 1.0f;
+      bundle.rays.tnear[k] = 0.0f;
+      bundle.rays.tfar[k] = 0.0f;
+      bundle.rays.time[k] = 0.0f;
+      bundle.rays.mask[k] = 0;
+      bundle.rays.flags[k] = 0;
+      bundle.rays.id[k] = static_cast<unsigned>(k);
+    }
+    rtcOccluded16(bundle.valid, rtc_, &context, &bundle.rays);
+    for (int k = 0; k < bundle.count; ++k)
+      if (bundle.rays.tfar[k] >= 0.0f) add(bundle.dir[k], bundle.contribution[k]);
+    bundle.count = 0;
+  };
+  for_each_sample(p, n, [&](const V3f& target, const V3f& w, const V3f& contribution) {
+    const int k = bundle.count++;
+    const V3f d = target - origin;
+    bundle.valid[k] = -1;
+    bundle.rays.org_x[k] = origin.x;
+    bundle.rays.org_y[k] = origin.y;
+    bundle.rays.org_z[k] = origin.z;
+    bundle.rays.dir_x[k] = d.x;
+    bundle.rays.dir_y[k] = d.y;
+    bundle.rays.dir_z[k] = d.z;
+    bundle.rays.tnear[k] = 0.0f;
+    // Short of the target, which is lifted off the emitter: a sample on the emitter's
+    // edge may lie in the plane of the surface it touches.
+    bundle.rays.tfar[k] = 0.9995f;
+    bundle.rays.mask[k] = 0xFFFFFFFFu;
+    bundle.rays.time[k] = 0.0f;
+    bundle.rays.flags[k] = 0;
+    bundle.rays.id[k] = static_cast<unsigned>(k);
+    bundle.dir[k] = w;
+    bundle.contribution[k] = contribution;
+    if (bundle.count == 16) flush();
+  });
   flush();
+}
+
+V3f DirectLight::unshadowed_highlight(const V3f& p, const V3f& n, const Material& glossy,
+                                      const V3f& wo) const {
+  V3f highlight(0, 0, 0);
+  if (glossy.kind != MaterialClass::Glossy) return highlight;
+  const GlossyLobe lobe(glossy, n, wo);
+  for_each_sample(p, n, [&](const V3f&, const V3f& w, const V3f& contribution) {
+    highlight += lobe(w, contribution);
+  });
+  return highlight;
 }
 
 }  // namespace wt

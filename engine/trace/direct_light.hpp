@@ -25,6 +25,11 @@ class DirectLight {
     evaluate(p, n, e);
     return e;
   }
+  // The radiance of a glossy material's highlight toward wo from the same samples as if
+  // none were shadowed (no rays: the segment analysis predicts where a highlight moves).
+  // Zero for other materials.
+  V3f unshadowed_highlight(const V3f& p, const V3f& n, const Material& glossy,
+                           const V3f& wo) const;
   int sample_count() const;
   // An upper bound of bytes() for `scene`, known before the build.
   static std::size_t bytes_upper_bound(const Scene& scene, int sample_budget);
@@ -49,6 +54,9 @@ class DirectLight {
     V3f emission;
     std::vector<Sample> samples;
   };
+
+  template <class Visit>
+  void for_each_sample(const V3f& p, const V3f& n, Visit&& visit) const;
 
   const Scene& scene_;
   RTCScene rtc_;

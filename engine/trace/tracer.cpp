@@ -132,14 +132,12 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
     maps.threads = options.threads;
     textures_ = std::make_unique<TextureMaps>(scene.texture_files, maps);
   }
-  indirect_ = std::make_unique<IndirectLight>(scene, embree_->handle(),
-                                              options.indirect_rays, options.threads,
-                                              textures_.get());
-  integrator_ =
-      std::make_unique<Integrator>(scene, embree_->handle(), *direct_,
-                                   secondary_direct_ ? *secondary_direct_ : *direct_,
-                                   *indirect_, options.max_depth,
-                                   options.prefilter_textures, textures_.get());
+  indirect_ = std::make_unique<IndirectLight>(
+      scene, embree_->handle(), options.indirect_rays, options.threads, textures_.get());
+  integrator_ = std::make_unique<Integrator>(
+      scene, embree_->handle(), *direct_,
+      secondary_direct_ ? *secondary_direct_ : *direct_, *indirect_, options.max_depth,
+      options.prefilter_textures, textures_.get());
   setup_seconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -184,6 +182,15 @@ std::size_t Tracer::lighting_bytes() const {
 }
 
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
+
+V3f Tracer::unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
+                                 const V3f& eye) const {
+  if (id == 0 || id > scene_.objects.size()) return V3f(0, 0, 0);
+  const Material& m = scene_.materials[scene_.objects[id - 1].material];
+  const V3f to_eye = eye - p;
+  if (m.kind != MaterialClass::Glossy || !(to_eye.length2() > 0)) return V3f(0, 0, 0);
+  return direct_->unshadowed_highlight(p, n, m, to_eye.normalized());
+}
 
 TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }
 TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
@@ -274,10 +281,11 @@ void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing
 void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,
                           const Plane<std::uint8_t>* skip, Plane<V3f>& albedo) const {
   const int w = cam.width, h = cam.height;
-  if (id.width() != w || id.height() != h || (skip && (skip->width() != w ||
-                                                       skip->height() != h)))
+  if (id.width() != w || id.height() != h ||
+      (skip && (skip->width() != w || skip->height() != h)))
     throw std::invalid_argument("Tracer::image_albedo: planes differ from the camera");
-  if (albedo.width() != w || albedo.height() != h) albedo = Plane<V3f>(w, h, V3f(1, 1, 1));
+  if (albedo.width() != w || albedo.height() != h)
+    albedo = Plane<V3f>(w, h, V3f(1, 1, 1));
   const RetexturedObjects retex(&scene_);
   if (!retex.any_image()) return;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;

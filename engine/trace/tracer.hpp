@@ -85,6 +85,12 @@ class Tracer {
   void image_albedo(const Camera& camera, const Plane<std::uint32_t>& id,
                     const Plane<std::uint8_t>* skip, Plane<V3f>& albedo) const;
 
+  // The direct light's highlight that object `id` (1-based; 0 or a material that is not
+  // glossy: none) shows at world point p with shading normal n toward the eye point, as
+  // a pixel of trace() would with no shadows.
+  V3f unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
+                           const V3f& eye) const;
+
   const Scene& scene() const { return scene_; }
   const TraceOptions& options() const { return options_; }
   const EmbreeScene& embree() const { return *embree_; }
@@ -112,7 +118,7 @@ class Tracer {
   std::unique_ptr<EmbreeScene> embree_;
   std::unique_ptr<DirectLight> direct_;
   std::unique_ptr<DirectLight> secondary_direct_;  // null: direct_ serves every depth
-  std::unique_ptr<TextureMaps> textures_;  // null: the scene has none
+  std::unique_ptr<TextureMaps> textures_;          // null: the scene has none
   std::unique_ptr<IndirectLight> indirect_;
   std::unique_ptr<Integrator> integrator_;
   double setup_seconds_ = 0;
