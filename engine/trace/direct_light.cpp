@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -188,11 +189,13 @@ int DirectLight::sample_count() const {
   return static_cast<int>(n);
 }
 
-// Calls visit(target, w, contribution) for every light sample that counts at p (normal
-// n): the point it is traced to, the unit direction toward it and what it gives
-// unoccluded.
+// Calls visit(target, w, light) for every light sample that counts at p (normal n): the
+// point it is traced to, the unit direction toward it and what it gives unoccluded, as
+// light.radiance * (light.g * scales.of(light.emitter)).
 template <class Visit>
-void DirectLight::for_each_sample(const V3f& p, const V3f& n, Visit&& visit) const {
+void DirectLight::for_each_sample(const V3f& p, const V3f& n, EmitterScales& scales,
+                                  Visit&& visit) const {
+  scales.reset(p, n, emitters_.size());
   // Unshadowed estimates first, to skip emitters that do not matter here.
   float total = 0;
   thread_local std::vector<float> estimate;
@@ -244,12 +247,12 @@ void DirectLight::for_each_sample(const V3f& p, const V3f& n, Visit&& visit) con
       seen.push_back({&smp.position, w, g});
     }
     if (!(weights > 0)) continue;
-    const auto scale = static_cast<float>(
-        polygon_cosine_integral(p, n, e.vertex, e.vertex_count) / weights);
+    scales.weights[i] = weights;
     for (const Seen& s : seen) {
       // The ray ends a hair off the emitter, on p's side (and, in queue, short of it).
       const V3f lift = e.normal.dot(p - *s.sample) >= 0.0f ? e.normal : -e.normal;
-      visit(offset_origin(*s.sample, lift), s.w, e.emission * (s.g * scale));
+      visit(offset_origin(*s.sample, lift), s.w,
+            PendingLight{e.emission, s.g, static_cast<int>(i)});
     }
   }
   for (const PointLight& l : scene_.point_lights) {
@@ -259,8 +262,27 @@ void DirectLight::for_each_sample(const V3f& p, const V3f& n, Visit&& visit) con
     const V3f w = d / std::sqrt(d2);
     const float cos_p = n.dot(w);
     if (cos_p <= 0.0f) continue;
-    visit(l.position, w, l.intensity * (cos_p / d2));
+    visit(l.position, w, PendingLight{l.intensity, cos_p / d2, -1});
   }
+}
+
+void DirectLight::EmitterScales::reset(const V3f& at, const V3f& normal,
+                                       std::size_t emitters) {
+  p = at;
+  n = normal;
+  weights.assign(emitters, 0.0f);
+  scale.assign(emitters, std::numeric_limits<float>::quiet_NaN());
+}
+
+float DirectLight::EmitterScales::of(const std::vector<Emitter>& emitters, int emitter) {
+  if (emitter < 0) return 1.0f;  // a point light: its contribution is exact
+  float& s = scale[static_cast<std::size_t>(emitter)];
+  if (std::isnan(s)) {
+    const Emitter& e = emitters[static_cast<std::size_t>(emitter)];
+    s = static_cast<float>(polygon_cosine_integral(p, n, e.vertex, e.vertex_count) /
+                           weights[static_cast<std::size_t>(emitter)]);
+  }
+  return s;
 }
 
 namespace {
@@ -302,9 +324,12 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     RTCRay16 rays;
     int valid[16];
     V3f dir[16];
-    V3f contribution[16];
+    PendingLight light[16];
     int count = 0;
   } bundle;
+  // An emitter's closed form is computed once one of its shadow rays arrives: a point
+  // shadowed from an emitter (under the galleries, behind a column) never needs it.
+  thread_local EmitterScales scales;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -326,31 +351,35 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
     }
     rtcOccluded16(bundle.valid, rtc_, &context, &bundle.rays);
     for (int k = 0; k < bundle.count; ++k)
-      if (bundle.rays.tfar[k] >= 0.0f) add(bundle.dir[k], bundle.contribution[k]);
+      if (bundle.rays.tfar[k] >= 0.0f) {
+        const PendingLight& l = bundle.light[k];
+        add(bundle.dir[k], l.radiance * (l.g * scales.of(emitters_, l.emitter)));
+      }
     bundle.count = 0;
   };
-  for_each_sample(p, n, [&](const V3f& target, const V3f& w, const V3f& contribution) {
-    const int k = bundle.count++;
-    const V3f d = target - origin;
-    bundle.valid[k] = -1;
-    bundle.rays.org_x[k] = origin.x;
-    bundle.rays.org_y[k] = origin.y;
-    bundle.rays.org_z[k] = origin.z;
-    bundle.rays.dir_x[k] = d.x;
-    bundle.rays.dir_y[k] = d.y;
-    bundle.rays.dir_z[k] = d.z;
-    bundle.rays.tnear[k] = 0.0f;
-    // Short of the target, which is lifted off the emitter: a sample on the emitter's
-    // edge may lie in the plane of the surface it touches.
-    bundle.rays.tfar[k] = 0.9995f;
-    bundle.rays.mask[k] = 0xFFFFFFFFu;
-    bundle.rays.time[k] = 0.0f;
-    bundle.rays.flags[k] = 0;
-    bundle.rays.id[k] = static_cast<unsigned>(k);
-    bundle.dir[k] = w;
-    bundle.contribution[k] = contribution;
-    if (bundle.count == 16) flush();
-  });
+  for_each_sample(p, n, scales,
+                  [&](const V3f& target, const V3f& w, const PendingLight& l) {
+                    const int k = bundle.count++;
+                    const V3f d = target - origin;
+                    bundle.valid[k] = -1;
+                    bundle.rays.org_x[k] = origin.x;
+                    bundle.rays.org_y[k] = origin.y;
+                    bundle.rays.org_z[k] = origin.z;
+                    bundle.rays.dir_x[k] = d.x;
+                    bundle.rays.dir_y[k] = d.y;
+                    bundle.rays.dir_z[k] = d.z;
+                    bundle.rays.tnear[k] = 0.0f;
+                    // Short of the target, which is lifted off the emitter: a sample on
+                    // the emitter's edge may lie in the plane of the surface it touches.
+                    bundle.rays.tfar[k] = 0.9995f;
+                    bundle.rays.mask[k] = 0xFFFFFFFFu;
+                    bundle.rays.time[k] = 0.0f;
+                    bundle.rays.flags[k] = 0;
+                    bundle.rays.id[k] = static_cast<unsigned>(k);
+                    bundle.dir[k] = w;
+                    bundle.light[k] = l;
+                    if (bundle.count == 16) flush();
+                  });
   flush();
 }
 
@@ -359,8 +388,9 @@ V3f DirectLight::unshadowed_highlight(const V3f& p, const V3f& n, const Material
   V3f highlight(0, 0, 0);
   if (glossy.kind != MaterialClass::Glossy) return highlight;
   const GlossyLobe lobe(glossy, n, wo);
-  for_each_sample(p, n, [&](const V3f&, const V3f& w, const V3f& contribution) {
-    highlight += lobe(w, contribution);
+  thread_local EmitterScales scales;
+  for_each_sample(p, n, scales, [&](const V3f&, const V3f& w, const PendingLight& l) {
+    highlight += lobe(w, l.radiance * (l.g * scales.of(emitters_, l.emitter)));
   });
   return highlight;
 }

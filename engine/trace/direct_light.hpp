@@ -55,8 +55,24 @@ class DirectLight {
     std::vector<Sample> samples;
   };
 
+  // A light sample's unoccluded contribution, radiance * (g * scale), before its
+  // emitter's scale (the closed form over the samples' weights; 1 for a point light,
+  // emitter -1) is known.
+  struct PendingLight {
+    V3f radiance;
+    float g;
+    int emitter;
+  };
+  // The emitters' scales at one shading point, each computed when first asked for.
+  struct EmitterScales {
+    V3f p, n;
+    std::vector<float> weights, scale;  // scale NaN: not computed yet
+    void reset(const V3f& at, const V3f& normal, std::size_t emitters);
+    float of(const std::vector<Emitter>& emitters, int emitter);
+  };
   template <class Visit>
-  void for_each_sample(const V3f& p, const V3f& n, Visit&& visit) const;
+  void for_each_sample(const V3f& p, const V3f& n, EmitterScales& scales,
+                       Visit&& visit) const;
 
   const Scene& scene_;
   RTCScene rtc_;
