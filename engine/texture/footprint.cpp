@@ -30,20 +30,6 @@ Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex,
   return {onto_plane(ex, wi, n, c) * t, onto_plane(ey, wi, n, c) * t};
 }
 
-Footprint cone_footprint(const V3f& wi, const V3f& n, float width) {
-  // A square across the ray: a along the plane, perpendicular to the plane of incidence
-  // (kept as it is), and b = wi x a in it (stretched by 1 / cos on the plane).
-  V3f a = n.cross(wi);
-  float len = a.length();
-  if (!(len > 1e-6f)) {  // normal incidence: any direction in the plane
-    a = n.cross(std::abs(n.x) < 0.9f ? V3f(1, 0, 0) : V3f(0, 1, 0));
-    len = a.length();
-  }
-  a /= len;
-  const V3f b = wi.cross(a);
-  return {a * width, onto_plane(b, wi, n, safe_cos(wi, n)) * width};
-}
-
 V3f box_widths(const Footprint& f) {
   const V3f &x = f.dpdx, &y = f.dpdy;
   return V3f(std::sqrt(x.x * x.x + y.x * y.x), std::sqrt(x.y * x.y + y.y * y.y),

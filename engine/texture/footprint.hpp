@@ -1,6 +1,7 @@
 #pragma once
 // The area a sample covers on the surface it hits, for filtering a texture over it: ray
-// differentials for primary samples, a ray cone for mirror and glass paths. The tracer
+// differentials for primary samples, carried through mirror and glass paths by the
+// integrator (engine/trace/surface.hpp, RayDifferential). The tracer
 // and the warp's re-texturing compute it with the same functions, so that a pixel
 // re-textured from the G-buffer gets the bits the tracer gave it.
 #include "engine/scene/camera.hpp"
@@ -14,7 +15,17 @@ namespace wt {
 struct Footprint {
   V3f dpdx{0, 0, 0};
   V3f dpdy{0, 0, 0};
+  // The pattern's box filter cuts the parallelogram into taps x taps parts, each filtered
+  // by the box of its own widths, so that a sheared or rotated footprint keeps close to
+  // its shape (engine/texture/pattern.cpp). Primary samples: 2, as the reference's
+  // sub-samples; secondary rays: kSecondaryTaps.
+  int taps = 2;
 };
+// What a mirror's or a lens's footprint is cut into: a curved surface shears it, and
+// with 2 x 2 its boxes blur the floor seen through the glass sphere. Measured on the
+// atrium (320x240, frames 0-49, `--mode trace`, static AQM against the reference, mean
+// share above 1 JND): 1.114 % with 2, 1.036 % with 4, for 0.7 % more time.
+inline constexpr int kSecondaryTaps = 4;
 
 // The footprint of a primary sample: the hit's tangent plane (unit normal n) cut by the
 // rays through the neighbouring sample positions, to first order. wi: unit ray direction,
@@ -28,9 +39,6 @@ Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex,
 // down.
 Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
                             float depth, float spacing);
-// The footprint of a ray cone of `width` across the unit direction wi on the plane with
-// unit normal n: a square across the ray, projected along wi.
-Footprint cone_footprint(const V3f& wi, const V3f& n, float width);
 // Per world axis, the root of the squared components of the edges: the width of the box
 // with the variance of the parallelogram's projection on that axis.
 V3f box_widths(const Footprint& f);

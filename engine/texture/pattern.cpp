@@ -19,12 +19,15 @@ double wide_box_fade(double h, double w) {
   return s * s * (3.0 - 2.0 * s);
 }
 
-// The parallelogram is cut into kTaps x kTaps, each part filtered by the box of its own
+// The parallelogram is cut into f.taps x f.taps, each part filtered by the box of its own
 // widths: a sheared or rotated footprint then keeps close to its shape instead of its
 // bounding box's (what the reference's sub-pixel samples add up to).
 // 2 x 2 raised the floor's PSNR against the reference on atrium frame 100 (320x240,
-// unfiltered) from 31.7 to 35.4 dB; 4 x 4 gave 37.2 for four times the pattern's cost.
-constexpr int kTaps = 2;
+// unfiltered) from 31.7 to 35.4 dB; 4 x 4 gave 37.2 for four times the pattern's cost,
+// but with the coverage antialiasing 4 x 4 moves primary samples away from the
+// reference's (whose sub-samples take 2 x 2): 1.264 % above 1 JND against 1.114 %
+// (frames 0-49, 320x240, trace).
+constexpr int kMaxTaps = 8;
 }  // namespace
 
 namespace {
@@ -76,9 +79,9 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
   // cell's value (the box mean of a constant): most samples on the near floor, and the
   // sixteen small ones of a refined pixel away from the tile edges.
   auto one_cell = [&](float centre, float a, float b, float width) {
-    const double reach = 0.5 * (std::abs(static_cast<double>(a)) +
-                                std::abs(static_cast<double>(b)) +
-                                static_cast<double>(width));
+    const double reach =
+        0.5 * (std::abs(static_cast<double>(a)) + std::abs(static_cast<double>(b)) +
+               static_cast<double>(width));
     return std::floor((centre - reach) * wave.inv_h) ==
            std::floor((centre + reach) * wave.inv_h);
   };
@@ -87,7 +90,8 @@ V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
     v = wave.point(p.x) * wave.point(p.y) * wave.point(p.z);
   } else if (fade > 0.0) {
     const double point = kPointWidth * h;
-    const int n = (w.x > point || w.y > point || w.z > point) ? kTaps : 1;
+    const int n =
+        (w.x > point || w.y > point || w.z > point) ? std::clamp(f.taps, 1, kMaxTaps) : 1;
     const double sx = static_cast<double>(w.x) / n, sy = static_cast<double>(w.y) / n,
                  sz = static_cast<double>(w.z) / n;
     const double ix = 1.0 / sx, iy = 1.0 / sy, iz = 1.0 / sz;

@@ -17,10 +17,10 @@ constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 // pixel are not followed.
 constexpr float kMinWeight = 0.01f;
 // A mirror or glass primary hit whose diffuse albedo is below this (the atrium mirror's
-// 2 %) takes its direct light from the secondary set of samples: next to what it reflects,
-// that light is a few per cent of the pixel, and its soft shadows' steps with a quarter of
-// the samples are a few per cent of that. (A dark diffuse surface keeps the full set:
-// there the diffuse light is the whole pixel.)
+// 2 %) takes its direct light from the secondary set of samples: next to what it
+// reflects, that light is a few per cent of the pixel, and its soft shadows' steps with a
+// quarter of the samples are a few per cent of that. (A dark diffuse surface keeps the
+// full set: there the diffuse light is the whole pixel.)
 constexpr float kMinFullLightAlbedo = 0.1f;
 
 V3f reflect(const V3f& d, const V3f& n) { return d - n * (2.0f * d.dot(n)); }
@@ -61,17 +61,16 @@ V3f Integrator::albedo(const SurfacePoint& s) const {
 }
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-                         const RayCone& cone, const ShadingLookup* lookup) const {
+                         const RayDifferential& ray, const ShadingLookup* lookup) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
   SurfacePoint s =
       surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, wi);
-  // wi is unit: tfar is metres. A converging cone narrows through zero at its focus and
-  // widens again (a negative width); the footprint takes its size.
-  s.cone_width = cone.width + rh.ray.tfar * cone.spread;
-  s.cone_spread = cone.spread;
+  // wi is unit: tfar is metres. Past a focus the differentials change sign; the
+  // footprint's box widths do not.
+  s.differential = transfer(ray, wi, rh.ray.tfar, s.geometric_normal);
   if (prefilter_ && has_albedo_detail(*s.material))
-    s.footprint = cone_footprint(wi, s.geometric_normal, std::abs(s.cone_width));
+    s.footprint = {s.differential.dpdx, s.differential.dpdy, kSecondaryTaps};
   return shade(s, wi, depth, weight, lookup);
 }
 
@@ -101,7 +100,8 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     V3f e, highlight;
     // The full set where the diffuse light is a visible part of the pixel: at the primary
     // hit, unless a mirror's or glass's diffuse albedo is a small share of it.
-    const bool reflects = m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
+    const bool reflects =
+        m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
     const bool full =
         depth == 0 &&
         (!reflects || std::max({albedo.x, albedo.y, albedo.z}) >= kMinFullLightAlbedo);
@@ -109,13 +109,24 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
     result += highlight;
   }
-  if (depth >= max_depth_) return result;
-  // The cone follows the surface's curvature: a convex mirror spreads it by twice the
-  // normal's turn across the cone, a lens bends it (paraxially, the angular
-  // magnification of Snell's law at this incidence). Without it the footprint seen
-  // through the glass sphere is far too small and its floor aliases.
-  const float curvature = surface_curvature(scene_, s);
-  const RayCone reflected{s.cone_width, s.cone_spread + 2.0f * curvature * s.cone_width};
+  if (depth >= max_depth_ ||
+      (m.kind != MaterialClass::Mirror && m.kind != MaterialClass::Glass))
+    return result;
+  // The secondary rays' differentials follow the surface's curvature: across the
+  // footprint the normal turns (a convex mirror spreads the reflected rays, a lens bends
+  // the refracted ones), by different amounts along and across a cylinder or a torus.
+  // Without it the footprint seen through the glass sphere is far too small and its
+  // floor aliases; with a cone (one width) it is too wide in one direction and blurs.
+  const RayDifferential& in = s.differential;
+  const V3f dndx = normal_differential(scene_, s, in.dpdx),
+            dndy = normal_differential(scene_, s, in.dpdy);
+  const float wn = wi.dot(n);
+  auto reflected_direction = [&](const V3f& dd, const V3f& dn) {
+    // r = wi - 2 (wi . n) n
+    return dd - (dn * wn + n * (dd.dot(n) + wi.dot(dn))) * 2.0f;
+  };
+  const RayDifferential reflected{in.dpdx, in.dpdy, reflected_direction(in.dddx, dndx),
+                                  reflected_direction(in.dddy, dndy)};
 
   if (m.kind == MaterialClass::Mirror) {
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
@@ -137,16 +148,25 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     if (t > 0.0f && weight * t >= kMinWeight) {
       const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
       const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin2_t));
-      const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
-      // d(theta_t) / d(theta_i) = eta cos_i / cos_t, clamped near the critical angle.
-      const float mag = std::min(eta * cos_i / std::max(cos_t, 1e-3f), 16.0f);
-      const RayCone cone{s.cone_width,
-                         mag * s.cone_spread - (1.0f - mag) * curvature * s.cone_width};
+      const float mu = eta * cos_i - cos_t;
+      const V3f refracted = (wi * eta + n * mu).normalized();
+      // t = eta wi + mu n: dt = eta dwi + mu dn + dmu n, with dmu = (eta - eta^2 cos_i /
+      // cos_t) dcos_i and dcos_i = -(dwi . n + wi . dn); the angular magnification
+      // eta cos_i / cos_t clamped at 16 near the critical angle.
+      const float cos_t_clamped = std::max({cos_t, eta * cos_i / 16.0f, 1e-6f});
+      const float k = eta - eta * eta * cos_i / cos_t_clamped;
+      auto refracted_direction = [&](const V3f& dd, const V3f& dn) {
+        const float dcos_i = -(dd.dot(n) + wi.dot(dn));
+        return dd * eta + dn * mu + n * (k * dcos_i);
+      };
+      const RayDifferential transmitted{in.dpdx, in.dpdy,
+                                        refracted_direction(in.dddx, dndx),
+                                        refracted_direction(in.dddy, dndy)};
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *
                 radiance(offset_origin(s.position, -s.geometric_normal), refracted,
-                         depth + 1, weight * t, cone, lookup) *
+                         depth + 1, weight * t, transmitted, lookup) *
                 t;
     }
   }

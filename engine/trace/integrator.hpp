@@ -2,30 +2,22 @@
 // Radiance along rays: view-independent diffuse shading (direct + precomputed indirect),
 // glossy highlights, mirror reflection and glass refraction with Fresnel, recursive to a
 // depth limit. Deterministic: no random numbers anywhere.
+#include "engine/texture/texture_maps.hpp"
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/indirect_light.hpp"
 #include "engine/trace/shading_lookup.hpp"
-#include "engine/texture/texture_maps.hpp"
 #include "engine/trace/surface.hpp"
 
 #include <embree3/rtcore.h>
 
 namespace wt {
 
-// The footprint a secondary ray carries: its width across the ray at the origin (metres,
-// negative past a focus) and how much that grows per metre of path. Curved mirrors and
-// glass change the spread by their curvature (surface_curvature), glass also by Snell's
-// angular magnification.
-struct RayCone {
-  float width = 0;
-  float spread = 0;
-};
-
 class Integrator {
  public:
-  // prefilter: patterns over the ray cone's footprint (TraceOptions::prefilter_textures).
-  // secondary: the direct light at the hits of mirror and glass rays (depth >= 1);
-  // maps: the scene's texture maps (null: none, materials use Kd alone).
+  // prefilter: patterns over the ray differential's footprint
+  // (TraceOptions::prefilter_textures). secondary: the direct light at the hits of mirror
+  // and glass rays (depth >= 1); maps: the scene's texture maps (null: none, materials
+  // use Kd alone).
   Integrator(const Scene& scene, RTCScene rtc, const DirectLight& direct,
              const DirectLight& secondary, const IndirectLight& indirect, int max_depth,
              bool prefilter = true, const TextureMaps* maps = nullptr);
@@ -33,15 +25,17 @@ class Integrator {
   // s.footprint.
   V3f albedo(const SurfacePoint& s) const;
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
-  // s.footprint filters its pattern; s.cone_width / cone_spread seed its secondary rays.
+  // s.footprint filters its pattern; s.differential seeds its secondary rays'.
   // lookup (may be null): where it holds a diffuse hit of a secondary ray (depth >= 1),
   // its shading replaces the hit's shadow rays.
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight,
             const ShadingLookup* lookup = nullptr) const;
   // Radiance arriving at origin from direction wi (unit), the hit's pattern filtered over
-  // the cone's footprint there (a zero cone: point samples).
+  // the footprint that the ray differential at the origin has there (zero: point
+  // samples).
   V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-               const RayCone& cone = {}, const ShadingLookup* lookup = nullptr) const;
+               const RayDifferential& ray = {},
+               const ShadingLookup* lookup = nullptr) const;
 
  private:
   const Scene& scene_;

@@ -8,6 +8,16 @@
 
 namespace wt {
 
+// A ray differential (Igehy, "Tracing ray differentials", 1999): how a ray's point and
+// unit direction change from one sample position to the next, in x and y. At a hit the
+// point's differentials lie in the tangent plane: the sample's footprint there. Carried
+// through mirrors and glass, they give the footprint that a curved lens or mirror
+// stretches in one direction and not the other (a cone, isotropic, cannot).
+struct RayDifferential {
+  V3f dpdx{0, 0, 0}, dpdy{0, 0, 0};
+  V3f dddx{0, 0, 0}, dddy{0, 0, 0};
+};
+
 struct SurfacePoint {
   V3f position;
   V3f geometric_normal;      // unit, on the side the ray came from
@@ -18,22 +28,24 @@ struct SurfacePoint {
   std::uint32_t primitive = 0;
   float u = 0, v = 0;  // barycentrics of vertices 1 and 2
   const Material* material = nullptr;
-  // The sample's footprint, for the pattern's prefilter. cone_width / cone_spread: the
-  // ray cone across the ray at this point (metres) and its growth per metre of path, for
-  // the secondary rays spawned here.
+  // The sample's footprint, for the pattern's prefilter; the ray differential at this
+  // point, which the secondary rays spawned here carry on.
   Footprint footprint;
-  float cone_width = 0, cone_spread = 0;
+  RayDifferential differential;
   // The albedo, when the caller has it already (a pixel's pattern as the reference's
   // samples see it, engine/texture/retexture.hpp); else from the footprint.
   bool has_albedo = false;
   V3f albedo{0, 0, 0};
 };
 
-// The normal curvature of s's surface (1 / radius), from the change of the vertex
-// normals along the triangle's edges: positive where the surface bulges toward the side
-// its shading normal faces (a sphere seen from outside), negative where it is hollow,
-// 0 on flat-shaded triangles. What a ray cone needs at a curved mirror or lens.
-float surface_curvature(const Scene& scene, const SurfacePoint& s);
+// The change of s's unit shading normal for a move dp in its triangle's plane, from the
+// vertex normals' interpolation (0 on flat-shaded triangles; on a sphere of radius r seen
+// from outside, dp / r). What a ray differential needs at a curved mirror or lens.
+V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp);
+
+// r (at a ray's origin) carried along the unit direction wi to the hit at distance t,
+// onto the hit's tangent plane (unit normal n): the points' differentials there.
+RayDifferential transfer(const RayDifferential& r, const V3f& wi, float t, const V3f& n);
 
 SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t primitive,
                         float u, float v, const V3f& ray_direction);

@@ -105,13 +105,21 @@ SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p,
   SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k],
                               p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
+  const Footprint f = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
+  if (prefilter && has_albedo_detail(*s.material)) s.footprint = f;
+  // The differential of secondary rays: the footprint, and the change of the unit
+  // direction between neighbouring primary rays (the camera-z-scaled direction d moves
+  // by right x step; d / |d| by its part across the ray over |d|).
   const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  if (prefilter && has_albedo_detail(*s.material))
-    s.footprint = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
-  // The cone of secondary rays: as wide across the ray as a sample spacing at this depth,
-  // spreading by the angle between neighbouring primary rays.
-  s.cone_width = t * step;
-  s.cone_spread = step / length;
+  const Imath::V3d r = cam.right(), dn = cam.down();
+  const V3f ex = V3f(static_cast<float>(r.x), static_cast<float>(r.y),
+                     static_cast<float>(r.z)) *
+                 step,
+            ey = V3f(static_cast<float>(dn.x), static_cast<float>(dn.y),
+                     static_cast<float>(dn.z)) *
+                 step;
+  s.differential = {f.dpdx, f.dpdy, (ex - wi * wi.dot(ex)) / length,
+                    (ey - wi * wi.dot(ey)) / length};
   return s;
 }
 }  // namespace

@@ -36,8 +36,9 @@ struct TraceOptions {
   int reference_max_samples = 16;  // where the first pass disagrees
   float reference_contrast =
       1.0f / 32.0f;  // disagreement on the display scale that refines
-  // Procedural patterns averaged over each sample's footprint (ray differentials, ray
-  // cones); false: point-sampled, as a renderer without texture filtering (they alias).
+  // Procedural patterns averaged over each sample's footprint (ray differentials, also
+  // through mirrors and glass); false: point-sampled, as a renderer without texture
+  // filtering (they alias).
   bool prefilter_textures = true;
   // The cap of the texture maps' tile cache (budgets/ sizes it; the images do not change
   // with it, only how often tiles are re-read).

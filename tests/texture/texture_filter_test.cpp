@@ -1,7 +1,7 @@
 // The tile pattern's prefilter: the closed form against brute-force integration, the
-// footprints from ray differentials and ray cones, and what it does to rendered images
-// (a far grazing floor near the pattern's mean at one sample per pixel; a near floor at
-// full contrast).
+// footprints from ray differentials (primary and through mirrors), and what it does to
+// rendered images (a far grazing floor near the pattern's mean at one sample per pixel;
+// a near floor at full contrast).
 #include "engine/filter/filter_quality.hpp"
 #include "engine/scene/builder.hpp"
 #include "engine/scene/builtin_scenes.hpp"
@@ -112,6 +112,39 @@ TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
   EXPECT_EQ(albedo_at(m, V3f(0.04f, 0, 0.01f), Footprint{}), m.pattern_color);
 }
 
+TEST(TextureFilter, MoreTapsFollowAShearedFootprintCloser) {
+  // A long thin parallelogram along the floor's diagonal (what a curved lens makes of a
+  // pixel): its bounding boxes blur; cut into more parts, the boxes follow its shape.
+  // Against the mean of the point pattern over the parallelogram (1000 x 1000 points),
+  // summed over 20 placements, 4 x 4 is closer than 2 x 2, and 1 x 1 the farthest.
+  const Material m = tiles();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> pos(-2.0f, 2.0f);
+  const float h = static_cast<float>(kHalf);
+  const V3f a = V3f(1, 0, 1) * (1.5f * h), b = V3f(1, 0, -1) * (0.15f * h);
+  double error[3] = {0, 0, 0};
+  const int taps[3] = {1, 2, 4};
+  const int n = 1000;
+  for (int k = 0; k < 20; ++k) {
+    const V3f c(pos(rng), 0.0f, pos(rng));
+    double sum = 0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const float u = (static_cast<float>(i) + 0.5f) / n - 0.5f,
+                    v = (static_cast<float>(j) + 0.5f) / n - 0.5f;
+        sum += albedo_at(m, c + a * u + b * v).x;
+      }
+    const double want = sum / (double(n) * n);
+    for (int t = 0; t < 3; ++t)
+      error[t] += std::abs(albedo_at(m, c, Footprint{a, b, taps[t]}).x - want);
+  }
+  EXPECT_LT(error[2], error[1]);
+  EXPECT_LT(error[1], error[0]);
+  // Taps beyond the cap, zero or negative ones are clamped, never a failure.
+  for (int t : {0, -3, 1000})
+    EXPECT_TRUE(std::isfinite(albedo_at(m, V3f(0.3f, 0, 0.2f), Footprint{a, b, t}).x));
+}
+
 TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
   const Material m = tiles();
   const V3f mean = mean_albedo(m);
@@ -134,8 +167,11 @@ TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
   // Rays along the plane, exactly and nearly: finite widths, finite albedo.
   for (const V3f& wi :
        {V3f(1, 0, 0), V3f(0.6f, -1e-12f, 0.8f), V3f(0.6f, -1e-5f, 0.8f).normalized()}) {
+    const RayDifferential across{V3f(0, 0, 0), V3f(0, 0, 0), V3f(0.01f, 0, 0),
+                                 V3f(0, 0, 0.01f)};
+    const RayDifferential at = transfer(across, wi, 5.0f, n);
     for (const Footprint& fp :
-         {pixel_footprint(wi, n, 25.0f, ex, ey), cone_footprint(wi, n, 0.05f)}) {
+         {pixel_footprint(wi, n, 25.0f, ex, ey), Footprint{at.dpdx, at.dpdy}}) {
       const V3f w = box_widths(fp);
       EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) << w;
       const V3f c = albedo_at(m, p, fp);
@@ -146,17 +182,18 @@ TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
   // y = 0 lies on a cell boundary in y, and any width there would grey it out.
   const V3f wi = V3f(0.3f, -0.5f, 0.7f).normalized();
   EXPECT_EQ(box_widths(pixel_footprint(wi, n, 7.0f, ex, ey)).y, 0.0f);
-  EXPECT_EQ(box_widths(cone_footprint(wi, n, 0.02f)).y, 0.0f);
-  EXPECT_EQ(box_widths(cone_footprint(V3f(0, -1, 0), n, 0.02f)).y, 0.0f);
+  // The same for a secondary ray's differential carried onto the plane (a mirror's or a
+  // lens's ray), whatever its directions' differentials.
+  for (const V3f& dir : {wi, V3f(0, -1, 0)}) {
+    const RayDifferential r{V3f(0.001f, 0.002f, 0), V3f(0, 0.003f, 0.001f),
+                            V3f(0.01f, 0.02f, 0.003f), V3f(-0.004f, 0.01f, 0.02f)};
+    const RayDifferential at = transfer(r, dir, 3.0f, n);
+    EXPECT_EQ(box_widths(Footprint{at.dpdx, at.dpdy}).y, 0.0f);
+  }
 }
 
-TEST(TextureFilter, ConeFootprintStretchesByTheIncidenceAngle) {
+TEST(TextureFilter, PrimaryFootprintOfARayAlongTheNormal) {
   const V3f n(0, 1, 0);
-  const float s = std::sqrt(3.0f) / 2;  // 60 degrees from the normal
-  const V3f fp = box_widths(cone_footprint(V3f(s, -0.5f, 0), n, 0.1f));
-  EXPECT_NEAR(fp.x, 0.2f, 1e-6f);  // width / cos
-  EXPECT_NEAR(fp.z, 0.1f, 1e-6f);
-  EXPECT_EQ(fp.y, 0.0f);
   // A primary differential of a ray along the normal is the offset itself.
   const Footprint d =
       pixel_footprint(V3f(0, -1, 0), n, 2.0f, V3f(0.01f, 0, 0), V3f(0, 0, 0.02f));
@@ -227,12 +264,12 @@ TEST(TextureFilter, FarGrazingFloorAtOneSamplePerPixelStaysNearThePatternMean) {
   EXPECT_GT(point, 0.99) << "the bound must be one point samples fail";
 }
 
-TEST(TextureFilter, TilesSeenInAMirrorAreFilteredByTheRayCone) {
+TEST(TextureFilter, TilesSeenInAMirrorAreFilteredByTheRayDifferential) {
   // A horizontal mirror at y = 0 under a tiled ceiling at y = 3 (a cell boundary in y, so
   // the y factor is constant there), seen at a grazing angle: the reflected rays meet the
-  // ceiling far away, where the cone spans many tiles. Tiled against white ceiling: the
-  // mirror (no diffuse part) passes 0.9 of the ceiling's radiance in both. Without the
-  // cone (point-sampled secondary rays) the variance below is 1.
+  // ceiling far away, where the footprint spans many tiles. Tiled against white ceiling:
+  // the mirror (no diffuse part) passes 0.9 of the ceiling's radiance in both. Without
+  // the differential (point-sampled secondary rays) the variance below is 1.
   auto make = [](const Material& ceiling) {
     SceneBuilder b("mirror");
     Material mirror;
