@@ -7,6 +7,7 @@
 #include "engine/warp/pixel_flow.hpp"
 
 #include <algorithm>
+#include "engine/util/parallel.hpp"
 #include "engine/util/timing.hpp"
 
 #include <chrono>
@@ -40,31 +41,31 @@ V3f nonnegative(const V3f& c) {
 
 // The glossy pixels of the two images the metric compares at m, as the derived frame
 // and m's own image would show their highlights: image_a takes the blend's highlight
-// (both keyframes' mixed as the blend mixes their colours where both warps show the
-// surface, else the one that does), image_b m's own, each in place of the highlight its
-// warp carries. The highlights are predicted without shadows; a shadowed one is zero in
-// the keyframe and predicted alike at every eye point only when it does not move, so a
-// shadow can only add to the difference (a re-trace that was not needed, never a
-// highlight missed).
+// (both keyframes' mixed as the blend mixes their colours, blend_pick, else the one it
+// takes), image_b m's own, each in place of the highlight its warp carries. The
+// highlights are predicted without shadows, so where a keyframe's highlight was
+// shadowed the comparison is off by what the shadow hid (either way); a highlight that
+// neither keyframe shows at all is predicted where m shows it. time: m between a (0) and
+// b (1). Rows in parallel (each pixel on its own).
 void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
                         const Plane<std::uint8_t>& holes, const Camera& camera_a,
-                        const Camera& camera_b, const Camera& camera_m,
+                        const Camera& camera_b, const Camera& camera_m, float time,
                         const decltype(PlacementOptions::highlight)& highlight,
-                        Plane<V3f>& image_a, Plane<V3f>& image_b) {
+                        const DepthTolerance& tolerance, int threads, Plane<V3f>& image_a,
+                        Plane<V3f>& image_b) {
   const int w = camera_m.width, h = camera_m.height;
   auto eye = [](const Camera& c) {
     return V3f(static_cast<float>(c.eye.x), static_cast<float>(c.eye.y),
                static_cast<float>(c.eye.z));
   };
   const V3f eye_a = eye(camera_a), eye_b = eye(camera_b), eye_m = eye(camera_m);
-  for (int y = 0; y < h; ++y)
+  parallel_for(h, threads, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
                             static_cast<std::size_t>(x);
       if (holes[i]) continue;
-      const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
-      const bool take_a = ca && (!cb || wa.depth[i] <= wb.depth[i]);
-      const WarpedImage& near = take_a ? wa : wb;
+      const BlendPick k = blend_pick(wa, wb, i, 1.0f - time, time, tolerance);
+      const WarpedImage& near = *k.pick;
       if (static_cast<MaterialClass>(near.material[i]) != MaterialClass::Glossy) continue;
       const Imath::V3d pd = camera_m.unproject(x + 0.5, y + 0.5, near.depth[i]);
       const V3f p(static_cast<float>(pd.x), static_cast<float>(pd.y),
@@ -74,21 +75,14 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
       const V3f ha = highlight(id, p, n, eye_a), hb = highlight(id, p, n, eye_b);
       const V3f hm = highlight(id, p, n, eye_m);
       // What each image carries now (a pixel one warp misses holds the other's colour).
+      const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
       const V3f carried_a = ca ? ha : hb, carried_b = cb ? hb : ha;
-      // The blend's own test and weights at m, where both keyframes weigh alike in time.
-      V3f blended = take_a ? ha : hb;
-      if (ca && cb) {
-        const float da = 1.0f / wa.depth[i], db = 1.0f / wb.depth[i];
-        if (same_surface_inverse(da, wa.depth_slope[i] * da * da, db,
-                                 wb.depth_slope[i] * db * db, DepthTolerance{})) {
-          const float sum = wa.confidence[i] + wb.confidence[i];
-          const float ka = sum > 0.0f ? wa.confidence[i] / sum : 0.5f;
-          blended = ha * ka + hb * (1.0f - ka);
-        }
-      }
+      const V3f blended =
+          k.mixed ? ha * k.weight_a + hb * (1.0f - k.weight_a) : (&near == &wa ? ha : hb);
       image_a[i] = nonnegative(image_a[i] - carried_a + blended);
       image_b[i] = nonnegative(image_b[i] - carried_b + hm);
     }
+  });
 }
 }  // namespace
 
@@ -202,9 +196,15 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material[i] = near.material[i];
   }
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
-  if (options.highlight)
-    compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m,
-                       options.highlight, image_a, image_b);
+  if (options.highlight) {
+    const int span = key_b.index - key_a.index;
+    const float time = span != 0 ? static_cast<float>(segment.middle() - key_a.index) /
+                                       static_cast<float>(span)
+                                 : 0.5f;
+    compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m, time,
+                       options.highlight, DepthTolerance{}, options.threads, image_a,
+                       image_b);
+  }
   if (options.antialias) {
     // Both warps antialiased as the derived frames will be, on m's planes.
     Frame m(segment.middle(), camera_m);

@@ -49,6 +49,7 @@ struct PlacementOptions {
   std::function<V3f(std::uint32_t id, const V3f& position, const V3f& normal,
                     const V3f& eye)>
       highlight;
+  int threads = 2;  // the highlights' prediction, rows in parallel (0: every core)
 };
 
 struct SegmentAnalysis {

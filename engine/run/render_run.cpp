@@ -407,6 +407,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                    const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out) {
           coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
         };
+  placement.threads = o.threads;  // 0: every core
   placement.highlight = [&tracer](std::uint32_t id, const V3f& p, const V3f& n,
                                   const V3f& eye) {
     return tracer.unshadowed_highlight(id, p, n, eye);

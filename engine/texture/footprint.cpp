@@ -4,29 +4,22 @@
 
 namespace wt {
 
-namespace {
-// |n . wi| is kept above this, so that tangent rays give huge but finite footprints.
-constexpr float kMinCos = 1e-8f;
-
-float safe_cos(const V3f& wi, const V3f& n) {
+float safe_cosine(const V3f& wi, const V3f& n) {
+  // |n . wi| is kept above 1e-8, so that tangent rays give huge but finite footprints.
+  constexpr float kMinCos = 1e-8f;
   const float c = n.dot(wi);
   return std::abs(c) >= kMinCos ? c : (c < 0 ? -kMinCos : kMinCos);
 }
 
-// An offset u across the ray moved along wi onto the plane: u - wi (n.u) / (n.wi), in
-// the form (c u - wi (n.u)) / c, where a component along an axis-aligned normal cancels
-// exactly (the floor at y = 0 is a cell boundary in y: any width there would grey it).
 V3f onto_plane(const V3f& u, const V3f& wi, const V3f& n, float c) {
   return (u * c - wi * n.dot(u)) / c;
 }
-
-}  // namespace
 
 Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex,
                           const V3f& ey) {
   // The ray through the next sample position, wi + e, meets the plane at t (n.wi) /
   // (n.(wi + e)) along it; to first order the hit moves by t (e - wi (n.e) / (n.wi)).
-  const float c = safe_cos(wi, n);
+  const float c = safe_cosine(wi, n);
   return {onto_plane(ex, wi, n, c) * t, onto_plane(ey, wi, n, c) * t};
 }
 

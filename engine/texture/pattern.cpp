@@ -26,14 +26,16 @@ double wide_box_fade(double h, double w) {
 // unfiltered) from 31.7 to 35.4 dB; 4 x 4 gave 37.2 for four times the pattern's cost,
 // but with the coverage antialiasing 4 x 4 moves primary samples away from the
 // reference's (whose sub-samples take 2 x 2): 1.264 % above 1 JND against 1.114 %
-// (frames 0-49, 320x240, trace).
+// (frames 0-49, 320x240, trace). More than 8 x 8 (64 boxes a sample) is a footprint the
+// fade has greyed out anyway, at a cost no caller should pay.
 constexpr int kMaxTaps = 8;
 }  // namespace
 
 namespace {
 // The square wave of half-period h with its reciprocals, computed once per pattern: the
 // waves are evaluated up to 16 samples x 4 taps x 3 axes per pixel (the reference's
-// samples, engine/texture/retexture.cpp), and a multiply costs a fifth of a divide.
+// samples, engine/texture/retexture.cpp; 16 taps at the hits of mirror and glass rays),
+// and a multiply costs a fifth of a divide.
 struct SquareWave {
   double h, inv_h, inv_period;
   explicit SquareWave(double half) : h(half), inv_h(1.0 / half), inv_period(0.5 / half) {}

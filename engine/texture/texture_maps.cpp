@@ -36,8 +36,8 @@ namespace {
 // Bumped when the conversion changes, so that older cached files are not reused.
 constexpr const char* kConversion = "walkthrough-texture-2";
 
-// The cache folders to try, in order (texture_maps.hpp): the user's choice alone when set,
-// else the user's cache, then the system's temporary folder (a home that cannot be
+// The cache folders to try, in order (texture_maps.hpp): the user's choice alone when
+// set, else the user's cache, then the system's temporary folder (a home that cannot be
 // written still renders).
 std::vector<std::string> default_folders() {
   if (const char* e = std::getenv("WALKTHROUGH_TEXTURE_CACHE"); e && *e) return {e};
@@ -84,16 +84,13 @@ TextureCoordinates texture_coordinates(const Mesh& mesh, std::uint32_t primitive
   out.uv = t0 * (1.0f - u - v) + t1 * u + t2 * v;
   // A move d in the triangle's plane is a e1 + b e2; solving the 2 x 2 Gram system for
   // (a, b) gives the texture-space move a (t1 - t0) + b (t2 - t0).
-  const V3f &p0 = mesh.positions[tri[0]];
-  const V3f e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
-  const double g11 = e1.dot(e1), g12 = e1.dot(e2), g22 = e2.dot(e2);
-  const double det = g11 * g22 - g12 * g12;
-  if (!(det > 1e-12 * g11 * g22) || !std::isfinite(det)) return out;
+  const V3f& p0 = mesh.positions[tri[0]];
+  const TriangleMoves moves(mesh.positions[tri[1]] - p0, mesh.positions[tri[2]] - p0);
+  if (!moves.valid()) return out;
   const V2f d1 = t1 - t0, d2 = t2 - t0;
   auto map = [&](const V3f& d) {
-    const double r1 = e1.dot(d), r2 = e2.dot(d);
-    const auto a = static_cast<float>((g22 * r1 - g12 * r2) / det);
-    const auto b = static_cast<float>((g11 * r2 - g12 * r1) / det);
+    const Imath::V2d ab = moves(d);
+    const auto a = static_cast<float>(ab.x), b = static_cast<float>(ab.y);
     const V2f m = d1 * a + d2 * b;
     return std::isfinite(m.x) && std::isfinite(m.y) ? m : V2f(0, 0);
   };
@@ -117,7 +114,8 @@ TextureBackend* load_backend() {
     std::vector<std::string> candidates{WT_TEXTURE_MODULE};
     std::error_code ec;
     const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((self.parent_path() / "libwt_texture_oiio.so").string());
+    if (!ec)
+      candidates.push_back((self.parent_path() / "libwt_texture_oiio.so").string());
     candidates.push_back("libwt_texture_oiio.so");
     for (const std::string& path : candidates) {
       void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -180,8 +178,7 @@ TextureMaps::TextureMaps(const std::vector<std::string>& files,
                 << "' cannot be read: its material uses its Kd colour alone\n";
       continue;
     }
-    m.converted =
-        (fs::path(folder_) / (hex64(hash) + ".exr")).string();
+    m.converted = (fs::path(folder_) / (hex64(hash) + ".exr")).string();
     if (!fs::is_regular_file(m.converted, ec)) {
       std::string why;
       if (!ts.convert(files[k], m.converted, threads, why)) {
@@ -219,9 +216,9 @@ V3f TextureMaps::lookup(std::size_t k, const TextureCoordinates& at) const {
   const Map& m = maps_[k];
   float r[3] = {1, 1, 1};
   // OBJ's v points up the image, the TextureSystem's t down.
-  const bool ok = system_->backend->lookup(m.handle, m.channels, at.uv.x, 1.0f - at.uv.y,
-                                           at.duv_dx.x, -at.duv_dx.y, at.duv_dy.x,
-                                           -at.duv_dy.y, r);
+  const bool ok =
+      system_->backend->lookup(m.handle, m.channels, at.uv.x, 1.0f - at.uv.y, at.duv_dx.x,
+                               -at.duv_dx.y, at.duv_dy.x, -at.duv_dy.y, r);
   if (!ok) return V3f(1, 1, 1);
   if (m.channels == 1) return V3f(r[0], r[0], r[0]);
   return V3f(r[0], r[1], r[2]);

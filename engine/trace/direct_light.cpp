@@ -271,18 +271,20 @@ void DirectLight::EmitterScales::reset(const V3f& at, const V3f& normal,
   p = at;
   n = normal;
   weights.assign(emitters, 0.0f);
-  scale.assign(emitters, std::numeric_limits<float>::quiet_NaN());
+  scale.resize(emitters);
+  known.assign(emitters, 0);
 }
 
 float DirectLight::EmitterScales::of(const std::vector<Emitter>& emitters, int emitter) {
   if (emitter < 0) return 1.0f;  // a point light: its contribution is exact
-  float& s = scale[static_cast<std::size_t>(emitter)];
-  if (std::isnan(s)) {
-    const Emitter& e = emitters[static_cast<std::size_t>(emitter)];
-    s = static_cast<float>(polygon_cosine_integral(p, n, e.vertex, e.vertex_count) /
-                           weights[static_cast<std::size_t>(emitter)]);
+  const auto i = static_cast<std::size_t>(emitter);
+  if (!known[i]) {
+    const Emitter& e = emitters[i];
+    scale[i] = static_cast<float>(
+        polygon_cosine_integral(p, n, e.vertex, e.vertex_count) / weights[i]);
+    known[i] = 1;
   }
-  return s;
+  return scale[i];
 }
 
 namespace {

@@ -66,7 +66,8 @@ class DirectLight {
   // The emitters' scales at one shading point, each computed when first asked for.
   struct EmitterScales {
     V3f p, n;
-    std::vector<float> weights, scale;  // scale NaN: not computed yet
+    std::vector<float> weights, scale;
+    std::vector<std::uint8_t> known;  // 1: scale computed
     void reset(const V3f& at, const V3f& normal, std::size_t emitters);
     float of(const std::vector<Emitter>& emitters, int emitter);
   };

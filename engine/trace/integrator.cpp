@@ -116,17 +116,13 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   // footprint the normal turns (a convex mirror spreads the reflected rays, a lens bends
   // the refracted ones), by different amounts along and across a cylinder or a torus.
   // Without it the footprint seen through the glass sphere is far too small and its
-  // floor aliases; with a cone (one width) it is too wide in one direction and blurs.
+  // floor aliases.
   const RayDifferential& in = s.differential;
-  const V3f dndx = normal_differential(scene_, s, in.dpdx),
-            dndy = normal_differential(scene_, s, in.dpdy);
-  const float wn = wi.dot(n);
-  auto reflected_direction = [&](const V3f& dd, const V3f& dn) {
-    // r = wi - 2 (wi . n) n
-    return dd - (dn * wn + n * (dd.dot(n) + wi.dot(dn))) * 2.0f;
-  };
-  const RayDifferential reflected{in.dpdx, in.dpdy, reflected_direction(in.dddx, dndx),
-                                  reflected_direction(in.dddy, dndy)};
+  V3f dndx, dndy;
+  normal_differentials(scene_, s, in.dpdx, in.dpdy, dndx, dndy);
+  const RayDifferential reflected{in.dpdx, in.dpdy,
+                                  reflected_differential(wi, n, in.dddx, dndx),
+                                  reflected_differential(wi, n, in.dddy, dndy)};
 
   if (m.kind == MaterialClass::Mirror) {
     const float w = weight * std::max({m.specular.x, m.specular.y, m.specular.z});
@@ -148,20 +144,11 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     if (t > 0.0f && weight * t >= kMinWeight) {
       const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
       const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin2_t));
-      const float mu = eta * cos_i - cos_t;
-      const V3f refracted = (wi * eta + n * mu).normalized();
-      // t = eta wi + mu n: dt = eta dwi + mu dn + dmu n, with dmu = (eta - eta^2 cos_i /
-      // cos_t) dcos_i and dcos_i = -(dwi . n + wi . dn); the angular magnification
-      // eta cos_i / cos_t clamped at 16 near the critical angle.
-      const float cos_t_clamped = std::max({cos_t, eta * cos_i / 16.0f, 1e-6f});
-      const float k = eta - eta * eta * cos_i / cos_t_clamped;
-      auto refracted_direction = [&](const V3f& dd, const V3f& dn) {
-        const float dcos_i = -(dd.dot(n) + wi.dot(dn));
-        return dd * eta + dn * mu + n * (k * dcos_i);
-      };
-      const RayDifferential transmitted{in.dpdx, in.dpdy,
-                                        refracted_direction(in.dddx, dndx),
-                                        refracted_direction(in.dddy, dndy)};
+      const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+      const RayDifferential transmitted{
+          in.dpdx, in.dpdy,
+          refracted_differential(wi, n, eta, cos_i, cos_t, in.dddx, dndx),
+          refracted_differential(wi, n, eta, cos_i, cos_t, in.dddy, dndy)};
       // The filter colour is applied once, on the way in.
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *

@@ -37,42 +37,56 @@ SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t 
 RayDifferential transfer(const RayDifferential& r, const V3f& wi, float t, const V3f& n) {
   // The neighbouring ray meets the plane where the point moved by dp + t dd, slid along
   // wi back onto the plane (to first order: Igehy's transfer).
-  float c = n.dot(wi);
-  if (!(std::abs(c) >= 1e-8f)) c = c < 0 ? -1e-8f : 1e-8f;  // tangent rays, and NaN
-  // In the form (c q - wi (n.q)) / c, where a component along an axis-aligned normal
-  // cancels exactly (the floor at y = 0 is a cell boundary in y: any width there would
-  // grey it).
-  auto onto = [&](const V3f& dp, const V3f& dd) {
-    const V3f q = dp + dd * t;
-    return (q * c - wi * n.dot(q)) / c;
-  };
-  return {onto(r.dpdx, r.dddx), onto(r.dpdy, r.dddy), r.dddx, r.dddy};
+  const float c = safe_cosine(wi, n);
+  return {onto_plane(r.dpdx + r.dddx * t, wi, n, c),
+          onto_plane(r.dpdy + r.dddy * t, wi, n, c), r.dddx, r.dddy};
 }
 
-V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp) {
+V3f reflected_differential(const V3f& wi, const V3f& n, const V3f& dwi, const V3f& dn) {
+  return dwi - (dn * wi.dot(n) + n * (dwi.dot(n) + wi.dot(dn))) * 2.0f;
+}
+
+V3f refracted_differential(const V3f& wi, const V3f& n, float eta, float cos_i,
+                           float cos_t, const V3f& dwi, const V3f& dn) {
+  const float mu = eta * cos_i - cos_t;
+  const float cos_t_clamped = std::max({cos_t, eta * cos_i / 16.0f, 1e-6f});
+  const float k = eta - eta * eta * cos_i / cos_t_clamped;
+  const float dcos_i = -(dwi.dot(n) + wi.dot(dn));
+  return dwi * eta + dn * mu + n * (k * dcos_i);
+}
+
+void normal_differentials(const Scene& scene, const SurfacePoint& s, const V3f& dpdx,
+                          const V3f& dpdy, V3f& dndx, V3f& dndy) {
+  dndx = dndy = V3f(0, 0, 0);
   const Mesh& mesh = scene.objects[s.object];
   const std::uint32_t* tri = &mesh.indices[3 * static_cast<std::size_t>(s.primitive)];
   const V3f &p0 = mesh.positions[tri[0]], &n0 = mesh.normals[tri[0]];
-  const V3f e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
-  // The barycentric change (du, dv) with e1 du + e2 dv = dp, by least squares (dp lies in
-  // the plane up to rounding).
-  const float g11 = e1.dot(e1), g12 = e1.dot(e2), g22 = e2.dot(e2);
-  const float det = g11 * g22 - g12 * g12;
-  if (!(det > 1e-12f * g11 * g22)) return V3f(0, 0, 0);  // a degenerate triangle
-  const float b1 = e1.dot(dp), b2 = e2.dot(dp);
-  const float du = (g22 * b1 - g12 * b2) / det, dv = (g11 * b2 - g12 * b1) / det;
+  const TriangleMoves moves(mesh.positions[tri[1]] - p0, mesh.positions[tri[2]] - p0);
+  if (!moves.valid()) return;
   const V3f n =
       n0 * (1.0f - s.u - s.v) + mesh.normals[tri[1]] * s.u + mesh.normals[tri[2]] * s.v;
   const float len = n.length();
-  if (!(len > 0)) return V3f(0, 0, 0);
-  const V3f dn = (mesh.normals[tri[1]] - n0) * du + (mesh.normals[tri[2]] - n0) * dv;
-  // d(n / |n|) = (dn - n' (n' . dn)) / |n| with n' the unit normal; the shading normal
-  // was flipped toward the ray on a back side, and its change with it.
+  if (!(len > 0)) return;
   const V3f unit = n / len;
-  const V3f d = (dn - unit * unit.dot(dn)) / len;
-  return std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)
-             ? (s.back_side ? -d : d)
-             : V3f(0, 0, 0);
+  const V3f dn1 = mesh.normals[tri[1]] - n0, dn2 = mesh.normals[tri[2]] - n0;
+  auto turn = [&](const V3f& dp) {
+    const Imath::V2d ab = moves(dp);
+    const V3f dn = dn1 * static_cast<float>(ab.x) + dn2 * static_cast<float>(ab.y);
+    // d(n / |n|) = (dn - n' (n' . dn)) / |n| with n' the unit normal; the shading normal
+    // was flipped toward the ray on a back side, and its change with it.
+    const V3f d = (dn - unit * unit.dot(dn)) / len;
+    if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)))
+      return V3f(0, 0, 0);
+    return s.back_side ? -d : d;
+  };
+  dndx = turn(dpdx);
+  dndy = turn(dpdy);
+}
+
+V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp) {
+  V3f d, unused;
+  normal_differentials(scene, s, dp, V3f(0, 0, 0), d, unused);
+  return d;
 }
 
 }  // namespace wt

@@ -42,10 +42,24 @@ struct SurfacePoint {
 // vertex normals' interpolation (0 on flat-shaded triangles; on a sphere of radius r seen
 // from outside, dp / r). What a ray differential needs at a curved mirror or lens.
 V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp);
+// Both of a footprint's edges at once (one set-up of the triangle).
+void normal_differentials(const Scene& scene, const SurfacePoint& s, const V3f& dpdx,
+                          const V3f& dpdy, V3f& dndx, V3f& dndy);
 
 // r (at a ray's origin) carried along the unit direction wi to the hit at distance t,
 // onto the hit's tangent plane (unit normal n): the points' differentials there.
 RayDifferential transfer(const RayDifferential& r, const V3f& wi, float t, const V3f& n);
+
+// The change of the mirror direction r = wi - 2 (wi . n) n for a change dwi of the unit
+// incoming direction wi and dn of the unit normal n.
+V3f reflected_differential(const V3f& wi, const V3f& n, const V3f& dwi, const V3f& dn);
+// The change of the refracted direction t = eta wi + mu n (mu = eta cos_i - cos_t, n
+// facing the incoming ray, cos_i = -wi . n >= 0, eta = n_incident / n_transmitted):
+// eta dwi + mu dn + dmu n, with dmu = (eta - eta^2 cos_i / cos_t) dcos_i and dcos_i =
+// -(dwi . n + wi . dn); the angular magnification eta cos_i / cos_t is clamped at 16 near
+// the critical angle.
+V3f refracted_differential(const V3f& wi, const V3f& n, float eta, float cos_i,
+                           float cos_t, const V3f& dwi, const V3f& dn);
 
 SurfacePoint surface_at(const Scene& scene, std::uint32_t object, std::uint32_t primitive,
                         float u, float v, const V3f& ray_direction);

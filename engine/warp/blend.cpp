@@ -38,6 +38,23 @@ bool shown_by_neither(const WarpedImage& a, const WarpedImage& b, std::size_t i,
             : hidden_by_footprint(a, b, i, tolerance);
 }
 
+BlendPick blend_pick(const WarpedImage& a, const WarpedImage& b, std::size_t i,
+                     float time_a, float time_b, const DepthTolerance& tolerance) {
+  const bool ca = a.covered[i] != 0, cb = b.covered[i] != 0;
+  if (!(ca && cb)) return {false, ca ? 1.0f : 0.0f, ca ? &a : &b};
+  // Compared in inverse depth, where the slope term is (dz per pixel) / z^2.
+  const float da = inverse(a.depth[i]), db = inverse(b.depth[i]);
+  const float sa = a.depth_slope[i] * da * da, sb = b.depth_slope[i] * db * db;
+  if (same_surface_inverse(da, sa, db, sb, tolerance)) {
+    const float wa = a.confidence[i] * time_a, wb = b.confidence[i] * time_b;
+    const float sum = wa + wb;
+    const float ka = sum > 0.0f ? wa / sum : 0.5f;
+    return {true, ka, ka >= 1.0f - ka ? &a : &b};
+  }
+  return da >= db ? BlendPick{false, 1.0f, &a}
+                  : BlendPick{false, 0.0f, &b};  // the nearer surface
+}
+
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
                           Frame& out, const BlendOptions& options) {
   const int w = a.color.width(), h = a.color.height();
@@ -51,7 +68,6 @@ Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double tim
   parallel_for(h, std::max(1, options.threads), [&](int y) {
     const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     for (std::size_t i = row; i < row + static_cast<std::size_t>(w); ++i) {
-      const bool ca = a.covered[i] != 0, cb = b.covered[i] != 0;
       if (shown_by_neither(a, b, i, options.tolerance)) {
         hole[i] = 1;
         out.color[i] = V3f(0, 0, 0);
@@ -61,27 +77,10 @@ Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double tim
         out.normal[i] = V3f(0, 0, 0);
         continue;
       }
-      const WarpedImage* pick = ca ? &a : &b;
-      if (ca && cb) {
-        // Compared in inverse depth, where the slope term is (dz per pixel) / z^2.
-        const float da = inverse(a.depth[i]), db = inverse(b.depth[i]);
-        const float sa = a.depth_slope[i] * da * da, sb = b.depth_slope[i] * db * db;
-        if (same_surface_inverse(da, sa, db, sb, options.tolerance)) {
-          const float wa = a.confidence[i] * time_a, wb = b.confidence[i] * time_b;
-          const float sum = wa + wb;
-          const float ka = sum > 0.0f ? wa / sum : 0.5f;
-          const float kb = 1.0f - ka;
-          out.color[i] = a.color[i] * ka + b.color[i] * kb;
-          pick = ka >= kb ? &a : &b;
-          out.depth[i] = pick->depth[i];
-          out.id[i] = pick->id[i];
-          out.material[i] = pick->material[i];
-          out.normal[i] = pick->normal[i];
-          continue;
-        }
-        pick = da >= db ? &a : &b;  // the nearer surface
-      }
-      out.color[i] = pick->color[i];
+      const BlendPick k = blend_pick(a, b, i, time_a, time_b, options.tolerance);
+      const WarpedImage* pick = k.pick;
+      out.color[i] = k.mixed ? a.color[i] * k.weight_a + b.color[i] * (1.0f - k.weight_a)
+                             : pick->color[i];
       out.depth[i] = pick->depth[i];
       out.id[i] = pick->id[i];
       out.material[i] = pick->material[i];

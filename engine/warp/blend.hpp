@@ -28,6 +28,18 @@ struct BlendOptions {
 bool shown_by_neither(const WarpedImage& a, const WarpedImage& b, std::size_t i,
                       const DepthTolerance& tolerance);
 
+// How the blend composes pixel i that is not a hole: whether both warps' colours are
+// mixed (both show one surface) and a's share then, and the warp whose depth, id,
+// material and normal the pixel takes (and, unmixed, its colour). time_a and time_b:
+// each keyframe's closeness in time (1 - t and t).
+struct BlendPick {
+  bool mixed = false;
+  float weight_a = 1.0f;
+  const WarpedImage* pick = nullptr;
+};
+BlendPick blend_pick(const WarpedImage& a, const WarpedImage& b, std::size_t i,
+                     float time_a, float time_b, const DepthTolerance& tolerance);
+
 Plane<std::uint8_t> blend(const WarpedImage& a, const WarpedImage& b, double time,
                           Frame& out, const BlendOptions& options = {});
 

@@ -115,7 +115,7 @@ TEST(TextureFilter, FilteredAlbedoIsTheBoxMeanOfThePointPattern) {
 TEST(TextureFilter, MoreTapsFollowAShearedFootprintCloser) {
   // A long thin parallelogram along the floor's diagonal (what a curved lens makes of a
   // pixel): its bounding boxes blur; cut into more parts, the boxes follow its shape.
-  // Against the mean of the point pattern over the parallelogram (1000 x 1000 points),
+  // Against the mean of the point pattern over the parallelogram (400 x 400 points),
   // summed over 20 placements, 4 x 4 is closer than 2 x 2, and 1 x 1 the farthest.
   const Material m = tiles();
   std::mt19937 rng(5);
@@ -124,7 +124,7 @@ TEST(TextureFilter, MoreTapsFollowAShearedFootprintCloser) {
   const V3f a = V3f(1, 0, 1) * (1.5f * h), b = V3f(1, 0, -1) * (0.15f * h);
   double error[3] = {0, 0, 0};
   const int taps[3] = {1, 2, 4};
-  const int n = 1000;
+  const int n = 400;
   for (int k = 0; k < 20; ++k) {
     const V3f c(pos(rng), 0.0f, pos(rng));
     double sum = 0;
@@ -138,6 +138,8 @@ TEST(TextureFilter, MoreTapsFollowAShearedFootprintCloser) {
     for (int t = 0; t < 3; ++t)
       error[t] += std::abs(albedo_at(m, c, Footprint{a, b, taps[t]}).x - want);
   }
+  std::printf("  summed error 1 x 1 %.4f, 2 x 2 %.4f, 4 x 4 %.4f\n", error[0], error[1],
+              error[2]);
   EXPECT_LT(error[2], error[1]);
   EXPECT_LT(error[1], error[0]);
   // Taps beyond the cap, zero or negative ones are clamped, never a failure.

@@ -14,7 +14,7 @@ namespace wt {
 namespace {
 
 Scene sphere_and_quad(float radius) {
-  SceneBuilder b("curvature");
+  SceneBuilder b("normal differential");
   const auto m = b.add_material(Material{});
   add_sphere(b.add_object("sphere", m), V3f(1, 2, 3), radius, 24, 12);
   add_quad(b.add_object("quad", m), V3f(-1, 0, -1), V3f(1, 0, -1), V3f(1, 0, 1),
@@ -87,6 +87,68 @@ TEST(RayDifferentialTransfer, CarriesThePointAlongTheRayOntoTheHitPlane) {
   // A tangent ray stays finite.
   const RayDifferential grazing = transfer(r, V3f(1, 0, 0), 5.0f, V3f(0, 1, 0));
   EXPECT_TRUE(std::isfinite(grazing.dpdx.x) && std::isfinite(grazing.dpdy.z));
+}
+
+// The refracted direction as the integrator makes it, for the finite differences below.
+V3f refract(const V3f& wi, const V3f& n, float eta) {
+  const float cos_i = -wi.dot(n);
+  const float cos_t = std::sqrt(1.0f - eta * eta * (1.0f - cos_i * cos_i));
+  return (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+}
+
+// The change of a direction per unit step, by central differences (steps of 1e-3: the
+// directions are smooth there).
+template <class F>
+V3f central_difference(F&& f, float h) {
+  return (f(h) - f(-h)) / (2.0f * h);
+}
+
+TEST(DirectionDifferentials, MatchFiniteDifferencesOfReflectionAndRefraction) {
+  const V3f n = V3f(0.1f, 1.0f, -0.2f).normalized();
+  // The incoming direction and its change across the ray, the normal's change across
+  // the normal (a curved surface).
+  const V3f wi = V3f(0.5f, -0.8f, 0.3f).normalized();
+  const V3f dwi = (V3f(1, 0, 0) - wi * wi.x).normalized() * 0.7f;
+  const V3f dn = (V3f(0, 0, 1) - n * n.z).normalized() * 1.3f;
+  auto at = [&](float h) {
+    return std::pair{(wi + dwi * h).normalized(), (n + dn * h).normalized()};
+  };
+  const float h = 1e-3f;
+  {
+    const V3f want = central_difference(
+        [&](float e) {
+          const auto [w, m] = at(e);
+          return w - m * (2.0f * w.dot(m));
+        },
+        h);
+    const V3f got = reflected_differential(wi, n, dwi, dn);
+    EXPECT_NEAR((got - want).length(), 0.0f, 2e-3f * want.length()) << got << want;
+  }
+  // Entering glass (eta 1 / 1.5) and leaving it (1.5, below the critical angle).
+  for (float eta : {1.0f / 1.5f, 1.5f}) {
+    const V3f w0 = eta > 1.0f ? V3f(0.3f, -0.9f, 0.1f).normalized() : wi;
+    const V3f dw0 = (V3f(1, 0, 0) - w0 * w0.x).normalized() * 0.7f;
+    const float cos_i = -w0.dot(n);
+    const float cos_t = std::sqrt(1.0f - eta * eta * (1.0f - cos_i * cos_i));
+    ASSERT_GT(cos_t, 0.3f);  // far from the critical angle: no clamp
+    const V3f want = central_difference(
+        [&](float e) {
+          return refract((w0 + dw0 * e).normalized(), (n + dn * e).normalized(), eta);
+        },
+        h);
+    const V3f got = refracted_differential(w0, n, eta, cos_i, cos_t, dw0, dn);
+    EXPECT_NEAR((got - want).length(), 0.0f, 2e-3f * want.length())
+        << "eta " << eta << ": " << got << " " << want;
+  }
+  // At the critical angle (cos_t = 0) the magnification is clamped: finite, at most
+  // 16 times the change of cos_i (plus the other terms).
+  const float eta = 1.5f, cos_i = std::sqrt(1.0f - 1.0f / (eta * eta));
+  const V3f w_c = (n * -cos_i + (V3f(1, 0, 0) - n * n.x).normalized() *
+                                    std::sqrt(1.0f - cos_i * cos_i))
+                      .normalized();
+  const V3f grazing = refracted_differential(w_c, n, eta, -w_c.dot(n), 0.0f, dwi, dn);
+  EXPECT_TRUE(std::isfinite(grazing.length()));
+  EXPECT_LT(grazing.length(), 16.0f * eta * (dwi.length() + dn.length()) + 10.0f);
 }
 
 }  // namespace
