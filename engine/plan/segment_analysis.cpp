@@ -58,7 +58,7 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
     return V3f(static_cast<float>(c.eye.x), static_cast<float>(c.eye.y),
                static_cast<float>(c.eye.z));
   };
-  const V3f eye_a = eye(camera_a), eye_b = eye(camera_b), eye_m = eye(camera_m);
+  const V3f eyes[3] = {eye(camera_a), eye(camera_b), eye(camera_m)};
   parallel_for(h, threads, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
@@ -72,8 +72,9 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
                   static_cast<float>(pd.z));
       const std::uint32_t id = near.id[i];
       const V3f& n = near.normal[i];
-      const V3f ha = highlight(id, p, n, eye_a), hb = highlight(id, p, n, eye_b);
-      const V3f hm = highlight(id, p, n, eye_m);
+      V3f predicted[3];
+      highlight(id, p, n, eyes, predicted);
+      const V3f &ha = predicted[0], &hb = predicted[1], &hm = predicted[2];
       // What each image carries now (a pixel one warp misses holds the other's colour).
       const bool ca = wa.covered[i] != 0, cb = wb.covered[i] != 0;
       const V3f carried_a = ca ? ha : hb, carried_b = cb ? hb : ha;

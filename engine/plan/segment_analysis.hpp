@@ -41,13 +41,14 @@ struct PlacementOptions {
                      const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out)>
       antialias;
   // The highlight a glossy surface shows toward an eye point, from the run's lights with
-  // no shadows (Tracer::unshadowed_highlight; empty: not predicted). Both warps carry
+  // no shadows (Tracer::unshadowed_highlights; empty: not predicted). Both warps carry
   // their keyframes' highlights, which stand where those keyframes saw them: at m a
   // moving highlight is two faded copies in the derived frames while both warps can
   // agree with each other. Where it is given, the glossy pixels of the comparison are
   // the blend's highlight against m's own (predicted), so that the metric sees it.
-  std::function<V3f(std::uint32_t id, const V3f& position, const V3f& normal,
-                    const V3f& eye)>
+  // Toward each of `eyes` into `highlights` (as many): both keyframes' eyes and m's.
+  std::function<void(std::uint32_t id, const V3f& position, const V3f& normal,
+                     std::span<const V3f> eyes, std::span<V3f> highlights)>
       highlight;
   int threads = 2;  // the highlights' prediction, rows in parallel (0: every core)
 };

@@ -409,8 +409,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
         };
   placement.threads = o.threads;  // 0: every core
   placement.highlight = [&tracer](std::uint32_t id, const V3f& p, const V3f& n,
-                                  const V3f& eye) {
-    return tracer.unshadowed_highlight(id, p, n, eye);
+                                  std::span<const V3f> eyes, std::span<V3f> highlights) {
+    tracer.unshadowed_highlights(id, p, n, eyes, highlights);
   };
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);

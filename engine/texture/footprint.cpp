@@ -29,14 +29,20 @@ V3f box_widths(const Footprint& f) {
              std::sqrt(x.z * x.z + y.z * y.z));
 }
 
-Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
-                            float depth, float spacing) {
+void sample_steps(const Camera& camera, float spacing, V3f& ex, V3f& ey) {
   const auto step = static_cast<float>(static_cast<double>(spacing) / camera.focal);
   const Imath::V3d r = camera.right(), dn = camera.down();
-  const V3f ex(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
-  const V3f ey(static_cast<float>(dn.x), static_cast<float>(dn.y),
-               static_cast<float>(dn.z));
-  return pixel_footprint(wi, n, depth, ex * step, ey * step);
+  ex = V3f(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z)) *
+       step;
+  ey = V3f(static_cast<float>(dn.x), static_cast<float>(dn.y), static_cast<float>(dn.z)) *
+       step;
+}
+
+Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
+                            float depth, float spacing) {
+  V3f ex, ey;
+  sample_steps(camera, spacing, ex, ey);
+  return pixel_footprint(wi, n, depth, ex, ey);
 }
 
 }  // namespace wt

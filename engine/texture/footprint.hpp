@@ -73,6 +73,9 @@ Footprint pixel_footprint(const V3f& wi, const V3f& n, float t, const V3f& ex,
 // `depth` along the unit direction wi, for sample positions `spacing` pixels apart: the
 // ray differentials of one sample step (1 / focal per pixel) along the camera's right and
 // down.
+// The change of a camera's z-scaled ray direction from one sample position to the next
+// in x and y, for positions `spacing` pixels apart.
+void sample_steps(const Camera& camera, float spacing, V3f& ex, V3f& ey);
 Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
                             float depth, float spacing);
 // Per world axis, the root of the squared components of the edges: the width of the box

@@ -270,7 +270,7 @@ void DirectLight::EmitterScales::reset(const V3f& at, const V3f& normal,
                                        std::size_t emitters) {
   p = at;
   n = normal;
-  weights.assign(emitters, 0.0f);
+  weights.resize(emitters);  // set for each emitter before its first sample is visited
   scale.resize(emitters);
   known.assign(emitters, 0);
 }
@@ -385,16 +385,18 @@ void DirectLight::evaluate(const V3f& p, const V3f& n, V3f& irradiance,
   flush();
 }
 
-V3f DirectLight::unshadowed_highlight(const V3f& p, const V3f& n, const Material& glossy,
-                                      const V3f& wo) const {
-  V3f highlight(0, 0, 0);
-  if (glossy.kind != MaterialClass::Glossy) return highlight;
-  const GlossyLobe lobe(glossy, n, wo);
+void DirectLight::unshadowed_highlights(const V3f& p, const V3f& n,
+                                        const Material& glossy, std::span<const V3f> wo,
+                                        std::span<V3f> highlights) const {
+  const std::size_t count = std::min(wo.size(), highlights.size());
+  for (std::size_t k = 0; k < count; ++k) highlights[k] = V3f(0, 0, 0);
+  if (glossy.kind != MaterialClass::Glossy || count == 0) return;
   thread_local EmitterScales scales;
   for_each_sample(p, n, scales, [&](const V3f&, const V3f& w, const PendingLight& l) {
-    highlight += lobe(w, l.radiance * (l.g * scales.of(emitters_, l.emitter)));
+    const V3f e = l.radiance * (l.g * scales.of(emitters_, l.emitter));
+    for (std::size_t k = 0; k < count; ++k)
+      highlights[k] += GlossyLobe(glossy, n, wo[k])(w, e);
   });
-  return highlight;
 }
 
 }  // namespace wt

@@ -6,6 +6,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <span>
 #include <vector>
 
 namespace wt {
@@ -25,11 +26,12 @@ class DirectLight {
     evaluate(p, n, e);
     return e;
   }
-  // The radiance of a glossy material's highlight toward wo from the same samples as if
-  // none were shadowed (no rays: the segment analysis predicts where a highlight moves).
-  // Zero for other materials.
-  V3f unshadowed_highlight(const V3f& p, const V3f& n, const Material& glossy,
-                           const V3f& wo) const;
+  // The radiance of a glossy material's highlight toward each of the unit directions wo
+  // from the same samples as if none were shadowed (no rays: the segment analysis
+  // predicts where a highlight moves), into highlights (as many as wo); one pass over the
+  // samples for all directions. Zero for other materials.
+  void unshadowed_highlights(const V3f& p, const V3f& n, const Material& glossy,
+                             std::span<const V3f> wo, std::span<V3f> highlights) const;
   int sample_count() const;
   // An upper bound of bytes() for `scene`, known before the build.
   static std::size_t bytes_upper_bound(const Scene& scene, int sample_budget);

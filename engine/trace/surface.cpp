@@ -83,10 +83,4 @@ void normal_differentials(const Scene& scene, const SurfacePoint& s, const V3f& 
   dndy = turn(dpdy);
 }
 
-V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp) {
-  V3f d, unused;
-  normal_differentials(scene, s, dp, V3f(0, 0, 0), d, unused);
-  return d;
-}
-
 }  // namespace wt

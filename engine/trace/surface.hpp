@@ -38,11 +38,10 @@ struct SurfacePoint {
   V3f albedo{0, 0, 0};
 };
 
-// The change of s's unit shading normal for a move dp in its triangle's plane, from the
-// vertex normals' interpolation (0 on flat-shaded triangles; on a sphere of radius r seen
-// from outside, dp / r). What a ray differential needs at a curved mirror or lens.
-V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp);
-// Both of a footprint's edges at once (one set-up of the triangle).
+// The change of s's unit shading normal for the moves dpdx and dpdy in its triangle's
+// plane (a footprint's edges), from the vertex normals' interpolation (0 on flat-shaded
+// triangles; on a sphere of radius r seen from outside, dp / r). What a ray differential
+// needs at a curved mirror or lens.
 void normal_differentials(const Scene& scene, const SurfacePoint& s, const V3f& dpdx,
                           const V3f& dpdy, V3f& dndx, V3f& dndy);
 

@@ -105,21 +105,20 @@ SurfacePoint primary_hit(const Scene& scene, const Camera& cam, const Packet& p,
   SurfacePoint s = surface_at(scene, p.rh.hit.geomID[k], p.rh.hit.primID[k],
                               p.rh.hit.u[k], p.rh.hit.v[k], wi);
   const float t = p.rh.ray.tfar[k];  // the depth: the direction has camera z = 1
-  const Footprint f = primary_footprint(cam, wi, s.geometric_normal, t, spacing);
-  if (prefilter && has_albedo_detail(*s.material)) s.footprint = f;
-  // The differential of secondary rays: the footprint, and the change of the unit
-  // direction between neighbouring primary rays (the camera-z-scaled direction d moves
-  // by right x step; d / |d| by its part across the ray over |d|).
-  const auto step = static_cast<float>(static_cast<double>(spacing) / cam.focal);
-  const Imath::V3d r = cam.right(), dn = cam.down();
-  const V3f ex = V3f(static_cast<float>(r.x), static_cast<float>(r.y),
-                     static_cast<float>(r.z)) *
-                 step,
-            ey = V3f(static_cast<float>(dn.x), static_cast<float>(dn.y),
-                     static_cast<float>(dn.z)) *
-                 step;
-  s.differential = {f.dpdx, f.dpdy, (ex - wi * wi.dot(ex)) / length,
-                    (ey - wi * wi.dot(ey)) / length};
+  const bool spawns = s.material->kind == MaterialClass::Mirror ||
+                      s.material->kind == MaterialClass::Glass;
+  const bool filtered = prefilter && has_albedo_detail(*s.material);
+  if (!spawns && !filtered) return s;
+  V3f ex, ey;
+  sample_steps(cam, spacing, ex, ey);
+  const Footprint f = pixel_footprint(wi, s.geometric_normal, t, ex, ey);
+  if (filtered) s.footprint = f;
+  // The differential of the secondary rays a mirror or glass spawns: the footprint, and
+  // the change of the unit direction between neighbouring primary rays (d / |d| moves by
+  // the part of d's step across the ray, over |d|).
+  if (spawns)
+    s.differential = {f.dpdx, f.dpdy, (ex - wi * wi.dot(ex)) / length,
+                      (ey - wi * wi.dot(ey)) / length};
   return s;
 }
 }  // namespace
@@ -191,13 +190,34 @@ std::size_t Tracer::lighting_bytes() const {
 
 int Tracer::light_sample_count() const { return direct_->sample_count(); }
 
+void Tracer::unshadowed_highlights(std::uint32_t id, const V3f& p, const V3f& n,
+                                   std::span<const V3f> eyes,
+                                   std::span<V3f> highlights) const {
+  const std::size_t count = std::min(eyes.size(), highlights.size());
+  for (std::size_t k = 0; k < count; ++k) highlights[k] = V3f(0, 0, 0);
+  if (id == 0 || id > scene_.objects.size() || count == 0) return;
+  const Material& m = scene_.materials[scene_.objects[id - 1].material];
+  if (m.kind != MaterialClass::Glossy) return;
+  // Eyes on the point itself have no direction: they keep their zero.
+  V3f wo[kMaxHighlightEyes];
+  std::size_t slot[kMaxHighlightEyes], used = 0;
+  for (std::size_t k = 0; k < count && used < kMaxHighlightEyes; ++k) {
+    const V3f to_eye = eyes[k] - p;
+    if (!(to_eye.length2() > 0)) continue;
+    wo[used] = to_eye.normalized();
+    slot[used++] = k;
+  }
+  V3f out[kMaxHighlightEyes];
+  direct_->unshadowed_highlights(p, n, m, std::span<const V3f>(wo, used),
+                                 std::span<V3f>(out, used));
+  for (std::size_t j = 0; j < used; ++j) highlights[slot[j]] = out[j];
+}
+
 V3f Tracer::unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
                                  const V3f& eye) const {
-  if (id == 0 || id > scene_.objects.size()) return V3f(0, 0, 0);
-  const Material& m = scene_.materials[scene_.objects[id - 1].material];
-  const V3f to_eye = eye - p;
-  if (m.kind != MaterialClass::Glossy || !(to_eye.length2() > 0)) return V3f(0, 0, 0);
-  return direct_->unshadowed_highlight(p, n, m, to_eye.normalized());
+  V3f h;
+  unshadowed_highlights(id, p, n, std::span<const V3f>(&eye, 1), std::span<V3f>(&h, 1));
+  return h;
 }
 
 TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }

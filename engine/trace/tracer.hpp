@@ -91,6 +91,11 @@ class Tracer {
   // a pixel of trace() would with no shadows.
   V3f unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
                            const V3f& eye) const;
+  // The same toward several eye points at once (at most kMaxHighlightEyes), one pass over
+  // the light samples; highlights as many as eyes.
+  static constexpr std::size_t kMaxHighlightEyes = 4;
+  void unshadowed_highlights(std::uint32_t id, const V3f& p, const V3f& n,
+                             std::span<const V3f> eyes, std::span<V3f> highlights) const;
 
   const Scene& scene() const { return scene_; }
   const TraceOptions& options() const { return options_; }

@@ -93,8 +93,9 @@ class GlossyHighlight : public ::testing::Test {
     PlacementOptions o;
     o.warp = retexturing_warp(*tracer_);
     if (predict)
-      o.highlight = [](std::uint32_t id, const V3f& p, const V3f& n, const V3f& eye) {
-        return tracer_->unshadowed_highlight(id, p, n, eye);
+      o.highlight = [](std::uint32_t id, const V3f& p, const V3f& n,
+                       std::span<const V3f> eyes, std::span<V3f> highlights) {
+        tracer_->unshadowed_highlights(id, p, n, eyes, highlights);
       };
     AnimationQualityMetric metric(kW, kH);
     const Camera before = camera_of(11), after = camera_of(13);

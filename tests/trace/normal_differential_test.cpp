@@ -1,5 +1,5 @@
 // The turn of the shading normal that curved mirrors and glass give a ray differential
-// (normal_differential): on a tessellated sphere the interpolated vertex normals are
+// (normal_differentials): on a tessellated sphere the interpolated vertex normals are
 // (p - c) / r exactly (p is linear in the vertices), so the unit normal changes by the
 // part of dp across it over |p - c|, reversed seen from inside; 0 on a flat quad.
 #include "engine/scene/builder.hpp"
@@ -12,6 +12,13 @@
 
 namespace wt {
 namespace {
+
+// The normal's change for one move (the other edge left at zero).
+V3f normal_differential(const Scene& scene, const SurfacePoint& s, const V3f& dp) {
+  V3f d, unused;
+  normal_differentials(scene, s, dp, V3f(0, 0, 0), d, unused);
+  return d;
+}
 
 Scene sphere_and_quad(float radius) {
   SceneBuilder b("normal differential");
