@@ -12,3 +12,7 @@ target_link_libraries(wt_texture_oiio PRIVATE PkgConfig::OIIO)
 target_compile_definitions(wt_texture PRIVATE
   WT_TEXTURE_MODULE="$<TARGET_FILE:wt_texture_oiio>")
 add_dependencies(wt_texture wt_texture_oiio)
+# The tiles' box means loop over a pixel's taps with floor(): GCC turns such loops into
+# vector code only when it may assume that floating-point operations raise no traps
+# (nothing here enables them); IEEE results are unchanged, bit for bit.
+set_source_files_properties(pattern.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

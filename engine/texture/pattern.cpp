@@ -27,37 +27,35 @@ double wide_box_fade(double h, double w) {
 // but with the coverage antialiasing 4 x 4 moves primary samples away from the
 // reference's (whose sub-samples take 2 x 2): 1.264 % above 1 JND against 1.114 %
 // (frames 0-49, 320x240, trace). More than 8 x 8 (64 boxes a sample) is a footprint the
-// fade has greyed out anyway, at a cost no caller should pay.
-constexpr int kMaxTaps = 8;
+// fade has greyed out anyway, at a cost no caller should pay (PatternFilter::kMaxTaps).
 }  // namespace
 
 namespace {
-// The square wave of half-period h with its reciprocals, computed once per pattern: the
-// waves are evaluated up to 16 samples x 4 taps x 3 axes per pixel (the reference's
-// samples, engine/texture/retexture.cpp; 16 taps at the hits of mirror and glass rays),
-// and a multiply costs a fifth of a divide.
-struct SquareWave {
-  double h, inv_h, inv_period;
-  explicit SquareWave(double half) : h(half), inv_h(1.0 / half), inv_period(0.5 / half) {}
-  // S, the integral of the wave from 0: a triangle wave between 0 and h of period 2h.
-  double integral(double y) const {
-    return h - std::abs(y - 2.0 * h * std::floor(y * inv_period) - h);
-  }
-  double point(double x) const {
-    const double cell = std::floor(x * inv_h);
-    return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;  // even cells are +1
-  }
-  // The mean over a box of width w (inv_w = 1 / w) centred on x.
-  double box_mean(double x, double w, double inv_w) const {
-    if (!(w > kPointWidth * h)) return point(x);
-    return (integral(x + 0.5 * w) - integral(x - 0.5 * w)) * inv_w;
-  }
-  double box_mean(double x, double w) const { return box_mean(x, w, 1.0 / w); }
-};
+// S, the integral from 0 of the square wave of half-period h (inv_period = 0.5 / h): a
+// triangle wave between 0 and h of period 2h.
+inline double wave_integral(double y, double h, double inv_period) {
+  return h - std::abs(y - 2.0 * h * std::floor(y * inv_period) - h);
+}
+// The wave's value at x (inv_h = 1 / h): even cells are +1.
+inline double wave_point(double x, double inv_h) {
+  const double cell = std::floor(x * inv_h);
+  return 0.5 * cell == std::floor(0.5 * cell) ? 1.0 : -1.0;
+}
+
+// The box mean over [x - w/2, x + w/2] (inv_w = 1 / w): the difference of S, or the
+// point value where the box is too small for the difference quotient's digits. A
+// multiply costs a fifth of a divide, so the reciprocals come from the caller.
+inline double wave_box_mean(double x, double h, double inv_h, double inv_period,
+                            double w, double inv_w) {
+  if (!(w > kPointWidth * h)) return wave_point(x, inv_h);
+  return (wave_integral(x + 0.5 * w, h, inv_period) -
+          wave_integral(x - 0.5 * w, h, inv_period)) *
+         inv_w;
+}
 }  // namespace
 
 double box_filtered_square_wave(double x, double h, double w) {
-  return SquareWave(h).box_mean(x, w);
+  return wave_box_mean(x, h, 1.0 / h, 0.5 / h, w, 1.0 / w);
 }
 
 double filtered_square_wave(double x, double h, double w) {
@@ -65,55 +63,99 @@ double filtered_square_wave(double x, double h, double w) {
   return fade > 0.0 ? fade * box_filtered_square_wave(x, h, w) : 0.0;
 }
 
-V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
-  if (m.pattern != Pattern::Tiles) return m.diffuse;
+PatternFilter::PatternFilter(const Material& m, const Footprint& f)
+    : material_(m), tiles_(m.pattern == Pattern::Tiles) {
+  if (!tiles_) return;
+  h_ = 0.5 * static_cast<double>(m.pattern_period);
+  inv_h_ = 1.0 / h_;
+  inv_period_ = 0.5 / h_;
+  const V3f w = box_widths(f);
+  fade_ = wide_box_fade(h_, w.x) * wide_box_fade(h_, w.y) * wide_box_fade(h_, w.z);
+  const float widths[3] = {w.x, w.y, w.z};
+  const float along_x[3] = {f.dpdx.x, f.dpdx.y, f.dpdx.z};
+  const float along_y[3] = {f.dpdy.x, f.dpdy.y, f.dpdy.z};
+  const double point = kPointWidth * h_;
+  taps_ = (w.x > point || w.y > point || w.z > point) ? std::clamp(f.taps, 1, kMaxTaps) : 1;
+  for (int a = 0; a < 3; ++a) {
+    // Where every tap's box lies inside one cell the filtered wave is the cell's value.
+    reach_[a] = 0.5 * (std::abs(static_cast<double>(along_x[a])) +
+                       std::abs(static_cast<double>(along_y[a])) +
+                       static_cast<double>(widths[a]));
+    dx_[a] = along_x[a];
+    dy_[a] = along_y[a];
+    box_[a] = static_cast<double>(widths[a]) / taps_;
+    inv_box_[a] = 1.0 / box_[a];
+    half_box_[a] = 0.5 * box_[a];
+    point_[a] = !(box_[a] > point);
+  }
+  // An axis the footprint does not extend along (the floor's y) has one value for every
+  // tap.
+  flat_y_ = f.dpdx.y == 0.0f && f.dpdy.y == 0.0f;
+  for (int i = 0; i < taps_; ++i) offsets_[i] = (i + 0.5) / taps_ - 0.5;
+}
+
+void PatternFilter::box_means(const double* __restrict q, int count, int axis,
+                              double* __restrict out) const {
+  if (point_[axis]) {
+    for (int k = 0; k < count; ++k) out[k] = wave_point(q[k], inv_h_);
+    return;
+  }
+  const double h = h_, ip = inv_period_, half = half_box_[axis], inv = inv_box_[axis];
+  for (int k = 0; k < count; ++k)
+    out[k] = (wave_integral(q[k] + half, h, ip) - wave_integral(q[k] - half, h, ip)) * inv;
+}
+
+V3f PatternFilter::albedo(const V3f& p) const {
+  const Material& m = material_;
+  if (!tiles_) return m.diffuse;
   // A checkerboard of cubes half a period wide, in all three world axes (on the floor the
   // y factor is constant): the product of three square waves, +1 on the diffuse cells. A
   // box filter is separable, so the filtered pattern is the product of the three
   // filtered waves, and the albedo the mix of the two colours by it.
-  const double h = 0.5 * static_cast<double>(m.pattern_period);
-  const SquareWave wave(h);
-  const V3f w = box_widths(f);
-  const double fade =
-      wide_box_fade(h, w.x) * wide_box_fade(h, w.y) * wide_box_fade(h, w.z);
   double v = 0.0;
+  const double centre[3] = {p.x, p.y, p.z};
+  auto one_cell = [&](int a) {
+    return std::floor((centre[a] - reach_[a]) * inv_h_) ==
+           std::floor((centre[a] + reach_[a]) * inv_h_);
+  };
   // Where every tap's box lies inside one cell along each axis the filtered wave is the
   // cell's value (the box mean of a constant): most samples on the near floor, and the
   // sixteen small ones of a refined pixel away from the tile edges.
-  auto one_cell = [&](float centre, float a, float b, float width) {
-    const double reach =
-        0.5 * (std::abs(static_cast<double>(a)) + std::abs(static_cast<double>(b)) +
-               static_cast<double>(width));
-    return std::floor((centre - reach) * wave.inv_h) ==
-           std::floor((centre + reach) * wave.inv_h);
-  };
-  if (fade == 1.0 && one_cell(p.x, f.dpdx.x, f.dpdy.x, w.x) &&
-      one_cell(p.y, f.dpdx.y, f.dpdy.y, w.y) && one_cell(p.z, f.dpdx.z, f.dpdy.z, w.z)) {
-    v = wave.point(p.x) * wave.point(p.y) * wave.point(p.z);
-  } else if (fade > 0.0) {
-    const double point = kPointWidth * h;
-    const int n =
-        (w.x > point || w.y > point || w.z > point) ? std::clamp(f.taps, 1, kMaxTaps) : 1;
-    const double sx = static_cast<double>(w.x) / n, sy = static_cast<double>(w.y) / n,
-                 sz = static_cast<double>(w.z) / n;
-    const double ix = 1.0 / sx, iy = 1.0 / sy, iz = 1.0 / sz;
-    // An axis the footprint does not extend along (the floor's y) has one value for
-    // every tap.
-    const bool flat_y = f.dpdx.y == 0.0f && f.dpdy.y == 0.0f;
-    const double fy = flat_y ? wave.box_mean(p.y, sy, iy) : 0.0;
+  if (fade_ == 1.0 && one_cell(0) && one_cell(1) && one_cell(2)) {
+    v = wave_point(centre[0], inv_h_) * wave_point(centre[1], inv_h_) *
+        wave_point(centre[2], inv_h_);
+  } else if (fade_ > 0.0) {
+    const int n = taps_, count = n * n;
+    // The taps' centres, then each axis' box means over all of them at once.
+    double qx[kMaxTaps * kMaxTaps], qy[kMaxTaps * kMaxTaps], qz[kMaxTaps * kMaxTaps];
+    double bx[kMaxTaps * kMaxTaps], by[kMaxTaps * kMaxTaps], bz[kMaxTaps * kMaxTaps];
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const double oi = (i + 0.5) / n - 0.5, oj = (j + 0.5) / n - 0.5;
-        const double qx = p.x + oi * f.dpdx.x + oj * f.dpdy.x,
-                     qz = p.z + oi * f.dpdx.z + oj * f.dpdy.z;
-        const double y_factor =
-            flat_y ? fy : wave.box_mean(p.y + oi * f.dpdx.y + oj * f.dpdy.y, sy, iy);
-        v += wave.box_mean(qx, sx, ix) * y_factor * wave.box_mean(qz, sz, iz);
+        const double oi = offsets_[i], oj = offsets_[j];
+        const int k = j * n + i;
+        qx[k] = centre[0] + oi * dx_[0] + oj * dy_[0];
+        qy[k] = centre[1] + oi * dx_[1] + oj * dy_[1];
+        qz[k] = centre[2] + oi * dx_[2] + oj * dy_[2];
       }
-    v *= fade / (n * n);
+    box_means(qx, count, 0, bx);
+    box_means(qz, count, 2, bz);
+    if (flat_y_) {
+      double fy;
+      box_means(centre + 1, 1, 1, &fy);
+      for (int k = 0; k < count; ++k) v += bx[k] * fy * bz[k];
+    } else {
+      box_means(qy, count, 1, by);
+      for (int k = 0; k < count; ++k) v += bx[k] * by[k] * bz[k];
+    }
+    v *= fade_ / count;
   }
   const auto a = static_cast<float>(0.5 * (1.0 + v));
   return m.diffuse * a + m.pattern_color * (1.0f - a);
+}
+
+V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
+  if (m.pattern != Pattern::Tiles) return m.diffuse;
+  return PatternFilter(m, f).albedo(p);
 }
 
 V3f pattern_point(const Material& m, const V3f& p, const V3f& facing_normal) {

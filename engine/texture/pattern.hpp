@@ -10,6 +10,32 @@ namespace wt {
 // Albedo at a world point, with the material's procedural pattern box-filtered over the
 // footprint (none: the pattern's value at p).
 V3f albedo_at(const Material& m, const V3f& p, const Footprint& footprint = {});
+
+// A material's pattern box-filtered over one footprint, prepared once for every sample
+// that shares the footprint (a pixel's sub-samples, engine/texture/retexture.cpp):
+// albedo(p) is albedo_at(m, p, footprint), bit for bit, without recomputing the
+// footprint's widths, fades and reciprocals, and with the taps' box means computed per
+// axis over all taps at once. Holds a reference to `m`.
+class PatternFilter {
+ public:
+  PatternFilter(const Material& m, const Footprint& footprint);
+  V3f albedo(const V3f& p) const;
+
+ private:
+  static constexpr int kMaxTaps = 8;
+  // The box means of `count` tap centres q along `axis` into out.
+  void box_means(const double* __restrict q, int count, int axis,
+                 double* __restrict out) const;
+  const Material& material_;
+  bool tiles_ = false, flat_y_ = false;
+  int taps_ = 1;
+  double h_ = 0, inv_h_ = 0, inv_period_ = 0, fade_ = 0;
+  double reach_[3] = {}, dx_[3] = {}, dy_[3] = {};
+  double box_[3] = {}, inv_box_[3] = {}, half_box_[3] = {};
+  bool point_[3] = {};
+  double offsets_[kMaxTaps] = {};
+};
+
 // Where a surface point reads its pattern: a hair (a thousandth of the period) inside the
 // surface, behind `facing_normal` (toward the ray's side). A 3D pattern has cell walls on
 // planes such as the floor's; there the point's rounding would pick either cell, and a

@@ -53,7 +53,9 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
       primary_footprint(camera, centre_wi, facing, centre_depth, first_spacing);
   const double plane = n.dot(point - camera.eye);
   const double x0 = std::floor(u), y0 = std::floor(v);
-  auto sample = [&](int k, const Footprint& footprint) {
+  // The pattern's filter per footprint, prepared once for the samples that share it.
+  const PatternFilter first_filter(m, first_footprint);
+  auto sample = [&](int k, const PatternFilter& filter) {
     const V2f o = sp.offsets[static_cast<std::size_t>(k)];
     const Imath::V3d d = camera.ray_direction(x0 + static_cast<double>(o.x),
                                               y0 + static_cast<double>(o.y));
@@ -64,11 +66,11 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
     const V3f p(static_cast<float>(camera.eye.x + d.x * t),
                 static_cast<float>(camera.eye.y + d.y * t),
                 static_cast<float>(camera.eye.z + d.z * t));
-    return albedo_at(m, pattern_point(m, p, facing), footprint);
+    return filter.albedo(pattern_point(m, p, facing));
   };
   V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
   for (int k = 0; k < first; ++k) {
-    const V3f a = sample(k, first_footprint);
+    const V3f a = sample(k, first_filter);
     sum += a;
     const V3f r(std::sqrt(std::clamp(a.x, 0.0f, 1.0f)),
                 std::sqrt(std::clamp(a.y, 0.0f, 1.0f)),
@@ -82,7 +84,8 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   // Only a refined pixel needs the smaller samples' footprint.
   const Footprint all_footprint =
       primary_footprint(camera, centre_wi, facing, centre_depth, all_spacing);
-  for (int k = first; k < all; ++k) sum += sample(k, all_footprint);
+  const PatternFilter all_filter(m, all_footprint);
+  for (int k = first; k < all; ++k) sum += sample(k, all_filter);
   return sum / static_cast<float>(all);
 }
 

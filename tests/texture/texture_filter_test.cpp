@@ -147,6 +147,53 @@ TEST(TextureFilter, MoreTapsFollowAShearedFootprintCloser) {
     EXPECT_TRUE(std::isfinite(albedo_at(m, V3f(0.3f, 0, 0.2f), Footprint{a, b, t}).x));
 }
 
+TEST(TextureFilter, PreparedFilterIsTheTapsFormulaForEveryTapCountAndPoint) {
+  // PatternFilter computes each axis' box means over all taps at once; here the same
+  // formula one tap at a time from the 1D closed form: the mean over taps x taps parts
+  // of the product of three filtered waves (footprints below two periods: no fade). One
+  // prepared filter serves many points (as a pixel's samples share one), on the floor
+  // (the y axis flat) and on a tilted surface (all three axes move).
+  const Material m = tiles();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> pos(-1.0f, 1.0f), len(0.05f, 1.5f);
+  const double h = 0.5 * static_cast<double>(m.pattern_period);  // as the material's
+  double worst = 0;
+  int checked = 0;
+  for (const bool flat : {true, false})
+    for (int taps = 1; taps <= 8; ++taps)
+      for (int k = 0; k < 6; ++k) {
+        const float s = static_cast<float>(h);
+        const V3f a(len(rng) * s, flat ? 0.0f : len(rng) * s * 0.5f, len(rng) * s),
+            b(-len(rng) * s * 0.7f, flat ? 0.0f : len(rng) * s, len(rng) * s * 0.4f);
+        const Footprint f{a, b, taps};
+        const PatternFilter filter(m, f);
+        const V3f w = box_widths(f);
+        for (int q = 0; q < 20; ++q) {
+          const V3f p(pos(rng), flat ? 0.013f : pos(rng), pos(rng));
+          double v = 0;
+          for (int j = 0; j < taps; ++j)
+            for (int i = 0; i < taps; ++i) {
+              const double oi = (i + 0.5) / taps - 0.5, oj = (j + 0.5) / taps - 0.5;
+              double prod = 1;
+              for (int axis = 0; axis < 3; ++axis)
+                prod *= box_filtered_square_wave(p[axis] + oi * a[axis] + oj * b[axis], h,
+                                                 static_cast<double>(w[axis]) / taps);
+              v += prod;
+            }
+          v /= taps * taps;
+          const float t = static_cast<float>(0.5 * (1.0 + v));
+          const V3f want = m.diffuse * t + m.pattern_color * (1.0f - t);
+          const V3f got = filter.albedo(p);
+          EXPECT_EQ(got, albedo_at(m, p, f));  // a prepared filter keeps no state
+          for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, static_cast<double>(std::abs(got[c] - want[c])));
+          ++checked;
+        }
+      }
+  std::printf("  %d points, largest difference %.3g\n", checked, worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
   const Material m = tiles();
   const V3f mean = mean_albedo(m);

@@ -11,6 +11,7 @@
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
 #include "engine/warp/pixel_flow.hpp"
+#include "engine/stream/visibility_probe.hpp"
 #include "io/png_io.hpp"
 #include "tools/cli/option_values.hpp"
 #include "tools/cli/tool_main.hpp"
@@ -160,6 +161,34 @@ int main(int argc, char** argv) {
     const std::vector<double> derive_t = stage([&] {
       derive_frame(a, b, tracer, out, DeriveOptions{wopt, bopt, {}, {}}, &dstats, &dws);
     });
+    // derive_frame's parts beyond the warps and the blend: the two re-texturing warps
+    // (the shading planes given), the pattern evaluated anew at every patterned pixel of
+    // the blended frame (on a copy of its shading, so that every run starts from the same
+    // values), and the visibility probes.
+    WarpOptions carry = retex;
+    carry.remodulate = false;  // as derive_frame: the albedo applied after the blend
+    const std::vector<double> warp_retex_t = stage([&] {
+      warp(a, cam, wa, carry, &ws);
+      warp(b, cam, wb, carry, &ws);
+    });
+    Frame shaded = derived;
+    const std::vector<double> albedo_t = stage([&] {
+      shaded.color = derived.color;
+      apply_albedo(shaded.color, cam, derived.depth, derived.normal, derived.id, retex,
+                   &holes);
+    });
+    const std::vector<double> copy_t = stage([&] { shaded.color = derived.color; });
+    Plane<std::uint8_t> probe_mask;
+    VisibilityProbeWorkspace pws;
+    const std::vector<double> probe_t = stage([&] {
+      probe_mask = holes;
+      probe_visibility(
+          derived,
+          [&tracer](const Camera& c, std::span<const V2d> p, std::span<PrimaryHit> h) {
+            tracer.intersect(c, p, h);
+          },
+          VisibilityProbeOptions{}, probe_mask, nullptr, &pws);
+    });
     DeriveOptions hybrid{wopt, bopt, {}, {}};
     for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
       if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
@@ -208,6 +237,10 @@ int main(int argc, char** argv) {
     row("trace the holes (and copy the frame)", holes_t, note);
     row("trace a keyframe", trace);
     row("derive a frame (2 warps, blend, holes)", derive_t);
+    row("... its 2 warps, re-texturing", warp_retex_t);
+    row("... the albedo of patterned pixels", albedo_t, "  (and a copy of the colour)");
+    row("... a copy of the colour", copy_t);
+    row("... the visibility probes", probe_t);
     for (int k = 0; k < 2; ++k) {
       const DeriveStats& s = retrace_stats[k];
       std::snprintf(
