@@ -46,13 +46,14 @@ V3f nonnegative(const V3f& c) {
 // highlights are predicted without shadows, so where a keyframe's highlight was
 // shadowed the comparison is off by what the shadow hid (either way); a highlight that
 // neither keyframe shows at all is predicted where m shows it. time: m between a (0) and
-// b (1). Rows in parallel (each pixel on its own).
+// b (1). `expected` (analyse_segment's third image) gets the blend's highlight over half
+// the warps' difference. Rows in parallel (each pixel on its own).
 void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
                         const Plane<std::uint8_t>& holes, const Camera& camera_a,
                         const Camera& camera_b, const Camera& camera_m, float time,
                         const decltype(PlacementOptions::highlight)& highlight,
                         const DepthTolerance& tolerance, int threads, Plane<V3f>& image_a,
-                        Plane<V3f>& image_b) {
+                        Plane<V3f>& image_b, Plane<V3f>& expected) {
   const int w = camera_m.width, h = camera_m.height;
   auto eye = [](const Camera& c) {
     return V3f(static_cast<float>(c.eye.x), static_cast<float>(c.eye.y),
@@ -82,6 +83,8 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
           k.mixed ? ha * k.weight_a + hb * (1.0f - k.weight_a) : (&near == &wa ? ha : hb);
       image_a[i] = nonnegative(image_a[i] - carried_a + blended);
       image_b[i] = nonnegative(image_b[i] - carried_b + hm);
+      // The derived frame's highlight is the blend's whole, its diffuse part half way.
+      expected[i] = nonnegative((image_a[i] + image_b[i]) * 0.5f + (blended - hm) * 0.5f);
     }
   });
 }
@@ -145,14 +148,15 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p,
 std::size_t analysis_working_set_bytes(int width, int height) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return n * (2 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+  // The two warps' images and the expected one, m's depth, id, material and holes.
+  return n * (3 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
-         // m as a frame for the antialiasing (its planes, the two resolved colours and
-         // the resolve's bands, which resolve both at once)
-         frame_bytes(width, height) + 2 * n * sizeof(V3f) +
-         coverage_working_set_bytes(width, 2);
+         // m as a frame for the antialiasing (its planes, the three resolved colours and
+         // the resolve's bands, which resolve them at once)
+         frame_bytes(width, height) + 3 * n * sizeof(V3f) +
+         coverage_working_set_bytes(width, 3);
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
@@ -197,6 +201,14 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material[i] = near.material[i];
   }
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
+  // The planner's estimate of what the viewer will see: the derived frame blends the two
+  // warps, so it lies half way between them where both show a surface, and if each
+  // warp's error is its own, the blend's is about half their difference (its distance
+  // from either warp), not their whole difference (what the split decision compares,
+  // as the paper).
+  Plane<V3f> expected(w, h);
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    expected[i] = (image_a[i] + image_b[i]) * 0.5f;
   if (options.highlight) {
     const int span = key_b.index - key_a.index;
     const float time = span != 0 ? static_cast<float>(segment.middle() - key_a.index) /
@@ -204,7 +216,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                  : 0.5f;
     compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m, time,
                        options.highlight, DepthTolerance{}, options.threads, image_a,
-                       image_b);
+                       image_b, expected);
   }
   if (options.antialias) {
     // Both warps antialiased as the derived frames will be, on m's planes.
@@ -212,13 +224,14 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     m.depth = depth;
     m.id = id;
     m.material = material;
-    // Both at once: they share m's geometry, so its rays are traced once.
-    Plane<V3f> resolved_a, resolved_b;
-    const Plane<V3f>* in[] = {&image_a, &image_b};
-    Plane<V3f>* out[] = {&resolved_a, &resolved_b};
+    // All at once: they share m's geometry, so its rays are traced once.
+    Plane<V3f> resolved_a, resolved_b, resolved_expected;
+    const Plane<V3f>* in[] = {&image_a, &image_b, &expected};
+    Plane<V3f>* out[] = {&resolved_a, &resolved_b, &resolved_expected};
     options.antialias(m, in, holes, out);
     image_a = std::move(resolved_a);
     image_b = std::move(resolved_b);
+    expected = std::move(resolved_expected);
   }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).
@@ -228,7 +241,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   r.warp_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  const AqmResult aqm = metric.compare(image_a, image_b, velocity);
+  AqmResult aqm = metric.compare(image_a, image_b, velocity);
   r.aqm_seconds = seconds_since(t0);
   r.max_probability = aqm.max_probability;
   r.share_above_1jnd_unmasked = aqm.share_above_1jnd;
@@ -246,6 +259,17 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   r.share_above_1jnd = share_above(aqm.probability, 0.75, &ignore);
   r.split = segment.splittable() && (r.share_above_1jnd > options.split_share ||
                                      r.hole_share > options.split_hole_share);
+  if (options.expected_share) {
+    aqm = AqmResult{};  // the first comparison's planes, before the second's
+    t0 = std::chrono::steady_clock::now();
+    // Of all of m's pixels: the masked ones are traced, their error the trace's own.
+    const auto masked = static_cast<double>(std::count(ignore.data(), ignore.data() + ignore.size(), 1));
+    r.expected_share_above_1jnd =
+        share_above(metric.compare(expected, image_b, velocity).probability, 0.75,
+                    &ignore) *
+        (1.0 - masked / static_cast<double>(ignore.size()));
+    r.aqm_seconds += seconds_since(t0);
+  }
   return r;
 }
 

@@ -51,6 +51,10 @@ struct PlacementOptions {
                      std::span<const V3f> eyes, std::span<V3f> highlights)>
       highlight;
   int threads = 2;  // the highlights' prediction, rows in parallel (0: every core)
+  // Also estimate the derived frames' share above 1 JND (a second run of the metric;
+  // SegmentAnalysis::expected_share_above_1jnd): the run's --stats and the bench report
+  // it beside the outcome. The decisions do not depend on it.
+  bool expected_share = false;
 };
 
 struct SegmentAnalysis {
@@ -60,6 +64,12 @@ struct SegmentAnalysis {
   bool specular_analysis = false;  // view-dependent pixels were in view at m
   double share_above_1jnd = 0;     // of the pixels neither masked as hole nor object
   double share_above_1jnd_unmasked = 0;  // of all pixels, before masking
+  // The planner's estimate of the derived frames' share above 1 JND against the truth,
+  // of all pixels (the masked ones, traced, counted as the trace's): the metric between
+  // the blend-to-be (half way between the warps, the blend's highlight on glossy
+  // surfaces) and the second warp (m's own highlight), over the unmasked pixels. -1: not
+  // estimated (PlacementOptions::expected_share off, or the camera at rest).
+  double expected_share_above_1jnd = -1;
   double max_probability = 0;
   double hole_share = 0;                       // pixels neither warp covers at m
   std::vector<std::uint32_t> retrace_objects;  // sorted ids

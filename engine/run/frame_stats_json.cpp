@@ -6,7 +6,7 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
                                 const OutputJob& job, double output_seconds) {
   const double px = static_cast<double>(st.pixels);
   auto analysis_json = [](const SegmentAnalysis& a) {
-    return nlohmann::json{{"a", a.segment.a},
+    nlohmann::json j{{"a", a.segment.a},
                           {"b", a.segment.b},
                           {"middle", a.segment.middle()},
                           {"split", a.split},
@@ -17,6 +17,9 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
                           {"max_probability", a.max_probability},
                           {"hole_share", a.hole_share},
                           {"retrace_objects", a.retrace_objects}};
+    if (a.expected_share_above_1jnd >= 0)
+      j["expected_share_above_1jnd"] = a.expected_share_above_1jnd;
+    return j;
   };
   nlohmann::json j = {{"frame", frame.index},
                       {"kind", st.key ? "key" : "derived"},

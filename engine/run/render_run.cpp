@@ -408,6 +408,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
           coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
         };
   placement.threads = o.threads;  // 0: every core
+  // The planner's estimate of the derived frames' error is a figure of the stats.
+  placement.expected_share = !o.stats_file.empty();
   placement.highlight = [&tracer](std::uint32_t id, const V3f& p, const V3f& n,
                                   std::span<const V3f> eyes, std::span<V3f> highlights) {
     tracer.unshadowed_highlights(id, p, n, eyes, highlights);

@@ -123,6 +123,45 @@ TEST_F(SegmentRecursionTest, ABorrowedWarpPairChangesNoDecision) {
   EXPECT_EQ(pair.from_a.color.width(), kW);  // the analyses warped into the pair
 }
 
+TEST_F(SegmentRecursionTest, TheExpectedShareChangesNoDecisionAndHalvesTheWarpsDifference) {
+  // The planner's estimate of its derived frames' error: a second comparison, the
+  // blend-to-be (half way between the warps) against a warp. Asked for or not, the
+  // decisions are the same; the estimate lies below what the warps' whole difference
+  // shows, and below it strictly where that difference is visible.
+  PlacementOptions o;
+  o.split_share = -1;  // every analysis splits: 24 of them
+  const Segment initial{0, 25};
+  auto run = [&](bool expected) {
+    o.expected_share = expected;
+    SegmentRecursion r(
+        initial, [&](int f) -> const Frame& { return key(f); },
+        [&](int f) { return walk_->camera(f, kW, kH); }, walk_->frame_count(),
+        metric_.get(), o);
+    std::vector<SegmentAnalysis> analyses;
+    while (r.next_leaf(&analyses)) {
+    }
+    return analyses;
+  };
+  const std::vector<SegmentAnalysis> plain = run(false), with = run(true);
+  ASSERT_EQ(plain.size(), 24u);
+  ASSERT_EQ(with.size(), plain.size());
+  int visible = 0;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(plain[i].expected_share_above_1jnd, -1.0);
+    EXPECT_EQ(with[i].share_above_1jnd, plain[i].share_above_1jnd) << i;
+    EXPECT_EQ(with[i].retrace_objects, plain[i].retrace_objects);
+    EXPECT_EQ(with[i].split, plain[i].split);
+    const double e = with[i].expected_share_above_1jnd;
+    EXPECT_GE(e, 0.0) << i;
+    EXPECT_LE(e, with[i].share_above_1jnd_unmasked) << i;
+    if (with[i].share_above_1jnd_unmasked > 0.01) {
+      ++visible;
+      EXPECT_LT(e, with[i].share_above_1jnd_unmasked) << i;
+    }
+  }
+  EXPECT_GT(visible, 0);  // the walk has segments whose warps differ visibly
+}
+
 TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
   PlacementOptions o;
   o.split_share = -1;

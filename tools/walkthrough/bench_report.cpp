@@ -220,21 +220,34 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
     if (p.segments.empty()) continue;
     if (!planner_header) {
       o << "\n## The planner against the outcome\n\nPer derived segment of the "
-           "recursion: the share above 1 JND its analysis predicted (the two warps of "
-           "its "
-           "middle frame against each other, stats `segment.share_above_1jnd`) and the "
-           "mean share of its derived frames against the reference. Per segment in "
-           "`<mode>/segments.csv`.\n\n"
-        << "| mode | segments | predicted, mean | actual, mean | correlation |\n"
-        << "| --- | ---: | ---: | ---: | ---: |\n";
+           "recursion: what its analysis compared (the two warps of its middle frame "
+           "against each other, stats `segment.share_above_1jnd`: the split decision's "
+           "figure), what it expects its derived frames to show (the blend-to-be, half "
+           "way between the warps, against the second warp, "
+           "`segment.expected_share_above_1jnd`) and the mean share of its derived "
+           "frames against the reference, with each figure's correlation with the "
+           "outcome. Per segment in `<mode>/segments.csv`.\n\n"
+        << "| mode | segments | warps' difference, mean | correlation | expected, mean | "
+           "correlation | actual, mean |\n"
+        << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
       planner_header = true;
     }
-    double pred = 0, act = 0;
-    for (const SegmentOutcome& s : p.segments) pred += s.predicted, act += s.actual;
+    double pred = 0, act = 0, expected = 0;
+    std::size_t with_expected = 0;
+    for (const SegmentOutcome& s : p.segments) {
+      pred += s.predicted, act += s.actual;
+      if (s.expected >= 0) expected += s.expected, ++with_expected;
+    }
     const double n = static_cast<double>(p.segments.size());
+    const std::string none = "-";
     o << "| " << row.mode << " | " << p.segments.size() << " | "
-      << fixed(100 * pred / n, 2) << " % | " << fixed(100 * act / n, 2) << " % | "
-      << (p.segments.size() >= 3 ? fixed(p.correlation, 2) : std::string("-")) << " |\n";
+      << fixed(100 * pred / n, 2) << " % | "
+      << (p.segments.size() >= 3 ? fixed(p.correlation, 2) : none) << " | "
+      << (with_expected > 0
+              ? fixed(100 * expected / static_cast<double>(with_expected), 2) + " %"
+              : none)
+      << " | " << (with_expected >= 3 ? fixed(p.expected_correlation, 2) : none) << " | "
+      << fixed(100 * act / n, 2) << " % |\n";
   }
   o << "\n" << goals(r) << "\n" << plot_note << "\n";
   write_text(path, o.str());
@@ -242,10 +255,11 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
 
 void write_segments_csv(const std::string& path, const PlannerAgreement& p) {
   std::ostringstream o;
-  o << "a,b,frames,predicted_share_above_1jnd,actual_share_above_1jnd\n";
+  o << "a,b,frames,predicted_share_above_1jnd,actual_share_above_1jnd,"
+       "expected_share_above_1jnd\n";
   for (const SegmentOutcome& s : p.segments)
     o << s.a << ',' << s.b << ',' << s.frames << ',' << general(s.predicted) << ','
-      << general(s.actual) << '\n';
+      << general(s.actual) << ',' << (s.expected >= 0 ? general(s.expected) : "") << '\n';
   write_text(path, o.str());
 }
 

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 namespace wt {
 
@@ -81,23 +83,33 @@ PlannerAgreement planner_agreement(const std::string& path, int first,
     const auto k = static_cast<std::size_t>(frame - first);
     if (frame < first || k >= shares.size()) continue;
     if (r.segments.empty() || r.segments.back().a != a || r.segments.back().b != b)
-      r.segments.push_back({a, b, 0, seg.value("share_above_1jnd", 0.0), 0.0});
+      r.segments.push_back({a, b, 0, seg.value("share_above_1jnd", 0.0), 0.0,
+                            seg.value("expected_share_above_1jnd", -1.0)});
     SegmentOutcome& s = r.segments.back();
     s.actual += shares[k];
     ++s.frames;
   }
   for (SegmentOutcome& s : r.segments) s.actual /= s.frames;
-  const double n = static_cast<double>(r.segments.size());
-  if (n < 3) return r;
-  double mp = 0, ma = 0;
-  for (const SegmentOutcome& s : r.segments) mp += s.predicted / n, ma += s.actual / n;
-  double spa = 0, spp = 0, saa = 0;
-  for (const SegmentOutcome& s : r.segments) {
-    spa += (s.predicted - mp) * (s.actual - ma);
-    spp += (s.predicted - mp) * (s.predicted - mp);
-    saa += (s.actual - ma) * (s.actual - ma);
-  }
-  r.correlation = spp > 0 && saa > 0 ? spa / std::sqrt(spp * saa) : 0.0;
+  // Pearson's correlation of a figure of the segments with their outcome, over those
+  // that have it (0 with fewer than 3).
+  auto correlation = [&](auto figure) {
+    std::vector<std::pair<double, double>> xy;
+    for (const SegmentOutcome& s : r.segments)
+      if (figure(s) >= 0) xy.emplace_back(figure(s), s.actual);
+    if (xy.size() < 3) return 0.0;
+    const double n = static_cast<double>(xy.size());
+    double mx = 0, my = 0;
+    for (const auto& [x, y] : xy) mx += x / n, my += y / n;
+    double sxy = 0, sxx = 0, syy = 0;
+    for (const auto& [x, y] : xy) {
+      sxy += (x - mx) * (y - my);
+      sxx += (x - mx) * (x - mx);
+      syy += (y - my) * (y - my);
+    }
+    return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+  };
+  r.correlation = correlation([](const SegmentOutcome& s) { return s.predicted; });
+  r.expected_correlation = correlation([](const SegmentOutcome& s) { return s.expected; });
   return r;
 }
 

@@ -22,10 +22,14 @@ struct StageFigures {
 struct SegmentOutcome {
   int a = 0, b = 0, frames = 0;
   double predicted = 0, actual = 0;
+  // The analysis' estimate of its derived frames' share (the stats'
+  // segment.expected_share_above_1jnd); -1: not in the stats.
+  double expected = -1;
 };
 struct PlannerAgreement {
   std::vector<SegmentOutcome> segments;
   double correlation = 0;  // Pearson's, over the segments (0 with fewer than 3)
+  double expected_correlation = 0;  // the same for the estimate (0: fewer than 3 have it)
 };
 // stats: a hybrid mode's stats file; shares[i]: frame first + i against the reference.
 PlannerAgreement planner_agreement(const std::string& stats, int first,
