@@ -33,16 +33,97 @@ struct Band {
   std::vector<std::uint8_t> shaded;  // 1: the colour is to be shaded
 };
 
+// What a pixel centre shows: the frame's surface, or on a mirror or glass the surface its
+// specular chain ends on (bounces > 0), with the depth change per pixel of that surface.
+struct Seen {
+  std::uint32_t id;
+  float depth, slope;
+  std::uint8_t bounces;
+  bool holds(const PrimaryHit& hit, float tolerance, float reach) const {
+    return on_surface(id, depth, slope, hit, tolerance, reach, bounces);
+  }
+};
+
+bool reflects(std::uint8_t material) {
+  const auto kind = static_cast<MaterialClass>(material);
+  return kind == MaterialClass::Mirror || kind == MaterialClass::Glass;
+}
+
+// The chain ends of a frame's mirror and glass pixel centres, and their slopes: per axis
+// the smaller difference to a neighbour whose chain ends on the same surface (as
+// surface_slope does for the frame's own surfaces).
+struct ChainEnds {
+  Plane<PrimaryHit> end;
+  Plane<float> slope;
+  bool empty() const { return end.empty(); }
+};
+
+ChainEnds chain_ends(const Frame& f, const CoverageSampler& sampler,
+                     const Plane<std::uint8_t>* skip, std::size_t& rays) {
+  const int w = f.width(), h = f.height();
+  ChainEnds c;
+  bool any = false;
+  for (std::size_t i = 0; i < f.material.size() && !any; ++i)
+    any = reflects(f.material[i]) && !(skip && (*skip)[i]);
+  if (!any) return c;
+  c.end = Plane<PrimaryHit>(w, h);
+  c.slope = Plane<float>(w, h, 0.0f);
+  std::vector<V2d> points;
+  std::vector<std::size_t> where;
+  std::vector<PrimaryHit> hits;
+  for (int y0 = 0; y0 < h; y0 += kBandRows) {  // bands bound the buffers
+    points.clear();
+    where.clear();
+    for (int y = y0; y < std::min(h, y0 + kBandRows); ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                              static_cast<std::size_t>(x);
+        if (!reflects(f.material[i]) || (skip && (*skip)[i])) continue;
+        points.emplace_back(x + 0.5, y + 0.5);
+        where.push_back(i);
+      }
+    hits.resize(points.size());
+    if (!points.empty()) sampler.visible(f.camera, points, hits);
+    rays += points.size();
+    for (std::size_t k = 0; k < where.size(); ++k) c.end[where[k]] = hits[k];
+  }
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const PrimaryHit& e = c.end(x, y);
+      if (e.bounces == 0 || is_background(e.depth)) continue;
+      auto axis = [&](int dx, int dy) {
+        float best = kInf;
+        for (int s : {-1, 1}) {
+          const int xx = x + s * dx, yy = y + s * dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+          const PrimaryHit& o = c.end(xx, yy);
+          if (o.id != e.id || o.bounces != e.bounces || is_background(o.depth)) continue;
+          best = std::min(best, std::abs(o.depth - e.depth));
+        }
+        return best < kInf ? best : 0.0f;
+      };
+      c.slope(x, y) = axis(1, 0) + axis(0, 1);
+    }
+  return c;
+}
+
 }  // namespace
 
-std::size_t coverage_working_set_bytes(int width, int colors) {
+std::size_t coverage_working_set_bytes(int width, int height, int colors) {
   const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
   constexpr std::size_t kMax = 16;
   // Rook points and hits and a slope per pixel; for every pixel of a band at most: the
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
   const std::size_t c = static_cast<std::size_t>(std::max(colors, 1));
-  return n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
+  // The chain ends of every pixel centre and their slopes, and a band's chains in flight.
+  const std::size_t chains =
+      static_cast<std::size_t>(std::max(width, 0)) *
+          static_cast<std::size_t>(std::max(height, 0)) *
+          (sizeof(PrimaryHit) + sizeof(float)) +
+      n * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit));
+  return chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
               kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
          n * kMax * (sizeof(V2d) + sizeof(std::size_t) + sizeof(V3f));
@@ -89,6 +170,10 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     throw Error("coverage antialiasing: the skip mask differs from the frame's size");
   if (!sampler.intersect || !sampler.shade)
     throw Error("coverage antialiasing: the sampler has no tracer");
+  const bool chains = static_cast<bool>(sampler.visible);
+  if (chains && !fits(f.material))
+    throw Error("coverage antialiasing: frame " + std::to_string(f.index) +
+                " has planes of another size than its camera");
   for (std::size_t c = 0; c < nc; ++c) *outputs[c] = *inputs[c];
   CoverageStats local;
   CoverageStats& st = stats ? *stats : local;
@@ -96,6 +181,16 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   const float tol = options.depth_tolerance;
   const std::size_t extra = static_cast<std::size_t>(samples - kRooks);
   Band b;
+  // Sub-samples are followed through mirrors and glass when the centres are.
+  const auto& hits_of = chains ? sampler.visible : sampler.intersect;
+  const ChainEnds ends = chains ? chain_ends(f, sampler, skip, st.rays) : ChainEnds{};
+  auto seen = [&](int x, int y) {
+    if (!ends.empty()) {
+      const PrimaryHit& e = ends.end(x, y);
+      if (e.bounces > 0) return Seen{e.id, e.depth, ends.slope(x, y), e.bounces};
+    }
+    return Seen{f.id(x, y), f.depth(x, y), surface_slope(f, x, y), 0};
+  };
 
   for (int y0 = 0; y0 < h; y0 += kBandRows) {
     const int y1 = std::min(h, y0 + kBandRows);
@@ -110,7 +205,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
         const std::size_t i =
             static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(w) +
             static_cast<std::size_t>(x);
-        b.slope[i] = surface_slope(f, x, y);
+        b.slope[i] = seen(x, y).slope;
         if (skip && (*skip)(x, y)) continue;
         b.candidates.push_back(static_cast<int>(i));
       }
@@ -126,7 +221,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
             V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
                 y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
     }
-    if (ncand > 0) sampler.intersect(f.camera, b.points, b.hits);
+    if (ncand > 0) hits_of(f.camera, b.points, b.hits);
     st.rays += ncand * kRooks;
     // A pixel whose rooks all show its centre's surface keeps its colour. One whose
     // rooks agree with each other on another surface is their mean (as the reference,
@@ -139,11 +234,12 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
       const PrimaryHit* r = &b.hits[c * kRooks];
+      const Seen centre = seen(x, y);
       bool on_centre = true, agree = true;
       for (int k = 0; k < kRooks; ++k) {
-        on_centre = on_centre &&
-                    on_surface(f.id(x, y), f.depth(x, y), b.slope[i], r[k], tol, 1.0f);
-        agree = agree && on_surface(r[0].id, r[0].depth, b.slope[i], r[k], tol, 1.0f);
+        on_centre = on_centre && centre.holds(r[k], tol, 1.0f);
+        agree = agree && on_surface(r[0].id, r[0].depth, b.slope[i], r[k], tol, 1.0f,
+                                    r[0].bounces);
       }
       if (on_centre) continue;
       b.silhouettes.push_back(static_cast<int>(i));
@@ -168,7 +264,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
             y + static_cast<double>(sampler.offsets[kRooks + k].y));
     }
     b.more_hits.resize(b.more_points.size());
-    if (!b.more_points.empty()) sampler.intersect(f.camera, b.more_points, b.more_hits);
+    if (!b.more_points.empty()) hits_of(f.camera, b.more_points, b.more_hits);
     st.rays += b.more_points.size();
     // 3. Each sample's colour from the pixels that show its surface.
     // Colour plane c's sample k of silhouette e at (c * m + e) * stride + k.
@@ -187,8 +283,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
         const double u = px + static_cast<double>(sampler.offsets[ks].x);
         const double v = py + static_cast<double>(sampler.offsets[ks].y);
         const auto matches = [&](int qx, int qy, float reach) {
-          return on_surface(f.id(qx, qy), f.depth(qx, qy), surface_slope(f, qx, qy), hit,
-                            tol, reach);
+          return seen(qx, qy).holds(hit, tol, reach);
         };
         // Bilinear among the four centres around the sample that show its surface.
         int qxs[4], qys[4];

@@ -19,10 +19,14 @@
 //    four pixel centres around it that show the same surface, else the nearest such pixel
 //    of the 5 x 5 around; a sub-sample whose surface no pixel nearby shows (a thin
 //    feature) is shaded by the tracer;
+//    on mirrors and glass (with CoverageSampler::visible) "its surface" is the one its
+//    specular chain ends on: the pixel centre's chain is traced, and each sub-sample's,
+//    so that a reflected or refracted silhouette is found and resolved the same way;
 // 4. the pixel is the mean of its sixteen sub-samples (a box filter over the pixel in
 //    linear light, as the reference's). Every other pixel keeps its colour, unblurred.
-// What it does not do: antialias detail inside a surface (the tracer prefilters patterns;
-// reflections in mirrors and glass keep one sample per pixel).
+// What it does not do: antialias detail inside a surface (the tracer prefilters patterns,
+// on mirrors and glass over their ray differentials), nor the weaker branch of glass
+// (its reflection).
 //
 // Deterministic: each pixel is resolved on its own, in a fixed order; the result does
 // not depend on the thread count, nor on other frames (a range renders as a whole run).
@@ -44,6 +48,13 @@ struct CoverageSampler {
       intersect;
   std::function<void(const Camera&, std::span<const V2d>, float spacing, std::span<V3f>)>
       shade;
+  // The same hits followed through mirrors and glass to the surface each specular chain
+  // ends on (Tracer::visible_surfaces). Given, a pixel of a mirror or glass (the frame's
+  // material plane) is judged by what it shows there, so that edges seen in a mirror or
+  // through a lens are resolved as the edges the camera sees directly; empty: such
+  // pixels keep their colour unless the mirror's own outline crosses them.
+  std::function<void(const Camera&, std::span<const V2d>, std::span<PrimaryHit>)>
+      visible;
   std::span<const V2f> offsets;  // 4 to 16, in [0, 1)^2 from the pixel's corner
 };
 
@@ -79,8 +90,9 @@ void coverage_antialias(const Frame& frame, std::span<const Plane<V3f>* const> c
                         CoverageStats* stats = nullptr,
                         const Plane<std::uint8_t>* skip = nullptr);
 
-// Bytes the resolve holds besides the frame and the outputs: its per-band buffers, for
-// `colors` colour planes resolved at once.
-std::size_t coverage_working_set_bytes(int width, int colors = 1);
+// Bytes the resolve of a width x height frame holds besides the frame and the outputs:
+// its per-band buffers, for `colors` colour planes resolved at once, and what the
+// mirror and glass pixels' centres show at the ends of their chains.
+std::size_t coverage_working_set_bytes(int width, int height, int colors = 1);
 
 }  // namespace wt

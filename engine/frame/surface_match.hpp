@@ -38,10 +38,12 @@ inline float surface_slope(const Frame& f, int x, int y) {
 }
 
 // Whether `hit` lies on the surface of object `id` at `depth` (slope: its depth change
-// per pixel), `reach` pixels from where that depth was taken.
+// per pixel), `reach` pixels from where that depth was taken, seen after `bounces`
+// mirror and glass hits (a wall seen directly and the same wall in a mirror are two
+// surfaces: they differ in colour).
 inline bool on_surface(std::uint32_t id, float depth, float slope, const PrimaryHit& hit,
-                       float tolerance, float reach) {
-  if (hit.id != id) return false;
+                       float tolerance, float reach, std::uint8_t bounces = 0) {
+  if (hit.id != id || hit.bounces != bounces) return false;
   if (is_background(depth) || is_background(hit.depth))
     return is_background(depth) && is_background(hit.depth);
   return std::abs(hit.depth - depth) <= tolerance * depth + slope * reach;

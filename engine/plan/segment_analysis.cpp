@@ -156,7 +156,7 @@ std::size_t analysis_working_set_bytes(int width, int height) {
          // m as a frame for the antialiasing (its planes, the three resolved colours and
          // the resolve's bands, which resolve them at once)
          frame_bytes(width, height) + 3 * n * sizeof(V3f) +
-         coverage_working_set_bytes(width, 3);
+         coverage_working_set_bytes(width, height, 3);
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,

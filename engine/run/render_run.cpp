@@ -48,6 +48,8 @@ CoverageSampler coverage_sampler(const Tracer& tracer) {
                           std::span<PrimaryHit> h) { tracer.intersect(c, p, h); };
   s.shade = [&tracer](const Camera& c, std::span<const V2d> p, float spacing,
                       std::span<V3f> out) { tracer.shade(c, p, spacing, out); };
+  s.visible = [&tracer](const Camera& c, std::span<const V2d> p,
+                        std::span<PrimaryHit> h) { tracer.visible_surfaces(c, p, h); };
   s.offsets = reference_subpixel_pattern().offsets;
   return s;
 }
@@ -441,7 +443,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                          CoverageOptions{}, out, &cs);
       return StreamConfig::FilterReport{cs.silhouette_pixels, cs.shaded_samples, cs.rays};
     };
-    config.filter_bytes = static_cast<std::int64_t>(coverage_working_set_bytes(o.width));
+    config.filter_bytes = static_cast<std::int64_t>(coverage_working_set_bytes(o.width, o.height));
   }
   config.flow = exr;
   config.pool_frames = plan.pool_frames;

@@ -60,7 +60,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
       AnimationQualityMetric::working_set_bytes(w, h) + analysis_working_set_bytes(w, h));
   s.filter_bytes = static_cast<std::int64_t>(
       aa == Antialiasing::Paper      ? filter_working_set_bytes(w, h)
-      : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w)
+      : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)
                                      : 0);
   s.output_bytes =
       static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr)) +

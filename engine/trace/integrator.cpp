@@ -24,6 +24,10 @@ constexpr float kMinWeight = 0.01f;
 constexpr float kMinFullLightAlbedo = 0.1f;
 
 V3f reflect(const V3f& d, const V3f& n) { return d - n * (2.0f * d.dot(n)); }
+// The refracted unit direction for the cosines of incidence and transmission.
+V3f refract(const V3f& wi, const V3f& n, float eta, float cos_i, float cos_t) {
+  return (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+}
 }  // namespace
 
 float fresnel_dielectric(float cos_i, float eta) {
@@ -144,7 +148,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     if (t > 0.0f && weight * t >= kMinWeight) {
       const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
       const float cos_t = std::sqrt(std::max(0.0f, 1.0f - sin2_t));
-      const V3f refracted = (wi * eta + n * (eta * cos_i - cos_t)).normalized();
+      const V3f refracted = refract(wi, n, eta, cos_i, cos_t);
       const RayDifferential transmitted{
           in.dpdx, in.dpdy,
           refracted_differential(wi, n, eta, cos_i, cos_t, in.dddx, dndx),
@@ -158,6 +162,36 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     }
   }
   return result;
+}
+
+PrimaryHit Integrator::chain_end(SurfacePoint s, V3f wi, float length) const {
+  int bounces = 0;
+  for (;;) {
+    const Material& m = *s.material;
+    const bool reflects =
+        m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
+    if (!reflects || bounces >= std::min(max_depth_, 255))
+      return {s.object + 1, length, static_cast<std::uint8_t>(bounces)};
+    ++bounces;
+    const V3f& n = s.shading_normal;
+    V3f dir = reflect(wi, n), origin = offset_origin(s.position, s.geometric_normal);
+    if (m.kind == MaterialClass::Glass) {
+      const float eta = s.entering ? 1.0f / m.ior : m.ior;
+      const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
+      if (fresnel_dielectric(cos_i, eta) < 0.5f) {  // the refracted branch is stronger
+        const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
+        dir = refract(wi, n, eta, cos_i, std::sqrt(std::max(0.0f, 1.0f - sin2_t)));
+        origin = offset_origin(s.position, -s.geometric_normal);
+      }
+    }
+    const RTCRayHit rh = intersect_incoherent(rtc_, origin, dir);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+      return {0, std::numeric_limits<float>::infinity(),
+              static_cast<std::uint8_t>(bounces)};
+    length += rh.ray.tfar;  // dir is unit: metres
+    s = surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, dir);
+    wi = dir;
+  }
 }
 
 }  // namespace wt

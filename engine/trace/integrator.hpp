@@ -2,6 +2,7 @@
 // Radiance along rays: view-independent diffuse shading (direct + precomputed indirect),
 // glossy highlights, mirror reflection and glass refraction with Fresnel, recursive to a
 // depth limit. Deterministic: no random numbers anywhere.
+#include "engine/frame/primary_hit.hpp"
 #include "engine/texture/texture_maps.hpp"
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/indirect_light.hpp"
@@ -36,6 +37,14 @@ class Integrator {
   V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight,
                const RayDifferential& ray = {},
                const ShadingLookup* lookup = nullptr) const;
+
+  // The surface at the end of the specular chain that starts at the hit s of the unit
+  // direction wi, `length` metres from the eye: mirrors reflect, glass takes its
+  // stronger branch (refraction below a Fresnel reflectance of one half), up to the
+  // depth limit (then the last mirror or glass is the end). Its id is the object's + 1
+  // (0: the chain leaves the scene), its depth the path's length, its bounces the
+  // mirror and glass hits on the way (0: s is not a mirror or glass).
+  PrimaryHit chain_end(SurfacePoint s, V3f wi, float length) const;
 
  private:
   const Scene& scene_;

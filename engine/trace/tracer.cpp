@@ -234,76 +234,90 @@ TraceStats Tracer::trace_gbuffer(Frame& frame) const {
 
 namespace {
 constexpr std::size_t kPointsPerTask = 256;  // 16 packets: a task of parallel_for
+
+// The primary rays through image points of `cam`, in coherent packets of 16, tasks of
+// kPointsPerTask on `threads`: lane(p, k, i) for point i, lane k of packet p (a hit or a
+// miss).
+template <class Lane>
+void trace_points(RTCScene rtc, const Camera& cam, std::span<const V2d> points,
+                  int threads, Lane&& lane) {
+  const int tasks =
+      static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
+  parallel_for(tasks, threads, [&](int task) {
+    RTCIntersectContext coherent;
+    rtcInitIntersectContext(&coherent);
+    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    Packet p;
+    const std::size_t lo = static_cast<std::size_t>(task) * kPointsPerTask;
+    const std::size_t hi = std::min(points.size(), lo + kPointsPerTask);
+    for (std::size_t b = lo; b < hi; b += 16) {
+      const int n = static_cast<int>(std::min<std::size_t>(16, hi - b));
+      fill_packet(p, cam, n, [&](int k, double& u, double& v) {
+        u = points[b + static_cast<std::size_t>(k)].x;
+        v = points[b + static_cast<std::size_t>(k)].y;
+        return true;
+      });
+      rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
+      for (int k = 0; k < n; ++k) lane(p, k, b + static_cast<std::size_t>(k));
+    }
+  });
+}
+
+PrimaryHit lane_hit(const Packet& p, int k) {
+  const unsigned g = p.rh.hit.geomID[k];
+  if (g == RTC_INVALID_GEOMETRY_ID) return PrimaryHit{};
+  return PrimaryHit{g + 1, p.rh.ray.tfar[k], 0};
+}
 }  // namespace
 
 void Tracer::intersect(const Camera& cam, std::span<const V2d> points,
                        std::span<PrimaryHit> hits) const {
   if (hits.size() < points.size())
     throw std::invalid_argument("Tracer::intersect: fewer hits than points");
-  RTCScene rtc = embree_->handle();
-  const int tasks =
-      static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
-  parallel_for(tasks, options_.threads, [&](int task) {
-    RTCIntersectContext coherent;
-    rtcInitIntersectContext(&coherent);
-    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    Packet p;
-    const std::size_t lo = static_cast<std::size_t>(task) * kPointsPerTask;
-    const std::size_t hi = std::min(points.size(), lo + kPointsPerTask);
-    for (std::size_t b = lo; b < hi; b += 16) {
-      const int n = static_cast<int>(std::min<std::size_t>(16, hi - b));
-      fill_packet(p, cam, n, [&](int k, double& u, double& v) {
-        u = points[b + static_cast<std::size_t>(k)].x;
-        v = points[b + static_cast<std::size_t>(k)].y;
-        return true;
-      });
-      rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
-      for (int k = 0; k < n; ++k) {
-        PrimaryHit& h = hits[b + static_cast<std::size_t>(k)];
-        const unsigned g = p.rh.hit.geomID[k];
-        h.id = g == RTC_INVALID_GEOMETRY_ID ? 0u : g + 1;
-        h.depth = g == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity()
-                                               : p.rh.ray.tfar[k];
-      }
-    }
-  });
+  trace_points(embree_->handle(), cam, points, options_.threads,
+               [&](const Packet& p, int k, std::size_t i) { hits[i] = lane_hit(p, k); });
+}
+
+void Tracer::visible_surfaces(const Camera& cam, std::span<const V2d> points,
+                              std::span<PrimaryHit> hits) const {
+  if (hits.size() < points.size())
+    throw std::invalid_argument("Tracer::visible_surfaces: fewer hits than points");
+  trace_points(embree_->handle(), cam, points, options_.threads,
+               [&](const Packet& p, int k, std::size_t i) {
+                 PrimaryHit& h = hits[i];
+                 h = lane_hit(p, k);
+                 if (h.id == 0) return;
+                 const MaterialClass kind =
+                     scene_.materials[scene_.objects[h.id - 1].material].kind;
+                 if (kind != MaterialClass::Mirror && kind != MaterialClass::Glass) return;
+                 // The chain, one ray at a time (the direction has camera z = 1: the
+                 // depth times its length is the distance).
+                 const V3f d = lane_direction(p, k);
+                 const float length = d.length();
+                 const V3f wi = d / length;
+                 h = integrator_->chain_end(
+                     surface_at(scene_, h.id - 1, p.rh.hit.primID[k], p.rh.hit.u[k],
+                                p.rh.hit.v[k], wi),
+                     wi, h.depth * length);
+               });
 }
 
 void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing,
                    std::span<V3f> colors) const {
   if (colors.size() < points.size())
     throw std::invalid_argument("Tracer::shade: fewer colours than points");
-  RTCScene rtc = embree_->handle();
-  const int tasks =
-      static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
-  parallel_for(tasks, options_.threads, [&](int task) {
-    RTCIntersectContext coherent;
-    rtcInitIntersectContext(&coherent);
-    coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    Packet p;
-    const std::size_t lo = static_cast<std::size_t>(task) * kPointsPerTask;
-    const std::size_t hi = std::min(points.size(), lo + kPointsPerTask);
-    for (std::size_t b = lo; b < hi; b += 16) {
-      const int n = static_cast<int>(std::min<std::size_t>(16, hi - b));
-      fill_packet(p, cam, n, [&](int k, double& u, double& v) {
-        u = points[b + static_cast<std::size_t>(k)].x;
-        v = points[b + static_cast<std::size_t>(k)].y;
-        return true;
-      });
-      rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
-      for (int k = 0; k < n; ++k) {
-        V3f& c = colors[b + static_cast<std::size_t>(k)];
-        if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-          c = V3f(0, 0, 0);
-          continue;
-        }
-        const V3f wi = lane_direction(p, k).normalized();
-        c = integrator_->shade(
-            primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures), wi, 0,
-            1.0f);
-      }
-    }
-  });
+  trace_points(embree_->handle(), cam, points, options_.threads,
+               [&](const Packet& p, int k, std::size_t i) {
+                 V3f& c = colors[i];
+                 if (p.rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+                   c = V3f(0, 0, 0);
+                   return;
+                 }
+                 const V3f wi = lane_direction(p, k).normalized();
+                 c = integrator_->shade(primary_hit(scene_, cam, p, k, spacing,
+                                                    options_.prefilter_textures),
+                                        wi, 0, 1.0f);
+               });
 }
 
 void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,

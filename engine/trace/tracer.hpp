@@ -75,6 +75,12 @@ class Tracer {
   // x + 0.5): hits[i] for points[i], in coherent packets of 16. No shading.
   void intersect(const Camera& camera, std::span<const V2d> points,
                  std::span<PrimaryHit> hits) const;
+  // The same, followed through mirrors and glass to the surface at the end of each
+  // specular chain (Integrator::chain_end): what a pixel shows there, for the
+  // antialiasing of edges seen in a mirror or through a lens. Points that hit no mirror
+  // or glass get intersect()'s hits.
+  void visible_surfaces(const Camera& camera, std::span<const V2d> points,
+                        std::span<PrimaryHit> hits) const;
   // Radiance along the primary rays through image points, shaded as a pixel of trace():
   // patterns filtered over a sample footprint of `spacing` pixels.
   void shade(const Camera& camera, std::span<const V2d> points, float spacing,
