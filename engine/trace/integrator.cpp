@@ -164,34 +164,25 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   return result;
 }
 
-PrimaryHit Integrator::chain_end(SurfacePoint s, V3f wi, float length) const {
-  int bounces = 0;
-  for (;;) {
-    const Material& m = *s.material;
-    const bool reflects =
-        m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
-    if (!reflects || bounces >= std::min(max_depth_, 255))
-      return {s.object + 1, length, static_cast<std::uint8_t>(bounces)};
-    ++bounces;
-    const V3f& n = s.shading_normal;
-    V3f dir = reflect(wi, n), origin = offset_origin(s.position, s.geometric_normal);
-    if (m.kind == MaterialClass::Glass) {
-      const float eta = s.entering ? 1.0f / m.ior : m.ior;
-      const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
-      if (fresnel_dielectric(cos_i, eta) < 0.5f) {  // the refracted branch is stronger
-        const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
-        dir = refract(wi, n, eta, cos_i, std::sqrt(std::max(0.0f, 1.0f - sin2_t)));
-        origin = offset_origin(s.position, -s.geometric_normal);
-      }
+bool Integrator::chain_step(const SurfacePoint& s, const V3f& wi, int bounces,
+                            V3f& origin, V3f& direction) const {
+  const Material& m = *s.material;
+  if ((m.kind != MaterialClass::Mirror && m.kind != MaterialClass::Glass) ||
+      bounces >= std::min(max_depth_, 255))
+    return false;
+  const V3f& n = s.shading_normal;
+  direction = reflect(wi, n);
+  origin = offset_origin(s.position, s.geometric_normal);
+  if (m.kind == MaterialClass::Glass) {
+    const float eta = s.entering ? 1.0f / m.ior : m.ior;
+    const float cos_i = std::min(1.0f, std::max(0.0f, -wi.dot(n)));
+    if (fresnel_dielectric(cos_i, eta) < 0.5f) {  // the refracted branch is stronger
+      const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
+      direction = refract(wi, n, eta, cos_i, std::sqrt(std::max(0.0f, 1.0f - sin2_t)));
+      origin = offset_origin(s.position, -s.geometric_normal);
     }
-    const RTCRayHit rh = intersect_incoherent(rtc_, origin, dir);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
-      return {0, std::numeric_limits<float>::infinity(),
-              static_cast<std::uint8_t>(bounces)};
-    length += rh.ray.tfar;  // dir is unit: metres
-    s = surface_at(scene_, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, dir);
-    wi = dir;
   }
+  return true;
 }
 
 }  // namespace wt

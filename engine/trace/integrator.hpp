@@ -2,7 +2,6 @@
 // Radiance along rays: view-independent diffuse shading (direct + precomputed indirect),
 // glossy highlights, mirror reflection and glass refraction with Fresnel, recursive to a
 // depth limit. Deterministic: no random numbers anywhere.
-#include "engine/frame/primary_hit.hpp"
 #include "engine/texture/texture_maps.hpp"
 #include "engine/trace/direct_light.hpp"
 #include "engine/trace/indirect_light.hpp"
@@ -38,13 +37,13 @@ class Integrator {
                const RayDifferential& ray = {},
                const ShadingLookup* lookup = nullptr) const;
 
-  // The surface at the end of the specular chain that starts at the hit s of the unit
-  // direction wi, `length` metres from the eye: mirrors reflect, glass takes its
-  // stronger branch (refraction below a Fresnel reflectance of one half), up to the
-  // depth limit (then the last mirror or glass is the end). Its id is the object's + 1
-  // (0: the chain leaves the scene), its depth the path's length, its bounces the
-  // mirror and glass hits on the way (0: s is not a mirror or glass).
-  PrimaryHit chain_end(SurfacePoint s, V3f wi, float length) const;
+  // One step of the specular chain through the hit s of the unit direction wi, after
+  // `bounces` mirror and glass hits: false where the chain ends (s is not a mirror or
+  // glass, or the depth limit is reached), else the next ray (unit direction): mirrors
+  // reflect, glass takes its stronger branch (refraction below a Fresnel reflectance of
+  // one half). Tracer::visible_surfaces follows it to the surface a pixel shows there.
+  bool chain_step(const SurfacePoint& s, const V3f& wi, int bounces, V3f& origin,
+                  V3f& direction) const;
 
  private:
   const Scene& scene_;

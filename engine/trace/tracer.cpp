@@ -236,11 +236,11 @@ namespace {
 constexpr std::size_t kPointsPerTask = 256;  // 16 packets: a task of parallel_for
 
 // The primary rays through image points of `cam`, in coherent packets of 16, tasks of
-// kPointsPerTask on `threads`: lane(p, k, i) for point i, lane k of packet p (a hit or a
-// miss).
-template <class Lane>
-void trace_points(RTCScene rtc, const Camera& cam, std::span<const V2d> points,
-                  int threads, Lane&& lane) {
+// kPointsPerTask on `threads`: packet(p, n, first) for the packet p of points first to
+// first + n - 1 (lanes 0 to n - 1, each a hit or a miss).
+template <class OnPacket>
+void trace_packets(RTCScene rtc, const Camera& cam, std::span<const V2d> points,
+                   int threads, OnPacket&& packet) {
   const int tasks =
       static_cast<int>((points.size() + kPointsPerTask - 1) / kPointsPerTask);
   parallel_for(tasks, threads, [&](int task) {
@@ -258,8 +258,17 @@ void trace_points(RTCScene rtc, const Camera& cam, std::span<const V2d> points,
         return true;
       });
       rtcIntersect16(p.valid, rtc, &coherent, &p.rh);
-      for (int k = 0; k < n; ++k) lane(p, k, b + static_cast<std::size_t>(k));
+      packet(p, n, b);
     }
+  });
+}
+
+// The same, lane(p, k, i) for point i, lane k of packet p.
+template <class Lane>
+void trace_points(RTCScene rtc, const Camera& cam, std::span<const V2d> points,
+                  int threads, Lane&& lane) {
+  trace_packets(rtc, cam, points, threads, [&](const Packet& p, int n, std::size_t b) {
+    for (int k = 0; k < n; ++k) lane(p, k, b + static_cast<std::size_t>(k));
   });
 }
 
@@ -282,24 +291,89 @@ void Tracer::visible_surfaces(const Camera& cam, std::span<const V2d> points,
                               std::span<PrimaryHit> hits) const {
   if (hits.size() < points.size())
     throw std::invalid_argument("Tracer::visible_surfaces: fewer hits than points");
-  trace_points(embree_->handle(), cam, points, options_.threads,
-               [&](const Packet& p, int k, std::size_t i) {
-                 PrimaryHit& h = hits[i];
-                 h = lane_hit(p, k);
-                 if (h.id == 0) return;
-                 const MaterialClass kind =
-                     scene_.materials[scene_.objects[h.id - 1].material].kind;
-                 if (kind != MaterialClass::Mirror && kind != MaterialClass::Glass) return;
-                 // The chain, one ray at a time (the direction has camera z = 1: the
-                 // depth times its length is the distance).
-                 const V3f d = lane_direction(p, k);
-                 const float length = d.length();
-                 const V3f wi = d / length;
-                 h = integrator_->chain_end(
-                     surface_at(scene_, h.id - 1, p.rh.hit.primID[k], p.rh.hit.u[k],
-                                p.rh.hit.v[k], wi),
-                     wi, h.depth * length);
-               });
+  RTCScene rtc = embree_->handle();
+  trace_packets(rtc, cam, points, options_.threads, [&](const Packet& p, int n,
+                                                        std::size_t b) {
+    // The lanes whose chains go on, and where each has got to.
+    struct Chain {
+      SurfacePoint s;
+      V3f wi;
+      float length = 0;  // metres from the eye
+      int bounces = 0;
+    };
+    Chain chains[16];
+    bool going[16] = {};
+    int left = 0;
+    for (int k = 0; k < n; ++k) {
+      PrimaryHit& h = hits[b + static_cast<std::size_t>(k)];
+      h = lane_hit(p, k);
+      if (h.id == 0) continue;
+      const MaterialClass kind = scene_.materials[scene_.objects[h.id - 1].material].kind;
+      if (kind != MaterialClass::Mirror && kind != MaterialClass::Glass) continue;
+      // The direction has camera z = 1: the depth times its length is the distance.
+      const V3f d = lane_direction(p, k);
+      const float length = d.length();
+      Chain& c = chains[k];
+      c.wi = d / length;
+      c.s = surface_at(scene_, h.id - 1, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k],
+                       c.wi);
+      c.length = h.depth * length;
+      going[k] = true;
+      ++left;
+    }
+    // Each bounce of the lanes still going as one packet (a plane mirror's reflected rays
+    // are as coherent as the primary ones).
+    Packet q;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    while (left > 0) {
+      for (int k = 0; k < 16; ++k) {
+        V3f origin(0, 0, 0), dir(0, 0, 1);
+        Chain& c = chains[k];
+        if (going[k] && !integrator_->chain_step(c.s, c.wi, c.bounces, origin, dir)) {
+          hits[b + static_cast<std::size_t>(k)] = {
+              c.s.object + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
+          going[k] = false;
+          --left;
+        }
+        q.valid[k] = going[k] ? -1 : 0;
+        q.rh.ray.org_x[k] = origin.x;
+        q.rh.ray.org_y[k] = origin.y;
+        q.rh.ray.org_z[k] = origin.z;
+        q.rh.ray.dir_x[k] = dir.x;
+        q.rh.ray.dir_y[k] = dir.y;
+        q.rh.ray.dir_z[k] = dir.z;
+        q.rh.ray.tnear[k] = 0.0f;
+        q.rh.ray.tfar[k] = going[k] ? std::numeric_limits<float>::infinity() : 0.0f;
+        q.rh.ray.mask[k] = 0xFFFFFFFFu;
+        q.rh.ray.flags[k] = 0;
+        q.rh.ray.time[k] = 0.0f;
+        q.rh.ray.id[k] = static_cast<unsigned>(k);
+        q.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        q.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        if (going[k]) c.wi = dir;
+      }
+      if (left == 0) break;
+      rtcIntersect16(q.valid, rtc, &context, &q.rh);
+      for (int k = 0; k < 16; ++k) {
+        if (!going[k]) continue;
+        Chain& c = chains[k];
+        ++c.bounces;
+        const unsigned g = q.rh.hit.geomID[k];
+        if (g == RTC_INVALID_GEOMETRY_ID) {  // the chain leaves the scene
+          hits[b + static_cast<std::size_t>(k)] = {
+              0, std::numeric_limits<float>::infinity(),
+              static_cast<std::uint8_t>(c.bounces)};
+          going[k] = false;
+          --left;
+          continue;
+        }
+        c.length += q.rh.ray.tfar[k];  // unit direction: metres
+        c.s = surface_at(scene_, g, q.rh.hit.primID[k], q.rh.hit.u[k], q.rh.hit.v[k],
+                         c.wi);
+      }
+    }
+  });
 }
 
 void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing,
