@@ -28,6 +28,7 @@ struct Band {
   std::vector<std::size_t> rooks_of;  // each silhouette's candidate (its rooks' hits)
   std::vector<std::size_t> first_more;  // where each one's other samples start
   std::vector<V2d> more_points;         // samples - kRooks per pixel whose rooks disagree
+  std::vector<std::uint8_t> more_of;    // 1: the point's pixel centre is chained
   std::vector<PrimaryHit> more_hits;
   std::vector<V3f> colors;           // samples per silhouette
   std::vector<std::uint8_t> shaded;  // 1: the colour is to be shaded
@@ -117,12 +118,14 @@ std::size_t coverage_working_set_bytes(int width, int height, int colors) {
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
   const std::size_t c = static_cast<std::size_t>(std::max(colors, 1));
-  // The chain ends of every pixel centre and their slopes, and a band's chains in flight.
+  // The chain ends of every pixel centre and their slopes; the chains in flight (at most
+  // every other sample of a band's pixels: point, slot and hit) and each other sample's
+  // flag.
   const std::size_t chains =
       static_cast<std::size_t>(std::max(width, 0)) *
           static_cast<std::size_t>(std::max(height, 0)) *
           (sizeof(PrimaryHit) + sizeof(float)) +
-      n * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit));
+      n * (kMax - kRooks) * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit) + 1);
   return chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
               kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
@@ -181,15 +184,58 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   const float tol = options.depth_tolerance;
   const std::size_t extra = static_cast<std::size_t>(samples - kRooks);
   Band b;
-  // Sub-samples are followed through mirrors and glass when the centres are.
-  const auto& hits_of = chains ? sampler.visible : sampler.intersect;
   const ChainEnds ends = chains ? chain_ends(f, sampler, skip, st.rays) : ChainEnds{};
-  auto seen = [&](int x, int y) {
-    if (!ends.empty()) {
-      const PrimaryHit& e = ends.end(x, y);
-      if (e.bounces > 0) return Seen{e.id, e.depth, ends.slope(x, y), e.bounces};
-    }
+  auto chained = [&](int x, int y) {
+    return !ends.empty() && ends.end(x, y).bounces > 0;
+  };
+  // What the centre of (x, y) shows directly, and what it shows at the end of its chain
+  // where it is a mirror or glass (else the same).
+  auto direct = [&](int x, int y) {
     return Seen{f.id(x, y), f.depth(x, y), surface_slope(f, x, y), 0};
+  };
+  auto seen = [&](int x, int y) {
+    if (!chained(x, y)) return direct(x, y);
+    const PrimaryHit& e = ends.end(x, y);
+    return Seen{e.id, e.depth, ends.slope(x, y), e.bounces};
+  };
+  // Whether a chained centre's neighbours show another surface at the ends of their
+  // chains (or are not chained: the mirror's outline). Inside a mirror only such pixels
+  // are candidates: every mirror pixel's four rook chains measured no better (0.815 %
+  // above 1 JND against 0.815 %, every 10th frame of the atrium at 320x240) for what
+  // the centres' chains already show.
+  auto chain_edge = [&](int x, int y) {
+    const Seen c = seen(x, y);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int qx = x + dx, qy = y + dy;
+        if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+        if (!chained(qx, qy) || !c.holds(ends.end(qx, qy), tol, 1.5f)) return true;
+      }
+    return false;
+  };
+  // The sub-samples of a pixel whose centre is chained are followed through mirrors and
+  // glass; the others are primary hits (a rook of the mirror's frame that lands on the
+  // mirror takes a mirror pixel's colour, as a direct hit). `of_chained[k]`: point k's.
+  std::vector<V2d> split_points;
+  std::vector<std::size_t> split_where;
+  std::vector<PrimaryHit> split_hits;
+  auto trace = [&](std::span<const V2d> points, std::span<PrimaryHit> hits,
+                   auto&& of_chained) {
+    if (points.empty()) return;
+    sampler.intersect(f.camera, points, hits);
+    if (ends.empty()) return;
+    split_points.clear();
+    split_where.clear();
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (of_chained(k)) {
+        split_points.push_back(points[k]);
+        split_where.push_back(k);
+      }
+    if (split_points.empty()) return;
+    split_hits.resize(split_points.size());
+    sampler.visible(f.camera, split_points, split_hits);
+    for (std::size_t k = 0; k < split_where.size(); ++k)
+      hits[split_where[k]] = split_hits[k];
   };
 
   for (int y0 = 0; y0 < h; y0 += kBandRows) {
@@ -207,6 +253,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
             static_cast<std::size_t>(x);
         b.slope[i] = seen(x, y).slope;
         if (skip && (*skip)(x, y)) continue;
+        if (chained(x, y) && !chain_edge(x, y)) continue;
         b.candidates.push_back(static_cast<int>(i));
       }
     const std::size_t ncand = b.candidates.size();
@@ -221,7 +268,11 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
             V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
                 y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
     }
-    if (ncand > 0) hits_of(f.camera, b.points, b.hits);
+    trace(b.points, b.hits, [&](std::size_t k) {
+      const std::size_t i = static_cast<std::size_t>(b.candidates[k / kRooks]);
+      return chained(static_cast<int>(i % static_cast<std::size_t>(w)),
+                     y0 + static_cast<int>(i / static_cast<std::size_t>(w)));
+    });
     st.rays += ncand * kRooks;
     // A pixel whose rooks all show its centre's surface keeps its colour. One whose
     // rooks agree with each other on another surface is their mean (as the reference,
@@ -252,19 +303,22 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     // 2. The other samples of the pixels whose rooks disagree.
     b.first_more.assign(m, 0);
     b.more_points.clear();
+    b.more_of.clear();
     for (std::size_t e = 0; e < m; ++e) {
       b.first_more[e] = b.more_points.size();
       if (b.counts[e] == kRooks) continue;
       const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
       const int x = static_cast<int>(i % static_cast<std::size_t>(w));
       const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      for (std::size_t k = 0; k < extra; ++k)
+      for (std::size_t k = 0; k < extra; ++k) {
         b.more_points.emplace_back(
             x + static_cast<double>(sampler.offsets[kRooks + k].x),
             y + static_cast<double>(sampler.offsets[kRooks + k].y));
+        b.more_of.push_back(chained(x, y) ? 1 : 0);
+      }
     }
     b.more_hits.resize(b.more_points.size());
-    if (!b.more_points.empty()) hits_of(f.camera, b.more_points, b.more_hits);
+    trace(b.more_points, b.more_hits, [&](std::size_t k) { return b.more_of[k] != 0; });
     st.rays += b.more_points.size();
     // 3. Each sample's colour from the pixels that show its surface.
     // Colour plane c's sample k of silhouette e at (c * m + e) * stride + k.
@@ -283,7 +337,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
         const double u = px + static_cast<double>(sampler.offsets[ks].x);
         const double v = py + static_cast<double>(sampler.offsets[ks].y);
         const auto matches = [&](int qx, int qy, float reach) {
-          return seen(qx, qy).holds(hit, tol, reach);
+          return (hit.bounces > 0 ? seen(qx, qy) : direct(qx, qy)).holds(hit, tol, reach);
         };
         // Bilinear among the four centres around the sample that show its surface.
         int qxs[4], qys[4];
@@ -308,22 +362,38 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
           }
           continue;
         }
-        // Else the nearest centre of the 5 x 5 that shows it.
+        // Else the nearest centre of the 5 x 5 that shows it. Seen through a mirror or
+        // glass, a surface's depth changes fast across the image (a grazing reflection,
+        // a lens's magnification), so there the nearest centre whose chain ends on the
+        // same object serves as well: shading the sample would cost its chain and its
+        // shadow rays.
         double best = 1e30;
         int bx = -1, by = -1;
-        for (int qy = std::max(0, py - kLookup); qy <= std::min(h - 1, py + kLookup);
-             ++qy)
-          for (int qx = std::max(0, px - kLookup); qx <= std::min(w - 1, px + kLookup);
-               ++qx) {
-            const double dx = qx + 0.5 - u, dy = qy + 0.5 - v;
-            const double d2 = dx * dx + dy * dy;
-            if (d2 >= best) continue;
-            if (!matches(qx, qy, static_cast<float>(std::abs(dx) + std::abs(dy))))
-              continue;
-            best = d2;
-            bx = qx;
-            by = qy;
-          }
+        const auto nearest = [&](auto&& shows) {
+          for (int qy = std::max(0, py - kLookup); qy <= std::min(h - 1, py + kLookup);
+               ++qy)
+            for (int qx = std::max(0, px - kLookup); qx <= std::min(w - 1, px + kLookup);
+                 ++qx) {
+              const double dx = qx + 0.5 - u, dy = qy + 0.5 - v;
+              const double d2 = dx * dx + dy * dy;
+              if (d2 >= best) continue;
+              if (!shows(qx, qy, static_cast<float>(std::abs(dx) + std::abs(dy))))
+                continue;
+              best = d2;
+              bx = qx;
+              by = qy;
+            }
+        };
+        nearest(matches);
+        // (A sample that still finds no centre is shaded: taking the pixel's own colour
+        // there instead cost 0.07 points of the share above 1 JND against the reference,
+        // 0.744 -> 0.815 %, every 10th frame of the atrium at 320x240, for 15 % of the
+        // run's time at 96x72.)
+        if (best >= 1e30 && hit.bounces > 0)
+          nearest([&](int qx, int qy, float) {
+            const Seen q = seen(qx, qy);
+            return q.id == hit.id && q.bounces == hit.bounces;
+          });
         if (best >= 1e30) {
           b.shaded[e * stride + ks] = 1;
           continue;

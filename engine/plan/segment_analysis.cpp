@@ -263,7 +263,8 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     aqm = AqmResult{};  // the first comparison's planes, before the second's
     t0 = std::chrono::steady_clock::now();
     // Of all of m's pixels: the masked ones are traced, their error the trace's own.
-    const auto masked = static_cast<double>(std::count(ignore.data(), ignore.data() + ignore.size(), 1));
+    const auto masked =
+        static_cast<double>(std::count(ignore.data(), ignore.data() + ignore.size(), 1));
     r.expected_share_above_1jnd =
         share_above(metric.compare(expected, image_b, velocity).probability, 0.75,
                     &ignore) *

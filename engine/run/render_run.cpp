@@ -443,7 +443,8 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                          CoverageOptions{}, out, &cs);
       return StreamConfig::FilterReport{cs.silhouette_pixels, cs.shaded_samples, cs.rays};
     };
-    config.filter_bytes = static_cast<std::int64_t>(coverage_working_set_bytes(o.width, o.height));
+    config.filter_bytes =
+        static_cast<std::int64_t>(coverage_working_set_bytes(o.width, o.height));
   }
   config.flow = exr;
   config.pool_frames = plan.pool_frames;

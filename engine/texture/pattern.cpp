@@ -45,8 +45,8 @@ inline double wave_point(double x, double inv_h) {
 // The box mean over [x - w/2, x + w/2] (inv_w = 1 / w): the difference of S, or the
 // point value where the box is too small for the difference quotient's digits. A
 // multiply costs a fifth of a divide, so the reciprocals come from the caller.
-inline double wave_box_mean(double x, double h, double inv_h, double inv_period,
-                            double w, double inv_w) {
+inline double wave_box_mean(double x, double h, double inv_h, double inv_period, double w,
+                            double inv_w) {
   if (!(w > kPointWidth * h)) return wave_point(x, inv_h);
   return (wave_integral(x + 0.5 * w, h, inv_period) -
           wave_integral(x - 0.5 * w, h, inv_period)) *
@@ -75,7 +75,8 @@ PatternFilter::PatternFilter(const Material& m, const Footprint& f)
   const float along_x[3] = {f.dpdx.x, f.dpdx.y, f.dpdx.z};
   const float along_y[3] = {f.dpdy.x, f.dpdy.y, f.dpdy.z};
   const double point = kPointWidth * h_;
-  taps_ = (w.x > point || w.y > point || w.z > point) ? std::clamp(f.taps, 1, kMaxTaps) : 1;
+  taps_ =
+      (w.x > point || w.y > point || w.z > point) ? std::clamp(f.taps, 1, kMaxTaps) : 1;
   for (int a = 0; a < 3; ++a) {
     // Where every tap's box lies inside one cell the filtered wave is the cell's value.
     reach_[a] = 0.5 * (std::abs(static_cast<double>(along_x[a])) +
@@ -102,7 +103,8 @@ void PatternFilter::box_means(const double* __restrict q, int count, int axis,
   }
   const double h = h_, ip = inv_period_, half = half_box_[axis], inv = inv_box_[axis];
   for (int k = 0; k < count; ++k)
-    out[k] = (wave_integral(q[k] + half, h, ip) - wave_integral(q[k] - half, h, ip)) * inv;
+    out[k] =
+        (wave_integral(q[k] + half, h, ip) - wave_integral(q[k] - half, h, ip)) * inv;
 }
 
 V3f PatternFilter::albedo(const V3f& p) const {

@@ -287,93 +287,108 @@ void Tracer::intersect(const Camera& cam, std::span<const V2d> points,
                [&](const Packet& p, int k, std::size_t i) { hits[i] = lane_hit(p, k); });
 }
 
+namespace {
+// The lanes 0 to n - 1 of a traced primary packet into hits: what each one hits, and
+// where it meets a mirror or glass the end of its specular chain (bounces, the path's
+// length), each bounce of the lanes still going traced as one packet (a plane mirror's
+// reflected rays are as coherent as the primary ones).
+void follow_chains(const Scene& scene, const Integrator& integrator, RTCScene rtc,
+                   const Packet& p, int n, PrimaryHit* hits) {
+  auto specular = [&](unsigned object) {
+    const MaterialClass kind = scene.materials[scene.objects[object].material].kind;
+    return kind == MaterialClass::Mirror || kind == MaterialClass::Glass;
+  };
+  // The lanes whose chains go on, and where each has got to.
+  struct Chain {
+    SurfacePoint s;
+    V3f wi;
+    float length = 0;  // metres from the eye
+    int bounces = 0;
+  };
+  Chain chains[16];
+  bool going[16] = {};
+  int left = 0;
+  for (int k = 0; k < n; ++k) {
+    PrimaryHit& h = hits[k];
+    h = lane_hit(p, k);
+    if (h.id == 0 || !specular(h.id - 1)) continue;
+    // The direction has camera z = 1: the depth times its length is the distance.
+    const V3f d = lane_direction(p, k);
+    const float length = d.length();
+    Chain& c = chains[k];
+    c.wi = d / length;
+    c.s = surface_at(scene, h.id - 1, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k],
+                     c.wi);
+    c.length = h.depth * length;
+    going[k] = true;
+    ++left;
+  }
+  Packet q;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  while (left > 0) {
+    for (int k = 0; k < 16; ++k) {
+      V3f origin(0, 0, 0), dir(0, 0, 1);
+      Chain& c = chains[k];
+      if (going[k] && !integrator.chain_step(c.s, c.wi, c.bounces, origin, dir)) {
+        hits[k] = {c.s.object + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
+        going[k] = false;
+        --left;
+      }
+      q.valid[k] = going[k] ? -1 : 0;
+      q.rh.ray.org_x[k] = origin.x;
+      q.rh.ray.org_y[k] = origin.y;
+      q.rh.ray.org_z[k] = origin.z;
+      q.rh.ray.dir_x[k] = dir.x;
+      q.rh.ray.dir_y[k] = dir.y;
+      q.rh.ray.dir_z[k] = dir.z;
+      q.rh.ray.tnear[k] = 0.0f;
+      q.rh.ray.tfar[k] = going[k] ? std::numeric_limits<float>::infinity() : 0.0f;
+      q.rh.ray.mask[k] = 0xFFFFFFFFu;
+      q.rh.ray.flags[k] = 0;
+      q.rh.ray.time[k] = 0.0f;
+      q.rh.ray.id[k] = static_cast<unsigned>(k);
+      q.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      q.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      if (going[k]) c.wi = dir;
+    }
+    if (left == 0) break;
+    rtcIntersect16(q.valid, rtc, &context, &q.rh);
+    for (int k = 0; k < 16; ++k) {
+      if (!going[k]) continue;
+      Chain& c = chains[k];
+      ++c.bounces;
+      const unsigned g = q.rh.hit.geomID[k];
+      if (g == RTC_INVALID_GEOMETRY_ID) {  // the chain leaves the scene
+        hits[k] = {0, std::numeric_limits<float>::infinity(),
+                   static_cast<std::uint8_t>(c.bounces)};
+        going[k] = false;
+        --left;
+        continue;
+      }
+      c.length += q.rh.ray.tfar[k];  // unit direction: metres
+      if (!specular(g)) {
+        // The end: only its object is needed, not the point's shading frame.
+        hits[k] = {g + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
+        going[k] = false;
+        --left;
+        continue;
+      }
+      c.s = surface_at(scene, g, q.rh.hit.primID[k], q.rh.hit.u[k], q.rh.hit.v[k], c.wi);
+    }
+  }
+}
+}  // namespace
+
 void Tracer::visible_surfaces(const Camera& cam, std::span<const V2d> points,
                               std::span<PrimaryHit> hits) const {
   if (hits.size() < points.size())
     throw std::invalid_argument("Tracer::visible_surfaces: fewer hits than points");
   RTCScene rtc = embree_->handle();
-  trace_packets(rtc, cam, points, options_.threads, [&](const Packet& p, int n,
-                                                        std::size_t b) {
-    // The lanes whose chains go on, and where each has got to.
-    struct Chain {
-      SurfacePoint s;
-      V3f wi;
-      float length = 0;  // metres from the eye
-      int bounces = 0;
-    };
-    Chain chains[16];
-    bool going[16] = {};
-    int left = 0;
-    for (int k = 0; k < n; ++k) {
-      PrimaryHit& h = hits[b + static_cast<std::size_t>(k)];
-      h = lane_hit(p, k);
-      if (h.id == 0) continue;
-      const MaterialClass kind = scene_.materials[scene_.objects[h.id - 1].material].kind;
-      if (kind != MaterialClass::Mirror && kind != MaterialClass::Glass) continue;
-      // The direction has camera z = 1: the depth times its length is the distance.
-      const V3f d = lane_direction(p, k);
-      const float length = d.length();
-      Chain& c = chains[k];
-      c.wi = d / length;
-      c.s = surface_at(scene_, h.id - 1, p.rh.hit.primID[k], p.rh.hit.u[k], p.rh.hit.v[k],
-                       c.wi);
-      c.length = h.depth * length;
-      going[k] = true;
-      ++left;
-    }
-    // Each bounce of the lanes still going as one packet (a plane mirror's reflected rays
-    // are as coherent as the primary ones).
-    Packet q;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    while (left > 0) {
-      for (int k = 0; k < 16; ++k) {
-        V3f origin(0, 0, 0), dir(0, 0, 1);
-        Chain& c = chains[k];
-        if (going[k] && !integrator_->chain_step(c.s, c.wi, c.bounces, origin, dir)) {
-          hits[b + static_cast<std::size_t>(k)] = {
-              c.s.object + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
-          going[k] = false;
-          --left;
-        }
-        q.valid[k] = going[k] ? -1 : 0;
-        q.rh.ray.org_x[k] = origin.x;
-        q.rh.ray.org_y[k] = origin.y;
-        q.rh.ray.org_z[k] = origin.z;
-        q.rh.ray.dir_x[k] = dir.x;
-        q.rh.ray.dir_y[k] = dir.y;
-        q.rh.ray.dir_z[k] = dir.z;
-        q.rh.ray.tnear[k] = 0.0f;
-        q.rh.ray.tfar[k] = going[k] ? std::numeric_limits<float>::infinity() : 0.0f;
-        q.rh.ray.mask[k] = 0xFFFFFFFFu;
-        q.rh.ray.flags[k] = 0;
-        q.rh.ray.time[k] = 0.0f;
-        q.rh.ray.id[k] = static_cast<unsigned>(k);
-        q.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        q.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-        if (going[k]) c.wi = dir;
-      }
-      if (left == 0) break;
-      rtcIntersect16(q.valid, rtc, &context, &q.rh);
-      for (int k = 0; k < 16; ++k) {
-        if (!going[k]) continue;
-        Chain& c = chains[k];
-        ++c.bounces;
-        const unsigned g = q.rh.hit.geomID[k];
-        if (g == RTC_INVALID_GEOMETRY_ID) {  // the chain leaves the scene
-          hits[b + static_cast<std::size_t>(k)] = {
-              0, std::numeric_limits<float>::infinity(),
-              static_cast<std::uint8_t>(c.bounces)};
-          going[k] = false;
-          --left;
-          continue;
-        }
-        c.length += q.rh.ray.tfar[k];  // unit direction: metres
-        c.s = surface_at(scene_, g, q.rh.hit.primID[k], q.rh.hit.u[k], q.rh.hit.v[k],
-                         c.wi);
-      }
-    }
-  });
+  trace_packets(rtc, cam, points, options_.threads,
+                [&](const Packet& p, int n, std::size_t b) {
+                  follow_chains(scene_, *integrator_, rtc, p, n, hits.data() + b);
+                });
 }
 
 void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing,
@@ -388,9 +403,9 @@ void Tracer::shade(const Camera& cam, std::span<const V2d> points, float spacing
                    return;
                  }
                  const V3f wi = lane_direction(p, k).normalized();
-                 c = integrator_->shade(primary_hit(scene_, cam, p, k, spacing,
-                                                    options_.prefilter_textures),
-                                        wi, 0, 1.0f);
+                 c = integrator_->shade(
+                     primary_hit(scene_, cam, p, k, spacing, options_.prefilter_textures),
+                     wi, 0, 1.0f);
                });
 }
 

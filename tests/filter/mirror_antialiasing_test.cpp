@@ -1,9 +1,9 @@
-// The coverage antialiasing of edges seen in a mirror (CoverageSampler::visible): a bright
-// tilted square on a dark wall behind the camera, seen in a mirror ahead. Every rook of
-// a mirror pixel lands on the mirror, so judged by its first hit no pixel inside the
-// mirror is a silhouette and the reflected square keeps the one-sample trace's stairs;
-// judged by where each specular chain ends, the reflected edges are resolved as edges
-// seen directly are. Truth: the tracer's adaptive supersampling (--mode reference).
+// The coverage antialiasing of edges seen in a mirror (CoverageSampler::visible): a
+// bright tilted square on a dark wall behind the camera, seen in a mirror ahead. Every
+// rook of a mirror pixel lands on the mirror, so judged by its first hit no pixel inside
+// the mirror is a silhouette and the reflected square keeps the one-sample trace's
+// stairs; judged by where each specular chain ends, the reflected edges are resolved as
+// edges seen directly are. Truth: the tracer's adaptive supersampling (--mode reference).
 #include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/frame/subpixel_pattern.hpp"
 #include "engine/scene/builder.hpp"
@@ -40,7 +40,8 @@ Scene mirror_room() {
   const float c = std::cos(0.2f) * 0.7f, s = std::sin(0.2f) * 0.7f;
   const V3f o(0.3f, 0.2f, -5.9f);
   add_quad(b.add_object("square", b.add_material(lamp)), o + V3f(-c + s, -s - c, 0),
-           o + V3f(c + s, s - c, 0), o + V3f(c - s, s + c, 0), o + V3f(-c - s, -s + c, 0));
+           o + V3f(c + s, s - c, 0), o + V3f(c - s, s + c, 0),
+           o + V3f(-c - s, -s + c, 0));
   return b.finish();
 }
 
@@ -52,8 +53,9 @@ CoverageSampler sampler_of(const Tracer& t, bool chains) {
   c.shade = [&t](const Camera& cam, std::span<const V2d> p, float spacing,
                  std::span<V3f> out) { t.shade(cam, p, spacing, out); };
   if (chains)
-    c.visible = [&t](const Camera& cam, std::span<const V2d> p,
-                     std::span<PrimaryHit> h) { t.visible_surfaces(cam, p, h); };
+    c.visible = [&t](const Camera& cam, std::span<const V2d> p, std::span<PrimaryHit> h) {
+      t.visible_surfaces(cam, p, h);
+    };
   c.offsets = reference_subpixel_pattern().offsets;
   return c;
 }
@@ -103,8 +105,8 @@ TEST_F(MirrorAntialiasing, ChainEndsFollowTheMirrorToTheWallAndTheSquare) {
 }
 
 TEST_F(MirrorAntialiasing, ReflectedEdgesApproachTheReference) {
-  const Camera cam = Camera::look_at({0.013, 0.021, 0}, {0.013, 0.021, 4}, {0, 1, 0},
-                                     60.0, kW, kH);
+  const Camera cam =
+      Camera::look_at({0.013, 0.021, 0}, {0.013, 0.021, 4}, {0, 1, 0}, 60.0, kW, kH);
   Frame frame(0, cam), reference(0, cam);
   tracer_->trace(frame);
   tracer_->trace_reference(reference);
@@ -123,10 +125,11 @@ TEST_F(MirrorAntialiasing, ReflectedEdgesApproachTheReference) {
     by_first_hit += error(first_hits[i], reference.color[i]);
     by_chain += error(chains[i], reference.color[i]);
   }
-  std::printf("  %d mirror pixels; summed error against the reference: one sample %.3f, "
-              "first hits %.3f, chain ends %.3f; resolved %zu / %zu pixels\n",
-              mirror_pixels, one_sample, by_first_hit, by_chain,
-              stats_first.silhouette_pixels, stats_chains.silhouette_pixels);
+  std::printf(
+      "  %d mirror pixels; summed error against the reference: one sample %.3f, "
+      "first hits %.3f, chain ends %.3f; resolved %zu / %zu pixels\n",
+      mirror_pixels, one_sample, by_first_hit, by_chain, stats_first.silhouette_pixels,
+      stats_chains.silhouette_pixels);
   ASSERT_GT(mirror_pixels, kW * kH / 2);  // the mirror fills most of the view
   EXPECT_GT(one_sample, 1.0);             // the reflected square's stairs
   // By their first hits only the mirror's own outline is resolved.
@@ -137,8 +140,8 @@ TEST_F(MirrorAntialiasing, ReflectedEdgesApproachTheReference) {
 
 TEST_F(MirrorAntialiasing, WithoutMirrorsInViewTheChainsChangeNothing) {
   // The wall and the square seen directly: every hit is its own chain's end.
-  const Camera cam = Camera::look_at({0.013, 0.021, 0}, {0.013, 0.021, -6}, {0, 1, 0},
-                                     60.0, kW, kH);
+  const Camera cam =
+      Camera::look_at({0.013, 0.021, 0}, {0.013, 0.021, -6}, {0, 1, 0}, 60.0, kW, kH);
   Frame frame(0, cam);
   tracer_->trace(frame);
   Plane<V3f> a, b;

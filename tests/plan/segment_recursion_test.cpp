@@ -123,7 +123,8 @@ TEST_F(SegmentRecursionTest, ABorrowedWarpPairChangesNoDecision) {
   EXPECT_EQ(pair.from_a.color.width(), kW);  // the analyses warped into the pair
 }
 
-TEST_F(SegmentRecursionTest, TheExpectedShareChangesNoDecisionAndHalvesTheWarpsDifference) {
+TEST_F(SegmentRecursionTest,
+       TheExpectedShareChangesNoDecisionAndHalvesTheWarpsDifference) {
   // The planner's estimate of its derived frames' error: a second comparison, the
   // blend-to-be (half way between the warps) against a warp. Asked for or not, the
   // decisions are the same; the estimate lies below what the warps' whole difference

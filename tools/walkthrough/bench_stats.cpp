@@ -109,7 +109,8 @@ PlannerAgreement planner_agreement(const std::string& path, int first,
     return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
   };
   r.correlation = correlation([](const SegmentOutcome& s) { return s.predicted; });
-  r.expected_correlation = correlation([](const SegmentOutcome& s) { return s.expected; });
+  r.expected_correlation =
+      correlation([](const SegmentOutcome& s) { return s.expected; });
   return r;
 }
 
