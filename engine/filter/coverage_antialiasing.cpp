@@ -50,13 +50,33 @@ bool reflects(std::uint8_t material) {
   return kind == MaterialClass::Mirror || kind == MaterialClass::Glass;
 }
 
-// The chain ends of a frame's mirror and glass pixel centres, and their slopes: per axis
-// the smaller difference to a neighbour whose chain ends on the same surface (as
+// Points traced through mirrors and glass at a time: bounds the buffers of a batch.
+constexpr std::size_t kChainBatch = 4096;
+
+// The chain ends of a frame's mirror and glass pixel centres; slope(): per axis the
+// smaller difference to a neighbour whose chain ends on the same surface (as
 // surface_slope does for the frame's own surfaces).
 struct ChainEnds {
   Plane<PrimaryHit> end;
-  Plane<float> slope;
   bool empty() const { return end.empty(); }
+  float slope(int x, int y) const {
+    const int w = end.width(), h = end.height();
+    const PrimaryHit& e = end(x, y);
+    if (e.bounces == 0 || is_background(e.depth)) return 0.0f;
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    auto axis = [&](int dx, int dy) {
+      float best = kInf;
+      for (int s : {-1, 1}) {
+        const int xx = x + s * dx, yy = y + s * dy;
+        if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+        const PrimaryHit& o = end(xx, yy);
+        if (o.id != e.id || o.bounces != e.bounces || is_background(o.depth)) continue;
+        best = std::min(best, std::abs(o.depth - e.depth));
+      }
+      return best < kInf ? best : 0.0f;
+    };
+    return axis(1, 0) + axis(0, 1);
+  }
 };
 
 ChainEnds chain_ends(const Frame& f, const CoverageSampler& sampler,
@@ -68,44 +88,25 @@ ChainEnds chain_ends(const Frame& f, const CoverageSampler& sampler,
     any = reflects(f.material[i]) && !(skip && (*skip)[i]);
   if (!any) return c;
   c.end = Plane<PrimaryHit>(w, h);
-  c.slope = Plane<float>(w, h, 0.0f);
   std::vector<V2d> points;
   std::vector<std::size_t> where;
   std::vector<PrimaryHit> hits;
-  for (int y0 = 0; y0 < h; y0 += kBandRows) {  // bands bound the buffers
-    points.clear();
-    where.clear();
-    for (int y = y0; y < std::min(h, y0 + kBandRows); ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                              static_cast<std::size_t>(x);
-        if (!reflects(f.material[i]) || (skip && (*skip)[i])) continue;
-        points.emplace_back(x + 0.5, y + 0.5);
-        where.push_back(i);
-      }
+  auto flush = [&] {
     hits.resize(points.size());
     if (!points.empty()) sampler.visible(f.camera, points, hits);
     rays += points.size();
     for (std::size_t k = 0; k < where.size(); ++k) c.end[where[k]] = hits[k];
+    points.clear();
+    where.clear();
+  };
+  for (std::size_t i = 0; i < f.material.size(); ++i) {
+    if (!reflects(f.material[i]) || (skip && (*skip)[i])) continue;
+    points.emplace_back(static_cast<double>(i % static_cast<std::size_t>(w)) + 0.5,
+                        static_cast<double>(i / static_cast<std::size_t>(w)) + 0.5);
+    where.push_back(i);
+    if (points.size() == kChainBatch) flush();
   }
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const PrimaryHit& e = c.end(x, y);
-      if (e.bounces == 0 || is_background(e.depth)) continue;
-      auto axis = [&](int dx, int dy) {
-        float best = kInf;
-        for (int s : {-1, 1}) {
-          const int xx = x + s * dx, yy = y + s * dy;
-          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-          const PrimaryHit& o = c.end(xx, yy);
-          if (o.id != e.id || o.bounces != e.bounces || is_background(o.depth)) continue;
-          best = std::min(best, std::abs(o.depth - e.depth));
-        }
-        return best < kInf ? best : 0.0f;
-      };
-      c.slope(x, y) = axis(1, 0) + axis(0, 1);
-    }
+  flush();
   return c;
 }
 
@@ -118,14 +119,13 @@ std::size_t coverage_working_set_bytes(int width, int height, int colors) {
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
   const std::size_t c = static_cast<std::size_t>(std::max(colors, 1));
-  // The chain ends of every pixel centre and their slopes; the chains in flight (at most
-  // every other sample of a band's pixels: point, slot and hit) and each other sample's
-  // flag.
+  // The chain ends of every pixel centre; a batch of chains in flight (point, slot and
+  // hit) and each other sample's flag.
   const std::size_t chains =
       static_cast<std::size_t>(std::max(width, 0)) *
-          static_cast<std::size_t>(std::max(height, 0)) *
-          (sizeof(PrimaryHit) + sizeof(float)) +
-      n * (kMax - kRooks) * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit) + 1);
+          static_cast<std::size_t>(std::max(height, 0)) * sizeof(PrimaryHit) +
+      kChainBatch * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit)) +
+      n * (kMax - kRooks);
   return chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
               kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
@@ -224,18 +224,21 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     if (points.empty()) return;
     sampler.intersect(f.camera, points, hits);
     if (ends.empty()) return;
-    split_points.clear();
-    split_where.clear();
+    auto flush = [&] {
+      split_hits.resize(split_points.size());
+      if (!split_points.empty()) sampler.visible(f.camera, split_points, split_hits);
+      for (std::size_t k = 0; k < split_where.size(); ++k)
+        hits[split_where[k]] = split_hits[k];
+      split_points.clear();
+      split_where.clear();
+    };
     for (std::size_t k = 0; k < points.size(); ++k)
       if (of_chained(k)) {
         split_points.push_back(points[k]);
         split_where.push_back(k);
+        if (split_points.size() == kChainBatch) flush();
       }
-    if (split_points.empty()) return;
-    split_hits.resize(split_points.size());
-    sampler.visible(f.camera, split_points, split_hits);
-    for (std::size_t k = 0; k < split_where.size(); ++k)
-      hits[split_where[k]] = split_hits[k];
+    flush();
   };
 
   for (int y0 = 0; y0 < h; y0 += kBandRows) {

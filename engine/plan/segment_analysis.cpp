@@ -53,7 +53,7 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
                         const Camera& camera_b, const Camera& camera_m, float time,
                         const decltype(PlacementOptions::highlight)& highlight,
                         const DepthTolerance& tolerance, int threads, Plane<V3f>& image_a,
-                        Plane<V3f>& image_b, Plane<V3f>& expected) {
+                        Plane<V3f>& image_b, Plane<V3f>* expected) {
   const int w = camera_m.width, h = camera_m.height;
   auto eye = [](const Camera& c) {
     return V3f(static_cast<float>(c.eye.x), static_cast<float>(c.eye.y),
@@ -84,7 +84,9 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
       image_a[i] = nonnegative(image_a[i] - carried_a + blended);
       image_b[i] = nonnegative(image_b[i] - carried_b + hm);
       // The derived frame's highlight is the blend's whole, its diffuse part half way.
-      expected[i] = nonnegative((image_a[i] + image_b[i]) * 0.5f + (blended - hm) * 0.5f);
+      if (expected)
+        (*expected)[i] =
+            nonnegative((image_a[i] + image_b[i]) * 0.5f + (blended - hm) * 0.5f);
     }
   });
 }
@@ -145,18 +147,19 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p,
   return selected;  // std::map iterates in id order: sorted
 }
 
-std::size_t analysis_working_set_bytes(int width, int height) {
+std::size_t analysis_working_set_bytes(int width, int height, bool expected_share) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  // The two warps' images and the expected one, m's depth, id, material and holes.
-  return n * (3 * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+  const std::size_t images = expected_share ? 3 : 2;  // the two warps', the expected one
+  // Those images, m's depth, id, material and holes.
+  return n * (images * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
-         // m as a frame for the antialiasing (its planes, the three resolved colours and
-         // the resolve's bands, which resolve them at once)
-         frame_bytes(width, height) + 3 * n * sizeof(V3f) +
-         coverage_working_set_bytes(width, height, 3);
+         // m as a frame for the antialiasing (its planes, the resolved colours and the
+         // resolve's bands, which resolve them at once)
+         frame_bytes(width, height) + images * n * sizeof(V3f) +
+         coverage_working_set_bytes(width, height, static_cast<int>(images));
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
@@ -206,9 +209,12 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   // warp's error is its own, the blend's is about half their difference (its distance
   // from either warp), not their whole difference (what the split decision compares,
   // as the paper).
-  Plane<V3f> expected(w, h);
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    expected[i] = (image_a[i] + image_b[i]) * 0.5f;
+  Plane<V3f> expected;
+  if (options.expected_share) {
+    expected = Plane<V3f>(w, h);
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      expected[i] = (image_a[i] + image_b[i]) * 0.5f;
+  }
   if (options.highlight) {
     const int span = key_b.index - key_a.index;
     const float time = span != 0 ? static_cast<float>(segment.middle() - key_a.index) /
@@ -216,7 +222,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                  : 0.5f;
     compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m, time,
                        options.highlight, DepthTolerance{}, options.threads, image_a,
-                       image_b, expected);
+                       image_b, options.expected_share ? &expected : nullptr);
   }
   if (options.antialias) {
     // Both warps antialiased as the derived frames will be, on m's planes.
@@ -228,10 +234,11 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     Plane<V3f> resolved_a, resolved_b, resolved_expected;
     const Plane<V3f>* in[] = {&image_a, &image_b, &expected};
     Plane<V3f>* out[] = {&resolved_a, &resolved_b, &resolved_expected};
-    options.antialias(m, in, holes, out);
+    const std::size_t planes = options.expected_share ? 3 : 2;
+    options.antialias(m, std::span(in, planes), holes, std::span(out, planes));
     image_a = std::move(resolved_a);
     image_b = std::move(resolved_b);
-    expected = std::move(resolved_expected);
+    if (options.expected_share) expected = std::move(resolved_expected);
   }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).

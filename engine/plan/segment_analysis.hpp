@@ -87,8 +87,9 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
 
 // What analyse_segment holds besides the keyframes, the metric's own working set and the
 // two warps (its `warps`, the derive workspace's in a run): the middle frame's planes,
-// the two colours and their antialiasing.
-std::size_t analysis_working_set_bytes(int width, int height);
+// the two colours (three with PlacementOptions::expected_share) and their antialiasing.
+std::size_t analysis_working_set_bytes(int width, int height,
+                                       bool expected_share = false);
 
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item
 // buffer: an 8-connected group of at least min_group of the object's pixels with

@@ -257,6 +257,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   topt.texture_cache_bytes =
       static_cast<std::size_t>(texture_cache_bytes(o.memory_budget));
   shape.texture_bytes = texture_plan_bytes(st.source.scene, topt);
+  shape.stats = !o.stats_file.empty();
   st.memory = plan_memory(render_shape(shape));
   require_budget(st.memory,
                  o.memory_budget);  // before any work: nothing is built or traced yet

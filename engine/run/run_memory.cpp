@@ -56,8 +56,9 @@ RunShape render_shape(const RenderShapeInputs& in) {
   s.recursion = in.mode == RenderMode::Hybrid;
   s.key_every = in.key_every;
   s.derive_bytes = static_cast<std::int64_t>(derive_working_set_bytes(w, h));
-  s.analysis_bytes = static_cast<std::int64_t>(
-      AnimationQualityMetric::working_set_bytes(w, h) + analysis_working_set_bytes(w, h));
+  s.analysis_bytes =
+      static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(w, h) +
+                                analysis_working_set_bytes(w, h, in.stats));
   s.filter_bytes = static_cast<std::int64_t>(
       aa == Antialiasing::Paper      ? filter_working_set_bytes(w, h)
       : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)

@@ -34,7 +34,8 @@ struct RenderShapeInputs {
   const Scene* scene = nullptr;
   std::int64_t lighting_bytes = 0;  // what the tracer's lighting keeps (upper bound)
   std::int64_t lighting_setup_bytes = 0;  // its set-up peak, the kept part included
-  std::int64_t texture_bytes = 0;  // the texture maps' cache and tables (0: none)
+  std::int64_t texture_bytes = 0;         // the texture maps' cache and tables (0: none)
+  bool stats = false;  // --stats: the segment analysis also estimates its outcome
 };
 
 RunShape render_shape(const RenderShapeInputs& in);

@@ -133,12 +133,12 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
     keys_->request(initial.b);
     prefetch_after(initial);
     if (!metric_ && initial.b - initial.a >= 2) {
-      metric_bytes_ =
-          AccountedBytes(account_,
-                         static_cast<std::int64_t>(
-                             AnimationQualityMetric::working_set_bytes(width_, height_) +
-                             analysis_working_set_bytes(width_, height_)),
-                         "the metric and the segment analysis");
+      metric_bytes_ = AccountedBytes(
+          account_,
+          static_cast<std::int64_t>(
+              AnimationQualityMetric::working_set_bytes(width_, height_) +
+              analysis_working_set_bytes(width_, height_, placement_.expected_share)),
+          "the metric and the segment analysis");
       metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_);
     }
     recursion_ = std::make_unique<SegmentRecursion>(
