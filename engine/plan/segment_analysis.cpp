@@ -46,8 +46,8 @@ V3f nonnegative(const V3f& c) {
 // highlights are predicted without shadows, so where a keyframe's highlight was
 // shadowed the comparison is off by what the shadow hid (either way); a highlight that
 // neither keyframe shows at all is predicted where m shows it. time: m between a (0) and
-// b (1). `expected` (analyse_segment's third image) gets the blend's highlight over half
-// the warps' difference. Rows in parallel (each pixel on its own).
+// b (1). `expected` (may be null: analyse_segment's third image) gets the blend of the
+// diffuse parts with the blend's highlight. Rows in parallel (each pixel on its own).
 void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
                         const Plane<std::uint8_t>& holes, const Camera& camera_a,
                         const Camera& camera_b, const Camera& camera_m, float time,
@@ -83,10 +83,14 @@ void compare_highlights(const WarpedImage& wa, const WarpedImage& wb,
           k.mixed ? ha * k.weight_a + hb * (1.0f - k.weight_a) : (&near == &wa ? ha : hb);
       image_a[i] = nonnegative(image_a[i] - carried_a + blended);
       image_b[i] = nonnegative(image_b[i] - carried_b + hm);
-      // The derived frame's highlight is the blend's whole, its diffuse part half way.
-      if (expected)
-        (*expected)[i] =
-            nonnegative((image_a[i] + image_b[i]) * 0.5f + (blended - hm) * 0.5f);
+      // The derived frame: the blend of the two diffuse parts, and the blend's
+      // highlight whole.
+      if (expected) {
+        const V3f da = image_a[i] - blended, db = image_b[i] - hm;
+        const V3f diffuse = k.mixed ? da * k.weight_a + db * (1.0f - k.weight_a)
+                                    : (&near == &wa ? da : db);
+        (*expected)[i] = nonnegative(diffuse + blended);
+      }
     }
   });
 }
@@ -204,22 +208,27 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material[i] = near.material[i];
   }
   r.hole_share = static_cast<double>(hole_count) / static_cast<double>(image_a.size());
-  // The planner's estimate of what the viewer will see: the derived frame blends the two
-  // warps, so it lies half way between them where both show a surface, and if each
-  // warp's error is its own, the blend's is about half their difference (its distance
-  // from either warp), not their whole difference (what the split decision compares,
-  // as the paper).
+  const int span = key_b.index - key_a.index;
+  const float time = span != 0 ? static_cast<float>(segment.middle() - key_a.index) /
+                                     static_cast<float>(span)
+                               : 0.5f;
+  // The planner's estimate of what the viewer will see: the derived frame is the blend
+  // of the two warps, which mixes them where both show one surface (by the time and
+  // confidence weights: about half way) and takes the nearer one elsewhere. If each
+  // warp's error is its own, the blend's is about its distance from either warp: half
+  // their difference where they mix, not their whole difference (what the split
+  // decision compares, as the paper).
   Plane<V3f> expected;
   if (options.expected_share) {
     expected = Plane<V3f>(w, h);
-    for (std::size_t i = 0; i < expected.size(); ++i)
-      expected[i] = (image_a[i] + image_b[i]) * 0.5f;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      if (holes[i]) continue;
+      const BlendPick k = blend_pick(wa, wb, i, 1.0f - time, time, DepthTolerance{});
+      expected[i] = k.mixed ? image_a[i] * k.weight_a + image_b[i] * (1.0f - k.weight_a)
+                            : (k.pick == &wa ? image_a[i] : image_b[i]);
+    }
   }
   if (options.highlight) {
-    const int span = key_b.index - key_a.index;
-    const float time = span != 0 ? static_cast<float>(segment.middle() - key_a.index) /
-                                       static_cast<float>(span)
-                                 : 0.5f;
     compare_highlights(wa, wb, holes, key_a.camera, key_b.camera, camera_m, time,
                        options.highlight, DepthTolerance{}, options.threads, image_a,
                        image_b, options.expected_share ? &expected : nullptr);
@@ -269,9 +278,14 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   if (options.expected_share) {
     aqm = AqmResult{};  // the first comparison's planes, before the second's
     t0 = std::chrono::steady_clock::now();
-    // Of all of m's pixels: the masked ones are traced, their error the trace's own.
-    const auto masked =
-        static_cast<double>(std::count(ignore.data(), ignore.data() + ignore.size(), 1));
+    // Of all of m's pixels: holes and re-traced objects are traced, their error the
+    // trace's own; the margin around the holes (masked from the metric, whose band
+    // filters spread a hole's edge) is taken to be as the rest.
+    std::size_t traced = 0;
+    for (std::size_t i = 0; i < holes.size(); ++i)
+      traced += holes[i] || std::binary_search(r.retrace_objects.begin(),
+                                               r.retrace_objects.end(), id[i]);
+    const auto masked = static_cast<double>(traced);
     r.expected_share_above_1jnd =
         share_above(metric.compare(expected, image_b, velocity).probability, 0.75,
                     &ignore) *

@@ -65,10 +65,11 @@ struct SegmentAnalysis {
   double share_above_1jnd = 0;     // of the pixels neither masked as hole nor object
   double share_above_1jnd_unmasked = 0;  // of all pixels, before masking
   // The planner's estimate of the derived frames' share above 1 JND against the truth,
-  // of all pixels (the masked ones, traced, counted as the trace's): the metric between
-  // the blend-to-be (half way between the warps, the blend's highlight on glossy
-  // surfaces) and the second warp (m's own highlight), over the unmasked pixels. -1: not
-  // estimated (PlacementOptions::expected_share off, or the camera at rest).
+  // of all pixels (holes and re-traced objects counted as the trace's): the metric
+  // between the blend-to-be (the warps mixed as the blend mixes them, the blend's
+  // highlight on glossy surfaces) and the second warp (m's own highlight), over the
+  // pixels the first comparison counts. -1: not estimated
+  // (PlacementOptions::expected_share off, or the camera at rest).
   double expected_share_above_1jnd = -1;
   double max_probability = 0;
   double hole_share = 0;                       // pixels neither warp covers at m

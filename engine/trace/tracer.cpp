@@ -331,7 +331,9 @@ void follow_chains(const Scene& scene, const Integrator& integrator, RTCScene rt
       V3f origin(0, 0, 0), dir(0, 0, 1);
       Chain& c = chains[k];
       if (going[k] && !integrator.chain_step(c.s, c.wi, c.bounces, origin, dir)) {
-        hits[k] = {c.s.object + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
+        // (No bounce at all, a depth limit of 0: the primary hit stays as it is.)
+        if (c.bounces > 0)
+          hits[k] = {c.s.object + 1, c.length, static_cast<std::uint8_t>(c.bounces)};
         going[k] = false;
         --left;
       }
