@@ -215,30 +215,36 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   };
   // The sub-samples of a pixel whose centre is chained are followed through mirrors and
   // glass; the others are primary hits (a rook of the mirror's frame that lands on the
-  // mirror takes a mirror pixel's colour, as a direct hit). `of_chained[k]`: point k's.
+  // mirror takes a mirror pixel's colour, as a direct hit). of_chained(k): point k's.
   std::vector<V2d> split_points;
   std::vector<std::size_t> split_where;
   std::vector<PrimaryHit> split_hits;
   auto trace = [&](std::span<const V2d> points, std::span<PrimaryHit> hits,
                    auto&& of_chained) {
     if (points.empty()) return;
-    sampler.intersect(f.camera, points, hits);
-    if (ends.empty()) return;
-    auto flush = [&] {
-      split_hits.resize(split_points.size());
-      if (!split_points.empty()) sampler.visible(f.camera, split_points, split_hits);
-      for (std::size_t k = 0; k < split_where.size(); ++k)
-        hits[split_where[k]] = split_hits[k];
-      split_points.clear();
-      split_where.clear();
-    };
-    for (std::size_t k = 0; k < points.size(); ++k)
-      if (of_chained(k)) {
-        split_points.push_back(points[k]);
-        split_where.push_back(k);
-        if (split_points.size() == kChainBatch) flush();
-      }
-    flush();
+    if (ends.empty()) {
+      sampler.intersect(f.camera, points, hits);
+      return;
+    }
+    // The points of each kind in batches, each traced once.
+    for (const bool through : {false, true}) {
+      const auto& trace_of = through ? sampler.visible : sampler.intersect;
+      auto flush = [&] {
+        split_hits.resize(split_points.size());
+        if (!split_points.empty()) trace_of(f.camera, split_points, split_hits);
+        for (std::size_t k = 0; k < split_where.size(); ++k)
+          hits[split_where[k]] = split_hits[k];
+        split_points.clear();
+        split_where.clear();
+      };
+      for (std::size_t k = 0; k < points.size(); ++k)
+        if (static_cast<bool>(of_chained(k)) == through) {
+          split_points.push_back(points[k]);
+          split_where.push_back(k);
+          if (split_points.size() == kChainBatch) flush();
+        }
+      flush();
+    }
   };
 
   for (int y0 = 0; y0 < h; y0 += kBandRows) {

@@ -34,6 +34,27 @@ struct alignas(64) Packet {
   int valid[16];
 };
 
+// Lane k of packet p: a ray from origin along dir, to infinity, traced where valid. An
+// invalid lane holds a harmless ray as well: Embree's AVX2 build splits a 16-wide packet
+// in two and asserts that every lane of a half it traverses is a valid ray.
+void set_lane(Packet& p, int k, const V3f& origin, const V3f& dir, bool valid) {
+  p.valid[k] = valid ? -1 : 0;
+  p.rh.ray.org_x[k] = origin.x;
+  p.rh.ray.org_y[k] = origin.y;
+  p.rh.ray.org_z[k] = origin.z;
+  p.rh.ray.dir_x[k] = dir.x;
+  p.rh.ray.dir_y[k] = dir.y;
+  p.rh.ray.dir_z[k] = dir.z;
+  p.rh.ray.tnear[k] = 0.0f;
+  p.rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+  p.rh.ray.mask[k] = 0xFFFFFFFFu;
+  p.rh.ray.flags[k] = 0;
+  p.rh.ray.time[k] = 0.0f;
+  p.rh.ray.id[k] = static_cast<unsigned>(k);
+  p.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+  p.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+}
+
 // Fills a packet of up to 16 primary rays from image points; returns how many are valid.
 template <class PointAt>
 int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
@@ -43,22 +64,11 @@ int fill_packet(Packet& p, const Camera& cam, int count, PointAt&& point_at) {
   for (int k = 0; k < 16; ++k) {
     double u = 0, v = 0;
     const bool ok = k < count && point_at(k, u, v);
-    p.valid[k] = ok ? -1 : 0;
     const Imath::V3d d = cam.ray_direction(u, v);
-    p.rh.ray.org_x[k] = eye.x;
-    p.rh.ray.org_y[k] = eye.y;
-    p.rh.ray.org_z[k] = eye.z;
-    p.rh.ray.dir_x[k] = static_cast<float>(d.x);
-    p.rh.ray.dir_y[k] = static_cast<float>(d.y);
-    p.rh.ray.dir_z[k] = static_cast<float>(d.z);
-    p.rh.ray.tnear[k] = 0.0f;
-    p.rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-    p.rh.ray.mask[k] = 0xFFFFFFFFu;
-    p.rh.ray.flags[k] = 0;
-    p.rh.ray.time[k] = 0.0f;
-    p.rh.ray.id[k] = static_cast<unsigned>(k);
-    p.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    p.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    set_lane(
+        p, k, eye,
+        V3f(static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)),
+        ok);
     n += ok ? 1 : 0;
   }
   return n;
@@ -337,21 +347,7 @@ void follow_chains(const Scene& scene, const Integrator& integrator, RTCScene rt
         going[k] = false;
         --left;
       }
-      q.valid[k] = going[k] ? -1 : 0;
-      q.rh.ray.org_x[k] = origin.x;
-      q.rh.ray.org_y[k] = origin.y;
-      q.rh.ray.org_z[k] = origin.z;
-      q.rh.ray.dir_x[k] = dir.x;
-      q.rh.ray.dir_y[k] = dir.y;
-      q.rh.ray.dir_z[k] = dir.z;
-      q.rh.ray.tnear[k] = 0.0f;
-      q.rh.ray.tfar[k] = going[k] ? std::numeric_limits<float>::infinity() : 0.0f;
-      q.rh.ray.mask[k] = 0xFFFFFFFFu;
-      q.rh.ray.flags[k] = 0;
-      q.rh.ray.time[k] = 0.0f;
-      q.rh.ray.id[k] = static_cast<unsigned>(k);
-      q.rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      q.rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      set_lane(q, k, origin, dir, going[k]);
       if (going[k]) c.wi = dir;
     }
     if (left == 0) break;
