@@ -13,7 +13,7 @@ target_link_libraries(render_cli_test PRIVATE wt_run)  # the engine's defaults
 wt_cli_test(aqm_cli_test)
 wt_cli_test(chunk_cli_test)
 wt_cli_test(bench_cli_test)
-# The two 10,000-frame runs take 5-8 minutes each beside one another on two cores.
+# The two 10,000-frame runs take 2-5 minutes each beside one another on two cores.
 wt_cli_test(memory_cli_test TIMEOUT 1500)
 wt_cli_test(hybrid_cli_test)
 wt_cli_test(resume_cli_test)

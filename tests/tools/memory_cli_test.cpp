@@ -129,23 +129,25 @@ TEST_F(MemoryCli, NonsenseBudgetsAreRefusedNamingTheOption) {
   }
 }
 
-// 10,000 frames at 320x240 (the camera keeps its speed: --repeat) inside a 256 MiB
-// budget; peak RSS grows from a 500-frame run by less than one frame's planes.
+// 10,000 frames at 160x120 (the camera keeps its speed: --repeat) inside a 256 MiB
+// budget; peak RSS grows from a 500-frame run by less than one frame's planes. (At
+// 320x240 the run took 5-7 minutes of the suite; what grows with the frame count grows
+// at any size.)
 TEST_F(MemoryCli, TenThousandFramesStayInsideTheBudget) {
   expect_flat_peak_rss(
-      {"--scene", "cornell", "--size", "320x240", "--mode", "fixed", "--repeat", "200",
+      {"--scene", "cornell", "--size", "160x120", "--mode", "fixed", "--repeat", "200",
        "--memory", "256M", "--pipe", "rgb24", "--quiet", "--threads", "2"},
-      256ll << 20, 320ll * 240 * (2 * 12 + 4 + 4 + 2));
+      256ll << 20, 160ll * 120 * (2 * 12 + 4 + 4 + 2));
 }
 
-// The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 96x72
-// keeps the test short) inside a 128 MiB budget: the recursion's pending keyframes, the
-// metric and the analysis are planned, and nothing grows with the frame count (a
-// 500-frame run peaks within 2 MiB of it, about 8 frames' planes at this size: RSS moves
-// by allocator noise).
+// The hybrid over 10,000 frames (of the atrium played forth and back 51 times; 64x48
+// keeps the test short: 96x72 took 5-7 minutes) inside a 128 MiB budget: the recursion's
+// pending keyframes, the metric and the analysis are planned, and nothing grows with the
+// frame count (a 500-frame run peaks within 2 MiB of it, about 18 frames' planes at this
+// size: RSS moves by allocator noise).
 TEST_F(MemoryCli, TenThousandFramesOfTheHybridStayInsideTheBudget) {
   expect_flat_peak_rss(
-      {"--scene", "atrium", "--size", "96x72", "--mode", "hybrid", "--repeat", "51",
+      {"--scene", "atrium", "--size", "64x48", "--mode", "hybrid", "--repeat", "51",
        "--memory", "128M", "--pipe", "rgb24", "--quiet", "--threads", "2"},
       128ll << 20, 2ll << 20);
 }
