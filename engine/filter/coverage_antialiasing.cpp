@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -20,12 +21,9 @@ constexpr int kBandRows = 32;  // rows resolved at a time: bounds the buffers
 constexpr int kLookup = 2;     // the nearest same-surface pixel within a 5 x 5
 struct Band {
   std::vector<V2d> points;
-  std::vector<PrimaryHit> hits;       // kRooks per pixel of the band
-  std::vector<float> slope;           // per pixel of the band
-  std::vector<int> silhouettes;       // pixels of the band (index in the band)
-  std::vector<int> counts;            // samples of each: the rooks, or all
-  std::vector<int> candidates;        // pixels whose rooks are traced (index in the band)
-  std::vector<std::size_t> rooks_of;  // each silhouette's candidate (its rooks' hits)
+  std::vector<PrimaryHit> hits;         // kRooks per silhouette of the band
+  std::vector<int> silhouettes;         // pixels of the band (index in the band)
+  std::vector<int> counts;              // samples of each: the rooks, or all
   std::vector<std::size_t> first_more;  // where each one's other samples start
   std::vector<V2d> more_points;         // samples - kRooks per pixel whose rooks disagree
   std::vector<std::uint8_t> more_of;    // 1: the point's pixel centre is chained
@@ -52,6 +50,23 @@ bool reflects(std::uint8_t material) {
 
 // Points traced through mirrors and glass at a time: bounds the buffers of a batch.
 constexpr std::size_t kChainBatch = 4096;
+
+// A pixel's state in the detection.
+constexpr std::uint8_t kQueued = 1;      // its rooks are (to be) traced
+constexpr std::uint8_t kSilhouette = 2;  // a rook leaves its centre's surface
+constexpr std::uint8_t kSeed = 4;        // queued first: next to another surface
+constexpr std::uint8_t kProbe = 8;       // to be probed
+
+// The rook a pixel probes, or -1 for none. (x + 2 y) mod 5 runs through all five values
+// along every row, column, diagonal and anti-diagonal (its steps 1, 2, 3 and -1 along
+// them are prime to 5), so each of those lines probes all four rooks within five pixels:
+// a line thinner than a pixel in such a direction meets a probe on its side of the
+// pixel centres. (No 4 x 4 table can do that for both diagonals.) The fifth value probes
+// nothing: 0.8 rays a pixel.
+int probe_rook(int x, int y) {
+  const int k = (x + 2 * y) % 5;
+  return k < 4 ? k : -1;
+}
 
 // The chain ends of a frame's mirror and glass pixel centres; slope(): per axis the
 // smaller difference to a neighbour whose chain ends on the same surface (as
@@ -115,7 +130,7 @@ ChainEnds chain_ends(const Frame& f, const CoverageSampler& sampler,
 std::size_t coverage_working_set_bytes(int width, int height, int colors) {
   const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
   constexpr std::size_t kMax = 16;
-  // Rook points and hits and a slope per pixel; for every pixel of a band at most: the
+  // Rook points and hits of a band's silhouettes; for every pixel of a band at most: the
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
   const std::size_t c = static_cast<std::size_t>(std::max(colors, 1));
@@ -126,7 +141,17 @@ std::size_t coverage_working_set_bytes(int width, int height, int colors) {
           static_cast<std::size_t>(std::max(height, 0)) * sizeof(PrimaryHit) +
       kChainBatch * (sizeof(V2d) + sizeof(std::size_t) + sizeof(PrimaryHit)) +
       n * (kMax - kRooks);
-  return chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit)) + sizeof(float)) +
+  // The detection: a state per pixel and the queue of pixels to ask (each pixel at most
+  // once), a batch of probes (point, pixel, hit) and of rooks (the pixels, their points
+  // and hits).
+  const std::size_t pixels = static_cast<std::size_t>(std::max(width, 0)) *
+                             static_cast<std::size_t>(std::max(height, 0));
+  const std::size_t detection =
+      pixels * (1 + sizeof(int)) +
+      kChainBatch * (sizeof(V2d) + sizeof(int) + sizeof(PrimaryHit)) +
+      kChainBatch / kRooks * sizeof(int) +
+      kChainBatch * (sizeof(V2d) + sizeof(PrimaryHit));
+  return detection + chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit))) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
               kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
          n * kMax * (sizeof(V2d) + sizeof(std::size_t) + sizeof(V3f));
@@ -171,6 +196,9 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     throw Error("coverage antialiasing: depth_tolerance must be finite and >= 0");
   if (skip && (skip->width() != w || skip->height() != h))
     throw Error("coverage antialiasing: the skip mask differs from the frame's size");
+  if (static_cast<std::int64_t>(w) * h > std::numeric_limits<int>::max())
+    throw Error("coverage antialiasing: frame " + std::to_string(f.index) +
+                " has more pixels than it can index");
   if (!sampler.intersect || !sampler.shade)
     throw Error("coverage antialiasing: the sampler has no tracer");
   const bool chains = static_cast<bool>(sampler.visible);
@@ -182,6 +210,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   CoverageStats& st = stats ? *stats : local;
   st = CoverageStats{};
   const float tol = options.depth_tolerance;
+  const int threads = std::max(1, options.threads);
   const std::size_t extra = static_cast<std::size_t>(samples - kRooks);
   Band b;
   const ChainEnds ends = chains ? chain_ends(f, sampler, skip, st.rays) : ChainEnds{};
@@ -210,6 +239,18 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
         const int qx = x + dx, qy = y + dy;
         if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
         if (!chained(qx, qy) || !c.holds(ends.end(qx, qy), tol, 1.5f)) return true;
+      }
+    return false;
+  };
+  // Whether a direct pixel's neighbours' centres show another surface than its own.
+  auto centre_edge = [&](int x, int y) {
+    const Seen c = direct(x, y);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int qx = x + dx, qy = y + dy;
+        if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+        if (!c.holds(PrimaryHit{f.id(qx, qy), f.depth(qx, qy), 0}, tol, 1.5f))
+          return true;
       }
     return false;
   };
@@ -247,64 +288,168 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     }
   };
 
+  // 1. Detection, over the whole frame: the pixels whose rooks leave their centre's
+  // surface (a rook pattern of the reference's sub-pixel positions). A pixel's verdict
+  // depends on its own rooks only; which pixels are asked depends on the mode.
+  Plane<std::uint8_t> state(w, h);
+  std::vector<int> queue;  // pixels whose rooks are to be traced, in the order queued
+  queue.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // each once
+  auto eligible = [&](int x, int y) {
+    if (skip && (*skip)(x, y)) return false;
+    return !chained(x, y) || chain_edge(x, y);
+  };
+  auto enqueue = [&](int x, int y) {
+    std::uint8_t& s = state(x, y);
+    if (s & kQueued) return;
+    s |= kQueued;
+    queue.push_back(y * w + x);
+  };
+  auto rook_point = [&](int x, int y, int k) {
+    return V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
+               y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
+  };
+  if (options.detection == CoverageDetection::Rooks) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (eligible(x, y)) enqueue(x, y);
+  } else {
+    // Seeds: a pixel whose neighbours' centres show another surface (a mirror pixel is
+    // eligible only so: chain_edge), or whose probe (one rook, a different one from
+    // pixel to pixel along rows, columns and diagonals) does. Each row is judged on its
+    // own (in parallel); the queue takes them in raster order.
+    const bool probing = options.detection == CoverageDetection::Probes;
+    parallel_for(h, threads, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        if (!eligible(x, y)) continue;
+        if (chained(x, y) || centre_edge(x, y))
+          state(x, y) |= kSeed;
+        else if (probing && probe_rook(x, y) >= 0)
+          state(x, y) |= kProbe;
+      }
+    });
+    std::vector<V2d> probe_points;
+    std::vector<int> probe_pixels;
+    std::vector<PrimaryHit> probe_hits;
+    std::vector<std::uint8_t> probe_off;
+    auto flush_probes = [&] {
+      const std::size_t n = probe_points.size();
+      probe_hits.resize(n);
+      probe_off.assign(n, 0);
+      if (n > 0) sampler.intersect(f.camera, probe_points, probe_hits);
+      st.rays += n;
+      st.probes += n;
+      parallel_for(static_cast<int>((n + 255) / 256), threads, [&](int t) {
+        const std::size_t lo = 256 * static_cast<std::size_t>(t),
+                          hi = std::min(n, lo + 256);
+        for (std::size_t k = lo; k < hi; ++k) {
+          const int x = probe_pixels[k] % w, y = probe_pixels[k] / w;
+          probe_off[k] = direct(x, y).holds(probe_hits[k], tol, 1.0f) ? 0 : 1;
+        }
+      });
+      for (std::size_t k = 0; k < n; ++k)
+        if (probe_off[k]) enqueue(probe_pixels[k] % w, probe_pixels[k] / w);
+      probe_points.clear();
+      probe_pixels.clear();
+    };
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::uint8_t s = state(x, y);
+        if (s & kSeed) {
+          enqueue(x, y);
+        } else if (s & kProbe) {
+          probe_points.push_back(rook_point(x, y, probe_rook(x, y)));
+          probe_pixels.push_back(y * w + x);
+          if (probe_points.size() == kChainBatch) flush_probes();
+        }
+      }
+    flush_probes();
+  }
+  // The queue in batches; a silhouette found while growing queues its neighbours, so
+  // that a feature thinner than a pixel is followed from where a seed found it. The set
+  // of pixels asked is the closure of the seeds (unique): the same for any batching.
+  const bool grow = options.detection != CoverageDetection::Rooks;
+  std::vector<V2d> rook_points;
+  std::vector<PrimaryHit> rook_hits;
+  std::vector<int> batch;
+  for (std::size_t head = 0; head < queue.size();) {
+    const std::size_t end = std::min(queue.size(), head + kChainBatch / kRooks);
+    batch.assign(queue.begin() + static_cast<std::ptrdiff_t>(head),
+                 queue.begin() + static_cast<std::ptrdiff_t>(end));
+    head = end;
+    rook_points.resize(batch.size() * kRooks);
+    rook_hits.resize(batch.size() * kRooks);
+    for (std::size_t c = 0; c < batch.size(); ++c)
+      for (int k = 0; k < kRooks; ++k)
+        rook_points[c * kRooks + static_cast<std::size_t>(k)] =
+            rook_point(batch[c] % w, batch[c] / w, k);
+    trace(rook_points, rook_hits, [&](std::size_t k) {
+      const int i = batch[k / kRooks];
+      return chained(i % w, i / w);
+    });
+    st.rays += rook_points.size();
+    st.candidates += batch.size();
+    // A pixel whose rooks all show its centre's surface keeps its colour (judged in
+    // parallel; the growth follows in the batch's order).
+    parallel_for(static_cast<int>((batch.size() + 63) / 64), threads, [&](int t) {
+      const std::size_t lo = 64 * static_cast<std::size_t>(t),
+                        hi = std::min(batch.size(), lo + 64);
+      for (std::size_t c = lo; c < hi; ++c) {
+        const int x = batch[c] % w, y = batch[c] / w;
+        const PrimaryHit* r = &rook_hits[c * kRooks];
+        const Seen centre = seen(x, y);
+        bool on_centre = true;
+        for (int k = 0; k < kRooks; ++k)
+          on_centre = on_centre && centre.holds(r[k], tol, 1.0f);
+        if (!on_centre) state(x, y) |= kSilhouette;
+      }
+    });
+    for (std::size_t c = 0; c < batch.size(); ++c) {
+      const int x = batch[c] % w, y = batch[c] / w;
+      if (!(state(x, y) & kSilhouette)) continue;
+      if (!grow) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h || (state(qx, qy) & kQueued))
+            continue;
+          if (eligible(qx, qy)) enqueue(qx, qy);
+        }
+    }
+  }
+  queue = {};
+
   for (int y0 = 0; y0 < h; y0 += kBandRows) {
     const int y1 = std::min(h, y0 + kBandRows);
-    const std::size_t n = static_cast<std::size_t>(y1 - y0) * static_cast<std::size_t>(w);
-    // 1. Detection: the rooks of every pixel of the band (tracing them only next to
-    // another surface's pixel centre measured no faster on the conference room and
-    // missed thin features: 3.89 % above 1 JND against 3.79 %).
-    b.slope.resize(n);
-    b.candidates.clear();
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i =
-            static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(w) +
-            static_cast<std::size_t>(x);
-        b.slope[i] = seen(x, y).slope;
-        if (skip && (*skip)(x, y)) continue;
-        if (chained(x, y) && !chain_edge(x, y)) continue;
-        b.candidates.push_back(static_cast<int>(i));
-      }
-    const std::size_t ncand = b.candidates.size();
-    b.points.resize(ncand * kRooks);
-    b.hits.resize(ncand * kRooks);
-    for (std::size_t c = 0; c < ncand; ++c) {
-      const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
-      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
-      const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      for (int k = 0; k < kRooks; ++k)
-        b.points[c * kRooks + static_cast<std::size_t>(k)] =
-            V2d(x + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].x),
-                y + static_cast<double>(sampler.offsets[static_cast<std::size_t>(k)].y));
-    }
-    trace(b.points, b.hits, [&](std::size_t k) {
-      const std::size_t i = static_cast<std::size_t>(b.candidates[k / kRooks]);
-      return chained(static_cast<int>(i % static_cast<std::size_t>(w)),
-                     y0 + static_cast<int>(i / static_cast<std::size_t>(w)));
-    });
-    st.rays += ncand * kRooks;
-    // A pixel whose rooks all show its centre's surface keeps its colour. One whose
-    // rooks agree with each other on another surface is their mean (as the reference,
-    // which never sees the centre); one whose rooks disagree gets all the samples.
+    // The band's silhouettes, their rooks traced again (a few per cent of the pixels:
+    // cheaper than holding every candidate's hits).
     b.silhouettes.clear();
-    b.counts.clear();
-    b.rooks_of.clear();
-    for (std::size_t c = 0; c < ncand; ++c) {
-      const std::size_t i = static_cast<std::size_t>(b.candidates[c]);
-      const int x = static_cast<int>(i % static_cast<std::size_t>(w));
-      const int y = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
-      const PrimaryHit* r = &b.hits[c * kRooks];
-      const Seen centre = seen(x, y);
-      bool on_centre = true, agree = true;
-      for (int k = 0; k < kRooks; ++k) {
-        on_centre = on_centre && centre.holds(r[k], tol, 1.0f);
-        agree = agree && on_surface(r[0].id, r[0].depth, b.slope[i], r[k], tol, 1.0f,
-                                    r[0].bounces);
-      }
-      if (on_centre) continue;
-      b.silhouettes.push_back(static_cast<int>(i));
-      b.rooks_of.push_back(c);
-      b.counts.push_back(agree ? kRooks : samples);
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x)
+        if (state(x, y) & kSilhouette) b.silhouettes.push_back((y - y0) * w + x);
+    const std::size_t nsil = b.silhouettes.size();
+    b.points.resize(nsil * kRooks);
+    b.hits.resize(nsil * kRooks);
+    for (std::size_t e = 0; e < nsil; ++e)
+      for (int k = 0; k < kRooks; ++k)
+        b.points[e * kRooks + static_cast<std::size_t>(k)] =
+            rook_point(b.silhouettes[e] % w, y0 + b.silhouettes[e] / w, k);
+    trace(b.points, b.hits, [&](std::size_t k) {
+      const int i = b.silhouettes[k / kRooks];
+      return chained(i % w, y0 + i / w);
+    });
+    st.rays += b.points.size();
+    // One whose rooks agree with each other on another surface is their mean (as the
+    // reference, which never sees the centre); one whose rooks disagree gets all the
+    // samples.
+    b.counts.resize(nsil);
+    for (std::size_t e = 0; e < nsil; ++e) {
+      const PrimaryHit* r = &b.hits[e * kRooks];
+      const float slope = seen(b.silhouettes[e] % w, y0 + b.silhouettes[e] / w).slope;
+      bool agree = true;
+      for (int k = 1; k < kRooks; ++k)
+        agree = agree &&
+                on_surface(r[0].id, r[0].depth, slope, r[k], tol, 1.0f, r[0].bounces);
+      b.counts[e] = agree ? kRooks : samples;
     }
     const std::size_t m = b.silhouettes.size();
     if (m == 0) continue;
@@ -334,14 +479,14 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     const std::size_t stride = static_cast<std::size_t>(samples);
     b.colors.assign(nc * m * stride, V3f(0, 0, 0));
     b.shaded.assign(m * stride, 0);
-    parallel_for(static_cast<int>(m), 2, [&](int ei) {
+    parallel_for(static_cast<int>(m), threads, [&](int ei) {
       const auto e = static_cast<std::size_t>(ei);
       const std::size_t i = static_cast<std::size_t>(b.silhouettes[e]);
       const int px = static_cast<int>(i % static_cast<std::size_t>(w));
       const int py = y0 + static_cast<int>(i / static_cast<std::size_t>(w));
       for (int k = 0; k < b.counts[e]; ++k) {
         const auto ks = static_cast<std::size_t>(k);
-        const PrimaryHit& hit = k < kRooks ? b.hits[b.rooks_of[e] * kRooks + ks]
+        const PrimaryHit& hit = k < kRooks ? b.hits[e * kRooks + ks]
                                            : b.more_hits[b.first_more[e] + ks - kRooks];
         const double u = px + static_cast<double>(sampler.offsets[ks].x);
         const double v = py + static_cast<double>(sampler.offsets[ks].y);

@@ -9,10 +9,15 @@
 // once the display clamps them). Sub-pixel visibility is cheap (primary rays in coherent
 // packets: tens of millions a second), shading is not. So, per frame:
 // 1. detection: primary rays through the four rook positions of the reference's
-//    sub-pixel pattern, in every pixel; a pixel is a silhouette when one of them finds
-//    another surface than its centre (another id, or a depth off the centre's surface by
-//    more than the tolerance and the local slope) - which also finds features thinner
-//    than a pixel that no pixel centre hits;
+//    sub-pixel pattern; a pixel is a silhouette when one of them finds another surface
+//    than its centre (another id, or a depth off the centre's surface by more than the
+//    tolerance and the local slope) - which also finds features thinner than a pixel
+//    that no pixel centre hits. The rooks are traced where a silhouette can be: next to
+//    a pixel centre of another surface, where one probing rook (one ray a pixel) finds
+//    another surface, and around every silhouette found, until no new one is found, so
+//    that a thin feature is followed from wherever a centre or a probe met it
+//    (CoverageDetection; every pixel's rooks, as the reference traces them, is a bench
+//    row);
 // 2. silhouette pixels get the other twelve positions (all sixteen of the reference's
 //    pattern: where the reference refines a pixel, both see the same samples);
 // 3. each sub-sample takes its surface's colour from the frame itself: bilinear among the
@@ -53,22 +58,32 @@ struct CoverageSampler {
   // material plane) is judged by what it shows there, so that edges seen in a mirror or
   // through a lens are resolved as the edges the camera sees directly; empty: such
   // pixels keep their colour unless the mirror's own outline crosses them.
-  std::function<void(const Camera&, std::span<const V2d>, std::span<PrimaryHit>)>
-      visible;
+  std::function<void(const Camera&, std::span<const V2d>, std::span<PrimaryHit>)> visible;
   std::span<const V2f> offsets;  // 4 to 16, in [0, 1)^2 from the pixel's corner
 };
 
+// Which pixels' rooks are traced to find the silhouettes.
+enum class CoverageDetection {
+  Rooks,   // every pixel's (as the reference does)
+  Grow,    // those next to another surface's centre, and around every silhouette found
+  Probes,  // as Grow, and one rook of every other pixel as a seed
+};
+
 struct CoverageOptions {
+  CoverageDetection detection = CoverageDetection::Probes;
   int samples = 16;  // sub-samples of a silhouette pixel (4 .. the sampler's offsets)
   // A sub-sample on the centre's object lies on its surface when its depth is within this
   // share of the centre's, plus the surface's depth change over a pixel.
   float depth_tolerance = 0.02f;
+  int threads = 2;  // of the resolve's own loops (the sampler's rays use the tracer's)
 };
 
 struct CoverageStats {
   std::size_t silhouette_pixels = 0;  // resolved from sub-samples
   std::size_t shaded_samples = 0;     // sub-samples no pixel nearby could colour
   std::size_t rays = 0;               // primary rays (detection and silhouettes)
+  std::size_t candidates = 0;         // pixels whose rooks the detection traced
+  std::size_t probes = 0;             // single-rook probes of the detection
 };
 
 // out: the antialiased colour of `frame` (resized to the frame's size). Needs the frame's

@@ -38,8 +38,6 @@
 
 namespace wt {
 
-namespace {
-
 // The tracer's primary rays and shading at the reference's sub-pixel positions, as the
 // coverage antialiasing asks for them.
 CoverageSampler coverage_sampler(const Tracer& tracer) {
@@ -53,6 +51,8 @@ CoverageSampler coverage_sampler(const Tracer& tracer) {
   s.offsets = reference_subpixel_pattern().offsets;
   return s;
 }
+
+namespace {
 
 std::unique_ptr<VideoSink> open_video(const RunOptions& o, double fps, float exposure) {
   switch (o.video) {
@@ -403,13 +403,17 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   std::unique_ptr<VideoSink> video =
       open_video(o, viewing.fps, static_cast<float>(viewing.exposure));
   const CoverageSampler sampler = coverage_sampler(tracer);
+  CoverageOptions coverage_options;
+  coverage_options.detection = o.coverage_detection;
+  coverage_options.threads = resolve_threads(o.threads);
   PlacementOptions placement = o.placement;
   if (st.antialiasing == Antialiasing::Coverage)
-    placement.antialias =
-        [&sampler](const Frame& f, std::span<const Plane<V3f>* const> colors,
-                   const Plane<std::uint8_t>& skip, std::span<Plane<V3f>* const> out) {
-          coverage_antialias(f, colors, sampler, CoverageOptions{}, out, nullptr, &skip);
-        };
+    placement.antialias = [&sampler, coverage_options](
+                              const Frame& f, std::span<const Plane<V3f>* const> colors,
+                              const Plane<std::uint8_t>& skip,
+                              std::span<Plane<V3f>* const> out) {
+      coverage_antialias(f, colors, sampler, coverage_options, out, nullptr, &skip);
+    };
   placement.threads = o.threads;  // 0: every core
   // The planner's estimate of the derived frames' error is a figure of the stats.
   placement.expected_share = !o.stats_file.empty();
@@ -441,7 +445,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                         Plane<V3f>& out) {
       CoverageStats cs;
       coverage_antialias(*window[static_cast<std::size_t>(centre)], sampler,
-                         CoverageOptions{}, out, &cs);
+                         coverage_options, out, &cs);
       return StreamConfig::FilterReport{cs.silhouette_pixels, cs.shaded_samples, cs.rays};
     };
     config.filter_bytes =

@@ -46,7 +46,9 @@ struct RunOptions {
   int threads = 0;             // 0: all cores
   std::int64_t memory_budget = std::int64_t{1} << 30;
   Antialiasing antialiasing = Antialiasing::Coverage;  // never applied in reference mode
-  float sigma_space = 0.65f, sigma_time = 2.0f;        // the paper's filter
+  // Which pixels the coverage antialiasing asks for sub-pixel visibility.
+  CoverageDetection coverage_detection = CoverageDetection::Probes;
+  float sigma_space = 0.65f, sigma_time = 2.0f;  // the paper's filter
   // Derived frames: the diffuse surfaces that re-traced mirror and glass rays hit take
   // their shading from the keyframes that saw them (false: shaded by the tracer).
   bool keyframe_shading = true;
@@ -116,7 +118,7 @@ struct RunSummary {
   int keyframes = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0,
       at_rest = 0;
   double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0, aqm_seconds = 0,
-         output_seconds = 0;  // summed over the frames written
+         output_seconds = 0;           // summed over the frames written
   std::uint64_t primary_rays = 0;      // of the frames written
   std::uint64_t all_primary_rays = 0;  // of every frame rendered
   std::size_t traced_pixels = 0;
@@ -164,5 +166,9 @@ class RenderRun {
 
 // Set-up, hooks.setup, then the run.
 RunSummary render_walkthrough(const RunOptions& options, const RunHooks& hooks = {});
+
+// The tracer's rays as the coverage antialiasing asks for them (the run's sampler; the
+// benches use the same).
+CoverageSampler coverage_sampler(const Tracer& tracer);
 
 }  // namespace wt

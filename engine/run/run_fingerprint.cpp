@@ -75,7 +75,8 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
     << number(v.ambient_lux) << " exposure " << number(v.exposure) << " tracking "
     << to_string(v.tracking) << '\n';
   t << "antialiasing=" << antialiasing_name(o.antialiasing) << " sigma "
-    << number(o.sigma_space) << ' ' << number(o.sigma_time) << '\n';
+    << number(o.sigma_space) << ' ' << number(o.sigma_time) << " detection "
+    << coverage_detection_name(o.coverage_detection) << '\n';
   t << "secondary_shading=" << (o.keyframe_shading ? "keyframes" : "trace") << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half") << ", png "
     << (o.png16 ? 16 : 8) << '\n';

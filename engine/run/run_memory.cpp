@@ -30,6 +30,22 @@ Antialiasing parse_antialiasing(const std::string& word) {
   throw UsageError("--filter '" + word + "': expected coverage, paper or none");
 }
 
+CoverageDetection parse_coverage_detection(const std::string& word) {
+  if (word == "probes") return CoverageDetection::Probes;
+  if (word == "grow") return CoverageDetection::Grow;
+  if (word == "rooks") return CoverageDetection::Rooks;
+  throw UsageError("--coverage-detection '" + word + "': expected probes, grow or rooks");
+}
+
+const char* coverage_detection_name(CoverageDetection d) {
+  switch (d) {
+    case CoverageDetection::Probes: return "probes";
+    case CoverageDetection::Grow: return "grow";
+    case CoverageDetection::Rooks: return "rooks";
+  }
+  return "?";
+}
+
 const char* antialiasing_name(Antialiasing a) {
   switch (a) {
     case Antialiasing::None: return "none";

@@ -3,6 +3,7 @@
 // run, at what size, with which outputs. Shared by `render` (which enforces it) and
 // `info` (which prints it).
 #include "budgets/memory_plan.hpp"
+#include "engine/filter/coverage_antialiasing.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/stream/frame_source.hpp"
 
@@ -17,6 +18,8 @@ enum class Antialiasing { None, Coverage, Paper };
 // "none", "coverage", "paper"; throws wt::UsageError naming --filter otherwise.
 Antialiasing parse_antialiasing(const std::string& word);
 const char* antialiasing_name(Antialiasing a);
+CoverageDetection parse_coverage_detection(const std::string& word);
+const char* coverage_detection_name(CoverageDetection d);
 // What a mode's frames get: reference frames none, whatever was asked.
 inline Antialiasing effective_antialiasing(Antialiasing a, RenderMode mode) {
   return mode == RenderMode::Reference ? Antialiasing::None : a;

@@ -149,16 +149,22 @@ TEST(CoverageAntialiasing, SilhouettesApproachTheBoxMeanOfThePixelAndInteriorsSt
   EXPECT_LE(stats.silhouette_pixels, static_cast<std::size_t>(edges));
 }
 
-TEST(CoverageAntialiasing, ABarThinnerThanAPixelThatNoCentreSeesKeepsItsEnergyAndWidth) {
-  // A vertical bar a third of a pixel wide, between two columns of pixel centres.
-  const Camera cam = forward_camera(V3d(0, 0, 0), 48, 32);
+// A vertical bar a third of a pixel wide, between two columns of pixel centres of
+// bar_camera(): the border between columns 23 and 24 on the bar's plane.
+Camera bar_camera() { return forward_camera(V3d(0, 0, 0), 48, 32); }
+PanelScene bar_no_centre_sees(const Camera& cam) {
   const double z = 4.0;
-  // The border between columns 23 and 24 on the bar's plane, and a pixel's width there.
   const double centre = cam.unproject(24.0, 16.0, z).x;
-  const double px = std::abs(cam.unproject(25.0, 16.0, z).x - centre);
+  const double px = std::abs(cam.unproject(25.0, 16.0, z).x - centre);  // a pixel there
   PanelScene s;
   s.panels.push_back(Panel{z, centre - px / 6, centre + px / 6, -10, 10, 2, 0,
                            [](double, double) { return grey(2.0f); }});
+  return s;
+}
+
+TEST(CoverageAntialiasing, ABarThinnerThanAPixelThatNoCentreSeesKeepsItsEnergyAndWidth) {
+  const Camera cam = bar_camera();
+  const PanelScene s = bar_no_centre_sees(cam);
   const Frame frame = s.render(cam);
   for (std::size_t i = 0; i < frame.id.size(); ++i)
     ASSERT_EQ(frame.id[i], 0u) << "a pixel centre sees the bar";
@@ -292,10 +298,119 @@ TEST(CoverageAntialiasing, TwoColourPlanesAtOnceEqualEachAlone) {
   Plane<V3f> self = frame.color;
   const Plane<V3f>* in_self[] = {&self};
   Plane<V3f>* out_self[] = {&self};
-  EXPECT_THROW(coverage_antialias(frame, in_self, sampler_of(s), CoverageOptions{},
-                                  out_self),
-               Error);
+  EXPECT_THROW(
+      coverage_antialias(frame, in_self, sampler_of(s), CoverageOptions{}, out_self),
+      Error);
 }
 
+// The detection modes against every pixel's rooks (the reference's detection): where a
+// pixel centre or a probe meets a silhouette, following it finds the same pixels with
+// a fraction of the rays; Grow alone misses a feature that no centre sees.
+struct Detected {
+  Plane<V3f> out;
+  CoverageStats stats;
+};
+Detected detect(const PanelScene& s, const Frame& frame, CoverageDetection d) {
+  Detected r;
+  CoverageOptions o;
+  o.detection = d;
+  coverage_antialias(frame, sampler_of(s), o, r.out, &r.stats);
+  return r;
+}
+
+int pixels_differing(const Plane<V3f>& a, const Plane<V3f>& b) {
+  int n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i] ? 1 : 0;
+  return n;
+}
+
+TEST(CoverageAntialiasing, FollowingTheSilhouettesFindsWhatEveryPixelsRooksFind) {
+  // The square's outline, and a bar a third of a pixel wide at a slant (the camera
+  // rolled by 4 degrees), which pixel centres see in some rows only.
+  PanelScene bars = square_scene();
+  bars.panels.insert(bars.panels.begin(),
+                     Panel{2.0, 0.3, 0.3 + 0.0117, -5, 5, 3, 0,
+                           [](double, double) { return grey(3.0f); }});
+  const double roll = 4.0 * 3.14159265358979323846 / 180.0;
+  const Camera cam =
+      Camera::look_at(V3d(0.01, 0.02, 0), V3d(0.01, 0.02, 1),
+                      V3d(std::sin(roll), std::cos(roll), 0), 60.0, 96, 64);
+  const Frame frame = bars.render(cam);
+  int bar_centres = 0;
+  for (std::size_t i = 0; i < frame.id.size(); ++i)
+    bar_centres += frame.id[i] == 3 ? 1 : 0;
+  ASSERT_GT(bar_centres, 0);
+  ASSERT_LT(bar_centres, 40);  // seen by a centre in some of its 64 rows only
+  const Detected rooks = detect(bars, frame, CoverageDetection::Rooks);
+  const Detected grow = detect(bars, frame, CoverageDetection::Grow);
+  const Detected probes = detect(bars, frame, CoverageDetection::Probes);
+  std::printf(
+      "  silhouettes / rays: rooks %zu / %zu, grow %zu / %zu (%zu candidates), probes "
+      "%zu / %zu (%zu probes); differing pixels: grow %d, probes %d\n",
+      rooks.stats.silhouette_pixels, rooks.stats.rays, grow.stats.silhouette_pixels,
+      grow.stats.rays, grow.stats.candidates, probes.stats.silhouette_pixels,
+      probes.stats.rays, probes.stats.probes, pixels_differing(grow.out, rooks.out),
+      pixels_differing(probes.out, rooks.out));
+  ASSERT_GT(rooks.stats.silhouette_pixels, 100u);
+  EXPECT_EQ(pixels_differing(probes.out, rooks.out), 0);
+  EXPECT_EQ(pixels_differing(grow.out, rooks.out), 0);
+  EXPECT_EQ(grow.stats.silhouette_pixels, rooks.stats.silhouette_pixels);
+  EXPECT_LT(grow.stats.rays, rooks.stats.rays / 4);
+  EXPECT_LT(probes.stats.rays, rooks.stats.rays / 2);
+}
+
+TEST(CoverageAntialiasing, OnlyTheProbesFindABarThatNoCentreSees) {
+  // No centre sees the bar, the rooks of one column do.
+  const Camera cam = bar_camera();
+  const PanelScene s = bar_no_centre_sees(cam);
+  const Frame frame = s.render(cam);
+  const Detected rooks = detect(s, frame, CoverageDetection::Rooks);
+  const Detected grow = detect(s, frame, CoverageDetection::Grow);
+  const Detected probes = detect(s, frame, CoverageDetection::Probes);
+  EXPECT_EQ(rooks.stats.silhouette_pixels, 32u);  // one column, every row
+  EXPECT_EQ(pixels_differing(probes.out, rooks.out), 0);
+  EXPECT_EQ(grow.stats.silhouette_pixels, 0u);
+  EXPECT_EQ(pixels_differing(grow.out, frame.color), 0);
+  EXPECT_EQ(grow.stats.rays, 0u);  // nothing next to another surface: no ray
+}
+
+TEST(CoverageAntialiasing,
+     TheProbesFindBarsAlongRowsColumnsAndDiagonalsThatNoCentreSees) {
+  // Bars a quarter of a pixel wide, upright, level and at +-45 degrees (the camera
+  // rolled), at every placement between two lines of pixel centres: along such a line
+  // every pixel meets the bar at the same place, so only a probe on the bar's side of
+  // the pixel centre finds it: each line of pixels must probe every rook.
+  int placements = 0;
+  for (const double degrees : {45.0, -45.0, 0.0, 90.0}) {
+    const double roll = degrees * 3.14159265358979323846 / 180.0;
+    const Camera cam = Camera::look_at(
+        V3d(0, 0, 0), V3d(0, 0, 1), V3d(std::sin(roll), std::cos(roll), 0), 60.0, 48, 48);
+    const double z = 4.0;
+    const double px =
+        (cam.unproject(25.0, 24.0, z) - cam.unproject(24.0, 24.0, z)).length();
+    for (int step = 0; step < 48; ++step) {
+      const double x0 = step * px / 48;
+      PanelScene s;
+      s.panels = {Panel{z, x0, x0 + 0.25 * px, -20, 20, 2, 0,
+                        [](double, double) { return grey(2.0f); }}};
+      const Frame frame = s.render(cam);
+      bool seen = false;
+      for (std::size_t i = 0; i < frame.id.size(); ++i) seen = seen || frame.id[i] != 0;
+      if (seen) continue;  // a centre sees it: the growth's case, tested above
+      const Detected rooks = detect(s, frame, CoverageDetection::Rooks);
+      // No rook sees it either (the reference misses it as well): nothing to find.
+      if (rooks.stats.silhouette_pixels < 20) continue;
+      ++placements;
+      const Detected probes = detect(s, frame, CoverageDetection::Probes);
+      EXPECT_EQ(probes.stats.silhouette_pixels, rooks.stats.silhouette_pixels)
+          << degrees << " degrees, placement " << step;
+      EXPECT_EQ(pixels_differing(probes.out, rooks.out), 0)
+          << degrees << " degrees, placement " << step;
+    }
+  }
+  std::printf("  %d placements that the rooks see and no pixel centre does\n",
+              placements);
+  EXPECT_GE(placements, 8);
+}
 }  // namespace
 }  // namespace wt

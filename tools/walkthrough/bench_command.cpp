@@ -103,7 +103,13 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       {"hybrid-paper", {"--mode", "hybrid", "--key-every", every, "--filter", "paper"}},
       // Every diffuse hit of the re-traced rays shaded, none taken from the keyframes.
       {"hybrid-shaded",
-       {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "trace"}}};
+       {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "trace"}},
+      // The coverage filter's other detections: every pixel's rooks (as the reference),
+      // and the silhouettes followed from the pixel centres without the probes.
+      {"hybrid-rooks",
+       {"--mode", "hybrid", "--key-every", every, "--coverage-detection", "rooks"}},
+      {"hybrid-grow",
+       {"--mode", "hybrid", "--key-every", every, "--coverage-detection", "grow"}}};
   for (double share : s.split_shares)
     m.push_back(
         {"hybrid-s" + share_text(share),

@@ -88,6 +88,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.viewing.tracking = parse_tracking(s.tracking);
   o.threads = s.threads;
   o.antialiasing = s.no_filter ? Antialiasing::None : parse_antialiasing(s.filter);
+  o.coverage_detection = parse_coverage_detection(s.coverage_detection);
   o.sigma_space = s.sigma_space;
   o.sigma_time = s.sigma_time;
   o.keyframe_shading = s.secondary_shading == "keyframes";
@@ -178,29 +179,28 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                  100.0 * static_cast<double>(r.secondary_hits_from_keyframes) /
                      static_cast<double>(r.secondary_hits),
                  static_cast<double>(r.secondary_hits) * 1e-6);
-  std::fprintf(stderr,
-               "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
-               "AQM %.3f s/frame, filter %.3f s/frame, output %.3f s/frame, %.1f %% of "
-               "pixels traced, %.2f M primary rays/s\n"
-               "  stages busy (s): source %.2f (keyframe trace %.2f on its own thread), "
-               "filter+flow %.2f, output %.2f; "
-               "source waited %.2f for a free frame; wall %.2f\n"
-               "  memory: peak accounted %s + program %s of the budget %s; peak RSS %s\n",
-               written, written ? r.trace_seconds / written : 0.0,
-               written ? r.warp_seconds / written : 0.0,
-               written ? r.aqm_seconds / written : 0.0,
-               written ? r.filter_seconds / written : 0.0,
-               written ? r.output_seconds / written : 0.0,
-               written ? 100.0 * static_cast<double>(r.traced_pixels) /
-                             (static_cast<double>(written) * pixels)
-                       : 0.0,
-               r.trace_seconds > 0
-                   ? static_cast<double>(r.primary_rays) / r.trace_seconds * 1e-6
-                   : 0.0,
-               r.source_busy, r.keyframe_busy, r.filter_busy, r.output_busy,
-               r.source_waited, r.wall, format_bytes(r.peak_accounted).c_str(),
-               format_bytes(kProgramBaselineBytes).c_str(),
-               format_bytes(r.budget).c_str(), format_bytes(peak_rss_bytes()).c_str());
+  std::fprintf(
+      stderr,
+      "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
+      "AQM %.3f s/frame, filter %.3f s/frame, output %.3f s/frame, %.1f %% of "
+      "pixels traced, %.2f M primary rays/s\n"
+      "  stages busy (s): source %.2f (keyframe trace %.2f on its own thread), "
+      "filter+flow %.2f, output %.2f; "
+      "source waited %.2f for a free frame; wall %.2f\n"
+      "  memory: peak accounted %s + program %s of the budget %s; peak RSS %s\n",
+      written, written ? r.trace_seconds / written : 0.0,
+      written ? r.warp_seconds / written : 0.0, written ? r.aqm_seconds / written : 0.0,
+      written ? r.filter_seconds / written : 0.0,
+      written ? r.output_seconds / written : 0.0,
+      written ? 100.0 * static_cast<double>(r.traced_pixels) /
+                    (static_cast<double>(written) * pixels)
+              : 0.0,
+      r.trace_seconds > 0 ? static_cast<double>(r.primary_rays) / r.trace_seconds * 1e-6
+                          : 0.0,
+      r.source_busy, r.keyframe_busy, r.filter_busy, r.output_busy, r.source_waited,
+      r.wall, format_bytes(r.peak_accounted).c_str(),
+      format_bytes(kProgramBaselineBytes).c_str(), format_bytes(r.budget).c_str(),
+      format_bytes(peak_rss_bytes()).c_str());
   std::fprintf(stderr,
                "walkthrough: range %d-%d: %d frames rendered for %d of the range, %llu "
                "primary rays in whole-frame traces "
@@ -363,10 +363,18 @@ void add_render_command(CLI::App& app, int* status) {
       ->capture_default_str()
       ->check(CLI::IsMember({"coverage", "paper", "none"}));
   cmd->add_flag("--no-filter", s.no_filter, "the same as --filter none");
-  cmd->add_option("--secondary-shading", s.secondary_shading,
-                  "derived frames (fixed, hybrid): diffuse surfaces that re-traced mirror "
-                  "and glass rays hit take their shading from the keyframes that saw "
-                  "them (keyframes) or are shaded by the tracer (trace)")
+  cmd->add_option("--coverage-detection", s.coverage_detection,
+                  "coverage filter: which pixels' four rooks are traced to find the "
+                  "silhouettes: probes (next to another surface's pixel centre, where "
+                  "one probing rook finds one, and around each silhouette found), grow "
+                  "(the same without the probes) or rooks (every pixel's)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"probes", "grow", "rooks"}));
+  cmd->add_option(
+         "--secondary-shading", s.secondary_shading,
+         "derived frames (fixed, hybrid): diffuse surfaces that re-traced mirror "
+         "and glass rays hit take their shading from the keyframes that saw "
+         "them (keyframes) or are shaded by the tracer (trace)")
       ->capture_default_str()
       ->check(CLI::IsMember({"keyframes", "trace"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,

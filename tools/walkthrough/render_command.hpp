@@ -43,6 +43,7 @@ struct RenderSettings {
   bool overwrite = true;
   std::string filter = "coverage";
   std::string secondary_shading = "keyframes";
+  std::string coverage_detection = "probes";
   bool no_filter = false;
   float sigma_space = 0.65f;
   float sigma_time = 2.0f;
