@@ -24,10 +24,11 @@ wt_cli_test(tools_cli_test)
 target_compile_definitions(tools_cli_test PRIVATE
   WT_TRACE_BENCH="$<TARGET_FILE:trace_bench>" WT_FILTER_BENCH="$<TARGET_FILE:filter_bench>"
   WT_WARP_BENCH="$<TARGET_FILE:warp_bench>" WT_FIXED_QUALITY="$<TARGET_FILE:fixed_quality>"
+  WT_COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>"
   WT_AQM_BENCH="$<TARGET_FILE:aqm_bench>" WT_HYBRID_QUALITY="$<TARGET_FILE:hybrid_quality>"
   WT_SEGMENT_FIGURE="$<TARGET_FILE:segment_figure>"
   WT_ERROR_BREAKDOWN="$<TARGET_FILE:error_breakdown>")
-add_dependencies(tools_cli_test trace_bench filter_bench warp_bench fixed_quality aqm_bench
+add_dependencies(tools_cli_test trace_bench filter_bench coverage_bench warp_bench fixed_quality aqm_bench
   hybrid_quality segment_figure error_breakdown)
 
 # The contact sheet's layout and thumbnails, from the program's own sources.

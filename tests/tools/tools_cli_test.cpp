@@ -4,6 +4,7 @@
 // full run on --help and render 640x480 for --size abc).
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ const std::vector<Tool>& tools() {
   static const std::vector<Tool> all = {
       {"trace_bench", WT_TRACE_BENCH, {"--size", "abc"}},
       {"filter_bench", WT_FILTER_BENCH, {"--frames", "9-2"}},
+      {"coverage_bench", WT_COVERAGE_BENCH, {"--frames", "0"}},
       {"warp_bench", WT_WARP_BENCH, {"--keys", "10", "11"}},
       {"fixed_quality", WT_FIXED_QUALITY, {"--key-every", "0"}},
       {"aqm_bench", WT_AQM_BENCH, {"--runs", "many"}},
@@ -61,6 +63,24 @@ TEST(ToolsCli, AMalformedOrUnknownOptionIsStatusTwoWithTheProgramsPrefix) {
     EXPECT_NE(unknown.err.find(std::string(t.name) + ": error: "), std::string::npos)
         << t.name << unknown.err;
   }
+}
+
+// The detections' bench on a small run: a row per detection, every pixel's rooks the
+// baseline the others are compared with (nothing differs from itself).
+TEST(ToolsCli, CoverageBenchPrintsARowPerDetection) {
+  const ProcessResult r = run_process({WT_COVERAGE_BENCH, "--scene", "cornell", "--size",
+                                       "48x36", "--frames", "2", "--runs", "1"},
+                                      testing::with_timeout(120));
+  ASSERT_TRUE(r.exited(0)) << r.describe();
+  for (const char* row :
+       {"rooks (every pixel)", "grow (from the centres)", "probes (the default)"})
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
+  const std::size_t rooks = r.out.find("rooks (every pixel)");
+  ASSERT_NE(rooks, std::string::npos);
+  std::istringstream line(r.out.substr(rooks, r.out.find('\n', rooks) - rooks));
+  std::string word, last;
+  while (line >> word) last = word;
+  EXPECT_EQ(last, "0") << r.out;  // the "differ" column
 }
 
 }  // namespace
