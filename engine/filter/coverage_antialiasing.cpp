@@ -211,6 +211,16 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   st = CoverageStats{};
   const float tol = options.depth_tolerance;
   const int threads = std::max(1, options.threads);
+  // f(k) for k in [0, n) on the threads, in blocks of 256 items (each writes only its
+  // own outputs).
+  auto in_blocks = [&](std::size_t n, auto&& fk) {
+    constexpr std::size_t kBlock = 256;
+    parallel_for(static_cast<int>((n + kBlock - 1) / kBlock), threads, [&](int t) {
+      const std::size_t lo = kBlock * static_cast<std::size_t>(t),
+                        hi = std::min(n, lo + kBlock);
+      for (std::size_t k = lo; k < hi; ++k) fk(k);
+    });
+  };
   const std::size_t extra = static_cast<std::size_t>(samples - kRooks);
   Band b;
   const ChainEnds ends = chains ? chain_ends(f, sampler, skip, st.rays) : ChainEnds{};
@@ -232,27 +242,28 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   // are candidates: every mirror pixel's four rook chains measured no better (0.815 %
   // above 1 JND against 0.815 %, every 10th frame of the atrium at 320x240) for what
   // the centres' chains already show.
-  auto chain_edge = [&](int x, int y) {
-    const Seen c = seen(x, y);
+  // Whether any of the 8 neighbours q of (x, y) in the image has leaves(q).
+  auto any_neighbour = [&](int x, int y, auto&& leaves) {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int qx = x + dx, qy = y + dy;
         if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-        if (!chained(qx, qy) || !c.holds(ends.end(qx, qy), tol, 1.5f)) return true;
+        if (leaves(qx, qy)) return true;
       }
     return false;
+  };
+  auto chain_edge = [&](int x, int y) {
+    const Seen c = seen(x, y);
+    return any_neighbour(x, y, [&](int qx, int qy) {
+      return !chained(qx, qy) || !c.holds(ends.end(qx, qy), tol, 1.5f);
+    });
   };
   // Whether a direct pixel's neighbours' centres show another surface than its own.
   auto centre_edge = [&](int x, int y) {
     const Seen c = direct(x, y);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int qx = x + dx, qy = y + dy;
-        if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-        if (!c.holds(PrimaryHit{f.id(qx, qy), f.depth(qx, qy), 0}, tol, 1.5f))
-          return true;
-      }
-    return false;
+    return any_neighbour(x, y, [&](int qx, int qy) {
+      return !c.holds(PrimaryHit{f.id(qx, qy), f.depth(qx, qy), 0}, tol, 1.5f);
+    });
   };
   // The sub-samples of a pixel whose centre is chained are followed through mirrors and
   // glass; the others are primary hits (a rook of the mirror's frame that lands on the
@@ -338,13 +349,9 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
       if (n > 0) sampler.intersect(f.camera, probe_points, probe_hits);
       st.rays += n;
       st.probes += n;
-      parallel_for(static_cast<int>((n + 255) / 256), threads, [&](int t) {
-        const std::size_t lo = 256 * static_cast<std::size_t>(t),
-                          hi = std::min(n, lo + 256);
-        for (std::size_t k = lo; k < hi; ++k) {
-          const int x = probe_pixels[k] % w, y = probe_pixels[k] / w;
-          probe_off[k] = direct(x, y).holds(probe_hits[k], tol, 1.0f) ? 0 : 1;
-        }
+      in_blocks(n, [&](std::size_t k) {
+        const int x = probe_pixels[k] % w, y = probe_pixels[k] / w;
+        probe_off[k] = direct(x, y).holds(probe_hits[k], tol, 1.0f) ? 0 : 1;
       });
       for (std::size_t k = 0; k < n; ++k)
         if (probe_off[k]) enqueue(probe_pixels[k] % w, probe_pixels[k] / w);
@@ -390,23 +397,19 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     st.candidates += batch.size();
     // A pixel whose rooks all show its centre's surface keeps its colour (judged in
     // parallel; the growth follows in the batch's order).
-    parallel_for(static_cast<int>((batch.size() + 63) / 64), threads, [&](int t) {
-      const std::size_t lo = 64 * static_cast<std::size_t>(t),
-                        hi = std::min(batch.size(), lo + 64);
-      for (std::size_t c = lo; c < hi; ++c) {
-        const int x = batch[c] % w, y = batch[c] / w;
-        const PrimaryHit* r = &rook_hits[c * kRooks];
-        const Seen centre = seen(x, y);
-        bool on_centre = true;
-        for (int k = 0; k < kRooks; ++k)
-          on_centre = on_centre && centre.holds(r[k], tol, 1.0f);
-        if (!on_centre) state(x, y) |= kSilhouette;
-      }
+    in_blocks(batch.size(), [&](std::size_t c) {
+      const int x = batch[c] % w, y = batch[c] / w;
+      const PrimaryHit* r = &rook_hits[c * kRooks];
+      const Seen centre = seen(x, y);
+      bool on_centre = true;
+      for (int k = 0; k < kRooks; ++k)
+        on_centre = on_centre && centre.holds(r[k], tol, 1.0f);
+      if (!on_centre) state(x, y) |= kSilhouette;
     });
+    if (!grow) continue;
     for (std::size_t c = 0; c < batch.size(); ++c) {
       const int x = batch[c] % w, y = batch[c] / w;
       if (!(state(x, y) & kSilhouette)) continue;
-      if (!grow) continue;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int qx = x + dx, qy = y + dy;
