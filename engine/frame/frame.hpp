@@ -7,8 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 namespace wt {
+
+class KeyframeReflections;
 
 struct Frame {
   int index = 0;
@@ -22,6 +25,9 @@ struct Frame {
   // Keyframes only (empty otherwise): the colour a warp carries, computed once per
   // keyframe - colour / albedo where the warp re-textures, the colour elsewhere.
   Plane<V3f> shading;
+  // Keyframes only (may be null): the shading of the diffuse points its mirror and glass
+  // rays hit (engine/warp/keyframe_reflections.hpp), for its derived frames' such rays.
+  std::shared_ptr<const KeyframeReflections> reflections;
 
   Frame() = default;
   Frame(int frame_index, const Camera& cam)

@@ -7,16 +7,16 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
   const double px = static_cast<double>(st.pixels);
   auto analysis_json = [](const SegmentAnalysis& a) {
     nlohmann::json j{{"a", a.segment.a},
-                          {"b", a.segment.b},
-                          {"middle", a.segment.middle()},
-                          {"split", a.split},
-                          {"camera_at_rest", a.camera_at_rest},
-                          {"specular_analysis", a.specular_analysis},
-                          {"share_above_1jnd", a.share_above_1jnd},
-                          {"share_above_1jnd_unmasked", a.share_above_1jnd_unmasked},
-                          {"max_probability", a.max_probability},
-                          {"hole_share", a.hole_share},
-                          {"retrace_objects", a.retrace_objects}};
+                     {"b", a.segment.b},
+                     {"middle", a.segment.middle()},
+                     {"split", a.split},
+                     {"camera_at_rest", a.camera_at_rest},
+                     {"specular_analysis", a.specular_analysis},
+                     {"share_above_1jnd", a.share_above_1jnd},
+                     {"share_above_1jnd_unmasked", a.share_above_1jnd_unmasked},
+                     {"max_probability", a.max_probability},
+                     {"hole_share", a.hole_share},
+                     {"retrace_objects", a.retrace_objects}};
     if (a.expected_share_above_1jnd >= 0)
       j["expected_share_above_1jnd"] = a.expected_share_above_1jnd;
     return j;
@@ -43,7 +43,8 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
                          {"primary_rays", job.aa_rays}};
   if (!st.key && !st.reused)
     j["secondary_hits"] = {{"diffuse", st.secondary_hits},
-                           {"from_keyframes", st.secondary_hits_from_keyframes}};
+                           {"from_keyframes", st.secondary_hits_from_keyframes},
+                           {"from_reflections", st.secondary_hits_from_reflections}};
   if (st.segment) j["segment"] = analysis_json(*st.segment);
   if (!st.decisions.empty()) {
     j["decisions"] = nlohmann::json::array();

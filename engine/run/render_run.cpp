@@ -424,6 +424,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   FrameSource frames(o.mode, walk, tracer, o.width, o.height, o.key_every, placement,
                      viewing, &account);
   frames.set_keyframe_shading(o.keyframe_shading);
+  frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
   // them. The neighbours outside the selection are rendered but not written, so that the
@@ -502,6 +503,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.traced_pixels += fs.traced;
     r.secondary_hits += fs.secondary_hits;
     r.secondary_hits_from_keyframes += fs.secondary_hits_from_keyframes;
+    r.secondary_hits_from_reflections += fs.secondary_hits_from_reflections;
     r.keyframes += fs.key ? 1 : 0;
     r.reused += fs.reused ? 1 : 0;
     for (const SegmentAnalysis& a : fs.decisions) {

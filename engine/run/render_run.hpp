@@ -52,6 +52,9 @@ struct RunOptions {
   // Derived frames: the diffuse surfaces that re-traced mirror and glass rays hit take
   // their shading from the keyframes that saw them (false: shaded by the tracer).
   bool keyframe_shading = true;
+  // ... and those their pixels do not show from what the keyframes' own mirror and glass
+  // rays hit (Frame::reflections; with keyframe_shading only).
+  bool keyframe_reflections = true;
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half
@@ -123,8 +126,9 @@ struct RunSummary {
   std::uint64_t all_primary_rays = 0;  // of every frame rendered
   std::size_t traced_pixels = 0;
   // Diffuse hits of the derived frames' re-traced mirror and glass rays, and those whose
-  // shading came from the keyframes.
-  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0;
+  // shading came from the keyframes (of those, from their reflections).
+  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
+                secondary_hits_from_reflections = 0;
   double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0,
          source_waited = 0, wall = 0;
   std::int64_t peak_accounted = 0, budget = 0;

@@ -77,7 +77,11 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
   t << "antialiasing=" << antialiasing_name(o.antialiasing) << " sigma "
     << number(o.sigma_space) << ' ' << number(o.sigma_time) << " detection "
     << coverage_detection_name(o.coverage_detection) << '\n';
-  t << "secondary_shading=" << (o.keyframe_shading ? "keyframes" : "trace") << '\n';
+  t << "secondary_shading="
+    << (!o.keyframe_shading      ? "trace"
+        : o.keyframe_reflections ? "keyframes"
+                                 : "pixels")
+    << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half") << ", png "
     << (o.png16 ? 16 : 8) << '\n';
   RunFingerprint f;

@@ -65,8 +65,9 @@ RunShape render_shape(const RenderShapeInputs& in) {
   const Antialiasing aa = effective_antialiasing(in.antialiasing, in.mode);
   const bool filtering = aa != Antialiasing::None;
   s.frame_bytes = static_cast<std::int64_t>(frame_bytes(w, h) + sizeof(StreamFrame));
-  s.keyframe_bytes =
-      static_cast<std::int64_t>(keyframe_bytes(w, h) + sizeof(TracedKeyframe));
+  s.keyframe_bytes = static_cast<std::int64_t>(
+      keyframe_bytes(w, h, in.scene && in.scene->has_mirrors_or_glass()) +
+      sizeof(TracedKeyframe));
   s.halo = run_halo(aa);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;

@@ -48,6 +48,14 @@ bool Scene::has_view_dependent_materials() const {
   return false;
 }
 
+bool Scene::has_mirrors_or_glass() const {
+  for (const Mesh& m : objects)
+    if (materials[m.material].kind == MaterialClass::Mirror ||
+        materials[m.material].kind == MaterialClass::Glass)
+      return true;
+  return false;
+}
+
 bool Scene::has_emitters() const {
   for (const Mesh& m : objects)
     if (materials[m.material].kind == MaterialClass::Emissive) return true;
@@ -79,8 +87,7 @@ void Scene::validate() const {
       throw Error(obj + ": texture coordinates and positions differ in count");
     for (std::size_t i = 0; i < m.texcoords.size(); ++i)
       if (!std::isfinite(m.texcoords[i].x) || !std::isfinite(m.texcoords[i].y))
-        throw Error(obj + ": texture coordinate " + std::to_string(i) +
-                    " is not finite");
+        throw Error(obj + ": texture coordinate " + std::to_string(i) + " is not finite");
     const std::int32_t map = materials[m.material].diffuse_map;
     if (map >= 0 && static_cast<std::size_t>(map) >= texture_files.size())
       throw Error(obj + ": texture map index out of range");

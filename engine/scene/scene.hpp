@@ -91,6 +91,8 @@ struct Scene {
   std::size_t triangle_count() const;
   Imath::Box3f bounds() const;
   bool has_view_dependent_materials() const;
+  // Mirror or glass objects: rays that go on past their hits (secondary rays).
+  bool has_mirrors_or_glass() const;
   bool has_emitters() const;
   // Throws wt::Error when the scene cannot be rendered (no triangles, a NaN vertex,
   // indices out of range, a material index out of range), naming the object.

@@ -73,6 +73,7 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
     tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr);
     st.secondary_hits = lookup.asked();
     st.secondary_hits_from_keyframes = lookup.found();
+    st.secondary_hits_from_reflections = lookup.found_in_reflections();
   }
   st.trace_seconds = seconds_since(start);
 }

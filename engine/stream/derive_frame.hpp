@@ -39,9 +39,10 @@ struct DeriveStats {
   std::size_t unseen = 0;   // pixels traced because a probe found another surface
   std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, unseen)
   std::size_t probes = 0, failed_probes = 0;
-  // Diffuse hits of the traced pixels' mirror and glass rays, and those of them whose
-  // shading a keyframe held.
-  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0;
+  // Diffuse hits of the traced pixels' mirror and glass rays, those of them whose
+  // shading a keyframe held, and of those, the ones its reflections held.
+  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
+                secondary_hits_from_reflections = 0;
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };
 
@@ -59,8 +60,8 @@ WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
 // What deriving a width x height frame holds besides the frame and its keyframes: the
 // workspace (two warps and the warp's scratch, the visibility probes) and the blend's
 // mask.
-std::size_t derive_working_set_bytes(int width, int height,
-                                     int probe_spacing = VisibilityProbeOptions{}.spacing);
+std::size_t derive_working_set_bytes(
+    int width, int height, int probe_spacing = VisibilityProbeOptions{}.spacing);
 
 // Fills `frame` (its index and camera set, its planes of the camera's size, as Frame's
 // constructor makes them) from keyframes key_a and key_b; their indices give the time

@@ -110,6 +110,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.unseen = ds.unseen;
   stats.secondary_hits = ds.secondary_hits;
   stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
+  stats.secondary_hits_from_reflections = ds.secondary_hits_from_reflections;
   stats.warp_seconds += ds.warp_seconds;
   stats.blend_seconds = ds.blend_seconds;
   stats.trace_seconds += ds.trace_seconds;

@@ -34,7 +34,8 @@ struct FrameStats {
   double trace_seconds = 0, warp_seconds = 0, blend_seconds = 0;
   // Diffuse hits of the re-traced pixels' mirror and glass rays, and those whose shading
   // came from the keyframes (DeriveStats).
-  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0;
+  std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
+                secondary_hits_from_reflections = 0;
 };
 
 class FrameSource {
@@ -49,6 +50,11 @@ class FrameSource {
   // Whether derived frames take the shading of their re-traced rays' diffuse hits from
   // the keyframes (DeriveOptions::keyframe_shading; the default).
   void set_keyframe_shading(bool on) { keyframe_shading_ = on; }
+  // Whether the keyframes keep what their mirror and glass rays hit for those lookups
+  // (Frame::reflections; the default). Before the first frame.
+  void set_keyframe_reflections(bool on) {
+    if (keys_) keys_->set_reflections(on);
+  }
   // Seconds the keyframe stage spent tracing (on its own thread).
   double keyframe_busy_seconds() const { return keys_ ? keys_->busy_seconds() : 0.0; }
 

@@ -30,11 +30,20 @@ void KeyframeStage::run() {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       auto key = std::make_unique<TracedKeyframe>();
+      const bool reflections = reflections_ && tracer_.scene().has_mirrors_or_glass();
       key->bytes = AccountedBytes(
-          account_, static_cast<std::int64_t>(keyframe_bytes(width_, height_)),
+          account_,
+          static_cast<std::int64_t>(keyframe_bytes(width_, height_, reflections)),
           "a keyframe");
       key->frame = Frame(*frame, walk_.camera(*frame, width_, height_));
-      key->primary_rays = tracer_.trace(key->frame).primary_rays;
+      SecondaryHits hits;
+      key->primary_rays = tracer_
+                              .trace(key->frame, reflections ? &hits : nullptr,
+                                     keyframe_reflections_cap(width_, height_))
+                              .primary_rays;
+      if (reflections)
+        key->frame.reflections =
+            std::make_shared<const KeyframeReflections>(std::move(hits));
       // What every warp of the keyframe carries, once (on this stage's thread).
       warp_shading(key->frame, retexturing_warp(tracer_), key->frame.shading);
       key->trace_seconds =

@@ -8,6 +8,7 @@
 #include "engine/scene/camera_path.hpp"
 #include "engine/stream/stage_queue.hpp"
 #include "engine/trace/tracer.hpp"
+#include "engine/warp/keyframe_reflections.hpp"
 
 #include <atomic>
 #include <exception>
@@ -25,10 +26,21 @@ struct TracedKeyframe {
   std::uint64_t primary_rays = 0;
 };
 
-// The bytes a held width x height keyframe takes: its planes and its warp shading.
-inline std::size_t keyframe_bytes(int width, int height) {
+// The most diffuse hits of its mirror and glass rays a width x height keyframe keeps
+// (Frame::reflections): one for every eighth pixel.
+inline std::size_t keyframe_reflections_cap(int width, int height) {
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 8;
+}
+
+// The bytes a held width x height keyframe takes: its planes, its warp shading and, in
+// a scene with mirrors or glass, its reflections.
+inline std::size_t keyframe_bytes(int width, int height, bool reflections) {
   return frame_bytes(width, height) +
-         static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * sizeof(V3f);
+         static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+             sizeof(V3f) +
+         (reflections
+              ? KeyframeReflections::bytes_for(keyframe_reflections_cap(width, height))
+              : 0);
 }
 
 class KeyframeStage {
@@ -40,6 +52,10 @@ class KeyframeStage {
   KeyframeStage(const KeyframeStage&) = delete;
   KeyframeStage& operator=(const KeyframeStage&) = delete;
 
+  // Whether keyframes keep the diffuse hits of their mirror and glass rays
+  // (Frame::reflections; the default where the scene has mirrors or glass). Before the
+  // first request.
+  void set_reflections(bool on) { reflections_ = on; }
   // Asks for keyframe f (once; later requests of a held or requested frame do nothing).
   void request(int frame);
   // Keyframe f, waiting for its trace (requesting it first when needed). Rethrows what
@@ -66,6 +82,7 @@ class KeyframeStage {
   std::set<int> requested_;
   std::map<int, std::unique_ptr<TracedKeyframe>> held_;
   std::atomic<bool> quit_{false};
+  std::atomic<bool> reflections_{true};
   std::atomic<long long> busy_ns_{0};
   std::thread thread_;
 };

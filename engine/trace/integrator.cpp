@@ -65,7 +65,8 @@ V3f Integrator::albedo(const SurfacePoint& s) const {
 }
 
 V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-                         const RayDifferential& ray, const ShadingLookup* lookup) const {
+                         const RayDifferential& ray, const ShadingLookup* lookup,
+                         SecondaryHits* record) const {
   const RTCRayHit rh = intersect_incoherent(rtc_, origin, wi);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return V3f(0, 0, 0);
   SurfacePoint s =
@@ -75,20 +76,26 @@ V3f Integrator::radiance(const V3f& origin, const V3f& wi, int depth, float weig
   s.differential = transfer(ray, wi, rh.ray.tfar, s.geometric_normal);
   if (prefilter_ && has_albedo_detail(*s.material))
     s.footprint = {s.differential.dpdx, s.differential.dpdy, kSecondaryTaps};
-  return shade(s, wi, depth, weight, lookup);
+  return shade(s, wi, depth, weight, lookup, record);
 }
 
 V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float weight,
-                      const ShadingLookup* lookup) const {
+                      const ShadingLookup* lookup, SecondaryHits* record) const {
   const Material& m = *s.material;
   const V3f& n = s.shading_normal;
   const V3f wo = -wi;
   // A diffuse surface seen through a mirror or glass: what a keyframe saw of that point,
   // if it did (only the albedo's footprint is this ray's own).
-  if (lookup && depth > 0 && m.kind == MaterialClass::Diffuse) {
+  const bool secondary_diffuse = depth > 0 && m.kind == MaterialClass::Diffuse;
+  const bool reflects = m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
+  const float footprint =
+      secondary_diffuse || reflects
+          ? std::sqrt(s.differential.dpdx.length() * s.differential.dpdy.length())
+          : 0.0f;
+  if (lookup && secondary_diffuse) {
     V3f shading;
     bool times_albedo = false;
-    if (lookup->lookup(s.object + 1, s.position, n, shading, times_albedo))
+    if (lookup->lookup(s.object + 1, s.position, n, footprint, shading, times_albedo))
       return times_albedo ? shading * (s.has_albedo ? s.albedo : this->albedo(s))
                           : shading;
   }
@@ -100,17 +107,29 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   // The diffuse part, shared by every class (mirrors and glass have little of it).
   const V3f albedo = s.has_albedo ? s.albedo : this->albedo(s);
   const bool has_diffuse = albedo.x > 0 || albedo.y > 0 || albedo.z > 0;
-  if (has_diffuse || m.kind == MaterialClass::Glossy) {
+  // The full set where the diffuse light is a visible part of the pixel: at the primary
+  // hit, unless a mirror's or glass's diffuse albedo is a small share of it.
+  const bool full =
+      depth == 0 &&
+      (!reflects || std::max({albedo.x, albedo.y, albedo.z}) >= kMinFullLightAlbedo);
+  // A mirror's or glass's faint diffuse part is view-independent like a diffuse hit of
+  // a secondary ray, and a keyframe's pixels of it hold it under their reflections.
+  V3f part;
+  if (lookup && reflects && !full && has_diffuse &&
+      lookup->diffuse_part(s.object + 1, s.position, n, footprint, part)) {
+    result += albedo * part;
+  } else if (has_diffuse || m.kind == MaterialClass::Glossy) {
     V3f e, highlight;
-    // The full set where the diffuse light is a visible part of the pixel: at the primary
-    // hit, unless a mirror's or glass's diffuse albedo is a small share of it.
-    const bool reflects =
-        m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
-    const bool full =
-        depth == 0 &&
-        (!reflects || std::max({albedo.x, albedo.y, albedo.z}) >= kMinFullLightAlbedo);
     (full ? direct_ : secondary_).evaluate(s.position, n, e, &m, &wo, &highlight);
-    if (has_diffuse) result += albedo * (e + indirect_.irradiance(s)) * kInvPi;
+    if (has_diffuse) {
+      const V3f irradiance = e + indirect_.irradiance(s);
+      result += albedo * irradiance * kInvPi;
+      // Its shading over its albedo, as a lookup gives it back (a diffuse surface shows
+      // no highlight; one that does is not recorded).
+      if (record && !full && (secondary_diffuse || reflects) &&
+          highlight == V3f(0, 0, 0) && std::isfinite(footprint))
+        record->push_back({s.position, n, s.object + 1, footprint, irradiance * kInvPi});
+    }
     result += highlight;
   }
   if (depth >= max_depth_ ||
@@ -133,7 +152,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     if (w >= kMinWeight) {
       const V3f r = reflect(wi, n);
       result += m.specular * radiance(offset_origin(s.position, s.geometric_normal), r,
-                                      depth + 1, w, reflected, lookup);
+                                      depth + 1, w, reflected, lookup, record);
     }
   } else if (m.kind == MaterialClass::Glass) {
     const float eta = s.entering ? 1.0f / m.ior : m.ior;
@@ -141,7 +160,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
     const float f = fresnel_dielectric(cos_i, eta);
     if (weight * f >= kMinWeight) {
       result += radiance(offset_origin(s.position, s.geometric_normal), reflect(wi, n),
-                         depth + 1, weight * f, reflected, lookup) *
+                         depth + 1, weight * f, reflected, lookup, record) *
                 f;
     }
     const float t = 1.0f - f;
@@ -157,7 +176,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
       const V3f filter = s.entering ? m.transmission : V3f(1, 1, 1);
       result += filter *
                 radiance(offset_origin(s.position, -s.geometric_normal), refracted,
-                         depth + 1, weight * t, transmitted, lookup) *
+                         depth + 1, weight * t, transmitted, lookup, record) *
                 t;
     }
   }

@@ -27,15 +27,17 @@ class Integrator {
   // Radiance leaving the hit point s toward the camera; wi is the unit ray direction.
   // s.footprint filters its pattern; s.differential seeds its secondary rays'.
   // lookup (may be null): where it holds a diffuse hit of a secondary ray (depth >= 1),
-  // its shading replaces the hit's shadow rays.
+  // its shading replaces the hit's shadow rays. record (may be null) receives the
+  // diffuse hits of secondary rays that were shaded here (a keyframe's, for the
+  // derived frames' lookups).
   V3f shade(const SurfacePoint& s, const V3f& wi, int depth, float weight,
-            const ShadingLookup* lookup = nullptr) const;
+            const ShadingLookup* lookup = nullptr, SecondaryHits* record = nullptr) const;
   // Radiance arriving at origin from direction wi (unit), the hit's pattern filtered over
   // the footprint that the ray differential at the origin has there (zero: point
   // samples).
   V3f radiance(const V3f& origin, const V3f& wi, int depth, float weight,
-               const RayDifferential& ray = {},
-               const ShadingLookup* lookup = nullptr) const;
+               const RayDifferential& ray = {}, const ShadingLookup* lookup = nullptr,
+               SecondaryHits* record = nullptr) const;
 
   // One step of the specular chain through the hit s of the unit direction wi, after
   // `bounces` mirror and glass hits: false where the chain ends (s is not a mirror or

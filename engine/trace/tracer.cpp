@@ -230,7 +230,10 @@ V3f Tracer::unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
   return h;
 }
 
-TraceStats Tracer::trace(Frame& frame) const { return run(frame, nullptr, Pass::Shade); }
+TraceStats Tracer::trace(Frame& frame, SecondaryHits* secondary_hits,
+                         std::size_t max_secondary_hits) const {
+  return run(frame, nullptr, Pass::Shade, nullptr, secondary_hits, max_secondary_hits);
+}
 TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
                                 const ShadingLookup* lookup) const {
   return run(frame, &mask, Pass::Shade, lookup);
@@ -452,12 +455,16 @@ void Tracer::image_albedo(const Camera& cam, const Plane<std::uint32_t>& id,
 }
 
 TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
-                       const ShadingLookup* lookup) const {
+                       const ShadingLookup* lookup, SecondaryHits* secondary_hits,
+                       std::size_t max_secondary_hits) const {
   const Camera& cam = frame.camera;
   const int w = cam.width, h = cam.height;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::atomic<std::uint64_t> rays{0}, pixels{0};
   RTCScene rtc = embree_->handle();
+  // Each tile's secondary hits apart, joined in tile order: the same list for any
+  // number of threads.
+  std::vector<SecondaryHits> tile_hits(secondary_hits ? tiles_x * tiles_y : 0);
 
   auto store_gbuffer = [&](const Packet& p, int k, int x, int y) -> bool {
     const unsigned g = p.rh.hit.geomID[k];
@@ -511,7 +518,9 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
               s.has_albedo = true;
             }
             if (pass == Pass::Shade)
-              frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f, lookup);
+              frame.color(x, y) = integrator_->shade(
+                  s, wi, 0, 1.0f, lookup,
+                  secondary_hits ? &tile_hits[static_cast<std::size_t>(tile)] : nullptr);
           });
     } else {
       const SubpixelPattern& sp = reference_subpixel_pattern();
@@ -573,6 +582,15 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
     rays += tile_rays;
     pixels += tile_pixels;
   });
+  if (secondary_hits) {
+    secondary_hits->clear();
+    for (const SecondaryHits& t : tile_hits) {
+      const std::size_t room = max_secondary_hits - secondary_hits->size();
+      secondary_hits->insert(
+          secondary_hits->end(), t.begin(),
+          t.begin() + static_cast<std::ptrdiff_t>(std::min(room, t.size())));
+    }
+  }
   return {rays.load(), pixels.load()};
 }
 

@@ -5,6 +5,7 @@
 #include "engine/frame/frame.hpp"
 #include "engine/frame/primary_hit.hpp"
 #include "engine/scene/scene.hpp"
+#include "engine/trace/shading_lookup.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -20,7 +21,6 @@ class DirectLight;
 class IndirectLight;
 class Integrator;
 class TextureMaps;
-class ShadingLookup;
 
 struct TraceOptions {
   int threads = 0;         // 0 = all cores
@@ -60,8 +60,11 @@ class Tracer {
          MemoryAccount* account = nullptr);
   ~Tracer();
 
-  // One sample per pixel through its centre, every pixel.
-  TraceStats trace(Frame& frame) const;
+  // One sample per pixel through its centre, every pixel. secondary_hits (may be null):
+  // the diffuse hits its mirror and glass rays shaded, the first max_secondary_hits in
+  // tile order (a keyframe's, for its derived frames: KeyframeReflections).
+  TraceStats trace(Frame& frame, SecondaryHits* secondary_hits = nullptr,
+                   std::size_t max_secondary_hits = SIZE_MAX) const;
   // Only where mask != 0; other pixels are left as they are. lookup (may be null): the
   // shading of diffuse points that mirror and glass rays hit, where it has them
   // (derived frames: their keyframes', engine/warp/keyframe_shading.hpp).
@@ -123,7 +126,9 @@ class Tracer {
  private:
   enum class Pass { Shade, Reference, GBuffer };
   TraceStats run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
-                 const ShadingLookup* lookup = nullptr) const;
+                 const ShadingLookup* lookup = nullptr,
+                 SecondaryHits* secondary_hits = nullptr,
+                 std::size_t max_secondary_hits = 0) const;
 
   const Scene& scene_;
   TraceOptions options_;

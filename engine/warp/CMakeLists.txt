@@ -4,5 +4,6 @@ wt_library(wt_warp
   forward_warp.cpp
   blend.cpp
   keyframe_shading.cpp
+  keyframe_reflections.cpp
   pixel_flow.cpp)
 target_link_libraries(wt_warp PUBLIC wt_texture)

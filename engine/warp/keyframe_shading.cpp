@@ -2,6 +2,7 @@
 
 #include "engine/frame/bilinear_corners.hpp"
 #include "engine/frame/surface_match.hpp"
+#include "engine/warp/keyframe_reflections.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +16,8 @@ KeyframeShading::KeyframeShading(const Frame& key_a, const Frame& key_b, double 
       // warp_shading demodulates image-mapped surfaces only with the tracer's albedo.
       images_demodulated_(static_cast<bool>(options.image_albedo)),
       options_(lookup) {
-  const float t = std::isfinite(time) ? static_cast<float>(std::clamp(time, 0.0, 1.0))
-                                      : 0.5f;
+  const float t =
+      std::isfinite(time) ? static_cast<float>(std::clamp(time, 0.0, 1.0)) : 0.5f;
   const Frame* frames[2] = {&key_a, &key_b};
   const float weights[2] = {1.0f - t, t};
   for (int k = 0; k < 2; ++k) {
@@ -28,8 +29,8 @@ KeyframeShading::KeyframeShading(const Frame& key_a, const Frame& key_b, double 
   }
 }
 
-bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p,
-                             const V3f& n, bool demodulated, V3f& out) const {
+bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p, const V3f& n,
+                             bool demodulated, V3f& out) const {
   const Frame& f = *key.frame;
   const Plane<V3f>* values = demodulated ? key.shading : &f.color;
   if (!values) return false;
@@ -57,30 +58,62 @@ bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p,
   return true;
 }
 
-bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n, V3f& shading,
-                             bool& times_albedo) const {
-  asked_.fetch_add(1, std::memory_order_relaxed);
-  const bool pattern = retexture_[id] != nullptr;
-  const bool image = retexture_.image(id);
-  // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
-  // without it the keyframe's colour holds its own footprint's texels: shade instead.
-  if (image && !images_demodulated_) return false;
-  const bool demodulated = pattern || image;
+bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f& n,
+                                       float footprint, V3f& shading) const {
+  if (!options_.reflections) return false;
   V3f value[2];
   bool seen[2] = {false, false};
   float total = 0;
   for (int k = 0; k < 2; ++k) {
-    seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
+    const KeyframeReflections* r = keys_[k].frame->reflections.get();
+    seen[k] = r && r->sample(id, p, n, footprint, value[k]);
     if (seen[k]) total += keys_[k].weight;
   }
   if (!seen[0] && !seen[1]) return false;
-  if (seen[0] && seen[1] && total > 0.0f) {
+  if (seen[0] && seen[1] && total > 0.0f)
+    shading = (value[0] * keys_[0].weight + value[1] * keys_[1].weight) / total;
+  else
+    shading = seen[0] ? value[0] : value[1];
+  return true;
+}
+
+bool KeyframeShading::diffuse_part(std::uint32_t id, const V3f& p, const V3f& n,
+                                   float footprint, V3f& shading) const {
+  asked_parts_.fetch_add(1, std::memory_order_relaxed);
+  if (!from_reflections(id, p, n, footprint, shading)) return false;
+  found_parts_.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
+bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
+                             float footprint, V3f& shading, bool& times_albedo) const {
+  asked_.fetch_add(1, std::memory_order_relaxed);
+  const bool pattern = retexture_[id] != nullptr;
+  const bool image = retexture_.image(id);
+  const bool demodulated = pattern || image;
+  V3f value[2];
+  bool seen[2] = {false, false};
+  float total = 0;
+  // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
+  // without it the keyframe's colour holds its own footprint's texels: not taken.
+  if (!image || images_demodulated_)
+    for (int k = 0; k < 2; ++k) {
+      seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
+      if (seen[k]) total += keys_[k].weight;
+    }
+  // A reflection's record is the shading over the albedo, whatever the surface.
+  bool reflected = false;
+  if (!seen[0] && !seen[1]) {
+    if (!from_reflections(id, p, n, footprint, shading)) return false;
+    reflected = true;
+  } else if (seen[0] && seen[1] && total > 0.0f) {
     shading = (value[0] * keys_[0].weight + value[1] * keys_[1].weight) / total;
   } else {
     shading = seen[0] ? value[0] : value[1];
   }
-  times_albedo = demodulated;
+  times_albedo = demodulated || reflected;
   found_.fetch_add(1, std::memory_order_relaxed);
+  if (reflected) reflected_.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
 

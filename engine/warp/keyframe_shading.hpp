@@ -5,8 +5,10 @@
 // object, a normal on the same side, the depth the point has there within a tolerance
 // plus the surface's slope) are interpolated bilinearly; the two keyframes are weighed
 // by the frame's time between them, as the blend weighs them. A point that neither
-// keyframe saw (hidden, outside the view, seen from its other side) is shaded by the
-// tracer as before.
+// keyframe's pixels show is looked up among the points their own mirror and glass rays
+// hit (Frame::reflections, engine/warp/keyframe_reflections.hpp), weighed the same way. A
+// point that neither keyframe saw (hidden, outside the view, seen from its other side) is
+// shaded by the tracer as before.
 //
 // The keyframes' shading planes carry what the warp carries (warp_shading): the colour
 // over the albedo on re-textured surfaces, whose albedo the tracer then takes over the
@@ -27,6 +29,9 @@ struct KeyframeShadingOptions {
   float depth_tolerance = 0.01f;
   // ... and its normal within this cosine of the point's.
   float min_normal_cosine = 0.95f;
+  // Whether the keyframes' reflections (Frame::reflections) serve the points their
+  // pixels do not show (false: those are shaded; the bench's comparison).
+  bool reflections = true;
 };
 
 class KeyframeShading final : public ShadingLookup {
@@ -38,12 +43,26 @@ class KeyframeShading final : public ShadingLookup {
   KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
                   const WarpOptions& options, const KeyframeShadingOptions& lookup = {});
 
-  bool lookup(std::uint32_t id, const V3f& p, const V3f& n, V3f& shading,
+  bool lookup(std::uint32_t id, const V3f& p, const V3f& n, float footprint, V3f& shading,
               bool& times_albedo) const override;
+  // From the keyframes' reflections only (their pixels show the reflection too).
+  bool diffuse_part(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
+                    V3f& shading) const override;
 
-  // Lookups asked for, and those a keyframe held (a statistic: relaxed counters).
+  // Lookups asked for, those a keyframe held, and of those, the ones its reflections
+  // held (statistics: relaxed counters).
   std::uint64_t asked() const { return asked_.load(std::memory_order_relaxed); }
   std::uint64_t found() const { return found_.load(std::memory_order_relaxed); }
+  std::uint64_t found_in_reflections() const {
+    return reflected_.load(std::memory_order_relaxed);
+  }
+  // Mirror and glass points whose diffuse part was asked for, and those found.
+  std::uint64_t diffuse_parts_asked() const {
+    return asked_parts_.load(std::memory_order_relaxed);
+  }
+  std::uint64_t diffuse_parts_found() const {
+    return found_parts_.load(std::memory_order_relaxed);
+  }
 
  private:
   struct Key {
@@ -53,12 +72,16 @@ class KeyframeShading final : public ShadingLookup {
   };
   bool sample(const Key& key, std::uint32_t id, const V3f& p, const V3f& n,
               bool demodulated, V3f& out) const;
+  // The keyframes' reflections at p, weighed by the frame's time.
+  bool from_reflections(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
+                        V3f& shading) const;
 
   Key keys_[2];
   RetexturedObjects retexture_;
   bool images_demodulated_ = false;
   KeyframeShadingOptions options_;
-  mutable std::atomic<std::uint64_t> asked_{0}, found_{0};
+  mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0};
+  mutable std::atomic<std::uint64_t> asked_parts_{0}, found_parts_{0};
 };
 
 }  // namespace wt

@@ -182,7 +182,8 @@ TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
   RunShape shape;
   shape.keyframes = shape.recursion = true;
   // A held keyframe: its planes and the shading every warp of it carries.
-  const std::int64_t frame = static_cast<std::int64_t>(keyframe_bytes(kW, kH));
+  const std::int64_t frame =
+      static_cast<std::int64_t>(keyframe_bytes(kW, kH, scene_.has_mirrors_or_glass()));
   const std::int64_t fixed =
       static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
                                 AnimationQualityMetric::working_set_bytes(kW, kH) +

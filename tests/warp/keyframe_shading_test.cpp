@@ -8,12 +8,16 @@
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
+#include "engine/warp/keyframe_reflections.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 namespace wt {
 namespace {
@@ -24,8 +28,7 @@ constexpr float kWallDepth = 5.0f;
 // A keyframe looking down +z at a wall (object `id`) at z = 5 whose pixel (x, y) holds
 // colour (x, y, tag) and the shading plane (x, y, -tag); its normal faces the camera.
 Frame wall_keyframe(int index, float tag, std::uint32_t id = 1) {
-  const Camera cam =
-      Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, -1, 0}, 50.0, kW, kH);
+  const Camera cam = Camera::look_at({0, 0, 0}, {0, 0, 1}, {0, -1, 0}, 50.0, kW, kH);
   Frame f(index, cam);
   f.shading = Plane<V3f>(kW, kH);
   for (int y = 0; y < kH; ++y)
@@ -47,21 +50,41 @@ V3f on_wall(const Frame& key, double u, double v) {
 
 const V3f kFacing(0, 0, -1);
 
+// The atrium's tracer at 16 light samples everywhere (only the lookups differ between
+// the derived frames compared), and derive options that re-trace every view-dependent
+// object.
+Tracer atrium_tracer(const Scene& scene) {
+  TraceOptions topt;
+  topt.light_samples = 16;
+  topt.secondary_light_samples = 16;
+  topt.indirect_rays = 16;
+  return Tracer(scene, topt);
+}
+
+DeriveOptions retracing_view_dependent(const Scene& scene) {
+  DeriveOptions o;
+  for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
+    if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
+      o.retrace_objects.push_back(id);
+  return o;
+}
+
 TEST(KeyframeShading, APointAtAPixelCentreGivesThatPixelAndBetweenThemTheBilinearMix) {
   const Frame a = wall_keyframe(0, 1.0f);
   const KeyframeShading lookup(a, a, 0.0, WarpOptions{});
   V3f s;
   bool times_albedo = true;
-  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 7.5, 4.5), kFacing, s, times_albedo));
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 7.5, 4.5), kFacing, 0.0f, s, times_albedo));
   EXPECT_FALSE(times_albedo);  // no re-textured object: the colour itself
   EXPECT_NEAR(s.x, 7.0f, 1e-3f);
   EXPECT_NEAR(s.y, 4.0f, 1e-3f);
   EXPECT_FLOAT_EQ(s.z, 1.0f);
-  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 10.25, 12.75), kFacing, s, times_albedo));
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 10.25, 12.75), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.x, 9.75f, 1e-3f);
   EXPECT_NEAR(s.y, 12.25f, 1e-3f);
   // The image's last pixel centres and a quarter pixel past them: the pixels inside.
-  ASSERT_TRUE(lookup.lookup(1, on_wall(a, kW - 0.25, kH - 0.25), kFacing, s, times_albedo));
+  ASSERT_TRUE(
+      lookup.lookup(1, on_wall(a, kW - 0.25, kH - 0.25), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.x, kW - 1.0f, 1e-3f);
   EXPECT_NEAR(s.y, kH - 1.0f, 1e-3f);
   EXPECT_EQ(lookup.asked(), 3u);
@@ -75,22 +98,23 @@ TEST(KeyframeShading, PointsNoKeyframeSawAreShadedInstead) {
   bool times_albedo = false;
   const V3f p = on_wall(a, 12.5, 8.5);
   // Another object there.
-  EXPECT_FALSE(lookup.lookup(2, p, kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(2, p, kFacing, 0.0f, s, times_albedo));
   // The wall's other side (a thin wall seen from behind).
-  EXPECT_FALSE(lookup.lookup(1, p, -kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p, -kFacing, 0.0f, s, times_albedo));
   // A point behind the wall (hidden) and one in front of it (the wall is not there).
-  EXPECT_FALSE(lookup.lookup(1, p * 1.2f, kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, p * 0.8f, kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p * 1.2f, kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p * 0.8f, kFacing, 0.0f, s, times_albedo));
   // Behind the camera, outside the view, at infinity, not a number.
-  EXPECT_FALSE(lookup.lookup(1, -p, kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, on_wall(a, -3.0, 8.5), kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, on_wall(a, 12.5, kH + 2.0), kFacing, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, -p, kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, on_wall(a, -3.0, 8.5), kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(
+      lookup.lookup(1, on_wall(a, 12.5, kH + 2.0), kFacing, 0.0f, s, times_albedo));
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_FALSE(lookup.lookup(1, V3f(0, 0, inf), kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, V3f(1e30f, 0, 1), kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, V3f(nan, 0, 5), kFacing, s, times_albedo));
-  EXPECT_FALSE(lookup.lookup(1, p, V3f(nan, nan, nan), s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, V3f(0, 0, inf), kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, V3f(1e30f, 0, 1), kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, V3f(nan, 0, 5), kFacing, 0.0f, s, times_albedo));
+  EXPECT_FALSE(lookup.lookup(1, p, V3f(nan, nan, nan), 0.0f, s, times_albedo));
   EXPECT_EQ(s, V3f(-7, -7, -7));  // untouched
   EXPECT_EQ(lookup.found(), 0u);
 }
@@ -105,7 +129,7 @@ TEST(KeyframeShading, OnlyTheCornersOnThePointsSurfaceCount) {
   const KeyframeShading lookup(a, a, 0.0, WarpOptions{});
   V3f s;
   bool times_albedo = false;
-  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 8.2, 5.1), kFacing, s, times_albedo));
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 8.2, 5.1), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.x, 7.0f, 1e-3f);  // (7, 4) alone
   EXPECT_NEAR(s.y, 4.0f, 1e-3f);
 }
@@ -115,17 +139,18 @@ TEST(KeyframeShading, TwoKeyframesAreWeighedByTheFramesTime) {
   V3f s;
   bool times_albedo = false;
   const KeyframeShading quarter(a, b, 0.25, WarpOptions{});
-  ASSERT_TRUE(quarter.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  ASSERT_TRUE(quarter.lookup(1, on_wall(a, 5.5, 5.5), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.z, 0.75f * 1.0f + 0.25f * 3.0f, 1e-5f);
   // Where only one keyframe sees the point, that one's value whatever the time.
   Frame hidden_in_b = b;
   hidden_in_b.id(5, 5) = 2;
   const KeyframeShading one(a, hidden_in_b, 0.9, WarpOptions{});
-  ASSERT_TRUE(one.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  ASSERT_TRUE(one.lookup(1, on_wall(a, 5.5, 5.5), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.z, 1.0f, 1e-6f);
   // A time that is not a number weighs both alike.
-  const KeyframeShading odd(a, b, std::numeric_limits<double>::quiet_NaN(), WarpOptions{});
-  ASSERT_TRUE(odd.lookup(1, on_wall(a, 5.5, 5.5), kFacing, s, times_albedo));
+  const KeyframeShading odd(a, b, std::numeric_limits<double>::quiet_NaN(),
+                            WarpOptions{});
+  ASSERT_TRUE(odd.lookup(1, on_wall(a, 5.5, 5.5), kFacing, 0.0f, s, times_albedo));
   EXPECT_NEAR(s.z, 2.0f, 1e-5f);
 }
 
@@ -142,14 +167,14 @@ TEST(KeyframeShading, AReTexturedSurfaceGivesItsShadingOverTheAlbedo) {
   V3f s;
   bool times_albedo = false;
   const KeyframeShading lookup(a, a, 0.0, options);
-  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 3.5, 2.5), kFacing, s, times_albedo));
+  ASSERT_TRUE(lookup.lookup(1, on_wall(a, 3.5, 2.5), kFacing, 0.0f, s, times_albedo));
   EXPECT_TRUE(times_albedo);
   EXPECT_FLOAT_EQ(s.z, -2.0f);  // from the shading plane, not the colour
   // A keyframe without its shading plane cannot serve it.
   Frame bare = a;
   bare.shading = Plane<V3f>();
   const KeyframeShading without(bare, bare, 0.0, options);
-  EXPECT_FALSE(without.lookup(1, on_wall(a, 3.5, 2.5), kFacing, s, times_albedo));
+  EXPECT_FALSE(without.lookup(1, on_wall(a, 3.5, 2.5), kFacing, 0.0f, s, times_albedo));
 }
 
 // The atrium's mirror and glass pixels between two keyframes, derived with the keyframes'
@@ -157,11 +182,7 @@ TEST(KeyframeShading, AReTexturedSurfaceGivesItsShadingOverTheAlbedo) {
 // agree within a small error; and a large share of the hits came from the keyframes.
 TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
   const Scene scene = make_atrium();
-  TraceOptions topt;
-  topt.light_samples = 16;
-  topt.secondary_light_samples = 16;  // one set: only the lookup differs
-  topt.indirect_rays = 16;
-  const Tracer tracer(scene, topt);
+  const Tracer tracer = atrium_tracer(scene);
   const CameraPath path = atrium_path();
   const int w = 160, h = 120;
   Frame a(40, path.pose(40).camera(w, h)), b(48, path.pose(48).camera(w, h));
@@ -173,11 +194,8 @@ TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
   const Camera cam = path.pose(44).camera(w, h);
   Frame full(44, cam);
   tracer.trace(full);
-  DeriveOptions with, without;
-  for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
-    if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
-      with.retrace_objects.push_back(id);
-  without.retrace_objects = with.retrace_objects;
+  const DeriveOptions with = retracing_view_dependent(scene);
+  DeriveOptions without = with;
   without.keyframe_shading = false;
   DeriveStats s_with, s_without;
   const Frame f_with = derive_frame(44, cam, a, b, tracer, with, &s_with);
@@ -189,14 +207,16 @@ TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
   std::printf("diffuse hits %llu, from the keyframes %.1f %%\n",
               static_cast<unsigned long long>(s_with.secondary_hits), 100.0 * found);
   EXPECT_GT(found, 0.1);
-  EXPECT_EQ(std::memcmp(f_with.traced.data(), f_without.traced.data(),
-                        f_with.traced.bytes()), 0);
+  EXPECT_EQ(
+      std::memcmp(f_with.traced.data(), f_without.traced.data(), f_with.traced.bytes()),
+      0);
   // Mirror and glass pixels: the mean relative difference of the two small, and no
   // larger than the shaded frame's own difference from the trace of the frame.
   double diff = 0, shaded_vs_trace = 0, sum = 0;
   std::size_t n = 0, changed = 0;
   for (std::size_t i = 0; i < f_with.color.size(); ++i) {
-    if (!f_with.traced[i] || !is_view_dependent(static_cast<MaterialClass>(f_with.material[i])))
+    if (!f_with.traced[i] ||
+        !is_view_dependent(static_cast<MaterialClass>(f_with.material[i])))
       continue;
     const V3f d = f_with.color[i] - f_without.color[i];
     const V3f e = f_without.color[i] - full.color[i];
@@ -214,6 +234,71 @@ TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
   // Shaded this way or that, the pixels are those of the trace (identical masks, the
   // same rays): the shaded frame equals it exactly, the looked-up one nearly.
   EXPECT_EQ(shaded_vs_trace, 0.0);
+}
+
+// The same frame with the keyframes' reflections kept (Frame::reflections, as the
+// keyframe stage traces them): most of the diffuse hits the keyframes' pixels do not show
+// (what the mirror shows behind the camera) and the mirror's and glass's faint diffuse
+// parts come from them, and the frame stays close to the one shaded hit by hit.
+TEST(KeyframeShading, TheKeyframesReflectionsServeMostOfTheRestAlike) {
+  const Scene scene = make_atrium();
+  const Tracer tracer = atrium_tracer(scene);
+  const CameraPath path = atrium_path();
+  const int w = 160, h = 120;
+  Frame a(100, path.pose(100).camera(w, h)), b(108, path.pose(108).camera(w, h));
+  SecondaryHits hits_a, hits_b;
+  tracer.trace(a, &hits_a);
+  tracer.trace(b, &hits_b);
+  const WarpOptions warp = retexturing_warp(tracer);
+  warp_shading(a, warp, a.shading);
+  warp_shading(b, warp, b.shading);
+  const Camera cam = path.pose(104).camera(w, h);
+  const DeriveOptions pixels = retracing_view_dependent(scene);
+  DeriveOptions shaded = pixels;
+  shaded.keyframe_shading = false;
+  DeriveStats s_pixels, s_reflections;
+  const Frame f_shaded = derive_frame(104, cam, a, b, tracer, shaded);
+  const Frame f_pixels = derive_frame(104, cam, a, b, tracer, pixels, &s_pixels);
+  a.reflections = std::make_shared<const KeyframeReflections>(std::move(hits_a));
+  b.reflections = std::make_shared<const KeyframeReflections>(std::move(hits_b));
+  const Frame f_reflections =
+      derive_frame(104, cam, a, b, tracer, pixels, &s_reflections);
+  ASSERT_GT(s_reflections.secondary_hits, 300u);
+  const auto share = [](const DeriveStats& s, std::uint64_t n) {
+    return static_cast<double>(n) / static_cast<double>(s.secondary_hits);
+  };
+  std::printf(
+      "diffuse hits %llu: from the keyframes' pixels %.1f %%, with their "
+      "reflections %.1f %% (%.1f %% from those)\n",
+      static_cast<unsigned long long>(s_reflections.secondary_hits),
+      100.0 * share(s_pixels, s_pixels.secondary_hits_from_keyframes),
+      100.0 * share(s_reflections, s_reflections.secondary_hits_from_keyframes),
+      100.0 * share(s_reflections, s_reflections.secondary_hits_from_reflections));
+  // (At 640x480 the share is 91 %: the records' footprints are smaller there than the
+  // light's detail more often.)
+  EXPECT_LT(share(s_pixels, s_pixels.secondary_hits_from_keyframes), 0.1);
+  EXPECT_GT(share(s_reflections, s_reflections.secondary_hits_from_keyframes), 0.5);
+  // Against the frame shaded hit by hit, on the mirror and glass pixels: the reflections'
+  // frame within a small mean relative difference, and no pixel far off.
+  double diff = 0, sum = 0, worst = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < f_shaded.color.size(); ++i) {
+    if (!f_shaded.traced[i] ||
+        !is_view_dependent(static_cast<MaterialClass>(f_shaded.material[i])))
+      continue;
+    const V3f d = f_reflections.color[i] - f_shaded.color[i];
+    const float e = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+    const float c = f_shaded.color[i].x + f_shaded.color[i].y + f_shaded.color[i].z;
+    diff += e;
+    sum += c;
+    worst = std::max(worst, static_cast<double>(e / std::max(c, 0.05f)));
+    ++n;
+  }
+  ASSERT_GT(n, 300u);
+  std::printf("%zu mirror and glass pixels: mean relative difference %.4f, worst %.3f\n",
+              n, diff / sum, worst);
+  EXPECT_LT(diff / sum, 0.01);
+  EXPECT_LT(worst, 0.25);
 }
 
 }  // namespace

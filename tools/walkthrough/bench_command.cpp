@@ -104,6 +104,10 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       // Every diffuse hit of the re-traced rays shaded, none taken from the keyframes.
       {"hybrid-shaded",
        {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "trace"}},
+      // ... taken only where the keyframes' pixels show the point, not from what their
+      // own mirrors and glass showed.
+      {"hybrid-pixels",
+       {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "pixels"}},
       // The coverage filter's other detections: every pixel's rooks (as the reference),
       // and the silhouettes followed from the pixel centres without the probes.
       {"hybrid-rooks",

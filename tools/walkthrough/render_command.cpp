@@ -91,7 +91,8 @@ RunOptions run_options(const RenderSettings& s) {
   o.coverage_detection = parse_coverage_detection(s.coverage_detection);
   o.sigma_space = s.sigma_space;
   o.sigma_time = s.sigma_time;
-  o.keyframe_shading = s.secondary_shading == "keyframes";
+  o.keyframe_shading = s.secondary_shading != "trace";
+  o.keyframe_reflections = s.secondary_shading == "keyframes";
   o.float_color = s.float_color;
   o.png16 = s.png16;
   o.stats_file = s.stats_file;
@@ -175,10 +176,13 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
   if (r.secondary_hits > 0)
     std::fprintf(stderr,
                  "walkthrough: re-traced mirror and glass rays: %.1f %% of their %.2f M "
-                 "diffuse hits shaded from the keyframes\n",
+                 "diffuse hits shaded from the keyframes (%.1f %% from their "
+                 "reflections)\n",
                  100.0 * static_cast<double>(r.secondary_hits_from_keyframes) /
                      static_cast<double>(r.secondary_hits),
-                 static_cast<double>(r.secondary_hits) * 1e-6);
+                 static_cast<double>(r.secondary_hits) * 1e-6,
+                 100.0 * static_cast<double>(r.secondary_hits_from_reflections) /
+                     static_cast<double>(r.secondary_hits));
   std::fprintf(
       stderr,
       "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
@@ -374,9 +378,11 @@ void add_render_command(CLI::App& app, int* status) {
          "--secondary-shading", s.secondary_shading,
          "derived frames (fixed, hybrid): diffuse surfaces that re-traced mirror "
          "and glass rays hit take their shading from the keyframes that saw "
-         "them (keyframes) or are shaded by the tracer (trace)")
+         "them, in their pixels or through their own mirrors and glass "
+         "(keyframes), in their pixels only (pixels), or are shaded by the "
+         "tracer (trace)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"keyframes", "trace"}));
+      ->check(CLI::IsMember({"keyframes", "pixels", "trace"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,
                   "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()

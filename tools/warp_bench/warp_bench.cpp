@@ -6,6 +6,7 @@
 #include "engine/frame/display.hpp"
 #include "engine/scene/builtin_scenes.hpp"
 #include "engine/stream/derive_frame.hpp"
+#include "engine/stream/keyframe_stage.hpp"
 #include "engine/stream/visibility_probe.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/util/error.hpp"
@@ -94,7 +95,16 @@ int main(int argc, char** argv) {
                  prev = path.pose(mid - 1).camera(width, height);
     const int trace_runs = std::max(1, std::min(runs, 3));
     const std::vector<double> trace = time_runs(trace_runs, [&] { tracer.trace(a); });
-    tracer.trace(b);
+    // Once more, as the keyframe stage traces them: with the diffuse hits of their mirror
+    // and glass rays kept (Frame::reflections), for the derived frame's rows below.
+    SecondaryHits hits_a, hits_b;
+    tracer.trace(a, &hits_a, keyframe_reflections_cap(width, height));
+    tracer.trace(b, &hits_b, keyframe_reflections_cap(width, height));
+    const std::size_t kept = hits_a.size() + hits_b.size();
+    const auto reflections_a =
+        std::make_shared<const KeyframeReflections>(std::move(hits_a));
+    const auto reflections_b =
+        std::make_shared<const KeyframeReflections>(std::move(hits_b));
 
     WarpOptions wopt;
     wopt.threads = threads;
@@ -193,10 +203,14 @@ int main(int argc, char** argv) {
     for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
       if (is_view_dependent(scene.materials[scene.objects[id - 1].material].kind))
         hybrid.retrace_objects.push_back(id);
-    std::vector<double> retrace_t[2];
-    DeriveStats retrace_stats[2];
-    for (int k = 0; k < 2; ++k) {
-      hybrid.keyframe_shading = k == 1;
+    // Their hits shaded, taken from the keyframes' pixels, and from their pixels and
+    // their reflections.
+    std::vector<double> retrace_t[3];
+    DeriveStats retrace_stats[3];
+    for (int k = 0; k < 3; ++k) {
+      hybrid.keyframe_shading = k >= 1;
+      a.reflections = k == 2 ? reflections_a : nullptr;
+      b.reflections = k == 2 ? reflections_b : nullptr;
       retrace_t[k] = stage(
           [&] { derive_frame(a, b, tracer, out, hybrid, &retrace_stats[k], &dws); });
     }
@@ -241,17 +255,21 @@ int main(int argc, char** argv) {
     row("... the albedo of patterned pixels", albedo_t, "  (and a copy of the colour)");
     row("... a copy of the colour", copy_t);
     row("... the visibility probes", probe_t);
-    for (int k = 0; k < 2; ++k) {
+    const char* retrace_rows[3] = {"... + mirror, glass; hits shaded",
+                                   "... + mirror, glass; keyframes' pixels",
+                                   "... + mirror, glass; + their reflections"};
+    for (int k = 0; k < 3; ++k) {
       const DeriveStats& s = retrace_stats[k];
       std::snprintf(
           note, sizeof note, "  %zu px traced, %llu diffuse hits, %.0f %% found",
           s.traced, static_cast<unsigned long long>(s.secondary_hits),
           100.0 * static_cast<double>(s.secondary_hits_from_keyframes) /
               static_cast<double>(std::max<std::uint64_t>(s.secondary_hits, 1)));
-      row(k == 0 ? "... + mirror, glass; hits shaded"
-                 : "... + mirror, glass; keyframes' shading",
-          retrace_t[k], note);
+      row(retrace_rows[k], retrace_t[k], note);
     }
+    std::printf(
+        "(the keyframes' reflections: %zu diffuse hits kept, %.1f MiB)\n", kept,
+        static_cast<double>(reflections_a->bytes() + reflections_b->bytes()) / (1 << 20));
     row("write the frame as an 8-bit PNG", png_t);
     row("... its sRGB encoding, the formula", formula_t);
     row("... its sRGB encoding, the table", table_t);

@@ -1,0 +1,185 @@
+#include "engine/warp/keyframe_reflections.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace wt {
+
+namespace {
+
+constexpr int kMinLevel = -30, kMaxLevel = 30;
+// Cells further than this from the origin (in cells) are not indexed: a point that far
+// is not a scene's (and the cell index must stay exact in a double).
+constexpr double kMaxCell = 1e12;
+
+// The level whose cells are at least 2 f wide: ceil(log2(2 f)).
+int level_of(float footprint) {
+  int e = 0;
+  const double m = std::frexp(2.0 * static_cast<double>(footprint), &e);  // 2f = m 2^e
+  const int level = m > 0.5 ? e : e - 1;
+  return std::clamp(level, kMinLevel, kMaxLevel);
+}
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Two cells may share a key (a hash): their records then share a list, which the distance
+// test sorts out.
+std::uint64_t cell_key(int level, std::int64_t x, std::int64_t y, std::int64_t z) {
+  std::uint64_t k = mix(static_cast<std::uint64_t>(level - kMinLevel) + 1);
+  k = mix(k ^ static_cast<std::uint64_t>(x));
+  k = mix(k ^ static_cast<std::uint64_t>(y));
+  return mix(k ^ static_cast<std::uint64_t>(z));
+}
+
+bool cell_index(double v, double inv_cell, std::int64_t& out) {
+  const double c = std::floor(v * inv_cell);
+  if (!(std::abs(c) < kMaxCell)) return false;  // also NaN
+  out = static_cast<std::int64_t>(c);
+  return true;
+}
+
+bool finite(const V3f& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::size_t table_size(std::size_t cells) {
+  return std::bit_ceil(std::max<std::size_t>(2 * cells, 16));
+}
+
+}  // namespace
+
+KeyframeReflections::KeyframeReflections(SecondaryHits hits) {
+  // Each kept record's cell key beside its place, then sorted by key (ties by place:
+  // deterministic).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+  order.reserve(hits.size());
+  std::size_t kept = 0;
+  for (const SecondaryHit& h : hits) {
+    if (!(h.footprint > 0.0f) || !std::isfinite(h.footprint) || !finite(h.position) ||
+        !finite(h.normal) || !finite(h.shading))
+      continue;
+    const int level = level_of(h.footprint);
+    const double inv = std::ldexp(1.0, -level);
+    std::int64_t x = 0, y = 0, z = 0;
+    if (!cell_index(h.position.x, inv, x) || !cell_index(h.position.y, inv, y) ||
+        !cell_index(h.position.z, inv, z))
+      continue;
+    order.emplace_back(cell_key(level, x, y, z), static_cast<std::uint32_t>(kept));
+    hits[kept++] = h;
+    levels_ |= std::uint64_t{1} << (level + 32);
+  }
+  hits.resize(kept);
+  std::sort(order.begin(), order.end());
+  // The records into that order in place, cycle by cycle (a record moves once).
+  for (std::size_t i = 0; i < kept; ++i) {
+    if (order[i].second == i) continue;
+    const SecondaryHit first = hits[i];
+    std::size_t j = i;
+    for (;;) {
+      const std::size_t from = order[j].second;
+      order[j].second = static_cast<std::uint32_t>(j);
+      if (from == i) {
+        hits[j] = first;
+        break;
+      }
+      hits[j] = hits[from];
+      j = from;
+    }
+  }
+  hits.shrink_to_fit();
+  hits_ = std::move(hits);
+  std::size_t cells = 0;
+  for (std::size_t i = 0; i < kept; ++i)
+    cells += i == 0 || order[i].first != order[i - 1].first;
+  table_.assign(table_size(cells), Cell{});
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t i = 0; i < kept;) {
+    const std::uint64_t key = order[i].first;
+    std::size_t j = i + 1;
+    while (j < kept && order[j].first == key) ++j;
+    std::size_t slot = static_cast<std::size_t>(key) & mask;
+    while (table_[slot].end != 0) slot = (slot + 1) & mask;
+    table_[slot] = {key, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)};
+    i = j;
+  }
+}
+
+const KeyframeReflections::Cell* KeyframeReflections::find(std::uint64_t key) const {
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t slot = static_cast<std::size_t>(key) & mask;;
+       slot = (slot + 1) & mask) {
+    const Cell& c = table_[slot];
+    if (c.end == 0) return nullptr;
+    if (c.key == key) return &c;
+  }
+}
+
+bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
+                                 float footprint, V3f& shading) const {
+  if (hits_.empty() || !finite(p) || !finite(n)) return false;
+  const bool known = footprint > 0.0f && std::isfinite(footprint);
+  const int own = known ? level_of(footprint) : 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  int count = 0;
+  V3f sum(0, 0, 0);
+  float weight = 0;
+  const int first = known ? std::max(own - 1, kMinLevel) : kMinLevel;
+  const int last = known ? std::min(own + 1, kMaxLevel) : kMaxLevel;
+  for (int level = first; level <= last; ++level) {
+    if (!(levels_ >> (level + 32) & 1)) continue;
+    const double inv = std::ldexp(1.0, -level);
+    // The two cells along each axis that hold every point within half a cell of p.
+    std::int64_t base[3];
+    const float at[3] = {p.x, p.y, p.z};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+      inside = inside && cell_index(static_cast<double>(at[a]) - std::ldexp(0.5, level),
+                                    inv, base[a]);
+    if (!inside) continue;
+    for (int dz = 0; dz < 2; ++dz)
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const Cell* c = find(cell_key(level, base[0] + dx, base[1] + dy, base[2] + dz));
+          if (!c) continue;
+          for (std::uint32_t k = c->begin; k < c->end; ++k) {
+            const SecondaryHit& h = hits_[k];
+            if (h.id != id || !(h.normal.dot(n) >= kMinNormalCosine)) continue;
+            const float d = (h.position - p).length();
+            if (!(d < h.footprint)) continue;
+            const float w = 1.0f - d / h.footprint;
+            sum += h.shading * w;
+            weight += w;
+            const float level_sum = h.shading.x + h.shading.y + h.shading.z;
+            lo = std::min(lo, level_sum);
+            hi = std::max(hi, level_sum);
+            ++count;
+          }
+        }
+  }
+  // One record cannot tell a smooth light from an edge; records that disagree lie
+  // across one.
+  if (count < kMinRecords || !(weight > 0.0f) || hi - lo > kMaxRange * hi) return false;
+  shading = sum / weight;
+  return true;
+}
+
+std::size_t KeyframeReflections::bytes() const {
+  return hits_.capacity() * sizeof(SecondaryHit) + table_.capacity() * sizeof(Cell);
+}
+
+std::size_t KeyframeReflections::bytes_for(std::size_t hits) {
+  // The records and the table, and while they are sorted, their keys and places.
+  return hits * (sizeof(SecondaryHit) + sizeof(std::pair<std::uint64_t, std::uint32_t>)) +
+         table_size(hits) * sizeof(Cell);
+}
+
+}  // namespace wt
