@@ -70,6 +70,9 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("keyframes held: " + std::to_string(plan.keyframes_held),
       plan.keyframes_held * (s.keyframe_bytes > 0 ? s.keyframe_bytes : s.frame_bytes));
   if (s.keyframes)
+    add("tracing a keyframe: its mirror and glass rays' hits, a band of tiles at a time",
+        s.keyframe_trace_bytes);
+  if (s.keyframes)
     add(s.recursion ? "deriving a frame (two warps, blend; the segment analysis borrows "
                       "the warps)"
                     : "deriving a frame (two warps, blend)",

@@ -65,9 +65,12 @@ RunShape render_shape(const RenderShapeInputs& in) {
   const Antialiasing aa = effective_antialiasing(in.antialiasing, in.mode);
   const bool filtering = aa != Antialiasing::None;
   s.frame_bytes = static_cast<std::int64_t>(frame_bytes(w, h) + sizeof(StreamFrame));
-  s.keyframe_bytes = static_cast<std::int64_t>(
-      keyframe_bytes(w, h, in.scene && in.scene->has_mirrors_or_glass()) +
-      sizeof(TracedKeyframe));
+  const bool reflections = in.scene && in.scene->has_mirrors_or_glass();
+  s.keyframe_bytes = static_cast<std::int64_t>(keyframe_bytes(w, h, reflections) +
+                                               sizeof(TracedKeyframe));
+  if (reflections)
+    s.keyframe_trace_bytes =
+        static_cast<std::int64_t>(Tracer::secondary_hits_trace_bytes(w));
   s.halo = run_halo(aa);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;

@@ -27,9 +27,9 @@ struct TracedKeyframe {
 };
 
 // The most diffuse hits of its mirror and glass rays a width x height keyframe keeps
-// (Frame::reflections): one for every eighth pixel.
+// (Frame::reflections): one for every fourth pixel.
 inline std::size_t keyframe_reflections_cap(int width, int height) {
-  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 8;
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 4;
 }
 
 // The bytes a held width x height keyframe takes: its planes, its warp shading and, in

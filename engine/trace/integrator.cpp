@@ -128,7 +128,7 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
       // no highlight; one that does is not recorded).
       if (record && !full && (secondary_diffuse || reflects) &&
           highlight == V3f(0, 0, 0) && std::isfinite(footprint))
-        record->push_back({s.position, n, s.object + 1, footprint, irradiance * kInvPi});
+        record->emplace_back(s.position, n, s.object + 1, footprint, irradiance * kInvPi);
     }
     result += highlight;
   }

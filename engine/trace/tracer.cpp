@@ -21,6 +21,10 @@ namespace wt {
 
 namespace {
 constexpr int kTile = 16;  // tiles handed to threads
+// A keyframe's secondary hits (Tracer::trace): at most two a pixel in a tile; tiles
+// traced in bands of this many rows while they are kept.
+constexpr std::size_t kTileHits = 2 * kTile * kTile;
+constexpr int kBandTileRows = 4;
 constexpr int kBlock = 4;  // 4 x 4 pixels per 16-wide coherent packet
 
 // The scale on which the reference compares its first samples to decide whether a pixel
@@ -228,6 +232,13 @@ V3f Tracer::unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
   V3f h;
   unshadowed_highlights(id, p, n, std::span<const V3f>(&eye, 1), std::span<V3f>(&h, 1));
   return h;
+}
+
+std::size_t Tracer::secondary_hits_trace_bytes(int width) {
+  const std::size_t tiles_x =
+      static_cast<std::size_t>(std::max(width, 0) + kTile - 1) / kTile;
+  // Each tile's list at its cap and one pixel's hits past it, grown by doubling.
+  return tiles_x * kBandTileRows * 2 * kTileHits * sizeof(SecondaryHit);
 }
 
 TraceStats Tracer::trace(Frame& frame, SecondaryHits* secondary_hits,
@@ -462,9 +473,14 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::atomic<std::uint64_t> rays{0}, pixels{0};
   RTCScene rtc = embree_->handle();
-  // Each tile's secondary hits apart, joined in tile order: the same list for any
-  // number of threads.
-  std::vector<SecondaryHits> tile_hits(secondary_hits ? tiles_x * tiles_y : 0);
+  // Each tile's secondary hits apart (at most kTileHits), joined in tile order: the same
+  // list for any number of threads. Traced in bands of tile rows, each band's joined
+  // before the next, so that no more than a band's are held apart; once the list is full
+  // the rest record none.
+  const bool recording = secondary_hits != nullptr;
+  std::vector<SecondaryHits> tile_hits(recording ? tiles_x * kBandTileRows : 0);
+  bool full = recording && max_secondary_hits == 0;
+  int band_first_tile = 0;
 
   auto store_gbuffer = [&](const Packet& p, int k, int x, int y) -> bool {
     const unsigned g = p.rh.hit.geomID[k];
@@ -492,12 +508,15 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
         1.0f);
   };
 
-  parallel_for(tiles_x * tiles_y, options_.threads, [&](int tile) {
+  auto trace_tile = [&](int tile) {
     RTCIntersectContext coherent;
     rtcInitIntersectContext(&coherent);
     coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     Packet p;
     const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+    SecondaryHits* kept =
+        recording && !full ? &tile_hits[static_cast<std::size_t>(tile - band_first_tile)]
+                           : nullptr;
     std::uint64_t tile_rays = 0, tile_pixels = 0;
     if (pass != Pass::Reference) {
       tile_rays = trace_tile_centres(
@@ -517,10 +536,10 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
                                  s.shading_normal, options_.prefilter_textures);
               s.has_albedo = true;
             }
-            if (pass == Pass::Shade)
-              frame.color(x, y) = integrator_->shade(
-                  s, wi, 0, 1.0f, lookup,
-                  secondary_hits ? &tile_hits[static_cast<std::size_t>(tile)] : nullptr);
+            if (pass == Pass::Shade) {
+              frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f, lookup, kept);
+              if (kept && kept->size() > kTileHits) kept->resize(kTileHits);
+            }
           });
     } else {
       const SubpixelPattern& sp = reference_subpixel_pattern();
@@ -581,16 +600,26 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
     }
     rays += tile_rays;
     pixels += tile_pixels;
-  });
-  if (secondary_hits) {
-    secondary_hits->clear();
-    for (const SecondaryHits& t : tile_hits) {
-      const std::size_t room = max_secondary_hits - secondary_hits->size();
-      secondary_hits->insert(
-          secondary_hits->end(), t.begin(),
-          t.begin() + static_cast<std::ptrdiff_t>(std::min(room, t.size())));
-    }
+  };
+  if (!recording) {
+    parallel_for(tiles_x * tiles_y, options_.threads, trace_tile);
+    return {rays.load(), pixels.load()};
   }
+  SecondaryHits all;
+  for (int row = 0; row < tiles_y; row += kBandTileRows) {
+    band_first_tile = row * tiles_x;
+    const int band = std::min(kBandTileRows, tiles_y - row) * tiles_x;
+    parallel_for(band, options_.threads, [&](int k) { trace_tile(band_first_tile + k); });
+    for (int k = 0; k < band; ++k) {
+      SecondaryHits& t = tile_hits[static_cast<std::size_t>(k)];
+      const std::size_t room = max_secondary_hits - all.size();
+      all.insert(all.end(), t.begin(),
+                 t.begin() + static_cast<std::ptrdiff_t>(std::min(room, t.size())));
+      t.clear();
+    }
+    full = all.size() >= max_secondary_hits;
+  }
+  *secondary_hits = std::move(all);
   return {rays.load(), pixels.load()};
 }
 

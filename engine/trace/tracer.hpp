@@ -65,6 +65,9 @@ class Tracer {
   // tile order (a keyframe's, for its derived frames: KeyframeReflections).
   TraceStats trace(Frame& frame, SecondaryHits* secondary_hits = nullptr,
                    std::size_t max_secondary_hits = SIZE_MAX) const;
+  // What such a trace of a `width`-wide frame holds besides the list: the hits of a band
+  // of tiles before they join it.
+  static std::size_t secondary_hits_trace_bytes(int width);
   // Only where mask != 0; other pixels are left as they are. lookup (may be null): the
   // shading of diffuse points that mirror and glass rays hit, where it has them
   // (derived frames: their keyframes', engine/warp/keyframe_shading.hpp).

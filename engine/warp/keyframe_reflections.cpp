@@ -51,8 +51,9 @@ bool finite(const V3f& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// Open addressing at a load between a third and two thirds.
 std::size_t table_size(std::size_t cells) {
-  return std::bit_ceil(std::max<std::size_t>(2 * cells, 16));
+  return std::bit_ceil(std::max<std::size_t>(cells + cells / 2, 16));
 }
 
 }  // namespace
@@ -65,7 +66,7 @@ KeyframeReflections::KeyframeReflections(SecondaryHits hits) {
   std::size_t kept = 0;
   for (const SecondaryHit& h : hits) {
     if (!(h.footprint > 0.0f) || !std::isfinite(h.footprint) || !finite(h.position) ||
-        !finite(h.normal) || !finite(h.shading))
+        !finite(h.shading()))
       continue;
     const int level = level_of(h.footprint);
     const double inv = std::ldexp(1.0, -level);
@@ -152,13 +153,14 @@ bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
           if (!c) continue;
           for (std::uint32_t k = c->begin; k < c->end; ++k) {
             const SecondaryHit& h = hits_[k];
-            if (h.id != id || !(h.normal.dot(n) >= kMinNormalCosine)) continue;
+            if (h.id != id || !(h.normal().dot(n) >= kMinNormalCosine)) continue;
             const float d = (h.position - p).length();
             if (!(d < h.footprint)) continue;
             const float w = 1.0f - d / h.footprint;
-            sum += h.shading * w;
+            const V3f value = h.shading();
+            sum += value * w;
             weight += w;
-            const float level_sum = h.shading.x + h.shading.y + h.shading.z;
+            const float level_sum = value.x + value.y + value.z;
             lo = std::min(lo, level_sum);
             hi = std::max(hi, level_sum);
             ++count;

@@ -54,6 +54,20 @@ TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
   EXPECT_EQ(plan_memory(s).keyframes_held, 7);  // six pending, one traced ahead
 }
 
+// The hits of a keyframe's mirror and glass rays while it is traced: one keyframe's, not
+// every held one's, and only where there are keyframes.
+TEST(MemoryPlan, AKeyframesTraceIsCountedOnce) {
+  RunShape s;
+  s.frame_bytes = 1000;
+  s.keyframe_bytes = 3000;
+  s.keyframe_trace_bytes = 500;  // (no halo: a pool of 3 frames)
+  EXPECT_EQ(plan_memory(s).total(), kProgramBaselineBytes + 3 * 1000);  // trace mode
+  s.keyframes = s.recursion = true;
+  const MemoryPlan p = plan_memory(s);
+  EXPECT_EQ(p.total(), kProgramBaselineBytes + 3 * 1000 + 7 * 3000 + 500);
+  EXPECT_NE(p.describe().find("tracing a keyframe"), std::string::npos) << p.describe();
+}
+
 // The lighting's set-up buffers are freed before the first frame's exist: the peak is
 // what is always held plus the larger of the two phases, not their sum.
 TEST(MemoryPlan, TheSetUpAndTheFramesShareTheirBytes) {

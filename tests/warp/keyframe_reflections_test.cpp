@@ -35,10 +35,11 @@ TEST(KeyframeReflections, APointIsShadedFromTheRecordsWithinTheirFootprint) {
                                hit({0.2f, 0, 0}, 0.1f, {1.04f, 1.04f, 1.04f})});
   EXPECT_EQ(r.size(), 3u);
   V3f s;
+  // (The records hold half floats: 1.08 is 1.080078.)
   ASSERT_TRUE(r.sample(3, {0.05f, 0, 0}, kUp, 0.1f, s));
-  EXPECT_NEAR(s.x, 1.04f, 1e-5f);  // half way: equal weights
+  EXPECT_NEAR(s.x, 1.04f, 1e-4f);  // half way: equal weights
   ASSERT_TRUE(r.sample(3, {0.075f, 0, 0}, kUp, 0.1f, s));
-  EXPECT_NEAR(s.x, 1.0f * 0.25f + 1.08f * 0.75f, 1e-5f);
+  EXPECT_NEAR(s.x, 1.0f * 0.25f + 1.08f * 0.75f, 1e-4f);
   ASSERT_TRUE(r.sample(3, {0.12f, 0.01f, 0}, kUp, 0.1f, s));  // off the plane
   EXPECT_GT(s.x, 1.04f);
   EXPECT_LT(s.x, 1.08f);
@@ -134,7 +135,7 @@ TEST(KeyframeReflections, RecordsOfEverySizeAreFoundByPointsOfTheirSize) {
         const V3f p = centre + V3f(along, 0.2f * along, 0) * f;
         ASSERT_TRUE(r.sample(3, p, kUp, f * scale, s))
             << "footprint " << f << " scale " << scale << " along " << along;
-        EXPECT_NEAR(s.x, hits[j].shading.x, 1e-5f * (1.0f + std::abs(s.x)));
+        EXPECT_NEAR(s.x, hits[j].shading().x, 1e-5f * (1.0f + std::abs(s.x)));
       }
   }
 }
@@ -210,7 +211,11 @@ TEST(KeyframeReflections, TheTracerKeepsTheSameRecordsForAnyThreadCount) {
   t2.trace(f2, &capped, 50);
   ASSERT_EQ(capped.size(), 50u);
   EXPECT_EQ(std::memcmp(capped.data(), h1.data(), 50 * sizeof(SecondaryHit)), 0);
-  EXPECT_LE(h1.size(), keyframe_reflections_cap(w, h) * 4);
+  SecondaryHits none(3);
+  t1.trace(f1, &none, 0);
+  EXPECT_TRUE(none.empty());
+  // At most two a pixel.
+  EXPECT_LE(h1.size(), 2u * static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
 }
 
 }  // namespace
