@@ -70,7 +70,8 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("keyframes held: " + std::to_string(plan.keyframes_held),
       plan.keyframes_held * (s.keyframe_bytes > 0 ? s.keyframe_bytes : s.frame_bytes));
   if (s.keyframes)
-    add("tracing a keyframe: its mirror and glass rays' hits, a band of tiles at a time",
+    add("tracing a keyframe: its mirror and glass rays' hits (a band of tiles), their "
+        "sort",
         s.keyframe_trace_bytes);
   if (s.keyframes)
     add(s.recursion ? "deriving a frame (two warps, blend; the segment analysis borrows "

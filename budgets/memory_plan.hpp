@@ -14,7 +14,7 @@ struct RunShape {
   std::int64_t frame_bytes = 0;     // one frame's planes (colour and G-buffer)
   std::int64_t keyframe_bytes = 0;  // one held keyframe (0: frame_bytes)
   // The keyframe being traced, besides its planes: the diffuse hits of its mirror and
-  // glass rays before they are kept (Tracer::secondary_hits_trace_bytes).
+  // glass rays before they are kept (keyframe_trace_bytes).
   std::int64_t keyframe_trace_bytes = 0;
   int halo = 0;            // frames on each side the filter (or the flow) needs
   bool keyframes = false;  // fixed or hybrid: keyframes held by the source

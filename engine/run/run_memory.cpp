@@ -69,8 +69,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
   s.keyframe_bytes = static_cast<std::int64_t>(keyframe_bytes(w, h, reflections) +
                                                sizeof(TracedKeyframe));
   if (reflections)
-    s.keyframe_trace_bytes =
-        static_cast<std::int64_t>(Tracer::secondary_hits_trace_bytes(w));
+    s.keyframe_trace_bytes = static_cast<std::int64_t>(keyframe_trace_bytes(w, h));
   s.halo = run_halo(aa);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;

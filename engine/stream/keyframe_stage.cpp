@@ -37,12 +37,12 @@ void KeyframeStage::run() {
           "a keyframe");
       key->frame = Frame(*frame, walk_.camera(*frame, width_, height_));
       SecondaryHits hits;
-      // Its tiles' hits while a band of them waits to join the list.
+      // Its tiles' hits while a band of them waits to join the list, then their sort
+      // (this scope ends after both).
       const AccountedBytes tracing(
           account_,
-          reflections
-              ? static_cast<std::int64_t>(Tracer::secondary_hits_trace_bytes(width_))
-              : 0,
+          reflections ? static_cast<std::int64_t>(keyframe_trace_bytes(width_, height_))
+                      : 0,
           "a keyframe's mirror and glass hits in trace");
       key->primary_rays = tracer_
                               .trace(key->frame, reflections ? &hits : nullptr,

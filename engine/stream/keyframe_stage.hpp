@@ -10,6 +10,7 @@
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/keyframe_reflections.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <map>
@@ -30,6 +31,14 @@ struct TracedKeyframe {
 // (Frame::reflections): one for every fourth pixel.
 inline std::size_t keyframe_reflections_cap(int width, int height) {
   return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) / 4;
+}
+
+// What tracing a width x height keyframe with reflections holds besides the keyframe: a
+// band of tiles' hits, then the sort of its records.
+inline std::size_t keyframe_trace_bytes(int width, int height) {
+  return std::max(
+      Tracer::secondary_hits_trace_bytes(width),
+      KeyframeReflections::build_bytes(keyframe_reflections_cap(width, height)));
 }
 
 // The bytes a held width x height keyframe takes: its planes, its warp shading and, in

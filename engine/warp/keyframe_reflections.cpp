@@ -179,9 +179,11 @@ std::size_t KeyframeReflections::bytes() const {
 }
 
 std::size_t KeyframeReflections::bytes_for(std::size_t hits) {
-  // The records and the table, and while they are sorted, their keys and places.
-  return hits * (sizeof(SecondaryHit) + sizeof(std::pair<std::uint64_t, std::uint32_t>)) +
-         table_size(hits) * sizeof(Cell);
+  return hits * sizeof(SecondaryHit) + table_size(hits) * sizeof(Cell);
+}
+
+std::size_t KeyframeReflections::build_bytes(std::size_t hits) {
+  return hits * sizeof(std::pair<std::uint64_t, std::uint32_t>);  // keys and places
 }
 
 }  // namespace wt

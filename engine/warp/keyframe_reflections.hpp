@@ -43,8 +43,10 @@ class KeyframeReflections {
 
   std::size_t size() const { return hits_.size(); }
   std::size_t bytes() const;
-  // The most bytes a keyframe of at most `hits` records holds, its build included.
+  // The most bytes a keyframe of at most `hits` records holds, and what the constructor
+  // holds besides while it sorts them.
   static std::size_t bytes_for(std::size_t hits);
+  static std::size_t build_bytes(std::size_t hits);
 
   // Records of a cosine below this with the point's normal are on another side.
   // (About 6 degrees: a column's records further round it see other light.)
