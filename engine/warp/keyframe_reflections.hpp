@@ -12,10 +12,10 @@
 // not see through its mirrors has none, and is shaded by the tracer. So is a point whose
 // records disagree (a shadow's edge, where a mean is wrong on either side) or that has
 // only one (which cannot tell). On the atrium (frame 104 between keyframes 100 and 108,
-// 640x480) the mirror's pixels then differ from the ones shaded hit by hit by 0.33 % on
-// average, 99 % of them by less than 6.6 % (without the two rules, with the longer
+// 640x480) the mirror's pixels then differ from the ones shaded hit by hit by 0.35 % on
+// average, 99 % of them by less than 6.8 % (without the two rules, with the longer
 // footprint step and a normal within 0.95: 0.63 % and 10 %, a few pixels by 180 %), for
-// 91 % of their diffuse hits taken from the keyframes; at 320x240 0.35 %, 5.2 % and 70 %.
+// 91 % of their diffuse hits taken from the keyframes; at 320x240 0.35 %, 5.2 % and 69 %.
 // The hits shaded one by one are not the reference either: their 16 light samples a point
 // leave a penumbra's noise that the records' mean smooths.
 //
