@@ -88,8 +88,9 @@ V3f Integrator::shade(const SurfacePoint& s, const V3f& wi, int depth, float wei
   // if it did (only the albedo's footprint is this ray's own).
   const bool secondary_diffuse = depth > 0 && m.kind == MaterialClass::Diffuse;
   const bool reflects = m.kind == MaterialClass::Mirror || m.kind == MaterialClass::Glass;
+  // Only a lookup or a record asks for the footprint.
   const float footprint =
-      secondary_diffuse || reflects
+      (lookup || record) && (secondary_diffuse || reflects)
           ? std::sqrt(s.differential.dpdx.length() * s.differential.dpdy.length())
           : 0.0f;
   if (lookup && secondary_diffuse) {

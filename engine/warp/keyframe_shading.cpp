@@ -58,18 +58,11 @@ bool KeyframeShading::sample(const Key& key, std::uint32_t id, const V3f& p, con
   return true;
 }
 
-bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f& n,
-                                       float footprint, V3f& shading) const {
-  if (!options_.reflections) return false;
-  V3f value[2];
-  bool seen[2] = {false, false};
-  float total = 0;
-  for (int k = 0; k < 2; ++k) {
-    const KeyframeReflections* r = keys_[k].frame->reflections.get();
-    seen[k] = r && r->sample(id, p, n, footprint, value[k]);
-    if (seen[k]) total += keys_[k].weight;
-  }
+bool KeyframeShading::weigh(const V3f (&value)[2], const bool (&seen)[2],
+                            V3f& shading) const {
   if (!seen[0] && !seen[1]) return false;
+  const float total =
+      (seen[0] ? keys_[0].weight : 0.0f) + (seen[1] ? keys_[1].weight : 0.0f);
   if (seen[0] && seen[1] && total > 0.0f)
     shading = (value[0] * keys_[0].weight + value[1] * keys_[1].weight) / total;
   else
@@ -77,12 +70,21 @@ bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f
   return true;
 }
 
+bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f& n,
+                                       float footprint, V3f& shading) const {
+  if (!options_.reflections) return false;
+  V3f value[2];
+  bool seen[2] = {false, false};
+  for (int k = 0; k < 2; ++k) {
+    const KeyframeReflections* r = keys_[k].frame->reflections.get();
+    seen[k] = r && r->sample(id, p, n, footprint, value[k]);
+  }
+  return weigh(value, seen, shading);
+}
+
 bool KeyframeShading::diffuse_part(std::uint32_t id, const V3f& p, const V3f& n,
                                    float footprint, V3f& shading) const {
-  asked_parts_.fetch_add(1, std::memory_order_relaxed);
-  if (!from_reflections(id, p, n, footprint, shading)) return false;
-  found_parts_.fetch_add(1, std::memory_order_relaxed);
-  return true;
+  return from_reflections(id, p, n, footprint, shading);
 }
 
 bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
@@ -93,23 +95,16 @@ bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
   const bool demodulated = pattern || image;
   V3f value[2];
   bool seen[2] = {false, false};
-  float total = 0;
   // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
   // without it the keyframe's colour holds its own footprint's texels: not taken.
   if (!image || images_demodulated_)
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < 2; ++k)
       seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
-      if (seen[k]) total += keys_[k].weight;
-    }
   // A reflection's record is the shading over the albedo, whatever the surface.
   bool reflected = false;
-  if (!seen[0] && !seen[1]) {
+  if (!weigh(value, seen, shading)) {
     if (!from_reflections(id, p, n, footprint, shading)) return false;
     reflected = true;
-  } else if (seen[0] && seen[1] && total > 0.0f) {
-    shading = (value[0] * keys_[0].weight + value[1] * keys_[1].weight) / total;
-  } else {
-    shading = seen[0] ? value[0] : value[1];
   }
   times_albedo = demodulated || reflected;
   found_.fetch_add(1, std::memory_order_relaxed);

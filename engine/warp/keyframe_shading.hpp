@@ -56,13 +56,6 @@ class KeyframeShading final : public ShadingLookup {
   std::uint64_t found_in_reflections() const {
     return reflected_.load(std::memory_order_relaxed);
   }
-  // Mirror and glass points whose diffuse part was asked for, and those found.
-  std::uint64_t diffuse_parts_asked() const {
-    return asked_parts_.load(std::memory_order_relaxed);
-  }
-  std::uint64_t diffuse_parts_found() const {
-    return found_parts_.load(std::memory_order_relaxed);
-  }
 
  private:
   struct Key {
@@ -72,6 +65,9 @@ class KeyframeShading final : public ShadingLookup {
   };
   bool sample(const Key& key, std::uint32_t id, const V3f& p, const V3f& n,
               bool demodulated, V3f& out) const;
+  // The values the two keyframes gave (seen[k]: keyframe k gave one), weighed by the
+  // frame's time; false where neither did.
+  bool weigh(const V3f (&value)[2], const bool (&seen)[2], V3f& shading) const;
   // The keyframes' reflections at p, weighed by the frame's time.
   bool from_reflections(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
                         V3f& shading) const;
@@ -81,7 +77,6 @@ class KeyframeShading final : public ShadingLookup {
   bool images_demodulated_ = false;
   KeyframeShadingOptions options_;
   mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0};
-  mutable std::atomic<std::uint64_t> asked_parts_{0}, found_parts_{0};
 };
 
 }  // namespace wt

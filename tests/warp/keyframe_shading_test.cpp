@@ -61,6 +61,26 @@ Tracer atrium_tracer(const Scene& scene) {
   return Tracer(scene, topt);
 }
 
+// Keyframes ka and kb of the atrium's path at 160x120, traced with their warp shading
+// (and, where hits_a and hits_b are given, the diffuse hits of their mirror and glass
+// rays), as the keyframe stage makes them.
+struct KeyframePair {
+  Frame a, b;
+};
+KeyframePair atrium_keyframes(const Tracer& tracer, int ka, int kb,
+                              SecondaryHits* hits_a = nullptr,
+                              SecondaryHits* hits_b = nullptr) {
+  const CameraPath path = atrium_path();
+  KeyframePair k{Frame(ka, path.pose(ka).camera(160, 120)),
+                 Frame(kb, path.pose(kb).camera(160, 120))};
+  tracer.trace(k.a, hits_a);
+  tracer.trace(k.b, hits_b);
+  const WarpOptions warp = retexturing_warp(tracer);
+  warp_shading(k.a, warp, k.a.shading);
+  warp_shading(k.b, warp, k.b.shading);
+  return k;
+}
+
 DeriveOptions retracing_view_dependent(const Scene& scene) {
   DeriveOptions o;
   for (std::uint32_t id = 1; id <= scene.objects.size(); ++id)
@@ -183,15 +203,8 @@ TEST(KeyframeShading, AReTexturedSurfaceGivesItsShadingOverTheAlbedo) {
 TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
   const Scene scene = make_atrium();
   const Tracer tracer = atrium_tracer(scene);
-  const CameraPath path = atrium_path();
-  const int w = 160, h = 120;
-  Frame a(40, path.pose(40).camera(w, h)), b(48, path.pose(48).camera(w, h));
-  tracer.trace(a);
-  tracer.trace(b);
-  const WarpOptions warp = retexturing_warp(tracer);
-  warp_shading(a, warp, a.shading);
-  warp_shading(b, warp, b.shading);
-  const Camera cam = path.pose(44).camera(w, h);
+  const auto [a, b] = atrium_keyframes(tracer, 40, 48);
+  const Camera cam = atrium_path().pose(44).camera(160, 120);
   Frame full(44, cam);
   tracer.trace(full);
   const DeriveOptions with = retracing_view_dependent(scene);
@@ -243,16 +256,9 @@ TEST(KeyframeShading, DerivedMirrorAndGlassPixelsMatchTheShadedOnes) {
 TEST(KeyframeShading, TheKeyframesReflectionsServeMostOfTheRestAlike) {
   const Scene scene = make_atrium();
   const Tracer tracer = atrium_tracer(scene);
-  const CameraPath path = atrium_path();
-  const int w = 160, h = 120;
-  Frame a(100, path.pose(100).camera(w, h)), b(108, path.pose(108).camera(w, h));
   SecondaryHits hits_a, hits_b;
-  tracer.trace(a, &hits_a);
-  tracer.trace(b, &hits_b);
-  const WarpOptions warp = retexturing_warp(tracer);
-  warp_shading(a, warp, a.shading);
-  warp_shading(b, warp, b.shading);
-  const Camera cam = path.pose(104).camera(w, h);
+  auto [a, b] = atrium_keyframes(tracer, 100, 108, &hits_a, &hits_b);
+  const Camera cam = atrium_path().pose(104).camera(160, 120);
   const DeriveOptions pixels = retracing_view_dependent(scene);
   DeriveOptions shaded = pixels;
   shaded.keyframe_shading = false;
