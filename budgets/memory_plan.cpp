@@ -44,13 +44,21 @@ int keyframes_pending(int key_every) {
   return depth + 2;
 }
 
-MemoryPlan plan_memory(const RunShape& s) {
+namespace {
+
+int keyframes_wanted(const RunShape& s) {
+  if (!s.keyframes) return 0;
+  return std::max((s.recursion ? keyframes_pending(s.key_every) : 2) + 1,
+                  kMinKeyframesHeld);
+}
+
+MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
   MemoryPlan plan;
   plan.window_frames = 2 * s.halo + 1;
   plan.pool_frames = plan.window_frames + 2;
   plan.output_jobs = 2;
-  if (s.keyframes)
-    plan.keyframes_held = (s.recursion ? keyframes_pending(s.key_every) : 2) + 1;
+  plan.keyframes_wanted = keyframes_wanted(s);
+  plan.keyframes_held = keyframes_held;
   auto add = [&](std::string what, std::int64_t bytes,
                  MemoryPhase phase = MemoryPhase::Frames) {
     if (bytes > 0) plan.items.push_back({std::move(what), bytes, phase});
@@ -67,7 +75,12 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +
           std::to_string(plan.window_frames) + ", one rendered, one written)",
       plan.pool_frames * s.frame_bytes);
-  add("keyframes held: " + std::to_string(plan.keyframes_held),
+  add("keyframes held: " + std::to_string(plan.keyframes_held) +
+          (plan.keyframes_held < plan.keyframes_wanted
+               ? " of the " + std::to_string(plan.keyframes_wanted) +
+                     " the recursion may need (deeper splits trace the pending ones "
+                     "again)"
+               : ""),
       plan.keyframes_held * (s.keyframe_bytes > 0 ? s.keyframe_bytes : s.frame_bytes));
   if (s.keyframes)
     add("tracing a keyframe: its mirror and glass rays' hits (a band of tiles), their "
@@ -84,6 +97,20 @@ MemoryPlan plan_memory(const RunShape& s) {
   add("output: " + std::to_string(plan.output_jobs) + " jobs in flight",
       plan.output_jobs * s.output_bytes);
   return plan;
+}
+
+}  // namespace
+
+MemoryPlan plan_memory(const RunShape& s, std::int64_t budget_bytes) {
+  MemoryPlan plan = plan_holding(s, keyframes_wanted(s));
+  while (budget_bytes > 0 && plan.total() > budget_bytes &&
+         plan.keyframes_held > kMinKeyframesHeld)
+    plan = plan_holding(s, plan.keyframes_held - 1);
+  return plan;
+}
+
+MemoryPlan minimum_memory(const RunShape& s) {
+  return plan_holding(s, s.keyframes ? kMinKeyframesHeld : 0);
 }
 
 std::int64_t texture_cache_bytes(std::int64_t budget_bytes) {

@@ -54,8 +54,11 @@ struct MemoryPlan {
   int pool_frames =
       0;  // the frame pool: the window, one being rendered, one being written
   int output_jobs = 0;  // output buffers in flight between the filter and the writer
-  int keyframes_held =
-      0;  // keyframes the source may hold at once (pending + one traced ahead)
+  // Keyframes the source may hold at once, and the most its recursion may need (the
+  // pending ones and one traced ahead): fewer where the budget holds fewer, never below
+  // kMinKeyframesHeld (the pending ones furthest ahead are then traced again).
+  int keyframes_held = 0;
+  int keyframes_wanted = 0;
   std::vector<MemoryItem> items;
   std::int64_t total() const;
   std::int64_t phase_bytes(MemoryPhase phase) const;
@@ -82,7 +85,15 @@ inline constexpr std::int64_t kBvhBytesPerObject = 16 << 10;
 // sibling, log2 of the segment length deep.
 int keyframes_pending(int key_every);
 
-MemoryPlan plan_memory(const RunShape& shape);
+// A segment's two ends and the next one traced ahead.
+inline constexpr int kMinKeyframesHeld = 3;
+
+// The plan of a run of `shape` holding every keyframe its recursion may need, or, where
+// budget_bytes (> 0) is below that, as many as fit, down to kMinKeyframesHeld (then the
+// plan is the minimum, which require_budget refuses if it is still above the budget).
+MemoryPlan plan_memory(const RunShape& shape, std::int64_t budget_bytes = 0);
+// The least a run of `shape` can hold: the plan at kMinKeyframesHeld keyframes.
+MemoryPlan minimum_memory(const RunShape& shape);
 
 // The cap of the texture maps' tile cache for a run of `budget_bytes`: a sixteenth of it,
 // 8 to 256 MiB. The frames do not depend on it (a smaller cache re-reads tiles).

@@ -258,7 +258,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
       static_cast<std::size_t>(texture_cache_bytes(o.memory_budget));
   shape.texture_bytes = texture_plan_bytes(st.source.scene, topt);
   shape.stats = !o.stats_file.empty();
-  st.memory = plan_memory(render_shape(shape));
+  st.memory = plan_memory(render_shape(shape), o.memory_budget);
   require_budget(st.memory,
                  o.memory_budget);  // before any work: nothing is built or traced yet
   st.account = std::make_unique<MemoryAccount>(o.memory_budget - kProgramBaselineBytes);
@@ -365,6 +365,7 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
   setup.pool_frames = st.memory.pool_frames;
   setup.window_frames = st.memory.window_frames;
   setup.keyframes_held = st.memory.keyframes_held;
+  setup.keyframes_wanted = st.memory.keyframes_wanted;
   if (o.mode == RenderMode::Hybrid) setup.viewing = describe(st.viewing);
   int first_missing = first;
   while (first_missing <= last &&
@@ -425,6 +426,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                      viewing, &account);
   frames.set_keyframe_shading(o.keyframe_shading);
   frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
+  frames.set_keyframe_capacity(plan.keyframes_held);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
   // them. The neighbours outside the selection are rendered but not written, so that the
@@ -550,6 +552,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                    });
   if (video && !r.stopped) video->finish();
   r.keyframe_busy = frames.keyframe_busy_seconds();
+  r.keyframes_traced_again = frames.keyframes_traced_again();
   r.peak_accounted = account.peak();
   return r;
 }

@@ -82,13 +82,14 @@ struct RunSetup {
   int light_samples = 0;
   std::int64_t plan_bytes = 0;
   int pool_frames = 0, window_frames = 0, keyframes_held = 0;
-  std::string viewing;      // the metric's conditions (hybrid only; empty otherwise)
-  std::string light;        // what --light did to the scene, and why; empty: nothing
-  std::string textures;     // the texture maps and their cache; empty: none
-  int first_missing = 0;    // with resume: the first frame to render
-  int kept = 0;             // with resume: frames of the selection kept
-  std::string fingerprint;  // this run's (run_fingerprint.hpp), in every frame it writes
-  int existing = 0;         // frame files of the range already on disk
+  int keyframes_wanted = 0;  // the most the recursion may need (MemoryPlan)
+  std::string viewing;       // the metric's conditions (hybrid only; empty otherwise)
+  std::string light;         // what --light did to the scene, and why; empty: nothing
+  std::string textures;      // the texture maps and their cache; empty: none
+  int first_missing = 0;     // with resume: the first frame to render
+  int kept = 0;              // with resume: frames of the selection kept
+  std::string fingerprint;   // this run's (run_fingerprint.hpp), in every frame it writes
+  int existing = 0;          // frame files of the range already on disk
   // With resume, the existing frames that are rendered again: made by another run (its
   // fingerprint differs; `differences` says how, for the first of them) or carrying no
   // fingerprint (another program's, an older version's, or unreadable).
@@ -120,6 +121,7 @@ struct RunSummary {
   int stretches = 0;        // runs of consecutive frames the stream rendered
   int keyframes = 0, reused = 0, analyses = 0, splits = 0, specular_skipped = 0,
       at_rest = 0;
+  int keyframes_traced_again = 0;  // gave up their place inside --memory (FrameSource)
   double trace_seconds = 0, warp_seconds = 0, filter_seconds = 0, aqm_seconds = 0,
          output_seconds = 0;           // summed over the frames written
   std::uint64_t primary_rays = 0;      // of the frames written

@@ -118,10 +118,10 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
 
 void FrameSource::render_fixed(int frame, Frame& out, FrameStats& stats) {
   const Segment seg = spacing_.segment_of(frame);
+  keys_->drop_before(seg.a);  // first: their places go to the traces asked for next
   keys_->request(seg.a);
   keys_->request(seg.b);
   prefetch_after(seg);
-  keys_->drop_before(seg.a);
   if (spacing_.is_keyframe(frame)) return emit_keyframe(frame, out, stats);
   derive(frame, nullptr, seg, out, stats);
 }
@@ -130,6 +130,7 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
   const Segment initial = spacing_.segment_of(frame);
   if (!recursion_ || recursion_->initial().a != initial.a ||
       recursion_->initial().b != initial.b) {
+    keys_->drop_before(initial.a);
     keys_->request(initial.a);
     keys_->request(initial.b);
     prefetch_after(initial);

@@ -55,6 +55,14 @@ class FrameSource {
   void set_keyframe_reflections(bool on) {
     if (keys_) keys_->set_reflections(on);
   }
+  // The most keyframes held at once (MemoryPlan::keyframes_held; 0: no bound). Where
+  // the recursion needs more, the pending ones furthest ahead give up their place and
+  // are traced again when they come (the frames do not change). Before the first frame.
+  void set_keyframe_capacity(int keyframes) {
+    if (keys_) keys_->set_capacity(keyframes);
+  }
+  // Keyframes traced again for want of a place.
+  int keyframes_traced_again() const { return keys_ ? keys_->traced_again() : 0; }
   // Seconds the keyframe stage spent tracing (on its own thread).
   double keyframe_busy_seconds() const { return keys_ ? keys_->busy_seconds() : 0.0; }
 

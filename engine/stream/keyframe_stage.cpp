@@ -5,6 +5,7 @@
 #include "engine/util/error.hpp"
 
 #include <chrono>
+#include <string>
 
 namespace wt {
 
@@ -66,28 +67,75 @@ void KeyframeStage::run() {
   }
 }
 
-void KeyframeStage::request(int frame) {
-  if (held_.count(frame) || !requested_.insert(frame).second) return;
+void KeyframeStage::set_capacity(int keyframes) {
+  if (keyframes < 0 || keyframes == 1)
+    throw Error("keyframe stage: a capacity of " + std::to_string(keyframes) +
+                " keyframes (a segment needs its two ends)");
+  capacity_ = keyframes;
+}
+
+void KeyframeStage::push(int frame) {
+  requested_.insert(frame);
+  if (evicted_.erase(frame) > 0) ++traced_again_;
   requests_.push(frame);
 }
 
-const TracedKeyframe& KeyframeStage::get(int frame) {
-  if (auto it = held_.find(frame); it != held_.end()) return *it->second;
-  request(frame);
+bool KeyframeStage::full() const {
+  return capacity_ > 0 &&
+         held_.size() + requested_.size() >= static_cast<std::size_t>(capacity_);
+}
+
+void KeyframeStage::request(int frame) {
+  if (held_.count(frame) || requested_.count(frame) || full()) return;
+  push(frame);
+}
+
+int KeyframeStage::receive() {
   const auto never = [] { return false; };
-  for (;;) {
-    std::optional<Result> r = results_.pop(never);
-    requested_.erase(r->frame);
-    if (r->error) std::rethrow_exception(r->error);
-    auto& slot = held_[r->frame];
-    slot = std::move(r->key);
-    if (r->frame == frame) return *slot;
+  std::optional<Result> r = results_.pop(never);
+  requested_.erase(r->frame);
+  if (r->error) std::rethrow_exception(r->error);
+  held_[r->frame] = std::move(r->key);
+  return r->frame;
+}
+
+bool KeyframeStage::evict_for(int frame) {
+  // A trace further ahead than every held keyframe gives up its place once it is in.
+  while (!requested_.empty() && *requested_.rbegin() > frame &&
+         (held_.empty() || *requested_.rbegin() > held_.rbegin()->first))
+    receive();
+  auto give_up = [this](std::map<int, std::unique_ptr<TracedKeyframe>>::iterator it) {
+    evicted_.insert(it->first);
+    held_.erase(it);
+    return true;
+  };
+  if (!held_.empty() && held_.rbegin()->first > frame)
+    return give_up(std::prev(held_.end()));
+  for (auto it = held_.begin(); it != held_.end() && it->first < frame; ++it)
+    if (it->first != last_got_) return give_up(it);
+  return false;
+}
+
+const TracedKeyframe& KeyframeStage::get(int frame) {
+  if (!held_.count(frame) && !requested_.count(frame)) {
+    while (full())
+      if (!evict_for(frame)) {
+        if (requested_.empty())
+          throw Error("keyframe stage: no place for keyframe " + std::to_string(frame) +
+                      " among " + std::to_string(capacity_));
+        receive();
+      }
+    push(frame);
   }
+  while (!held_.count(frame)) receive();
+  last_got_ = frame;
+  return *held_.at(frame);
 }
 
 void KeyframeStage::drop_before(int frame) {
   for (auto it = held_.begin(); it != held_.end();)
     it = it->first < frame ? held_.erase(it) : std::next(it);
+  evicted_.erase(evicted_.begin(), evicted_.lower_bound(frame));
 }
 
 }  // namespace wt

@@ -65,14 +65,23 @@ class KeyframeStage {
   // (Frame::reflections; the default where the scene has mirrors or glass). Before the
   // first request.
   void set_reflections(bool on) { reflections_ = on; }
-  // Asks for keyframe f (once; later requests of a held or requested frame do nothing).
+  // The most keyframes held and in trace at once (0: no bound; else at least 2: the two
+  // ends of a segment). Before the first request.
+  void set_capacity(int keyframes);
+  // Asks for keyframe f ahead of its use (once; a request of a held or requested frame,
+  // or one that finds every place taken, does nothing: get() traces it then).
   void request(int frame);
-  // Keyframe f, waiting for its trace (requesting it first when needed). Rethrows what
-  // the trace threw.
+  // Keyframe f, waiting for its trace (requesting it first when needed). Where every
+  // place is taken, a held keyframe gives up its place first: the one furthest ahead
+  // (a pending segment's end, traced again when it comes), else the oldest one other
+  // than the last got (the other end of the caller's segment, which a source gets just
+  // before: the keyframes behind both are done with). Rethrows what the trace threw.
   const TracedKeyframe& get(int frame);
   // Frees the held keyframes before `frame`.
   void drop_before(int frame);
   double busy_seconds() const { return static_cast<double>(busy_ns_.load()) * 1e-9; }
+  // Keyframes traced again after giving up their place.
+  int traced_again() const { return traced_again_; }
 
  private:
   struct Result {
@@ -81,6 +90,12 @@ class KeyframeStage {
     std::exception_ptr error;
   };
   void run();
+  void push(int frame);  // to the trace, counting a re-trace
+  bool full() const;     // every place held or in trace
+  // Moves the next finished trace into held_ (waiting for it); rethrows its error.
+  int receive();
+  // Frees a place for frame f's trace; false where none can be freed now.
+  bool evict_for(int frame);
 
   const Walkthrough& walk_;
   const Tracer& tracer_;
@@ -90,6 +105,10 @@ class KeyframeStage {
   StageQueue<Result> results_;
   std::set<int> requested_;
   std::map<int, std::unique_ptr<TracedKeyframe>> held_;
+  std::set<int> evicted_;  // gave up their place (a later trace of them is a re-trace)
+  int capacity_ = 0;
+  int last_got_ = -1;
+  int traced_again_ = 0;
   std::atomic<bool> quit_{false};
   std::atomic<bool> reflections_{true};
   std::atomic<long long> busy_ns_{0};

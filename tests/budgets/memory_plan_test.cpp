@@ -54,6 +54,39 @@ TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
   EXPECT_EQ(plan_memory(s).keyframes_held, 7);  // six pending, one traced ahead
 }
 
+// A budget below what every pending keyframe needs holds as many as fit, down to the
+// two ends of a segment and one traced ahead; below that the plan is the minimum, which
+// is refused.
+TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
+  RunShape s;
+  s.frame_bytes = 1000;
+  s.keyframe_bytes = 3000;
+  s.keyframes = s.recursion = true;
+  s.key_every = 25;
+  const MemoryPlan all = plan_memory(s);
+  EXPECT_EQ(all.keyframes_held, 7);
+  EXPECT_EQ(all.keyframes_wanted, 7);
+  EXPECT_EQ(plan_memory(s, all.total()).keyframes_held, 7);
+  const MemoryPlan five = plan_memory(s, all.total() - 2 * 3000);
+  EXPECT_EQ(five.keyframes_held, 5);
+  EXPECT_EQ(five.keyframes_wanted, 7);
+  EXPECT_EQ(five.total(), all.total() - 2 * 3000);
+  EXPECT_NE(five.describe().find("5 of the 7"), std::string::npos) << five.describe();
+  EXPECT_EQ(plan_memory(s, all.total() - 2 * 3000 - 1).keyframes_held, 4);
+  const MemoryPlan least = minimum_memory(s);
+  EXPECT_EQ(least.keyframes_held, kMinKeyframesHeld);
+  EXPECT_EQ(least.total(), all.total() - 4 * 3000);
+  const MemoryPlan short_of_it = plan_memory(s, least.total() - 1);
+  EXPECT_EQ(short_of_it.keyframes_held, kMinKeyframesHeld);
+  EXPECT_THROW(require_budget(short_of_it, least.total() - 1), Error);
+  EXPECT_NO_THROW(require_budget(plan_memory(s, least.total()), least.total()));
+  // Fixed keyframes hold three whatever the budget; trace mode none.
+  s.recursion = false;
+  EXPECT_EQ(plan_memory(s, 1).keyframes_held, 3);
+  s.keyframes = false;
+  EXPECT_EQ(minimum_memory(s).keyframes_held, 0);
+}
+
 // The hits of a keyframe's mirror and glass rays while it is traced: one keyframe's, not
 // every held one's, and only where there are keyframes.
 TEST(MemoryPlan, AKeyframesTraceIsCountedOnce) {

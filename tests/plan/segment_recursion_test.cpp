@@ -29,6 +29,17 @@ class SegmentRecursionTest : public ::testing::Test {
     metric_ = std::make_unique<AnimationQualityMetric>(kW, kH);
   }
   const Frame& key(int f) { return keys_.get(f, walk_->camera(f, kW, kH), *tracer_); }
+  // A held keyframe: its planes and the shading every warp of it carries.
+  std::int64_t held_keyframe_bytes() const {
+    return static_cast<std::int64_t>(
+        keyframe_bytes(kW, kH, scene_.has_mirrors_or_glass()));
+  }
+  // What a hybrid source holds besides its keyframes: deriving, the metric, the analysis.
+  static std::int64_t source_working_set_bytes() {
+    return static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
+                                     AnimationQualityMetric::working_set_bytes(kW, kH) +
+                                     analysis_working_set_bytes(kW, kH));
+  }
   Scene scene_;
   std::unique_ptr<Tracer> tracer_;
   std::unique_ptr<Walkthrough> walk_;
@@ -181,16 +192,43 @@ TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
                       2);  // split everywhere: every other frame is a keyframe
   RunShape shape;
   shape.keyframes = shape.recursion = true;
-  // A held keyframe: its planes and the shading every warp of it carries.
-  const std::int64_t frame =
-      static_cast<std::int64_t>(keyframe_bytes(kW, kH, scene_.has_mirrors_or_glass()));
-  const std::int64_t fixed =
-      static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
-                                AnimationQualityMetric::working_set_bytes(kW, kH) +
-                                analysis_working_set_bytes(kW, kH));
+  const std::int64_t frame = held_keyframe_bytes();
+  const std::int64_t fixed = source_working_set_bytes();
   const int held = plan_memory(shape).keyframes_held;
   EXPECT_LE(account.peak(), fixed + held * frame);
   EXPECT_GT(account.peak(), fixed + 2 * frame);
+}
+
+// A budget that holds fewer keyframes than the deepest recursion needs: the pending
+// keyframes furthest ahead give up their place and are traced again when they come. The
+// frames are the same as with every keyframe held, and the peak is that of the fewer.
+TEST_F(SegmentRecursionTest, AHybridSourceOfFewerPlacesTracesAgainTheSameFrames) {
+  PlacementOptions o;
+  o.split_share = -1;  // the deepest recursion: 6 keyframes pending at once
+  MemoryAccount all_account, few_account;
+  FrameSource all(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
+                  ViewingConditions{}, &all_account);
+  FrameSource few(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
+                  ViewingConditions{}, &few_account);
+  few.set_keyframe_capacity(kMinKeyframesHeld);
+  Frame a, b;
+  FrameStats sa, sb;
+  for (int f = 0; f < walk_->frame_count(); ++f) {
+    all.render(f, a, sa);
+    few.render(f, b, sb);
+    ASSERT_EQ(sa.key, sb.key) << f;
+    ASSERT_EQ(a.color.size(), b.color.size());
+    for (std::size_t i = 0; i < a.color.size(); ++i) {
+      ASSERT_EQ(a.color.data()[i], b.color.data()[i]) << "frame " << f << " pixel " << i;
+      ASSERT_EQ(a.id.data()[i], b.id.data()[i]) << "frame " << f << " pixel " << i;
+    }
+  }
+  EXPECT_EQ(all.keyframes_traced_again(), 0);
+  EXPECT_GT(few.keyframes_traced_again(), 0);
+  const std::int64_t key = held_keyframe_bytes();
+  const std::int64_t fixed = source_working_set_bytes();
+  EXPECT_LE(few_account.peak(), fixed + kMinKeyframesHeld * key);
+  EXPECT_GT(all_account.peak(), fixed + kMinKeyframesHeld * key);
 }
 
 }  // namespace

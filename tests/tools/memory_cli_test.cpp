@@ -120,6 +120,34 @@ TEST_F(MemoryCli, ABudgetBelowTheMinimumIsRefusedBeforeWorkAndTheMinimumItselfRu
   }
 }
 
+// A hybrid run whose budget is its minimum holds the fewest keyframes (a segment's
+// ends and one traced ahead; deeper splits trace the pending ones again); the default
+// budget holds all the recursion may need. (At 320x240 the frames, not the lighting's
+// set-up, make the peak: the keyframes count.)
+TEST_F(MemoryCli, TheMinimumBudgetHoldsFewerKeyframes) {
+  const std::vector<std::string> args = {"--scene", "cornell",       "--size",
+                                         "320x240", "--frames",      "0-2",
+                                         "--out",   file("%04d.png")};
+  std::vector<std::string> small = args;
+  small.insert(small.end(), {"--memory", "20M"});
+  const ProcessResult refused = render(small);
+  ASSERT_TRUE(refused.exited(1)) << refused.describe();
+  EXPECT_NE(refused.err.find("keyframes held: 3 of the 7"), std::string::npos)
+      << refused.err;
+  const long long minimum = minimum_in(refused.err);
+  ASSERT_GT(minimum, 20 << 20) << refused.err;
+  std::vector<std::string> exact = args;
+  exact.insert(exact.end(), {"--memory", std::to_string(minimum)});
+  const ProcessResult ran = render(exact);
+  ASSERT_TRUE(ran.exited(0)) << ran.describe();
+  EXPECT_NE(ran.err.find("keyframes 3 of the 7 the recursion may need"),
+            std::string::npos)
+      << ran.err;
+  const ProcessResult plain = render(args);
+  ASSERT_TRUE(plain.exited(0)) << plain.describe();
+  EXPECT_NE(plain.err.find("keyframes 7)"), std::string::npos) << plain.err;
+}
+
 TEST_F(MemoryCli, NonsenseBudgetsAreRefusedNamingTheOption) {
   for (const char* bad : {"0", "-5M", "lots", "12Q"}) {
     const ProcessResult r = render({"--scene", "cornell", "--size", "32x24", "--memory",

@@ -92,7 +92,8 @@ int run_info(const InfoSettings& s) {
   if (!scene.texture_files.empty()) {
     std::size_t textured = 0;
     for (const Mesh& mesh : scene.objects)
-      textured += scene.materials[mesh.material].diffuse_map >= 0 && !mesh.texcoords.empty();
+      textured +=
+          scene.materials[mesh.material].diffuse_map >= 0 && !mesh.texcoords.empty();
     std::printf(
         "textures: %zu map_Kd image%s on %zu object%s (filtered over each sample's "
         "footprint; derived frames re-texture them, a primary ray a pixel)\n",
@@ -123,13 +124,21 @@ int run_info(const InfoSettings& s) {
     topt.texture_cache_bytes = static_cast<std::size_t>(
         texture_cache_bytes(parse_byte_size(s.memory, "--memory")));
     in.texture_bytes = texture_plan_bytes(scene, topt);
-    const MemoryPlan plan = plan_memory(render_shape(in));
+    const RunShape shape = render_shape(in);
+    const std::int64_t budget = parse_byte_size(s.memory, "--memory");
+    const MemoryPlan least = minimum_memory(shape);
+    const MemoryPlan plan = plan_memory(shape, budget);
     std::printf("  %-9s %s minimum%s\n", mode_name(mode),
-                format_bytes(plan.total()).c_str(),
-                plan.total() > parse_byte_size(s.memory, "--memory")
-                    ? " (above --memory: refused)"
-                    : "");
-    if (mode == RenderMode::Hybrid) std::printf("%s\n", plan.describe().c_str());
+                format_bytes(least.total()).c_str(),
+                least.total() > budget ? " (above --memory: refused)" : "");
+    if (plan.keyframes_held < plan.keyframes_wanted && least.total() <= budget)
+      std::printf(
+          "            --memory holds %d of the %d keyframes the recursion may "
+          "need (%s holds them all)\n",
+          plan.keyframes_held, plan.keyframes_wanted,
+          format_bytes(plan_memory(shape).total()).c_str());
+    if (mode == RenderMode::Hybrid)
+      std::printf("%s\n", (least.total() > budget ? least : plan).describe().c_str());
   }
   return 0;
 }

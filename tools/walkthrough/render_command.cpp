@@ -102,18 +102,23 @@ RunOptions run_options(const RenderSettings& s) {
 }
 
 void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o) {
-  std::fprintf(stderr,
-               "walkthrough: scene '%s', %zu triangles, %zu objects; frames %s of %d "
-               "at %dx%d, mode %s\n"
-               "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f "
-               "MiB), %d light samples\n"
-               "  memory: budget %s, plan %s (frame pool %d, window %d, keyframes %d)\n",
-               u.scene_name.c_str(), u.triangles, u.objects, u.selection.c_str(),
-               u.frame_count, o.width, o.height, s.mode.c_str(), u.load_seconds,
-               u.tracer_seconds, static_cast<double>(u.bvh_bytes) / (1 << 20),
-               static_cast<double>(u.bvh_build_peak_bytes) / (1 << 20), u.light_samples,
-               format_bytes(o.memory_budget).c_str(), format_bytes(u.plan_bytes).c_str(),
-               u.pool_frames, u.window_frames, u.keyframes_held);
+  std::fprintf(
+      stderr,
+      "walkthrough: scene '%s', %zu triangles, %zu objects; frames %s of %d "
+      "at %dx%d, mode %s\n"
+      "  scene %.2f s, BVH + light setup %.2f s (BVH %.1f MiB, build peak %.1f "
+      "MiB), %d light samples\n"
+      "  memory: budget %s, plan %s (frame pool %d, window %d, keyframes %d%s)\n",
+      u.scene_name.c_str(), u.triangles, u.objects, u.selection.c_str(), u.frame_count,
+      o.width, o.height, s.mode.c_str(), u.load_seconds, u.tracer_seconds,
+      static_cast<double>(u.bvh_bytes) / (1 << 20),
+      static_cast<double>(u.bvh_build_peak_bytes) / (1 << 20), u.light_samples,
+      format_bytes(o.memory_budget).c_str(), format_bytes(u.plan_bytes).c_str(),
+      u.pool_frames, u.window_frames, u.keyframes_held,
+      u.keyframes_held < u.keyframes_wanted
+          ? (" of the " + std::to_string(u.keyframes_wanted) + " the recursion may need")
+                .c_str()
+          : "");
   if (!u.viewing.empty()) std::fprintf(stderr, "  metric: %s\n", u.viewing.c_str());
   if (!u.light.empty()) std::fprintf(stderr, "  light: %s\n", u.light.c_str());
   if (!u.textures.empty()) std::fprintf(stderr, "  textures: %s\n", u.textures.c_str());
@@ -173,6 +178,12 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                  plural(r.analyses, "segment analysis", "segment analyses").c_str(),
                  r.splits, r.specular_skipped, r.at_rest,
                  plural(r.reused, "frame", "frames").c_str());
+  if (r.keyframes_traced_again > 0)
+    std::fprintf(stderr,
+                 "walkthrough: %s traced again: --memory holds %d keyframes, deeper "
+                 "splits needed more (the frames are the same)\n",
+                 plural(r.keyframes_traced_again, "keyframe", "keyframes").c_str(),
+                 u.keyframes_held);
   if (r.secondary_hits > 0)
     std::fprintf(stderr,
                  "walkthrough: re-traced mirror and glass rays: %.1f %% of their %.2f M "
