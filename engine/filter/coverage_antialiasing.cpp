@@ -17,8 +17,13 @@ namespace wt {
 namespace {
 
 constexpr int kRooks = 4;
-constexpr int kBandRows = 32;  // rows resolved at a time: bounds the buffers
-constexpr int kLookup = 2;     // the nearest same-surface pixel within a 5 x 5
+// Rows resolved at a time: bounds the buffers. 32 rows up to 640 pixels wide, fewer
+// wider (about as many pixels: 10 rows at 1920, 5 at 3840).
+constexpr int kBandRows = 32, kBandPixels = 640 * kBandRows;
+int band_rows(int width) {
+  return std::clamp(kBandPixels / std::max(width, 1), 1, kBandRows);
+}
+constexpr int kLookup = 2;  // the nearest same-surface pixel within a 5 x 5
 struct Band {
   std::vector<V2d> points;
   std::vector<PrimaryHit> hits;         // kRooks per silhouette of the band
@@ -128,7 +133,8 @@ ChainEnds chain_ends(const Frame& f, const CoverageSampler& sampler,
 }  // namespace
 
 std::size_t coverage_working_set_bytes(int width, int height, int colors) {
-  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * kBandRows;
+  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) *
+                        static_cast<std::size_t>(band_rows(width));
   constexpr std::size_t kMax = 16;
   // Rook points and hits of a band's silhouettes; for every pixel of a band at most: the
   // other samples' points and hits, a colour and a flag per sample, its index and
@@ -421,8 +427,9 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   }
   queue = {};
 
-  for (int y0 = 0; y0 < h; y0 += kBandRows) {
-    const int y1 = std::min(h, y0 + kBandRows);
+  const int rows = band_rows(w);
+  for (int y0 = 0; y0 < h; y0 += rows) {
+    const int y1 = std::min(h, y0 + rows);
     // The band's silhouettes, their rooks traced again (a few per cent of the pixels:
     // cheaper than holding every candidate's hits).
     b.silhouettes.clear();

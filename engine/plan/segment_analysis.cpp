@@ -155,14 +155,14 @@ std::size_t analysis_working_set_bytes(int width, int height, bool expected_shar
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   const std::size_t images = expected_share ? 3 : 2;  // the two warps', the expected one
-  // Those images, m's depth, id, material and holes.
-  return n * (images * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
+  // Beside the warps (whose colours and normals hold the two images, resolved or not):
+  // the expected image (resolved, and before), m's depth, id, material and holes.
+  const std::size_t own_images = images - 2;
+  return n * (2 * own_images * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
          n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
-         // m as a frame for the antialiasing (its planes, the resolved colours and the
-         // resolve's bands, which resolve them at once)
-         frame_bytes(width, height) + images * n * sizeof(V3f) +
+         // the resolve's bands (m's planes are lent to it), which resolve them at once
          coverage_working_set_bytes(width, height, static_cast<int>(images));
 }
 
@@ -182,12 +182,14 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   WarpPair& pair = warps ? *warps : *(own = std::make_unique<WarpPair>());
   warp(key_a, camera_m, pair.from_a, options.warp, &pair.scratch);
   warp(key_b, camera_m, pair.from_b, options.warp, &pair.scratch);
-  const WarpedImage &wa = pair.from_a, &wb = pair.from_b;
+  WarpedImage &wa = pair.from_a, &wb = pair.from_b;
   // Frame m is never traced: its planes come from the warps (the nearer surface where
   // both cover a pixel). A pixel one warp covers is copied into the other (not a
-  // difference); a pixel neither covers is a hole, equal in both and masked.
+  // difference); a pixel neither covers is a hole, equal in both and masked. The two
+  // images take the place of the warps' colours, which nothing reads after them (the
+  // next warp writes every pixel again).
   const int w = camera_m.width, h = camera_m.height;
-  Plane<V3f> image_a(w, h), image_b(w, h);
+  Plane<V3f>&image_a = wa.color, &image_b = wb.color;
   Plane<float> depth(w, h, std::numeric_limits<float>::infinity());
   Plane<std::uint32_t> id(w, h);
   Plane<std::uint8_t> material(w, h), holes(w, h);
@@ -197,12 +199,14 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     if (shown_by_neither(wa, wb, i, DepthTolerance{})) {
       holes[i] = 1;
       ++hole_count;
+      image_a[i] = image_b[i] = V3f(0, 0, 0);
       continue;
     }
     const bool take_a = ca && (!cb || wa.depth[i] <= wb.depth[i]);
     const WarpedImage& near = take_a ? wa : wb;
-    image_a[i] = ca ? wa.color[i] : wb.color[i];
-    image_b[i] = cb ? wb.color[i] : wa.color[i];
+    const V3f from_a = wa.color[i], from_b = wb.color[i];
+    image_a[i] = ca ? from_a : from_b;
+    image_b[i] = cb ? from_b : from_a;
     depth[i] = near.depth[i];
     id[i] = near.id[i];
     material[i] = near.material[i];
@@ -239,20 +243,27 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                        image_b, options.expected_share ? &expected : nullptr);
   }
   if (options.antialias) {
-    // Both warps antialiased as the derived frames will be, on m's planes.
-    Frame m(segment.middle(), camera_m);
-    m.depth = depth;
-    m.id = id;
-    m.material = material;
+    // Both warps antialiased as the derived frames will be, on m's planes (lent to m
+    // for the while: the resolve reads no other), into the warps' normals, which
+    // nothing reads after compare_highlights.
+    Frame m;
+    m.index = segment.middle();
+    m.camera = camera_m;
+    m.depth = std::move(depth);
+    m.id = std::move(id);
+    m.material = std::move(material);
     // All at once: they share m's geometry, so its rays are traced once.
-    Plane<V3f> resolved_a, resolved_b, resolved_expected;
+    Plane<V3f> resolved_expected;
     const Plane<V3f>* in[] = {&image_a, &image_b, &expected};
-    Plane<V3f>* out[] = {&resolved_a, &resolved_b, &resolved_expected};
+    Plane<V3f>* out[] = {&wa.normal, &wb.normal, &resolved_expected};
     const std::size_t planes = options.expected_share ? 3 : 2;
     options.antialias(m, std::span(in, planes), holes, std::span(out, planes));
-    image_a = std::move(resolved_a);
-    image_b = std::move(resolved_b);
+    std::swap(image_a, wa.normal);
+    std::swap(image_b, wb.normal);
     if (options.expected_share) expected = std::move(resolved_expected);
+    depth = std::move(m.depth);
+    id = std::move(m.id);
+    material = std::move(m.material);
   }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
   // occlusion test, those frames do not exist yet).

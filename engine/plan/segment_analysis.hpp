@@ -79,6 +79,8 @@ struct SegmentAnalysis {
 
 // key_a and key_b are the traced keyframes of `segment`; camera_m is frame m's camera,
 // camera_before / camera_after those of m - 1 and m + 1 (null beyond the walkthrough).
+// warps (may be null: a pair of its own) is the scratch of the two warps of m; its
+// planes are used up after (the colours and normals hold the analysis's images).
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                 const Frame& key_b, const Camera& camera_m,
                                 const Camera* camera_before, const Camera* camera_after,
