@@ -32,12 +32,16 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
 }
 
 // Two cells may share a key (a hash): their records then share a list, which the distance
-// test sorts out.
+// test sorts out. The key is mixed axis by axis, so cells of one x (and y) share a
+// prefix.
+std::uint64_t level_key(int level) {
+  return mix(static_cast<std::uint64_t>(level - kMinLevel) + 1);
+}
+std::uint64_t then(std::uint64_t key, std::int64_t v) {
+  return mix(key ^ static_cast<std::uint64_t>(v));
+}
 std::uint64_t cell_key(int level, std::int64_t x, std::int64_t y, std::int64_t z) {
-  std::uint64_t k = mix(static_cast<std::uint64_t>(level - kMinLevel) + 1);
-  k = mix(k ^ static_cast<std::uint64_t>(x));
-  k = mix(k ^ static_cast<std::uint64_t>(y));
-  return mix(k ^ static_cast<std::uint64_t>(z));
+  return then(then(then(level_key(level), x), y), z);
 }
 
 bool cell_index(double v, double inv_cell, std::int64_t& out) {
@@ -146,10 +150,20 @@ bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
       inside = inside && cell_index(static_cast<double>(at[a]) - std::ldexp(0.5, level),
                                     inv, base[a]);
     if (!inside) continue;
+    // The eight cells' keys from their shared prefixes (14 mixes, not 32).
+    std::uint64_t keys[2][2][2];
+    const std::uint64_t lk = level_key(level);
+    for (int dx = 0; dx < 2; ++dx) {
+      const std::uint64_t kx = then(lk, base[0] + dx);
+      for (int dy = 0; dy < 2; ++dy) {
+        const std::uint64_t kxy = then(kx, base[1] + dy);
+        for (int dz = 0; dz < 2; ++dz) keys[dz][dy][dx] = then(kxy, base[2] + dz);
+      }
+    }
     for (int dz = 0; dz < 2; ++dz)
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
-          const Cell* c = find(cell_key(level, base[0] + dx, base[1] + dy, base[2] + dz));
+          const Cell* c = find(keys[dz][dy][dx]);
           if (!c) continue;
           for (std::uint32_t k = c->begin; k < c->end; ++k) {
             const SecondaryHit& h = hits_[k];
