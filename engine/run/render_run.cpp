@@ -223,8 +223,6 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
     return;  // a finished range: no memory plan, no BVH, no lighting
   }
 
-  // The paper's filter needs 4 frames on each side (its 9 temporal taps); the flow alone
-  // needs 1, as does the coverage antialiasing.
   st.antialiasing = effective_antialiasing(o.antialiasing, o.mode);
   TraceOptions topt;
   topt.threads = o.threads;
@@ -236,7 +234,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   st.filter_options.antialiased_objects =
       antialiased_texture_objects(st.source.scene, topt.prefilter_textures);
   validate(st.filter_options);
-  st.halo = run_halo(st.antialiasing);
+  st.halo = run_halo(st.antialiasing, st.exr);
 
   // The memory plan, first without the tracer's lighting (refused before the BVH is
   // built), then with it (refused before the first frame).

@@ -55,8 +55,9 @@ const char* antialiasing_name(Antialiasing a) {
   return "?";
 }
 
-int run_halo(Antialiasing effective) {
-  return effective == Antialiasing::Paper ? FilterOptions{}.temporal_taps / 2 : 1;
+int run_halo(Antialiasing effective, bool flow) {
+  if (effective == Antialiasing::Paper) return FilterOptions{}.temporal_taps / 2;
+  return flow ? 1 : 0;
 }
 
 RunShape render_shape(const RenderShapeInputs& in) {
@@ -70,7 +71,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
                                                sizeof(TracedKeyframe));
   if (reflections)
     s.keyframe_trace_bytes = static_cast<std::int64_t>(keyframe_trace_bytes(w, h));
-  s.halo = run_halo(aa);
+  s.halo = run_halo(aa, in.exr);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;
   s.key_every = in.key_every;

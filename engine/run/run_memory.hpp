@@ -25,8 +25,9 @@ inline Antialiasing effective_antialiasing(Antialiasing a, RenderMode mode) {
   return mode == RenderMode::Reference ? Antialiasing::None : a;
 }
 // Frames needed on each side of a written one: the paper's 9 temporal taps need 4; the
-// flow alone (EXR channels) needs 1, and so does the coverage antialiasing.
-int run_halo(Antialiasing effective);
+// flow (EXR channels) needs 1; the coverage antialiasing and PNG, video or no output
+// none (each frame is resolved on its own).
+int run_halo(Antialiasing effective, bool flow);
 
 struct RenderShapeInputs {
   RenderMode mode = RenderMode::Hybrid;

@@ -46,11 +46,14 @@ StreamConfig config_for(int first, int last, int halo) {
   return c;
 }
 
+// Halo 4 (the paper's filter) and 0 (a frame needs no neighbour: PNG output with the
+// coverage antialiasing).
 TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
-  for (int seed = 1; seed <= 4; ++seed) {
+  for (int seed = 1; seed <= 6; ++seed) {
+    const int halo = seed <= 4 ? 4 : 0;
     MemoryAccount account;
-    StreamConfig c = config_for(3, 120, 4);
-    c.render_last = 124;
+    StreamConfig c = config_for(3, 120, halo);
+    c.render_last = 120 + halo;
     std::mt19937 source_rng(seed), writer_rng(100 + seed);
     std::vector<int> written;
     std::atomic<int> alive{0}, most_alive{0};
@@ -165,7 +168,8 @@ TEST(FrameStream, AStopWritesEveryFrameWhoseNeighboursWereRendered) {
                                    });
     EXPECT_TRUE(r.stopped);
     ASSERT_GE(written.load(), 5);
-    for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(order[k], static_cast<int>(k));
+    for (std::size_t k = 0; k < order.size(); ++k)
+      EXPECT_EQ(order[k], static_cast<int>(k));
     // Exactly the frames whose 4 neighbours after them were rendered.
     EXPECT_EQ(written.load(), last_rendered.load() - 4 + 1) << "round " << round;
     EXPECT_LT(written.load(), 1001);

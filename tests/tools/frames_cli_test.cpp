@@ -74,7 +74,7 @@ TEST_F(FramesCli, AStepAndAListGiveTheWholeRunsFramesByteForByte) {
 }
 
 // --resume over a step keeps the frames of the step and renders only the missing one
-// (with its two neighbours), not the frames between the step's.
+// (PNG: without its neighbours), not the frames between the step's.
 TEST_F(FramesCli, ResumingAStepRendersOnlyItsMissingFrames) {
   ASSERT_TRUE(render({"-f", "0-20x5", "-o", file("o/%04d.png"), "-q"}).exited(0));
   const std::string before = bytes_of(frame("o", 10));
@@ -85,7 +85,9 @@ TEST_F(FramesCli, ResumingAStepRendersOnlyItsMissingFrames) {
       r.err.find("--resume: 4 frames kept, 1 frame missing; rendering 1, from frame 10"),
       std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("range 0-20: 3 frames rendered for 1 of the range"),
+  // PNG frames need no neighbour (the coverage antialiasing resolves each on its own):
+  // only frame 10 is rendered.
+  EXPECT_NE(r.err.find("range 0-20: 1 frames rendered for 1 of the range"),
             std::string::npos)
       << r.err;
   EXPECT_TRUE(bytes_of(frame("o", 10)) == before)
