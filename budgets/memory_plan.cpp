@@ -94,8 +94,9 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
   if (s.recursion)
     add("segment analysis and the metric (besides the warps)", s.analysis_bytes);
   add("filter workspace", s.filter_bytes);
-  add("output: " + std::to_string(plan.output_jobs) + " jobs in flight",
-      plan.output_jobs * s.output_bytes);
+  add("output: " + std::to_string(plan.output_jobs) +
+          " jobs in flight, the writers' buffers",
+      plan.output_jobs * s.output_bytes + s.writer_bytes);
   return plan;
 }
 

@@ -24,9 +24,9 @@ struct RunShape {
   // hybrid: the metric and the analysis of a middle frame, besides the two warps it
   // borrows from deriving (the source does one, then the other)
   std::int64_t analysis_bytes = 0;
-  std::int64_t filter_bytes = 0;  // the filter's workspace
-  std::int64_t output_bytes =
-      0;  // one output job: filtered colour, flow planes, encoder buffer
+  std::int64_t filter_bytes = 0;    // the filter's workspace
+  std::int64_t output_bytes = 0;    // one output job: filtered colour, flow planes
+  std::int64_t writer_bytes = 0;    // the writers' buffers, one set for the run
   std::int64_t scene_bytes = 0;     // meshes and materials as loaded
   std::int64_t bvh_bytes = 0;       // Embree's BVH at its build peak (an upper bound)
   std::int64_t lighting_bytes = 0;  // the tracer's light samples and indirect light store

@@ -158,12 +158,16 @@ std::size_t analysis_working_set_bytes(int width, int height, bool expected_shar
   // Beside the warps (whose colours and normals hold the two images, resolved or not):
   // the expected image (resolved, and before), m's depth, id, material and holes.
   const std::size_t own_images = images - 2;
+  // In turn: the resolve's bands (m's planes are lent to it), which resolve the images
+  // at once; m's flow, gone once it gives the velocity.
+  const std::size_t resolve =
+      coverage_working_set_bytes(width, height, static_cast<int>(images));
+  const std::size_t flow = n * (2 * sizeof(V2f) + 2 * sizeof(std::uint8_t));
   return n * (2 * own_images * sizeof(V3f) + sizeof(float) + sizeof(std::uint32_t) +
               2 * sizeof(std::uint8_t)) +
-         n * (3 * sizeof(V2f) + 2 * sizeof(std::uint8_t)) +  // m's flow and velocity
+         n * sizeof(V2f) +        // m's velocity
          2 * n * sizeof(float) +  // the probability map and the dilated masks
-         // the resolve's bands (m's planes are lent to it), which resolve them at once
-         coverage_working_set_bytes(width, height, static_cast<int>(images));
+         std::max(resolve, flow);
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
@@ -266,10 +270,9 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
     material = std::move(m.material);
   }
   // m's velocity: its points projected into m - 1 and m + 1 (in front and inside; no
-  // occlusion test, those frames do not exist yet).
-  FrameFlow flow =
-      frame_flow(camera_m, depth, camera_before, nullptr, camera_after, nullptr);
-  const Plane<V2f> velocity = image_velocity(flow);
+  // occlusion test, those frames do not exist yet). The flow is freed before the metric.
+  const Plane<V2f> velocity = image_velocity(
+      frame_flow(camera_m, depth, camera_before, nullptr, camera_after, nullptr));
   r.warp_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();

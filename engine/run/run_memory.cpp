@@ -84,8 +84,8 @@ RunShape render_shape(const RenderShapeInputs& in) {
       : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)
                                      : 0);
   s.output_bytes =
-      static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr)) +
-      writer_bytes(w, h, in.exr, in.png, in.video);
+      static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr));
+  s.writer_bytes = writer_bytes(w, h, in.exr, in.png, in.video);
   if (in.scene) {
     s.scene_bytes = static_cast<std::int64_t>(in.scene->bytes());
     s.bvh_bytes =

@@ -92,7 +92,8 @@ WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {
 std::size_t derive_working_set_bytes(int width, int height, int probe_spacing) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  return WarpPair::bytes_for(width, height) + 2 * n * sizeof(std::uint8_t) +
+  // The source's keyframes carry their shading (KeyframeStage).
+  return WarpPair::bytes_for(width, height, true) + 2 * n * sizeof(std::uint8_t) +
          visibility_probe_bytes(width, height, probe_spacing);
 }
 

@@ -59,7 +59,7 @@ WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
 
 // What deriving a width x height frame holds besides the frame and its keyframes: the
 // workspace (two warps and the warp's scratch, the visibility probes) and the blend's
-// mask.
+// mask, for keyframes that carry their shading plane (as the keyframe stage's do).
 std::size_t derive_working_set_bytes(
     int width, int height, int probe_spacing = VisibilityProbeOptions{}.spacing);
 

@@ -87,11 +87,12 @@ struct WarpWorkspace::Buffers {
 
 WarpWorkspace::WarpWorkspace() : buffers(std::make_unique<Buffers>()) {}
 
-std::size_t WarpWorkspace::bytes_for(int width, int height) {
+std::size_t WarpWorkspace::bytes_for(int width, int height, bool keyframe_shading) {
   const std::size_t n =
       static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   return n * (sizeof(ScatterSample) + sizeof(ResolveSample) + sizeof(float) +
-              sizeof(std::uint8_t) + sizeof(Candidate) + sizeof(V3f)) +
+              sizeof(std::uint8_t) + sizeof(Candidate) +
+              (keyframe_shading ? 0 : sizeof(V3f))) +
          2 * static_cast<std::size_t>(height) * sizeof(std::int32_t);
 }
 
@@ -496,8 +497,9 @@ void apply_albedo(Plane<V3f>& color, const Camera& camera, const Plane<float>& d
   const RetexturedObjects retex(options.textures);
   if (retex.empty()) return;
   const int w = color.width(), h = color.height();
-  // Image maps: the albedo of this camera's primary rays (warps carried their shading only
-  // when the keyframes' was demodulated the same way: warp_shading with image_albedo).
+  // Image maps: the albedo of this camera's primary rays (warps carried their shading
+  // only when the keyframes' was demodulated the same way: warp_shading with
+  // image_albedo).
   Plane<V3f> image;
   if (retex.any_image() && options.image_albedo) {
     image = Plane<V3f>(w, h, V3f(1, 1, 1));
@@ -659,8 +661,8 @@ void warp(const Frame& key, const Camera& target, WarpedImage& out,
       }
       // A warp that remodulates carries image-textured colour as it is (its albedo needs
       // rays, which apply_albedo traces for the blended frame).
-      const V3f* from = options.remodulate && retex.image(in.id[i]) ? key.color.data()
-                                                                    : in.color;
+      const V3f* from =
+          options.remodulate && retex.image(in.id[i]) ? key.color.data() : in.color;
       o.color[t] = interpolate_color(key, from, in.delta, in.flags, c.sx, c.sy, ox, oy);
       if (!retex.empty() && options.remodulate)
         if (const Material* m = retex[in.id[i]]; m && std::isfinite(o.depth[t]))

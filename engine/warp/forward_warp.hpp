@@ -88,8 +88,10 @@ class WarpWorkspace {
   WarpWorkspace& operator=(const WarpWorkspace&) = delete;
   struct Buffers;
   std::unique_ptr<Buffers> buffers;
-  // What a warp of a width x height keyframe into a width x height target holds.
-  static std::size_t bytes_for(int width, int height);
+  // What a warp of a width x height keyframe into a width x height target holds; a
+  // keyframe with its shading plane (warp_shading: every keyframe of a stream) spares
+  // the workspace's own copy of it.
+  static std::size_t bytes_for(int width, int height, bool keyframe_shading = false);
 };
 // A warped image's planes at width x height.
 std::size_t warped_image_bytes(int width, int height);
@@ -100,8 +102,8 @@ std::size_t warped_image_bytes(int width, int height);
 struct WarpPair {
   WarpWorkspace scratch;
   WarpedImage from_a, from_b;
-  static std::size_t bytes_for(int width, int height) {
-    return WarpWorkspace::bytes_for(width, height) +
+  static std::size_t bytes_for(int width, int height, bool keyframe_shading = false) {
+    return WarpWorkspace::bytes_for(width, height, keyframe_shading) +
            2 * warped_image_bytes(width, height);
   }
 };
