@@ -52,11 +52,14 @@ int keyframes_wanted(const RunShape& s) {
                   kMinKeyframesHeld);
 }
 
-MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
+// The plan holding `keyframes_held` keyframes; `slack` 1: a frame pool of the window, one
+// frame rendered and one written, and two output jobs; 0: one frame besides the window
+// (the source waits for the writer) and one output job (the filter waits for it).
+MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
   MemoryPlan plan;
   plan.window_frames = 2 * s.halo + 1;
-  plan.pool_frames = plan.window_frames + 2;
-  plan.output_jobs = 2;
+  plan.pool_frames = plan.window_frames + 1 + slack;
+  plan.output_jobs = 1 + slack;
   plan.keyframes_wanted = keyframes_wanted(s);
   plan.keyframes_held = keyframes_held;
   auto add = [&](std::string what, std::int64_t bytes,
@@ -73,7 +76,9 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
   add("lighting set-up: gather hits and bounce buffers",
       s.lighting_setup_bytes - s.lighting_bytes, MemoryPhase::SetUp);
   add("frame pool: " + std::to_string(plan.pool_frames) + " frames (window of " +
-          std::to_string(plan.window_frames) + ", one rendered, one written)",
+          std::to_string(plan.window_frames) +
+          (slack > 0 ? ", one rendered, one written)"
+                     : ", one rendered or written: the source waits for the writer)"),
       plan.pool_frames * s.frame_bytes);
   add("keyframes held: " + std::to_string(plan.keyframes_held) +
           (plan.keyframes_held < plan.keyframes_wanted
@@ -95,7 +100,7 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
     add("segment analysis and the metric (besides the warps)", s.analysis_bytes);
   add("filter workspace", s.filter_bytes);
   add("output: " + std::to_string(plan.output_jobs) +
-          " jobs in flight, the writers' buffers",
+          (plan.output_jobs == 1 ? " job" : " jobs") + " in flight, the writers' buffers",
       plan.output_jobs * s.output_bytes + s.writer_bytes);
   return plan;
 }
@@ -103,15 +108,20 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held) {
 }  // namespace
 
 MemoryPlan plan_memory(const RunShape& s, std::int64_t budget_bytes) {
-  MemoryPlan plan = plan_holding(s, keyframes_wanted(s));
-  while (budget_bytes > 0 && plan.total() > budget_bytes &&
-         plan.keyframes_held > kMinKeyframesHeld)
-    plan = plan_holding(s, plan.keyframes_held - 1);
+  const auto fits = [&](const MemoryPlan& p) {
+    return budget_bytes <= 0 || p.total() <= budget_bytes;
+  };
+  // Keyframes first (a re-trace is paid only where a segment splits deep), then the
+  // frame and output slack (the stages' overlap, paid at every frame).
+  MemoryPlan plan = plan_holding(s, keyframes_wanted(s), 1);
+  while (!fits(plan) && plan.keyframes_held > kMinKeyframesHeld)
+    plan = plan_holding(s, plan.keyframes_held - 1, 1);
+  if (!fits(plan)) plan = minimum_memory(s);
   return plan;
 }
 
 MemoryPlan minimum_memory(const RunShape& s) {
-  return plan_holding(s, s.keyframes ? kMinKeyframesHeld : 0);
+  return plan_holding(s, s.keyframes ? kMinKeyframesHeld : 0, 0);
 }
 
 std::int64_t texture_cache_bytes(std::int64_t budget_bytes) {

@@ -88,11 +88,15 @@ int keyframes_pending(int key_every);
 // A segment's two ends and the next one traced ahead.
 inline constexpr int kMinKeyframesHeld = 3;
 
-// The plan of a run of `shape` holding every keyframe its recursion may need, or, where
-// budget_bytes (> 0) is below that, as many as fit, down to kMinKeyframesHeld (then the
-// plan is the minimum, which require_budget refuses if it is still above the budget).
+// The plan of a run of `shape` holding every keyframe its recursion may need, a frame
+// pool of the window and two frames (one rendered, one written) and two output jobs;
+// where budget_bytes (> 0) is below that, as many keyframes as fit, down to
+// kMinKeyframesHeld, and below that the minimum (which require_budget refuses if it
+// is still above the budget).
 MemoryPlan plan_memory(const RunShape& shape, std::int64_t budget_bytes = 0);
-// The least a run of `shape` can hold: the plan at kMinKeyframesHeld keyframes.
+// The least a run of `shape` can hold: kMinKeyframesHeld keyframes, one frame besides
+// the window and one output job (the stages take turns more often; the frames are the
+// same).
 MemoryPlan minimum_memory(const RunShape& shape);
 
 // The cap of the texture maps' tile cache for a run of `budget_bytes`: a sixteenth of it,

@@ -55,8 +55,8 @@ TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
 }
 
 // A budget below what every pending keyframe needs holds as many as fit, down to the
-// two ends of a segment and one traced ahead; below that the plan is the minimum, which
-// is refused.
+// two ends of a segment and one traced ahead; below that the plan is the minimum (also
+// one frame besides the window and one output job), which is refused below it.
 TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   RunShape s;
   s.frame_bytes = 1000;
@@ -73,11 +73,19 @@ TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   EXPECT_EQ(five.total(), all.total() - 2 * 3000);
   EXPECT_NE(five.describe().find("5 of the 7"), std::string::npos) << five.describe();
   EXPECT_EQ(plan_memory(s, all.total() - 2 * 3000 - 1).keyframes_held, 4);
+  const MemoryPlan three = plan_memory(s, all.total() - 4 * 3000);
+  EXPECT_EQ(three.keyframes_held, kMinKeyframesHeld);
+  EXPECT_EQ(three.pool_frames, 3);  // the window of 1, one rendered, one written
+  // Below three keyframes: the least pool (one frame besides the window), one job.
   const MemoryPlan least = minimum_memory(s);
   EXPECT_EQ(least.keyframes_held, kMinKeyframesHeld);
-  EXPECT_EQ(least.total(), all.total() - 4 * 3000);
+  EXPECT_EQ(least.pool_frames, 2);
+  EXPECT_EQ(least.output_jobs, 1);
+  EXPECT_EQ(least.total(), all.total() - 4 * 3000 - 1000);
+  EXPECT_EQ(plan_memory(s, three.total() - 1).total(), least.total());
   const MemoryPlan short_of_it = plan_memory(s, least.total() - 1);
   EXPECT_EQ(short_of_it.keyframes_held, kMinKeyframesHeld);
+  EXPECT_EQ(short_of_it.total(), least.total());
   EXPECT_THROW(require_budget(short_of_it, least.total() - 1), Error);
   EXPECT_NO_THROW(require_budget(plan_memory(s, least.total()), least.total()));
   // Fixed keyframes hold three whatever the budget; trace mode none.

@@ -47,13 +47,18 @@ StreamConfig config_for(int first, int last, int halo) {
 }
 
 // Halo 4 (the paper's filter) and 0 (a frame needs no neighbour: PNG output with the
-// coverage antialiasing).
+// coverage antialiasing); seeds 4 and 6 with the least pool and output jobs a memory plan
+// gives (one frame besides the window, one job).
 TEST(FrameStream, RandomDelaysLoseDuplicateOrReorderNothing) {
   for (int seed = 1; seed <= 6; ++seed) {
     const int halo = seed <= 4 ? 4 : 0;
     MemoryAccount account;
     StreamConfig c = config_for(3, 120, halo);
     c.render_last = 120 + halo;
+    if (seed % 2 == 0 && seed >= 4) {
+      c.pool_frames = 2 * halo + 2;
+      c.output_jobs = 1;
+    }
     std::mt19937 source_rng(seed), writer_rng(100 + seed);
     std::vector<int> written;
     std::atomic<int> alive{0}, most_alive{0};
