@@ -53,13 +53,15 @@ int keyframes_wanted(const RunShape& s) {
 }
 
 // The plan holding `keyframes_held` keyframes; `slack` 1: a frame pool of the window, one
-// frame rendered and one written, and two output jobs; 0: one frame besides the window
-// (the source waits for the writer) and one output job (the filter waits for it).
+// frame rendered and one written, two output jobs and the metric on two threads; 0: one
+// frame besides the window (the source waits for the writer), one output job (the
+// filter waits for it) and the metric on one thread.
 MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
   MemoryPlan plan;
   plan.window_frames = 2 * s.halo + 1;
   plan.pool_frames = plan.window_frames + 1 + slack;
   plan.output_jobs = 1 + slack;
+  plan.metric_threads = 1 + slack;
   plan.keyframes_wanted = keyframes_wanted(s);
   plan.keyframes_held = keyframes_held;
   auto add = [&](std::string what, std::int64_t bytes,
@@ -97,7 +99,9 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
                     : "deriving a frame (two warps, blend)",
         s.derive_bytes);
   if (s.recursion)
-    add("segment analysis and the metric (besides the warps)", s.analysis_bytes);
+    add(slack > 0 ? "segment analysis and the metric (besides the warps)"
+                  : "segment analysis and the metric on one thread (besides the warps)",
+        s.analysis_bytes - (slack > 0 ? 0 : s.metric_thread_bytes));
   add("filter workspace", s.filter_bytes);
   add("output: " + std::to_string(plan.output_jobs) +
           (plan.output_jobs == 1 ? " job" : " jobs") + " in flight, the writers' buffers",

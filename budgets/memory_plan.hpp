@@ -24,6 +24,9 @@ struct RunShape {
   // hybrid: the metric and the analysis of a middle frame, besides the two warps it
   // borrows from deriving (the source does one, then the other)
   std::int64_t analysis_bytes = 0;
+  // Of those, what the metric's second thread holds (its scratch; the minimum runs the
+  // metric on one thread).
+  std::int64_t metric_thread_bytes = 0;
   std::int64_t filter_bytes = 0;    // the filter's workspace
   std::int64_t output_bytes = 0;    // one output job: filtered colour, flow planes
   std::int64_t writer_bytes = 0;    // the writers' buffers, one set for the run
@@ -59,6 +62,7 @@ struct MemoryPlan {
   // kMinKeyframesHeld (the pending ones furthest ahead are then traced again).
   int keyframes_held = 0;
   int keyframes_wanted = 0;
+  int metric_threads = 2;  // the segment analysis's metric (1 at the minimum)
   std::vector<MemoryItem> items;
   std::int64_t total() const;
   std::int64_t phase_bytes(MemoryPhase phase) const;
@@ -95,8 +99,8 @@ inline constexpr int kMinKeyframesHeld = 3;
 // is still above the budget).
 MemoryPlan plan_memory(const RunShape& shape, std::int64_t budget_bytes = 0);
 // The least a run of `shape` can hold: kMinKeyframesHeld keyframes, one frame besides
-// the window and one output job (the stages take turns more often; the frames are the
-// same).
+// the window, one output job and the metric on one thread (the stages take turns more
+// often and the metric is slower; the frames are the same).
 MemoryPlan minimum_memory(const RunShape& shape);
 
 // The cap of the texture maps' tile cache for a run of `budget_bytes`: a sixteenth of it,

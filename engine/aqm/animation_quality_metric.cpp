@@ -23,7 +23,8 @@ namespace {
 
 // The 31 channels are split between two lanes by channel parity, whatever the number of
 // threads: each lane sums its own channels in a fixed order and the two sums are added
-// in a fixed order, so 1 and 2 threads give bit-identical maps.
+// in a fixed order, so 1 and 2 threads give bit-identical maps. With one thread the
+// lanes take turns on one set of scratch planes (the sums stay apart).
 constexpr int kLanes = 2;
 
 std::string size_text(int w, int h) {
@@ -36,12 +37,12 @@ void run_lanes(int threads, Task task) {
   parallel_for(kLanes, std::max(1, threads), task);  // (0 would mean every core)
 }
 
+// The scratch of one lane's channels.
 struct Lane {
   FftArray<std::complex<float>> bins;
   std::array<FftArray<float>, 2> channel;   // reference, test
   std::array<FftArray<float>, 2> envelope;  // their local amplitude (phase uncertainty)
   std::vector<float> scratch;               // one column pass of the box filter
-  std::vector<float> sum;                   // S of this lane's channels, per pixel
 };
 
 // Phase uncertainty (Daly): an oriented channel's value swings through zero twice per
@@ -156,7 +157,8 @@ struct AnimationQualityMetric::Impl {
   std::array<CsfTable, kBaseBand> csf;  // per band 1..5 and the base
   std::array<ThresholdElevationTable, kBaseBand> elevation;
   std::array<FftArray<std::complex<float>>, 2> spectrum;  // reference, test
-  std::array<Lane, kLanes> lanes;
+  std::vector<Lane> lanes;                                // one per thread
+  std::array<std::vector<float>, kLanes> sums;  // S of each lane's channels, per pixel
   // Retinal velocity vectors in deg/s per pixel before projection and drift floor:
   // with smooth pursuit, and without tracking (the image velocity itself).
   std::vector<V2f> pursuit, untracked;
@@ -177,12 +179,13 @@ struct AnimationQualityMetric::Impl {
       elevation[b - 1] = ThresholdElevationTable(masking_slope(b));
     }
     for (auto& s : spectrum) s = FftArray<std::complex<float>>(fft.bin_count());
+    lanes.resize(static_cast<std::size_t>(t));
     for (auto& lane : lanes) {
       lane.bins = FftArray<std::complex<float>>(fft.bin_count());
       for (auto& c : lane.channel) c = FftArray<float>(fft.real_count());
       for (auto& e : lane.envelope) e = FftArray<float>(fft.real_count());
-      lane.sum.assign(pixels(), 0.0f);
     }
+    for (auto& sum : sums) sum.assign(pixels(), 0.0f);
     pursuit.assign(pixels(), V2f(0, 0));
     untracked.assign(pixels(), V2f(0, 0));
     pool_weights = gaussian_half_kernel(kAdaptationPool * v.ppd);
@@ -243,7 +246,8 @@ struct AnimationQualityMetric::Impl {
     const DisplayModel display = DisplayModel::of(viewing);
     fill_padded(image, out, [&](const V3f& rgb) { return display.luminance(rgb); });
     // envelope[0] is free until both images' channels are built.
-    gaussian_blur(out, padded_width, padded_height, pool_weights, lane.envelope[0].data());
+    gaussian_blur(out, padded_width, padded_height, pool_weights,
+                  lane.envelope[0].data());
     for (std::size_t i = 0; i < fft.real_count(); ++i)
       out[i] = amplitude_nonlinearity(out[i]);
     fft.forward(out, lane.bins.data());
@@ -324,7 +328,7 @@ struct AnimationQualityMetric::Impl {
     }
   }
 
-  void process_channel(Lane& lane, int c, const GlobalContrast& contrast) {
+  void process_channel(Lane& lane, int c, const GlobalContrast& contrast, float* sum) {
     const CortexChannel ch = cortex_channel(c);
     const bool oriented = ch.orientation > 0;
     for (int image = 0; image < 2; ++image) {
@@ -348,7 +352,6 @@ struct AnimationQualityMetric::Impl {
       local_amplitude(lane.channel[image].data(), offset, padded_width, padded_height,
                       phase_radius(ch.band), oriented, lane.envelope[image].data(),
                       lane.scratch);
-    float* sum = lane.sum.data();
     switch (viewing.tracking) {
       case Tracking::Pursuit:
         oriented
@@ -395,26 +398,30 @@ struct AnimationQualityMetric::Impl {
 
     std::array<double, 2> response_sum{};
     images = {&reference, &test};
+    // Lane l's scratch (one thread: both lanes take turns on one).
+    const auto scratch = [&](int l) -> Lane& {
+      return lanes[static_cast<std::size_t>(l) % lanes.size()];
+    };
     run_lanes(threads, [&](int i) {
       response_sum[i] =
-          analyse(*images[i], lanes[i].channel[0].data(), spectrum[i].data());
+          analyse(*images[i], scratch(i).channel[0].data(), spectrum[i].data());
       if (i == 0) prepare_velocity(field, uniform);
     });
 
     const GlobalContrast contrast =
         global_contrast(response_sum[0], response_sum[1], pixels());
     run_lanes(threads, [&](int l) {
-      Lane& lane = lanes[l];
-      std::fill(lane.sum.begin(), lane.sum.end(), 0.0f);
+      std::vector<float>& sum = sums[static_cast<std::size_t>(l)];
+      std::fill(sum.begin(), sum.end(), 0.0f);
       for (int c = l; c < kCortexChannels; c += kLanes)
-        process_channel(lane, c, contrast);
+        process_channel(scratch(l), c, contrast, sum.data());
     });
 
     const float per_jnd = static_cast<float>(1.0 / std::log(4.0));
     double total = 0, highest = 0;
     std::size_t above_1 = 0, above_2 = 0;
     for (std::size_t i = 0; i < pixels(); ++i) {
-      const float s = lanes[0].sum[i] + lanes[1].sum[i];
+      const float s = sums[0][i] + sums[1][i];
       const float p = -std::expm1(-s);
       result.probability[i] = p;
       result.jnd[i] = s * per_jnd;
@@ -471,7 +478,7 @@ const ViewingConditions& AnimationQualityMetric::viewing() const {
 
 namespace {
 
-std::size_t working_set(int width, int height, std::size_t bank_bytes,
+std::size_t working_set(int width, int height, int threads, std::size_t bank_bytes,
                         std::size_t table_bytes) {
   const std::size_t pw = static_cast<std::size_t>(padded_size(width));
   const std::size_t ph = static_cast<std::size_t>(padded_size(height));
@@ -481,7 +488,8 @@ std::size_t working_set(int width, int height, std::size_t bank_bytes,
   const std::size_t reals = pw * ph * sizeof(float);
   const std::size_t spectra = 2 * bins;
   const std::size_t lanes =
-      kLanes * (bins + 4 * reals + ph * sizeof(float) + pixels * sizeof(float));
+      static_cast<std::size_t>(threads) * (bins + 4 * reals + ph * sizeof(float)) +
+      kLanes * pixels * sizeof(float);  // the scratch a thread, the sums
   const std::size_t velocity = 2 * pixels * sizeof(V2f);
   const std::size_t result = 2 * pixels * sizeof(float);
   return spectra + lanes + velocity + result + bank_bytes + table_bytes;
@@ -489,12 +497,14 @@ std::size_t working_set(int width, int height, std::size_t bank_bytes,
 
 }  // namespace
 
-std::size_t AnimationQualityMetric::working_set_bytes(int width, int height) {
+std::size_t AnimationQualityMetric::working_set_bytes(int width, int height,
+                                                      int threads) {
   if (width < 1 || height < 1) return 0;
+  threads = std::clamp(threads, 1, 2);
   // The tables' sizes depend only on their constant ranges.
   const std::size_t tables =
       kBaseBand * (CsfTable(1.0).bytes() + ThresholdElevationTable(1.0).bytes());
-  return working_set(width, height,
+  return working_set(width, height, threads,
                      CortexFilterBank::bytes_for(padded_size(width), padded_size(height)),
                      tables);
 }
@@ -503,8 +513,9 @@ std::size_t AnimationQualityMetric::allocated_bytes() const {
   const Impl& m = *impl_;
   std::size_t b = m.bank.bytes() + m.table_bytes();
   for (const auto& s : m.spectrum) b += s.bytes();
+  for (const auto& sum : m.sums) b += sum.size() * sizeof(float);
   for (const auto& lane : m.lanes) {
-    b += lane.bins.bytes() + lane.sum.size() * sizeof(float);
+    b += lane.bins.bytes();
     for (const auto& c : lane.channel) b += c.bytes();
     for (const auto& e : lane.envelope) b += e.bytes();
     b += static_cast<std::size_t>(m.padded_height) * sizeof(float);  // the scratch column

@@ -28,7 +28,8 @@ struct AqmResult {
 class AnimationQualityMetric {
  public:
   // Plans the FFTs and builds the filter bank for width x height frames (the costly part;
-  // make one and reuse it). threads: 1 or 2; the result does not depend on it.
+  // make one and reuse it). threads: 1 or 2; the result does not depend on it (one
+  // thread holds half the scratch).
   // Throws wt::Error for a size < 1 or invalid viewing conditions.
   AnimationQualityMetric(int width, int height, const ViewingConditions& viewing = {},
                          int threads = 2);
@@ -50,9 +51,11 @@ class AnimationQualityMetric {
   int height() const;
   const ViewingConditions& viewing() const;
 
-  // Bytes a metric for width x height holds while it compares, result planes included
-  // (FFTW's plans themselves are a few KiB more), known before it is built.
-  static std::size_t working_set_bytes(int width, int height);
+  // Bytes a metric for width x height on `threads` threads holds while it compares,
+  // result planes included (FFTW's plans themselves are a few KiB more), known before
+  // it is built. One thread holds one lane's scratch planes, not two (45 MiB less at
+  // 1920x1080).
+  static std::size_t working_set_bytes(int width, int height, int threads = 2);
   // What this instance allocated plus the result planes of one compare.
   std::size_t allocated_bytes() const;
 

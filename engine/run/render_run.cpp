@@ -425,6 +425,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   frames.set_keyframe_shading(o.keyframe_shading);
   frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
   frames.set_keyframe_capacity(plan.keyframes_held);
+  frames.set_metric_threads(plan.metric_threads);
 
   // A frame is written once its neighbours exist: its flow (EXR) and the filter need
   // them. The neighbours outside the selection are rendered but not written, so that the

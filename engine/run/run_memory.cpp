@@ -79,6 +79,9 @@ RunShape render_shape(const RenderShapeInputs& in) {
   s.analysis_bytes =
       static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(w, h) +
                                 analysis_working_set_bytes(w, h, in.stats));
+  s.metric_thread_bytes =
+      static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(w, h, 2) -
+                                AnimationQualityMetric::working_set_bytes(w, h, 1));
   s.filter_bytes = static_cast<std::int64_t>(
       aa == Antialiasing::Paper      ? filter_working_set_bytes(w, h)
       : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)

@@ -138,10 +138,12 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
       metric_bytes_ = AccountedBytes(
           account_,
           static_cast<std::int64_t>(
-              AnimationQualityMetric::working_set_bytes(width_, height_) +
+              AnimationQualityMetric::working_set_bytes(width_, height_,
+                                                        metric_threads_) +
               analysis_working_set_bytes(width_, height_, placement_.expected_share)),
           "the metric and the segment analysis");
-      metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_);
+      metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_,
+                                                         metric_threads_);
     }
     recursion_ = std::make_unique<SegmentRecursion>(
         initial, [this](int f) -> const Frame& { return keys_->get(f).frame; },

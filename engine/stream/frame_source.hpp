@@ -61,6 +61,9 @@ class FrameSource {
   void set_keyframe_capacity(int keyframes) {
     if (keys_) keys_->set_capacity(keyframes);
   }
+  // The metric's threads (1 or 2, MemoryPlan::metric_threads; the analyses do not
+  // depend on it, one thread holds half its scratch). Before the first frame.
+  void set_metric_threads(int threads) { metric_threads_ = threads; }
   // Keyframes traced again for want of a place.
   int keyframes_traced_again() const { return keys_ ? keys_->traced_again() : 0; }
   // Seconds the keyframe stage spent tracing (on its own thread).
@@ -89,6 +92,7 @@ class FrameSource {
   AccountedBytes workspace_bytes_;
   std::unique_ptr<AnimationQualityMetric> metric_;  // built on first use (FFT plans)
   AccountedBytes metric_bytes_;
+  int metric_threads_ = 2;
   std::unique_ptr<SegmentRecursion> recursion_;  // of the current initial segment
   std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
 };

@@ -146,13 +146,21 @@ TEST(AnimationQualityMetric, RefusesNaNInfAndMismatchedSizes) {
   EXPECT_THROW(AnimationQualityMetric(8, 8, v), Error);
 }
 
+// On one thread and on two (one thread holds one set of scratch planes).
 TEST(AnimationQualityMetric, TellsItsWorkingSetBeforeItIsBuilt) {
-  for (auto [w, h] : {std::pair{640, 480}, {33, 17}, {1, 1}}) {
-    const std::size_t predicted = AnimationQualityMetric::working_set_bytes(w, h);
-    AnimationQualityMetric metric(w, h);
-    EXPECT_EQ(predicted, metric.allocated_bytes()) << w << "x" << h;
-  }
+  for (auto [w, h] : {std::pair{640, 480}, {33, 17}, {1, 1}})
+    for (int threads : {1, 2}) {
+      const std::size_t predicted =
+          AnimationQualityMetric::working_set_bytes(w, h, threads);
+      AnimationQualityMetric metric(w, h, {}, threads);
+      EXPECT_EQ(predicted, metric.allocated_bytes()) << w << "x" << h << ", " << threads;
+    }
   EXPECT_LT(AnimationQualityMetric::working_set_bytes(640, 480), 32u << 20);
+  // The second thread's scratch: at least its four real planes, each the padded image.
+  const std::size_t one = AnimationQualityMetric::working_set_bytes(640, 480, 1),
+                    two = AnimationQualityMetric::working_set_bytes(640, 480, 2);
+  EXPECT_LT(one, two);
+  EXPECT_GT(two - one, 4u * 640u * 480u * sizeof(float));
 }
 
 TEST(AnimationQualityMetric, DisplayModelAppliesExposureAndClamp) {

@@ -63,8 +63,11 @@ TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   s.keyframe_bytes = 3000;
   s.keyframes = s.recursion = true;
   s.key_every = 25;
+  s.analysis_bytes = 5000;
+  s.metric_thread_bytes = 2000;  // what the metric's second thread holds
   const MemoryPlan all = plan_memory(s);
   EXPECT_EQ(all.keyframes_held, 7);
+  EXPECT_EQ(all.metric_threads, 2);
   EXPECT_EQ(all.keyframes_wanted, 7);
   EXPECT_EQ(plan_memory(s, all.total()).keyframes_held, 7);
   const MemoryPlan five = plan_memory(s, all.total() - 2 * 3000);
@@ -76,12 +79,15 @@ TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   const MemoryPlan three = plan_memory(s, all.total() - 4 * 3000);
   EXPECT_EQ(three.keyframes_held, kMinKeyframesHeld);
   EXPECT_EQ(three.pool_frames, 3);  // the window of 1, one rendered, one written
-  // Below three keyframes: the least pool (one frame besides the window), one job.
+  EXPECT_EQ(three.metric_threads, 2);
+  // Below three keyframes: the least pool (one frame besides the window), one job, the
+  // metric on one thread.
   const MemoryPlan least = minimum_memory(s);
   EXPECT_EQ(least.keyframes_held, kMinKeyframesHeld);
   EXPECT_EQ(least.pool_frames, 2);
   EXPECT_EQ(least.output_jobs, 1);
-  EXPECT_EQ(least.total(), all.total() - 4 * 3000 - 1000);
+  EXPECT_EQ(least.metric_threads, 1);
+  EXPECT_EQ(least.total(), all.total() - 4 * 3000 - 1000 - 2000);
   EXPECT_EQ(plan_memory(s, three.total() - 1).total(), least.total());
   const MemoryPlan short_of_it = plan_memory(s, least.total() - 1);
   EXPECT_EQ(short_of_it.keyframes_held, kMinKeyframesHeld);
