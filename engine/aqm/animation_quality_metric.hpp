@@ -53,7 +53,7 @@ class AnimationQualityMetric {
 
   // Bytes a metric for width x height on `threads` threads holds while it compares,
   // result planes included (FFTW's plans themselves are a few KiB more), known before
-  // it is built. One thread holds one lane's scratch planes, not two (45 MiB less at
+  // it is built. One thread holds one lane's scratch planes, not two (41.8 MiB less at
   // 1920x1080).
   static std::size_t working_set_bytes(int width, int height, int threads = 2);
   // What this instance allocated plus the result planes of one compare.

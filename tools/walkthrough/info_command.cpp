@@ -106,6 +106,7 @@ int run_info(const InfoSettings& s) {
       "memory at %dx%d (the plan render --memory checks before any work; PNG output, "
       "filter on):\n",
       size.width, size.height);
+  const std::int64_t budget = parse_byte_size(s.memory, "--memory");
   for (RenderMode mode : {RenderMode::Hybrid, RenderMode::Fixed, RenderMode::Trace,
                           RenderMode::Reference}) {
     RenderShapeInputs in;
@@ -121,11 +122,9 @@ int run_info(const InfoSettings& s) {
     in.lighting_setup_bytes = static_cast<std::int64_t>(
         Tracer::lighting_setup_bytes_upper_bound(scene, TraceOptions{}));
     TraceOptions topt;
-    topt.texture_cache_bytes = static_cast<std::size_t>(
-        texture_cache_bytes(parse_byte_size(s.memory, "--memory")));
+    topt.texture_cache_bytes = static_cast<std::size_t>(texture_cache_bytes(budget));
     in.texture_bytes = texture_plan_bytes(scene, topt);
     const RunShape shape = render_shape(in);
-    const std::int64_t budget = parse_byte_size(s.memory, "--memory");
     const MemoryPlan least = minimum_memory(shape);
     const MemoryPlan plan = plan_memory(shape, budget);
     std::printf("  %-9s %s minimum%s\n", mode_name(mode),
@@ -137,8 +136,8 @@ int run_info(const InfoSettings& s) {
           "need (%s holds them all)\n",
           plan.keyframes_held, plan.keyframes_wanted,
           format_bytes(plan_memory(shape).total()).c_str());
-    if (mode == RenderMode::Hybrid)
-      std::printf("%s\n", (least.total() > budget ? least : plan).describe().c_str());
+    if (mode == RenderMode::Hybrid)  // (the minimum where even that is refused)
+      std::printf("%s\n", plan.describe().c_str());
   }
   return 0;
 }
