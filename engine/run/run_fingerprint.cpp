@@ -12,9 +12,7 @@
 #ifndef WT_VERSION
 #define WT_VERSION "unknown"
 #endif
-#ifndef WT_GIT_COMMIT
-#define WT_GIT_COMMIT "unknown"
-#endif
+#include "git_commit.hpp"  // WT_GIT_COMMIT, written at build time (git_commit.cmake)
 
 namespace wt {
 
