@@ -49,7 +49,7 @@ namespace {
 int keyframes_wanted(const RunShape& s) {
   if (!s.keyframes) return 0;
   return std::max((s.recursion ? keyframes_pending(s.key_every) : 2) + 1,
-                  kMinKeyframesHeld);
+                  kKeyframesTracingAhead);
 }
 
 // The plan holding `keyframes_held` keyframes; `slack` 1: a frame pool of the window, one
@@ -83,7 +83,11 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
                      : ", one rendered or written: the source waits for the writer)"),
       plan.pool_frames * s.frame_bytes);
   add("keyframes held: " + std::to_string(plan.keyframes_held) +
-          (plan.keyframes_held < plan.keyframes_wanted
+          (plan.keyframes_held < kKeyframesTracingAhead
+               ? " of the " + std::to_string(plan.keyframes_wanted) +
+                     " the recursion may need (none traced ahead: the source waits for "
+                     "each trace; splits trace the pending ones again)"
+           : plan.keyframes_held < plan.keyframes_wanted
                ? " of the " + std::to_string(plan.keyframes_wanted) +
                      " the recursion may need (deeper splits trace the pending ones "
                      "again)"
@@ -99,8 +103,11 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
                     : "deriving a frame (two warps, blend)",
         s.derive_bytes);
   if (s.recursion)
-    add(slack > 0 ? "segment analysis and the metric (besides the warps)"
-                  : "segment analysis and the metric on one thread (besides the warps)",
+    add(slack > 0
+            ? "segment analysis and the metric (besides the warps, in turn with "
+              "their scratch)"
+            : "segment analysis and the metric on one thread (besides the warps, in "
+              "turn with their scratch)",
         s.analysis_bytes - (slack > 0 ? 0 : s.metric_thread_bytes));
   add("filter workspace", s.filter_bytes);
   add("output: " + std::to_string(plan.output_jobs) +
@@ -118,8 +125,9 @@ MemoryPlan plan_memory(const RunShape& s, std::int64_t budget_bytes) {
   // Keyframes first (a re-trace is paid only where a segment splits deep), then the
   // frame and output slack (the stages' overlap, paid at every frame).
   MemoryPlan plan = plan_holding(s, keyframes_wanted(s), 1);
-  while (!fits(plan) && plan.keyframes_held > kMinKeyframesHeld)
+  while (!fits(plan) && plan.keyframes_held > kKeyframesTracingAhead)
     plan = plan_holding(s, plan.keyframes_held - 1, 1);
+  if (!fits(plan)) plan = plan_holding(s, plan.keyframes_held, 0);
   if (!fits(plan)) plan = minimum_memory(s);
   return plan;
 }

@@ -21,8 +21,9 @@ struct RunShape {
   int key_every = 25;      // initial segment length (the recursion's depth follows)
   bool recursion = false;  // hybrid: keyframes pending in the segment recursion
   std::int64_t derive_bytes = 0;  // working set of deriving one frame (two warps, blend)
-  // hybrid: the metric and the analysis of a middle frame, besides the two warps it
-  // borrows from deriving (the source does one, then the other)
+  // hybrid: the metric and the analysis of a middle frame, besides deriving's working
+  // set: it borrows the two warps and frees their scratch while it compares (the source
+  // does one, then the other)
   std::int64_t analysis_bytes = 0;
   // Of those, what the metric's second thread holds (its scratch; the minimum runs the
   // metric on one thread).
@@ -59,7 +60,8 @@ struct MemoryPlan {
   int output_jobs = 0;  // output buffers in flight between the filter and the writer
   // Keyframes the source may hold at once, and the most its recursion may need (the
   // pending ones and one traced ahead): fewer where the budget holds fewer, never below
-  // kMinKeyframesHeld (the pending ones furthest ahead are then traced again).
+  // kMinKeyframesHeld (the pending ones furthest ahead are then traced again, and at
+  // two none is traced ahead).
   int keyframes_held = 0;
   int keyframes_wanted = 0;
   int metric_threads = 2;  // the segment analysis's metric (1 at the minimum)
@@ -89,18 +91,23 @@ inline constexpr std::int64_t kBvhBytesPerObject = 16 << 10;
 // sibling, log2 of the segment length deep.
 int keyframes_pending(int key_every);
 
-// A segment's two ends and the next one traced ahead.
-inline constexpr int kMinKeyframesHeld = 3;
+// A segment's two ends and the next one traced ahead (while the source derives).
+inline constexpr int kKeyframesTracingAhead = 3;
+// A segment's two ends: the next keyframe's trace waits for a place, and the source for
+// the trace.
+inline constexpr int kMinKeyframesHeld = 2;
 
 // The plan of a run of `shape` holding every keyframe its recursion may need, a frame
 // pool of the window and two frames (one rendered, one written) and two output jobs;
 // where budget_bytes (> 0) is below that, as many keyframes as fit, down to
-// kMinKeyframesHeld, and below that the minimum (which require_budget refuses if it
-// is still above the budget).
+// kKeyframesTracingAhead; then the stages' slack goes (one frame besides the window,
+// one output job, the metric on one thread); below that the minimum (which
+// require_budget refuses if it is still above the budget).
 MemoryPlan plan_memory(const RunShape& shape, std::int64_t budget_bytes = 0);
 // The least a run of `shape` can hold: kMinKeyframesHeld keyframes, one frame besides
 // the window, one output job and the metric on one thread (the stages take turns more
-// often and the metric is slower; the frames are the same).
+// often, the metric is slower and no keyframe is traced ahead; the frames are the
+// same).
 MemoryPlan minimum_memory(const RunShape& shape);
 
 // The cap of the texture maps' tile cache for a run of `budget_bytes`: a sixteenth of it,

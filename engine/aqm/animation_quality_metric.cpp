@@ -160,8 +160,11 @@ struct AnimationQualityMetric::Impl {
   std::vector<Lane> lanes;                                // one per thread
   std::array<std::vector<float>, kLanes> sums;  // S of each lane's channels, per pixel
   // Retinal velocity vectors in deg/s per pixel before projection and drift floor:
-  // with smooth pursuit, and without tracking (the image velocity itself).
-  std::vector<V2f> pursuit, untracked;
+  // without tracking (the image velocity itself), and with smooth pursuit, which keeps
+  // its direction: untracked times pursuit_gain.
+  std::vector<V2f> untracked;
+  std::vector<float> pursuit_gain;
+  bool scratch_held = false;  // the scratch above, freed by release_scratch()
   std::array<const Plane<V3f>*, 2> images{};  // reference, test of the current compare
   std::vector<float> pool_weights;            // the adaptation pool's half kernel
 
@@ -178,17 +181,33 @@ struct AnimationQualityMetric::Impl {
       csf[b - 1] = CsfTable(band_peak_cycles_per_pixel(b) * v.ppd);
       elevation[b - 1] = ThresholdElevationTable(masking_slope(b));
     }
+    pool_weights = gaussian_half_kernel(kAdaptationPool * v.ppd);
+    allocate_scratch();
+  }
+
+  void allocate_scratch() {
+    if (scratch_held) return;
     for (auto& s : spectrum) s = FftArray<std::complex<float>>(fft.bin_count());
-    lanes.resize(static_cast<std::size_t>(t));
+    lanes.resize(static_cast<std::size_t>(threads));
     for (auto& lane : lanes) {
       lane.bins = FftArray<std::complex<float>>(fft.bin_count());
       for (auto& c : lane.channel) c = FftArray<float>(fft.real_count());
       for (auto& e : lane.envelope) e = FftArray<float>(fft.real_count());
     }
     for (auto& sum : sums) sum.assign(pixels(), 0.0f);
-    pursuit.assign(pixels(), V2f(0, 0));
     untracked.assign(pixels(), V2f(0, 0));
-    pool_weights = gaussian_half_kernel(kAdaptationPool * v.ppd);
+    pursuit_gain.assign(pixels(), 0.0f);
+    scratch_held = true;
+  }
+
+  void release_scratch() {
+    for (auto& s : spectrum) s = FftArray<std::complex<float>>();
+    lanes.clear();
+    lanes.shrink_to_fit();
+    for (auto& sum : sums) std::vector<float>().swap(sum);
+    std::vector<V2f>().swap(untracked);
+    std::vector<float>().swap(pursuit_gain);
+    scratch_held = false;
   }
 
   std::size_t pixels() const {
@@ -265,7 +284,7 @@ struct AnimationQualityMetric::Impl {
       // The eye follows the motion's direction; its retinal residue keeps that direction
       // (negative when the eye leads). At rest, only the drift floor remains.
       const auto r = static_cast<float>(pursuit_retinal_speed(speed));
-      pursuit[i] = speed > 0 ? v * (r / speed) : V2f(0, 0);
+      pursuit_gain[i] = speed > 0 ? r / speed : 0.0f;
     }
   }
 
@@ -299,15 +318,16 @@ struct AnimationQualityMetric::Impl {
         const float* tst = lane.channel[1].data() + start + x0;
         const float* ref_amplitude = lane.envelope[0].data() + start + x0;
         const float* tst_amplitude = lane.envelope[1].data() + start + x0;
-        const V2f* pursued = pursuit.data() + first;
+        const float* gain = pursuit_gain.data() + first;
         const V2f* still = untracked.data() + first;
         for (int j = 0; j < count; ++j) {
           if constexpr (mode == Tracking::Pursuit) {
-            sensitivity[j] = table(speed(pursued[j]));
+            sensitivity[j] = table(speed(still[j] * gain[j]));
           } else if constexpr (mode == Tracking::None) {
             sensitivity[j] = table(speed(still[j]));
           } else {
-            sensitivity[j] = std::max(table(speed(pursued[j])), table(speed(still[j])));
+            sensitivity[j] =
+                std::max(table(speed(still[j] * gain[j])), table(speed(still[j])));
           }
         }
         for (int j = 0; j < count; ++j) {
@@ -392,6 +412,7 @@ struct AnimationQualityMetric::Impl {
     check_inputs(reference, test, field);
     if (!field && !(std::isfinite(uniform.x) && std::isfinite(uniform.y)))
       throw Error("aqm: the velocity is not finite; NaN and Inf are refused");
+    allocate_scratch();
     AqmResult result;
     result.probability = Plane<float>(width, height);
     result.jnd = Plane<float>(width, height);
@@ -478,8 +499,9 @@ const ViewingConditions& AnimationQualityMetric::viewing() const {
 
 namespace {
 
-std::size_t working_set(int width, int height, int threads, std::size_t bank_bytes,
-                        std::size_t table_bytes) {
+// What release_scratch() frees: the spectra, each thread's scratch, the lanes' sums and
+// the retinal velocities.
+std::size_t scratch(int width, int height, int threads) {
   const std::size_t pw = static_cast<std::size_t>(padded_size(width));
   const std::size_t ph = static_cast<std::size_t>(padded_size(height));
   const std::size_t pixels =
@@ -490,9 +512,8 @@ std::size_t working_set(int width, int height, int threads, std::size_t bank_byt
   const std::size_t lanes =
       static_cast<std::size_t>(threads) * (bins + 4 * reals + ph * sizeof(float)) +
       kLanes * pixels * sizeof(float);  // the scratch a thread, the sums
-  const std::size_t velocity = 2 * pixels * sizeof(V2f);
-  const std::size_t result = 2 * pixels * sizeof(float);
-  return spectra + lanes + velocity + result + bank_bytes + table_bytes;
+  const std::size_t velocity = pixels * (sizeof(V2f) + sizeof(float));
+  return spectra + lanes + velocity;
 }
 
 }  // namespace
@@ -501,13 +522,23 @@ std::size_t AnimationQualityMetric::working_set_bytes(int width, int height,
                                                       int threads) {
   if (width < 1 || height < 1) return 0;
   threads = std::clamp(threads, 1, 2);
-  // The tables' sizes depend only on their constant ranges.
-  const std::size_t tables =
-      kBaseBand * (CsfTable(1.0).bytes() + ThresholdElevationTable(1.0).bytes());
-  return working_set(width, height, threads,
-                     CortexFilterBank::bytes_for(padded_size(width), padded_size(height)),
-                     tables);
+  const std::size_t result = 2 * static_cast<std::size_t>(width) *
+                             static_cast<std::size_t>(height) * sizeof(float);
+  return scratch(width, height, threads) + resident_bytes(width, height) + result;
 }
+
+std::size_t AnimationQualityMetric::resident_bytes(int width, int height) {
+  if (width < 1 || height < 1) return 0;
+  return CortexFilterBank::bytes_for(padded_size(width), padded_size(height)) +
+         kBaseBand * (CsfTable(1.0).bytes() + ThresholdElevationTable(1.0).bytes());
+}
+
+std::size_t AnimationQualityMetric::scratch_bytes(int width, int height, int threads) {
+  if (width < 1 || height < 1) return 0;
+  return scratch(width, height, std::clamp(threads, 1, 2));
+}
+
+void AnimationQualityMetric::release_scratch() { impl_->release_scratch(); }
 
 std::size_t AnimationQualityMetric::allocated_bytes() const {
   const Impl& m = *impl_;
@@ -520,7 +551,7 @@ std::size_t AnimationQualityMetric::allocated_bytes() const {
     for (const auto& e : lane.envelope) b += e.bytes();
     b += static_cast<std::size_t>(m.padded_height) * sizeof(float);  // the scratch column
   }
-  b += (m.pursuit.size() + m.untracked.size()) * sizeof(V2f);
+  b += m.untracked.size() * sizeof(V2f) + m.pursuit_gain.size() * sizeof(float);
   return b + 2 * m.pixels() * sizeof(float);  // the result's two planes
 }
 

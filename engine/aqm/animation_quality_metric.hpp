@@ -56,7 +56,16 @@ class AnimationQualityMetric {
   // it is built. One thread holds one lane's scratch planes, not two (41.8 MiB less at
   // 1920x1080).
   static std::size_t working_set_bytes(int width, int height, int threads = 2);
-  // What this instance allocated plus the result planes of one compare.
+  // Of those, the scratch that release_scratch() frees, and what stays: the filter bank
+  // and the tables (the tables' sizes depend only on their constant ranges). The rest
+  // is the result's two planes.
+  static std::size_t scratch_bytes(int width, int height, int threads = 2);
+  static std::size_t resident_bytes(int width, int height);
+  // Frees the scratch until the next compare allocates it again: for a caller that
+  // compares seldom and needs the bytes in between (the segment analysis, whose warps'
+  // scratch takes turns with it). The results do not change.
+  void release_scratch();
+  // What this instance holds now plus the result planes of one compare.
   std::size_t allocated_bytes() const;
 
  private:

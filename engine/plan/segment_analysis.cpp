@@ -170,6 +170,16 @@ std::size_t analysis_working_set_bytes(int width, int height, bool expected_shar
          std::max(resolve, flow);
 }
 
+std::size_t analysis_beyond_derive_bytes(int width, int height, int metric_threads,
+                                         bool expected_share) {
+  const std::size_t resident = AnimationQualityMetric::resident_bytes(width, height);
+  const std::size_t in_turn =
+      AnimationQualityMetric::working_set_bytes(width, height, metric_threads) -
+      resident + analysis_working_set_bytes(width, height, expected_share);
+  const std::size_t freed = WarpWorkspace::bytes_for(width, height, true);
+  return resident + (in_turn > freed ? in_turn - freed : 0);
+}
+
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
                                 const Frame& key_b, const Camera& camera_m,
                                 const Camera* camera_before, const Camera* camera_after,
@@ -186,6 +196,9 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
   WarpPair& pair = warps ? *warps : *(own = std::make_unique<WarpPair>());
   warp(key_a, camera_m, pair.from_a, options.warp, &pair.scratch);
   warp(key_b, camera_m, pair.from_b, options.warp, &pair.scratch);
+  // The analysis runs once a segment, between the derived frames' warps: the warps'
+  // scratch and the metric's take turns (the next warp allocates its scratch again).
+  pair.scratch.release();
   WarpedImage &wa = pair.from_a, &wb = pair.from_b;
   // Frame m is never traced: its planes come from the warps (the nearer surface where
   // both cover a pixel). A pixel one warp covers is copied into the other (not a
@@ -311,6 +324,7 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
         (1.0 - masked / static_cast<double>(ignore.size()));
     r.aqm_seconds += seconds_since(t0);
   }
+  metric.release_scratch();
   return r;
 }
 

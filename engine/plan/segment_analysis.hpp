@@ -93,6 +93,12 @@ SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,
 // the two colours (three with PlacementOptions::expected_share) and their antialiasing.
 std::size_t analysis_working_set_bytes(int width, int height,
                                        bool expected_share = false);
+// What a run's analyses hold besides its derive workspace (whose two warps they borrow,
+// and whose warps' scratch they free while they compare): the metric's bank and tables
+// for the whole run; while one runs, its own planes and the metric's scratch and
+// results, less the bytes the warps' scratch gave back.
+std::size_t analysis_beyond_derive_bytes(int width, int height, int metric_threads,
+                                         bool expected_share = false);
 
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item
 // buffer: an 8-connected group of at least min_group of the object's pixels with

@@ -77,11 +77,10 @@ RunShape render_shape(const RenderShapeInputs& in) {
   s.key_every = in.key_every;
   s.derive_bytes = static_cast<std::int64_t>(derive_working_set_bytes(w, h));
   s.analysis_bytes =
-      static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(w, h) +
-                                analysis_working_set_bytes(w, h, in.stats));
+      static_cast<std::int64_t>(analysis_beyond_derive_bytes(w, h, 2, in.stats));
   s.metric_thread_bytes =
-      static_cast<std::int64_t>(AnimationQualityMetric::working_set_bytes(w, h, 2) -
-                                AnimationQualityMetric::working_set_bytes(w, h, 1));
+      s.analysis_bytes -
+      static_cast<std::int64_t>(analysis_beyond_derive_bytes(w, h, 1, in.stats));
   s.filter_bytes = static_cast<std::int64_t>(
       aa == Antialiasing::Paper      ? filter_working_set_bytes(w, h)
       : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)

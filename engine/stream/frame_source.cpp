@@ -137,11 +137,9 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
     if (!metric_ && initial.b - initial.a >= 2) {
       metric_bytes_ = AccountedBytes(
           account_,
-          static_cast<std::int64_t>(
-              AnimationQualityMetric::working_set_bytes(width_, height_,
-                                                        metric_threads_) +
-              analysis_working_set_bytes(width_, height_, placement_.expected_share)),
-          "the metric and the segment analysis");
+          static_cast<std::int64_t>(analysis_beyond_derive_bytes(
+              width_, height_, metric_threads_, placement_.expected_share)),
+          "the metric and the segment analysis (in turn with the warps' scratch)");
       metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_,
                                                          metric_threads_);
     }

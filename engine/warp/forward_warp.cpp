@@ -104,6 +104,15 @@ std::size_t warped_image_bytes(int width, int height) {
 }
 WarpWorkspace::~WarpWorkspace() = default;
 
+void WarpWorkspace::release() { buffers = std::make_unique<Buffers>(); }
+
+std::size_t WarpWorkspace::allocated_bytes() const {
+  const Buffers& b = *buffers;
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(b.scatter) + bytes(b.resolve) + bytes(b.delta) + bytes(b.flags) +
+         bytes(b.row_lo) + bytes(b.row_hi) + bytes(b.best) + bytes(b.shading);
+}
+
 namespace {
 
 template <class T>

@@ -92,6 +92,10 @@ class WarpWorkspace {
   // keyframe with its shading plane (warp_shading: every keyframe of a stream) spares
   // the workspace's own copy of it.
   static std::size_t bytes_for(int width, int height, bool keyframe_shading = false);
+  // Frees the scratch; the next warp allocates it again (a caller that warps seldom
+  // lends the bytes to other work in between: the segment analysis to its metric).
+  void release();
+  std::size_t allocated_bytes() const;  // what the scratch holds now
 };
 // A warped image's planes at width x height.
 std::size_t warped_image_bytes(int width, int height);

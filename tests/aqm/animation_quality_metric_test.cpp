@@ -100,6 +100,31 @@ TEST(AnimationQualityMetric, IsBitIdenticalAcrossRunsInstancesAndThreads) {
   EXPECT_EQ(first.mean_probability, again.mean_probability);
 }
 
+// A caller that compares seldom frees the scratch in between (the segment analysis); the
+// next compare allocates it again and gives the same bits.
+TEST(AnimationQualityMetric, ReleasingItsScratchChangesNoResult) {
+  const Plane<V3f> a = textured(72, 54), b = with_noise(a, 0.05f);
+  Plane<V2f> velocity(72, 54);
+  for (std::size_t i = 0; i < velocity.size(); ++i)
+    velocity[i] = V2f(static_cast<float>(i % 7) - 3.0f, 0.5f * static_cast<float>(i % 5));
+  for (int threads : {1, 2}) {
+    AnimationQualityMetric metric(72, 54, {}, threads);
+    const AqmResult first = metric.compare(a, b, velocity);
+    metric.release_scratch();
+    EXPECT_EQ(metric.allocated_bytes(),
+              AnimationQualityMetric::working_set_bytes(72, 54, threads) -
+                  AnimationQualityMetric::scratch_bytes(72, 54, threads));
+    const AqmResult again = metric.compare(a, b, velocity);
+    EXPECT_EQ(metric.allocated_bytes(),
+              AnimationQualityMetric::working_set_bytes(72, 54, threads));
+    EXPECT_TRUE(same_bits(first.probability, again.probability)) << threads;
+    EXPECT_TRUE(same_bits(first.jnd, again.jnd)) << threads;
+    metric.release_scratch();
+    metric.release_scratch();  // twice is once
+    EXPECT_TRUE(same_bits(first.probability, metric.compare(a, b, velocity).probability));
+  }
+}
+
 TEST(AnimationQualityMetric, WorksOnTinyOddAndPrimeSizes) {
   for (auto [w, h] : {std::pair{1, 1}, {3, 2}, {2, 3}, {7, 5}, {13, 1}, {101, 67}}) {
     const Plane<V3f> a = textured(w, h), b = with_noise(a, 0.2f);
@@ -156,6 +181,10 @@ TEST(AnimationQualityMetric, TellsItsWorkingSetBeforeItIsBuilt) {
       EXPECT_EQ(predicted, metric.allocated_bytes()) << w << "x" << h << ", " << threads;
     }
   EXPECT_LT(AnimationQualityMetric::working_set_bytes(640, 480), 32u << 20);
+  EXPECT_EQ(AnimationQualityMetric::working_set_bytes(33, 17, 2),
+            AnimationQualityMetric::scratch_bytes(33, 17, 2) +
+                AnimationQualityMetric::resident_bytes(33, 17) +
+                2 * 33 * 17 * sizeof(float));
   // The second thread's scratch: at least its four real planes, each the padded image.
   const std::size_t one = AnimationQualityMetric::working_set_bytes(640, 480, 1),
                     two = AnimationQualityMetric::working_set_bytes(640, 480, 2);

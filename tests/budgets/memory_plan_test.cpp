@@ -55,8 +55,9 @@ TEST(MemoryPlan, PoolHoldsTheWindowAndOneFrameAtEachEnd) {
 }
 
 // A budget below what every pending keyframe needs holds as many as fit, down to the
-// two ends of a segment and one traced ahead; below that the plan is the minimum (also
-// one frame besides the window and one output job), which is refused below it.
+// two ends of a segment and one traced ahead; below that the stages' slack goes (one
+// frame besides the window, one output job, the metric on one thread), then the one
+// traced ahead: the minimum, which is refused below it.
 TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   RunShape s;
   s.frame_bytes = 1000;
@@ -77,26 +78,38 @@ TEST(MemoryPlan, ABudgetHoldsFewerKeyframesDownToTheMinimum) {
   EXPECT_NE(five.describe().find("5 of the 7"), std::string::npos) << five.describe();
   EXPECT_EQ(plan_memory(s, all.total() - 2 * 3000 - 1).keyframes_held, 4);
   const MemoryPlan three = plan_memory(s, all.total() - 4 * 3000);
-  EXPECT_EQ(three.keyframes_held, kMinKeyframesHeld);
+  EXPECT_EQ(three.keyframes_held, kKeyframesTracingAhead);
   EXPECT_EQ(three.pool_frames, 3);  // the window of 1, one rendered, one written
   EXPECT_EQ(three.metric_threads, 2);
-  // Below three keyframes: the least pool (one frame besides the window), one job, the
-  // metric on one thread.
+  // Below that: the least pool (one frame besides the window), one job, the metric on
+  // one thread, still one keyframe traced ahead.
+  const MemoryPlan slackless = plan_memory(s, three.total() - 1);
+  EXPECT_EQ(slackless.keyframes_held, kKeyframesTracingAhead);
+  EXPECT_EQ(slackless.pool_frames, 2);
+  EXPECT_EQ(slackless.output_jobs, 1);
+  EXPECT_EQ(slackless.metric_threads, 1);
+  EXPECT_EQ(slackless.total(), three.total() - 1000 - 2000);
+  // Then none traced ahead: the minimum.
   const MemoryPlan least = minimum_memory(s);
   EXPECT_EQ(least.keyframes_held, kMinKeyframesHeld);
   EXPECT_EQ(least.pool_frames, 2);
   EXPECT_EQ(least.output_jobs, 1);
   EXPECT_EQ(least.metric_threads, 1);
-  EXPECT_EQ(least.total(), all.total() - 4 * 3000 - 1000 - 2000);
-  EXPECT_EQ(plan_memory(s, three.total() - 1).total(), least.total());
+  EXPECT_EQ(least.total(), slackless.total() - 3000);
+  EXPECT_NE(least.describe().find("none traced ahead"), std::string::npos)
+      << least.describe();
+  EXPECT_EQ(plan_memory(s, slackless.total()).total(), slackless.total());
+  EXPECT_EQ(plan_memory(s, slackless.total() - 1).total(), least.total());
   const MemoryPlan short_of_it = plan_memory(s, least.total() - 1);
   EXPECT_EQ(short_of_it.keyframes_held, kMinKeyframesHeld);
   EXPECT_EQ(short_of_it.total(), least.total());
   EXPECT_THROW(require_budget(short_of_it, least.total() - 1), Error);
   EXPECT_NO_THROW(require_budget(plan_memory(s, least.total()), least.total()));
-  // Fixed keyframes hold three whatever the budget; trace mode none.
+  // Fixed keyframes: a segment's two ends and one ahead, two at the least; trace mode
+  // none.
   s.recursion = false;
-  EXPECT_EQ(plan_memory(s, 1).keyframes_held, 3);
+  EXPECT_EQ(plan_memory(s).keyframes_held, 3);
+  EXPECT_EQ(plan_memory(s, 1).keyframes_held, 2);
   s.keyframes = false;
   EXPECT_EQ(minimum_memory(s).keyframes_held, 0);
 }

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace wt {
 namespace {
@@ -89,7 +90,8 @@ class GlossyHighlight : public ::testing::Test {
     delete tracer_;
     delete room_;
   }
-  SegmentAnalysis analyse(bool predict) const {
+  SegmentAnalysis analyse(bool predict, AnimationQualityMetric* given = nullptr,
+                          WarpPair* warps = nullptr) const {
     PlacementOptions o;
     o.warp = retexturing_warp(*tracer_);
     if (predict)
@@ -97,10 +99,12 @@ class GlossyHighlight : public ::testing::Test {
                        std::span<const V3f> eyes, std::span<V3f> highlights) {
         tracer_->unshadowed_highlights(id, p, n, eyes, highlights);
       };
-    AnimationQualityMetric metric(kW, kH);
+    std::unique_ptr<AnimationQualityMetric> own;
+    AnimationQualityMetric& metric =
+        given ? *given : *(own = std::make_unique<AnimationQualityMetric>(kW, kH));
     const Camera before = camera_of(11), after = camera_of(13);
     return analyse_segment({0, 24}, *key_a_, *key_b_, camera_of(12), &before, &after,
-                           metric, o);
+                           metric, o, warps);
   }
   static bool selected(const SegmentAnalysis& a, std::uint32_t id) {
     return std::binary_search(a.retrace_objects.begin(), a.retrace_objects.end(), id);
@@ -131,6 +135,35 @@ TEST_F(GlossyHighlight, TheWarpsAloneDoNotSeeItThePredictedHighlightReTracesTheP
   EXPECT_TRUE(selected(with, room_->panel));
   // Only the glossy panel: the diffuse floor and wall are never candidates.
   for (std::uint32_t id : with.retrace_objects) EXPECT_EQ(id, room_->panel);
+}
+
+// The analysis takes turns with the derived frames' warps: once both of its warps are
+// made their scratch goes, and once it has compared, the metric's; the plan counts the
+// larger of the two, not their sum. Its decisions do not depend on it.
+TEST_F(GlossyHighlight, TheAnalysisFreesItsWarpsScratchAndTheMetrics) {
+  AnimationQualityMetric metric(kW, kH);
+  WarpPair warps;
+  const SegmentAnalysis first = analyse(true, &metric, &warps);
+  EXPECT_EQ(warps.scratch.allocated_bytes(), 0u);
+  EXPECT_EQ(metric.allocated_bytes(), AnimationQualityMetric::working_set_bytes(kW, kH) -
+                                          AnimationQualityMetric::scratch_bytes(kW, kH));
+  const SegmentAnalysis fresh = analyse(true);
+  EXPECT_EQ(first.retrace_objects, fresh.retrace_objects);
+  EXPECT_EQ(first.share_above_1jnd, fresh.share_above_1jnd);
+  EXPECT_EQ(first.max_probability, fresh.max_probability);
+  // What the run plans for the analysis besides deriving: the metric's bank and tables,
+  // and whatever of the rest the warps' scratch does not cover.
+  const std::size_t resident = AnimationQualityMetric::resident_bytes(kW, kH);
+  const std::size_t beyond = analysis_beyond_derive_bytes(kW, kH, 2);
+  EXPECT_GE(beyond, resident);
+  EXPECT_EQ(beyond - resident,
+            std::max(AnimationQualityMetric::working_set_bytes(kW, kH) - resident +
+                         analysis_working_set_bytes(kW, kH),
+                     WarpWorkspace::bytes_for(kW, kH, true)) -
+                WarpWorkspace::bytes_for(kW, kH, true));
+  // A warp after the analysis allocates its scratch again.
+  warp(*key_a_, camera_of(6), warps.from_a, retexturing_warp(*tracer_), &warps.scratch);
+  EXPECT_GT(warps.scratch.allocated_bytes(), 0u);
 }
 
 TEST_F(GlossyHighlight, TheReTracedDerivedFrameShowsTheHighlight) {

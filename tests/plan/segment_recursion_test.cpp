@@ -200,35 +200,46 @@ TEST_F(SegmentRecursionTest, TheHybridSourceHoldsNoMoreKeyframesThanPlanned) {
 }
 
 // A budget that holds fewer keyframes than the deepest recursion needs: the pending
-// keyframes furthest ahead give up their place and are traced again when they come. The
-// frames are the same as with every keyframe held, and the peak is that of the fewer.
+// keyframes furthest ahead give up their place and are traced again when they come (at
+// two, none is traced ahead). The frames are the same as with every keyframe held, and
+// the peak is that of the fewer.
 TEST_F(SegmentRecursionTest, AHybridSourceOfFewerPlacesTracesAgainTheSameFrames) {
   PlacementOptions o;
   o.split_share = -1;  // the deepest recursion: 6 keyframes pending at once
-  MemoryAccount all_account, few_account;
+  MemoryAccount all_account;
   FrameSource all(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
                   ViewingConditions{}, &all_account);
-  FrameSource few(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
-                  ViewingConditions{}, &few_account);
-  few.set_keyframe_capacity(kMinKeyframesHeld);
-  Frame a, b;
-  FrameStats sa, sb;
-  for (int f = 0; f < walk_->frame_count(); ++f) {
-    all.render(f, a, sa);
-    few.render(f, b, sb);
-    ASSERT_EQ(sa.key, sb.key) << f;
-    ASSERT_EQ(a.color.size(), b.color.size());
-    for (std::size_t i = 0; i < a.color.size(); ++i) {
-      ASSERT_EQ(a.color.data()[i], b.color.data()[i]) << "frame " << f << " pixel " << i;
-      ASSERT_EQ(a.id.data()[i], b.id.data()[i]) << "frame " << f << " pixel " << i;
-    }
-  }
+  std::vector<Frame> frames(static_cast<std::size_t>(walk_->frame_count()));
+  std::vector<FrameStats> stats(frames.size());
+  for (int f = 0; f < walk_->frame_count(); ++f)
+    all.render(f, frames[static_cast<std::size_t>(f)],
+               stats[static_cast<std::size_t>(f)]);
   EXPECT_EQ(all.keyframes_traced_again(), 0);
-  EXPECT_GT(few.keyframes_traced_again(), 0);
   const std::int64_t key = held_keyframe_bytes();
   const std::int64_t fixed = source_working_set_bytes();
-  EXPECT_LE(few_account.peak(), fixed + kMinKeyframesHeld * key);
-  EXPECT_GT(all_account.peak(), fixed + kMinKeyframesHeld * key);
+  EXPECT_GT(all_account.peak(), fixed + kKeyframesTracingAhead * key);
+  for (const int places : {kKeyframesTracingAhead, kMinKeyframesHeld}) {
+    MemoryAccount few_account;
+    FrameSource few(RenderMode::Hybrid, *walk_, *tracer_, kW, kH, 25, o,
+                    ViewingConditions{}, &few_account);
+    few.set_keyframe_capacity(places);
+    Frame b;
+    FrameStats sb;
+    for (int f = 0; f < walk_->frame_count(); ++f) {
+      few.render(f, b, sb);
+      const Frame& a = frames[static_cast<std::size_t>(f)];
+      ASSERT_EQ(stats[static_cast<std::size_t>(f)].key, sb.key) << f;
+      ASSERT_EQ(a.color.size(), b.color.size());
+      for (std::size_t i = 0; i < a.color.size(); ++i) {
+        ASSERT_EQ(a.color.data()[i], b.color.data()[i])
+            << places << " places, frame " << f << " pixel " << i;
+        ASSERT_EQ(a.id.data()[i], b.id.data()[i])
+            << places << " places, frame " << f << " pixel " << i;
+      }
+    }
+    EXPECT_GT(few.keyframes_traced_again(), 0) << places;
+    EXPECT_LE(few_account.peak(), fixed + places * key) << places;
+  }
 }
 
 }  // namespace

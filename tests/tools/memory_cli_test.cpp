@@ -132,7 +132,7 @@ TEST_F(MemoryCli, TheMinimumBudgetHoldsFewerKeyframes) {
   small.insert(small.end(), {"--memory", "20M"});
   const ProcessResult refused = render(small);
   ASSERT_TRUE(refused.exited(1)) << refused.describe();
-  EXPECT_NE(refused.err.find("keyframes held: 3 of the 7"), std::string::npos)
+  EXPECT_NE(refused.err.find("keyframes held: 2 of the 7"), std::string::npos)
       << refused.err;
   const long long minimum = minimum_in(refused.err);
   ASSERT_GT(minimum, 20 << 20) << refused.err;
@@ -140,7 +140,7 @@ TEST_F(MemoryCli, TheMinimumBudgetHoldsFewerKeyframes) {
   exact.insert(exact.end(), {"--memory", std::to_string(minimum)});
   const ProcessResult ran = render(exact);
   ASSERT_TRUE(ran.exited(0)) << ran.describe();
-  EXPECT_NE(ran.err.find("keyframes 3 of the 7 the recursion may need"),
+  EXPECT_NE(ran.err.find("keyframes 2 of the 7 the recursion may need"),
             std::string::npos)
       << ran.err;
   const ProcessResult plain = render(args);
