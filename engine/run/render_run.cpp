@@ -528,6 +528,14 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   const auto to_write = [&](int i) {
     return !st.complete[static_cast<std::size_t>(i - first)];
   };
+  // The last frame any stretch renders: a chunk or a range traces no keyframe past it.
+  int render_last = -1;
+  for_each_stretch(first, last, to_write, halo, walk.frame_count(),
+                   [&](const RenderStretch& stretch) {
+                     render_last = std::max(render_last, stretch.render_last);
+                     return true;
+                   });
+  frames.set_last_frame(render_last);
   for_each_stretch(first, last, to_write, halo, walk.frame_count(),
                    [&](const RenderStretch& stretch) {
                      if (hooks.stop && hooks.stop()) {

@@ -73,7 +73,9 @@ FrameSource::FrameSource(RenderMode mode, const Walkthrough& walk, const Tracer&
 FrameSource::~FrameSource() = default;
 
 void FrameSource::prefetch_after(const Segment& seg) {
-  if (seg.b + 1 >= walk_.frame_count()) return;
+  // The next segment serves the frames after seg.b: none where the run ends before.
+  if (seg.b + 1 >= walk_.frame_count() || (last_frame_ >= 0 && seg.b >= last_frame_))
+    return;
   keys_->request(spacing_.segment_of(seg.b).b);
 }
 

@@ -64,7 +64,11 @@ class FrameSource {
   // The metric's threads (1 or 2, MemoryPlan::metric_threads; the analyses do not
   // depend on it, one thread holds half its scratch). Before the first frame.
   void set_metric_threads(int threads) { metric_threads_ = threads; }
+  // The last frame this source will be asked for (a range's or a chunk's last, with the
+  // neighbours the filter needs): no keyframe past it is traced ahead (-1: no bound).
+  void set_last_frame(int frame) { last_frame_ = frame; }
   // Keyframes traced again for want of a place.
+  int keyframes_traced() const { return keys_ ? keys_->traced() : 0; }
   int keyframes_traced_again() const { return keys_ ? keys_->traced_again() : 0; }
   // Seconds the keyframe stage spent tracing (on its own thread).
   double keyframe_busy_seconds() const { return keys_ ? keys_->busy_seconds() : 0.0; }
@@ -93,6 +97,7 @@ class FrameSource {
   std::unique_ptr<AnimationQualityMetric> metric_;  // built on first use (FFT plans)
   AccountedBytes metric_bytes_;
   int metric_threads_ = 2;
+  int last_frame_ = -1;
   std::unique_ptr<SegmentRecursion> recursion_;  // of the current initial segment
   std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
 };

@@ -76,6 +76,7 @@ void KeyframeStage::set_capacity(int keyframes) {
 
 void KeyframeStage::push(int frame) {
   requested_.insert(frame);
+  ++traced_;
   if (evicted_.erase(frame) > 0) ++traced_again_;
   requests_.push(frame);
 }

@@ -80,7 +80,9 @@ class KeyframeStage {
   // Frees the held keyframes before `frame`.
   void drop_before(int frame);
   double busy_seconds() const { return static_cast<double>(busy_ns_.load()) * 1e-9; }
-  // Keyframes traced again after giving up their place.
+  // Keyframes traced (or in trace), and of those the ones traced again after giving up
+  // their place.
+  int traced() const { return traced_; }
   int traced_again() const { return traced_again_; }
 
  private:
@@ -108,6 +110,7 @@ class KeyframeStage {
   std::set<int> evicted_;  // gave up their place (a later trace of them is a re-trace)
   int capacity_ = 0;
   int last_got_ = -1;
+  int traced_ = 0;
   int traced_again_ = 0;
   std::atomic<bool> quit_{false};
   std::atomic<bool> reflections_{true};

@@ -34,11 +34,11 @@ class SegmentRecursionTest : public ::testing::Test {
     return static_cast<std::int64_t>(
         keyframe_bytes(kW, kH, scene_.has_mirrors_or_glass()));
   }
-  // What a hybrid source holds besides its keyframes: deriving, the metric, the analysis.
+  // What a hybrid source holds besides its keyframes: deriving, and the metric and the
+  // analysis beyond the warps' scratch they take turns with.
   static std::int64_t source_working_set_bytes() {
     return static_cast<std::int64_t>(derive_working_set_bytes(kW, kH) +
-                                     AnimationQualityMetric::working_set_bytes(kW, kH) +
-                                     analysis_working_set_bytes(kW, kH));
+                                     analysis_beyond_derive_bytes(kW, kH, 2));
   }
   Scene scene_;
   std::unique_ptr<Tracer> tracer_;
@@ -239,6 +239,31 @@ TEST_F(SegmentRecursionTest, AHybridSourceOfFewerPlacesTracesAgainTheSameFrames)
     }
     EXPECT_GT(few.keyframes_traced_again(), 0) << places;
     EXPECT_LE(few_account.peak(), fixed + places * key) << places;
+  }
+}
+
+// A range or a chunk ends before the walkthrough: the source traces the keyframes its
+// frames need and none ahead past the last (frames 0-30 need 0, 25 and 50; without the
+// bound the keyframe after 50 is traced ahead too, for nothing).
+TEST_F(SegmentRecursionTest, ARangeTracesNoKeyframePastItsLastFrame) {
+  for (const RenderMode mode : {RenderMode::Fixed, RenderMode::Hybrid}) {
+    PlacementOptions o;
+    o.split_share = 2;  // no split: the initial keyframes only
+    o.split_hole_share = 2;
+    FrameSource bounded(mode, *walk_, *tracer_, kW, kH, 25, o);
+    FrameSource unbounded(mode, *walk_, *tracer_, kW, kH, 25, o);
+    bounded.set_last_frame(30);
+    Frame a, b;
+    FrameStats sa, sb;
+    for (int f = 0; f <= 30; ++f) {
+      bounded.render(f, a, sa);
+      unbounded.render(f, b, sb);
+      for (std::size_t i = 0; i < a.color.size(); ++i)
+        ASSERT_EQ(a.color.data()[i], b.color.data()[i]) << "frame " << f;
+    }
+    ASSERT_GT(walk_->frame_count(), 51);
+    EXPECT_EQ(bounded.keyframes_traced(), 3) << mode_name(mode);
+    EXPECT_EQ(unbounded.keyframes_traced(), 4) << mode_name(mode);
   }
 }
 
