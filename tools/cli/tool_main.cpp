@@ -1,5 +1,6 @@
 #include "tools/cli/tool_main.hpp"
 
+#include "budgets/allocator_policy.hpp"
 #include "engine/util/error.hpp"
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 namespace wt {
 
 int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  configure_allocator();  // before the commands start any thread
   const std::string name =
       app.get_name().empty() ? std::string("walkthrough") : app.get_name();
   const auto usage = [&](const char* what) {
