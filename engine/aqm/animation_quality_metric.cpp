@@ -182,7 +182,6 @@ struct AnimationQualityMetric::Impl {
       elevation[b - 1] = ThresholdElevationTable(masking_slope(b));
     }
     pool_weights = gaussian_half_kernel(kAdaptationPool * v.ppd);
-    allocate_scratch();
   }
 
   void allocate_scratch() {

@@ -61,9 +61,11 @@ class AnimationQualityMetric {
   // is the result's two planes.
   static std::size_t scratch_bytes(int width, int height, int threads = 2);
   static std::size_t resident_bytes(int width, int height);
-  // Frees the scratch until the next compare allocates it again: for a caller that
-  // compares seldom and needs the bytes in between (the segment analysis, whose warps'
-  // scratch takes turns with it). The results do not change.
+  // The scratch is allocated by the first compare (so that a metric made early holds
+  // none until it is used) and kept for the next; release_scratch() frees it until the
+  // next compare: for a caller that compares seldom and needs the bytes in between (the
+  // segment analysis, whose warps' scratch takes turns with it). The results do not
+  // change.
   void release_scratch();
   // What this instance holds now plus the result planes of one compare.
   std::size_t allocated_bytes() const;

@@ -178,6 +178,12 @@ TEST(AnimationQualityMetric, TellsItsWorkingSetBeforeItIsBuilt) {
       const std::size_t predicted =
           AnimationQualityMetric::working_set_bytes(w, h, threads);
       AnimationQualityMetric metric(w, h, {}, threads);
+      // Its scratch comes with the first compare.
+      EXPECT_EQ(predicted - AnimationQualityMetric::scratch_bytes(w, h, threads),
+                metric.allocated_bytes())
+          << w << "x" << h << ", " << threads;
+      const Plane<V3f> image = grey(w, h, 0.5f);
+      metric.compare(image, image, V2f(1, 0));
       EXPECT_EQ(predicted, metric.allocated_bytes()) << w << "x" << h << ", " << threads;
     }
   EXPECT_LT(AnimationQualityMetric::working_set_bytes(640, 480), 32u << 20);
