@@ -55,8 +55,10 @@ void write_exr(const std::string& path, const Frame& frame,
     const Imf::PixelType color_type = options.float_color ? Imf::FLOAT : Imf::HALF;
     for (const char* c : {"R", "G", "B"})
       header.channels().insert(c, Imf::Channel(color_type));
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    header.channels().insert("id", Imf::Channel(Imf::UINT));
+    if (options.geometry) {
+      header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+      header.channels().insert("id", Imf::Channel(Imf::UINT));
+    }
     for (const auto& [name, plane] : options.extra)
       header.channels().insert(name, Imf::Channel(Imf::FLOAT));
 
@@ -111,15 +113,18 @@ void write_exr(const std::string& path, const Frame& frame,
                   slice_of(Imf::HALF, reinterpret_cast<char*>(half_color.data() + c),
                            3 * sizeof(half), w));
     }
-    fb.insert(
-        "Z",
-        slice_of(Imf::FLOAT,
-                 const_cast<char*>(reinterpret_cast<const char*>(frame.depth.data())),
-                 sizeof(float), w));
-    fb.insert("id",
-              slice_of(Imf::UINT,
-                       const_cast<char*>(reinterpret_cast<const char*>(frame.id.data())),
-                       sizeof(std::uint32_t), w));
+    if (options.geometry) {
+      fb.insert(
+          "Z",
+          slice_of(Imf::FLOAT,
+                   const_cast<char*>(reinterpret_cast<const char*>(frame.depth.data())),
+                   sizeof(float), w));
+      fb.insert(
+          "id",
+          slice_of(Imf::UINT,
+                   const_cast<char*>(reinterpret_cast<const char*>(frame.id.data())),
+                   sizeof(std::uint32_t), w));
+    }
     for (const auto& [name, plane] : options.extra)
       fb.insert(name,
                 slice_of(Imf::FLOAT,

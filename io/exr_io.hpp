@@ -12,6 +12,7 @@ namespace wt {
 
 struct ExrWriteOptions {
   bool float_color = false;
+  bool geometry = true;  // the Z and id channels (false: colour and `extra` only)
   std::map<std::string, const Plane<float>*> extra;  // e.g. "forward.u"
   const Plane<V3f>* color =
       nullptr;  // written instead of the frame's colour (e.g. filtered)

@@ -93,6 +93,7 @@ struct RenderRun::State {
   RunOptions o;
   std::optional<OutputPattern> pattern;
   bool write_images = false, exr = false;
+  bool flow = false;                               // EXR frames with their pixel flow
   Antialiasing antialiasing = Antialiasing::None;  // what the frames get
   int halo = 1;
   std::unique_ptr<std::ofstream> stats;
@@ -217,6 +218,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   validate(st.viewing);
   st.fingerprint = run_fingerprint(o, st.viewing.fps);
   st.exr = st.write_images && st.pattern->format() == ImageFormat::Exr;
+  st.flow = st.exr && o.exr_channels == ExrChannels::All;
   scan_existing_frames(first, last);
   if (st.setup.nothing_to_do) {
     fill_setup(first, last, load_seconds);
@@ -234,7 +236,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   st.filter_options.antialiased_objects =
       antialiased_texture_objects(st.source.scene, topt.prefilter_textures);
   validate(st.filter_options);
-  st.halo = run_halo(st.antialiasing, st.exr);
+  st.halo = run_halo(st.antialiasing, st.flow);
 
   // The memory plan, first without the tracer's lighting (refused before the BVH is
   // built), then with it (refused before the first frame).
@@ -245,6 +247,7 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
   shape.antialiasing = o.antialiasing;
   shape.key_every = o.key_every;
   shape.exr = st.exr;
+  shape.flow = st.flow;
   shape.png = st.write_images && !st.exr;
   shape.video = o.video != VideoKind::None;
   shape.scene = &st.source.scene;
@@ -453,16 +456,16 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     config.filter_bytes =
         static_cast<std::int64_t>(coverage_working_set_bytes(o.width, o.height));
   }
-  config.flow = exr;
+  config.flow = st.flow;
   config.pool_frames = plan.pool_frames;
   config.output_jobs = plan.output_jobs;
   config.skip = [&](int i) { return st.complete[static_cast<std::size_t>(i - first)]; };
   config.stop = hooks.stop;
   // The writers' buffers, reserved once: they are reused frame after frame.
-  const AccountedBytes writer(
-      &account,
-      writer_bytes(o.width, o.height, st.shape.exr, st.shape.png, st.shape.video),
-      "the writers' buffers");
+  const AccountedBytes writer(&account,
+                              writer_bytes(o.width, o.height, st.shape.exr, st.shape.flow,
+                                           st.shape.png, st.shape.video),
+                              "the writers' buffers");
 
   RunSummary r;
   r.first = first;
@@ -480,11 +483,12 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     const FrameStats& fs = job.frame->stats;
     if (video) video->write_frame(job.color());
     if (exr) {
-      FlowPlanes planes(job.buffer->flow);
       ExrWriteOptions eo;
       eo.float_color = o.float_color;
       eo.color = &job.color();
-      planes.add_to(eo);
+      eo.geometry = st.flow;
+      std::optional<FlowPlanes> planes;
+      if (st.flow) planes.emplace(job.buffer->flow).add_to(eo);
       eo.text = frame_metadata(st.fingerprint, fs);
       write_exr(st.pattern->path(f.index), f, eo);
     } else if (write_images) {

@@ -25,6 +25,7 @@ namespace wt {
 class Tracer;
 
 enum class VideoKind { None, Y4m, Rgb24, Rgb48le, Encode };
+enum class ExrChannels { All, Color };
 
 struct RunOptions {
   // The scene: a built-in name (atrium, cornell) or an OBJ file, and its camera path
@@ -58,7 +59,11 @@ struct RunOptions {
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half
-  bool png16 = false;        // 16-bit PNG
+  // EXR channels: All (INTERFACE.md: colour, Z, id and the pixel flow) or Color (R, G,
+  // B only: no flow to compute and an eighth of the bytes to write, for frames that are
+  // only looked at or scored, as the bench's).
+  ExrChannels exr_channels = ExrChannels::All;
+  bool png16 = false;  // 16-bit PNG
   VideoKind video =
       VideoKind::None;  // Y4m / Rgb*: on stdout; Encode: ffmpeg into video_file
   bool y4m_420 = false;

@@ -13,13 +13,14 @@
 
 namespace wt {
 
-std::int64_t writer_bytes(int width, int height, bool exr, bool png, bool video) {
+std::int64_t writer_bytes(int width, int height, bool exr, bool flow, bool png,
+                          bool video) {
   const std::int64_t n = std::int64_t{width} * height;
   std::int64_t b = 0;
-  if (exr)
-    b += n * (6 * 4 + 3 * 4 + 8);  // flow planes, colour as float, OpenEXR's line buffers
-  if (png) b += n * 8;             // 16-bit RGB rows
-  if (video) b += n * 6;           // one frame of rgb48le, the largest format
+  if (exr) b += n * (3 * 4 + 8);    // colour as float, OpenEXR's line buffers
+  if (exr && flow) b += n * 6 * 4;  // the flow planes
+  if (png) b += n * 8;              // 16-bit RGB rows
+  if (video) b += n * 6;            // one frame of rgb48le, the largest format
   return b;
 }
 
@@ -71,7 +72,7 @@ RunShape render_shape(const RenderShapeInputs& in) {
                                                sizeof(TracedKeyframe));
   if (reflections)
     s.keyframe_trace_bytes = static_cast<std::int64_t>(keyframe_trace_bytes(w, h));
-  s.halo = run_halo(aa, in.exr);
+  s.halo = run_halo(aa, in.exr && in.flow);
   s.keyframes = in.mode == RenderMode::Fixed || in.mode == RenderMode::Hybrid;
   s.recursion = in.mode == RenderMode::Hybrid;
   s.key_every = in.key_every;
@@ -86,8 +87,8 @@ RunShape render_shape(const RenderShapeInputs& in) {
       : aa == Antialiasing::Coverage ? coverage_working_set_bytes(w, h)
                                      : 0);
   s.output_bytes =
-      static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr));
-  s.writer_bytes = writer_bytes(w, h, in.exr, in.png, in.video);
+      static_cast<std::int64_t>(output_buffer_bytes(w, h, filtering, in.exr && in.flow));
+  s.writer_bytes = writer_bytes(w, h, in.exr, in.flow, in.png, in.video);
   if (in.scene) {
     s.scene_bytes = static_cast<std::int64_t>(in.scene->bytes());
     s.bvh_bytes =

@@ -35,6 +35,7 @@ struct RenderShapeInputs {
   Antialiasing antialiasing = Antialiasing::Coverage;  // as asked (reference: none)
   int key_every = 25;
   bool exr = false, png = false, video = false;
+  bool flow = false;  // the EXR frames carry the pixel flow (ExrChannels::All)
   const Scene* scene = nullptr;
   std::int64_t lighting_bytes = 0;  // what the tracer's lighting keeps (upper bound)
   std::int64_t lighting_setup_bytes = 0;  // its set-up peak, the kept part included
@@ -45,7 +46,8 @@ struct RenderShapeInputs {
 RunShape render_shape(const RenderShapeInputs& in);
 // The writers' own buffers per frame (EXR flow planes and colour conversion, PNG rows,
 // the video frame).
-std::int64_t writer_bytes(int width, int height, bool exr, bool png, bool video);
+std::int64_t writer_bytes(int width, int height, bool exr, bool flow, bool png,
+                          bool video);
 // The default budget of `render --memory`.
 inline constexpr const char* kDefaultMemory = "1G";
 

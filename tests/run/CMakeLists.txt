@@ -1,2 +1,4 @@
 wt_test(frame_selection_test frame_selection_test.cpp)
 target_link_libraries(frame_selection_test PRIVATE wt_run)
+wt_test(run_memory_test run_memory_test.cpp)
+target_link_libraries(run_memory_test PRIVATE wt_run)

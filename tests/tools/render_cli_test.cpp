@@ -94,8 +94,8 @@ TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
            "f 1/1 2/2 3/3 4/4\nf 5/1 8/2 7/3 6/4\nf 1/1 5/2 6/3 2/4\nf 2/1 6/2 7/3 3/4\n"
            "f 3/1 7/2 8/3 4/4\nf 4/1 8/2 5/3 1/4\n";
   }
-  const std::string common = "render --scene " + out("room.obj") +
-                             " --size 96x72 --frames 0-5 --out ";
+  const std::string common =
+      "render --scene " + out("room.obj") + " --size 96x72 --frames 0-5 --out ";
   const CommandResult small = run(common + out("small/%04d.exr") + " --memory 256M");
   ASSERT_EQ(small.status, 0) << small.output;
   EXPECT_NE(small.output.find("textures: 1 of 1 map_Kd images read"), std::string::npos)
@@ -244,6 +244,41 @@ TEST_F(RenderCli, ARangeGivesTheSameFramesAndFlowAsTheWholeRun) {
     EXPECT_EQ(backward_valid, 0.0f) << "frame 0 has no previous frame";
     EXPECT_GT(forward_valid, 0.5f * static_cast<float>(first.color.size()));
   }
+}
+
+// --exr-channels color writes R, G, B only, the same colour as a run with every channel
+// (the flow it skips only feeds the flow channels), and --resume tells the two apart.
+TEST_F(RenderCli, ColourOnlyExrHasTheFullRunsColourAndNothingElse) {
+  fs::create_directories(dir_ / "all");
+  fs::create_directories(dir_ / "color");
+  const std::string common = " --scene cornell --size 40x30 --quiet --frames 3-5";
+  ASSERT_EQ(run("render" + common + " --out " + out("all/%04d.exr")).status, 0);
+  ASSERT_EQ(
+      run("render" + common + " --exr-channels color --out " + out("color/%04d.exr"))
+          .status,
+      0);
+  for (const char* name : {"0003.exr", "0004.exr", "0005.exr"}) {
+    const ExrImage a = read_exr(out(std::string("all/") + name)),
+                   c = read_exr(out(std::string("color/") + name));
+    EXPECT_TRUE(a.depth && a.id);
+    EXPECT_EQ(a.channels.size(), 6u);
+    EXPECT_FALSE(c.depth) << name;
+    EXPECT_FALSE(c.id) << name;
+    EXPECT_TRUE(c.channels.empty()) << name;
+    EXPECT_TRUE(c.camera) << name << ": the camera stays in the header";
+    ASSERT_EQ(a.color.size(), c.color.size());
+    for (std::size_t i = 0; i < a.color.size(); ++i)
+      ASSERT_EQ(a.color[i], c.color[i]) << name << " pixel " << i;
+  }
+  // The frames on disk are colour-only: a --resume with every channel renders them again.
+  const CommandResult r =
+      run("render" + common + " --resume --out " + out("color/%04d.exr"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(read_exr(out("color/0004.exr")).depth) << r.output;
+  EXPECT_EQ(run("render" + common + " --exr-channels rgb --out " + out("color/%04d.exr"))
+                .status,
+            2)
+      << "an unknown value is a usage error";
 }
 
 // A run cut short leaves the frames before a gap (the real signal is the next test's):

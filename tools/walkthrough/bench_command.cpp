@@ -261,6 +261,10 @@ int run_bench(BenchSettings s) {
     fs::remove_all(mode_dir,
                    ec);  // no frame of an earlier run may stand in for a missing one
     std::vector<std::string> args = common(mode_dir, true);
+    // The scoring reads only the colour (and the reference's flow): the other modes
+    // write R G B alone, so that their times are the rendering's, not the writing of
+    // nine more channels and the flow they would need (the same for every mode).
+    if (spec.name != "reference") args.insert(args.end(), {"--exr-channels", "color"});
     args.insert(args.end(), spec.options.begin(), spec.options.end());
     std::fprintf(stderr, "bench: [%zu/%zu] %s: render %s ...", m + 1, specs.size(),
                  spec.name.c_str(), joined(spec.options).c_str());

@@ -94,6 +94,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.keyframe_shading = s.secondary_shading != "trace";
   o.keyframe_reflections = s.secondary_shading == "keyframes";
   o.float_color = s.float_color;
+  o.exr_channels = s.exr_channels == "color" ? ExrChannels::Color : ExrChannels::All;
   o.png16 = s.png16;
   o.stats_file = s.stats_file;
   o.resume = s.resume;
@@ -405,6 +406,11 @@ void add_render_command(CLI::App& app, int* status) {
       ->check(CLI::Range(0.05, 100.0))
       ->check(finite_number());
   cmd->add_flag("--float", s.float_color, "EXR colour as float instead of half");
+  cmd->add_option("--exr-channels", s.exr_channels,
+                  "EXR channels: all (R G B, Z, id and the pixel flow) or color (R G B "
+                  "only: no flow to compute, an eighth of the bytes)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"all", "color"}));
   cmd->add_flag("--png16", s.png16, "16-bit PNG instead of 8-bit");
   cmd->add_option("--exposure", s.exposure,
                   "display exposure (PNG output and the metric)")

@@ -36,6 +36,7 @@ struct RenderSettings {
   bool y4m420 = false;
   std::string encode;
   bool float_color = false;
+  std::string exr_channels = "all";
   bool png16 = false;
   float exposure = 1.0f;
   std::string stats_file;
