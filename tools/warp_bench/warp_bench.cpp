@@ -19,11 +19,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,6 +72,10 @@ int main(int argc, char** argv) {
       ->expected(2)
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  bool middle_coverage = false;
+  app.add_flag("--middle-coverage", middle_coverage,
+               "instead: the share of each derived frame's traced pixels that the "
+               "segment's middle frame sees (what its holes could supply)");
   add_runs_option(app, runs);
   add_threads_option(app, threads);
   return wt::run_tool(app, argc, argv, [&]() -> int {
@@ -83,6 +89,55 @@ int main(int argc, char** argv) {
     topt.threads = threads;
     const Tracer tracer(scene, topt);
     const int mid = key_a + (key_b - key_a) / 2;
+    if (middle_coverage) {
+      // How much of a segment's hole tracing its middle frame could supply: for every
+      // frame between the keyframes, the pixels deriving it traces (holes and the
+      // visibility probes' finds; no re-traced objects) and how many of their points the
+      // middle frame sees (projected into its full trace: the same surface within 2 % of
+      // the depth). A point neither keyframe saw is, where the middle frame sees it, one
+      // of the middle frame's own traced holes: an upper bound of what those pixels, kept
+      // and warped as a third source, would save.
+      Frame ka(key_a, path.pose(key_a).camera(width, height)),
+          kb(key_b, path.pose(key_b).camera(width, height)),
+          km(mid, path.pose(mid).camera(width, height));
+      tracer.trace(ka);
+      tracer.trace(kb);
+      tracer.trace(km);
+      double traced_all = 0, seen_all = 0;
+      for (int f = key_a + 1; f < key_b; ++f) {
+        const Frame d =
+            derive_frame(f, path.pose(f).camera(width, height), ka, kb, tracer);
+        std::size_t traced = 0, seen = 0;
+        for (int y = 0; y < height; ++y)
+          for (int x = 0; x < width; ++x) {
+            if (!d.traced(x, y)) continue;
+            ++traced;
+            const float z = d.depth(x, y);
+            if (f == mid) ++seen;
+            if (f == mid || !(z < std::numeric_limits<float>::infinity())) continue;
+            double zm = 0;
+            const V2d q = km.camera.project(d.camera.unproject(x + 0.5, y + 0.5, z), &zm);
+            const int qx = static_cast<int>(std::floor(q.x)),
+                      qy = static_cast<int>(std::floor(q.y));
+            if (!(zm > 0) || qx < 0 || qy < 0 || qx >= width || qy >= height) continue;
+            if (std::abs(km.depth(qx, qy) - zm) <= 0.02 * zm) ++seen;
+          }
+        traced_all += static_cast<double>(traced);
+        seen_all += static_cast<double>(seen);
+        std::printf(
+            "frame %d: %zu pixels traced (%.2f %%), %.1f %% of them seen by frame %d\n",
+            f, traced, 100.0 * static_cast<double>(traced) / (width * height),
+            traced ? 100.0 * static_cast<double>(seen) / static_cast<double>(traced)
+                   : 0.0,
+            mid);
+      }
+      std::printf(
+          "segment %d-%d: %.3f frames' worth of traced pixels, %.1f %% of them seen by "
+          "frame %d\n",
+          key_a, key_b, traced_all / (width * height),
+          100.0 * seen_all / std::max(traced_all, 1.0), mid);
+      return 0;
+    }
     std::printf(
         "warp_bench: atrium %dx%d, keyframes %d and %d, frame %d, %d threads (tracer "
         "setup %.2f s)\n",
