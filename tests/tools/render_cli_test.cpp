@@ -94,8 +94,8 @@ TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
            "f 1/1 2/2 3/3 4/4\nf 5/1 8/2 7/3 6/4\nf 1/1 5/2 6/3 2/4\nf 2/1 6/2 7/3 3/4\n"
            "f 3/1 7/2 8/3 4/4\nf 4/1 8/2 5/3 1/4\n";
   }
-  const std::string common =
-      "render --scene " + out("room.obj") + " --size 96x72 --frames 0-5 --out ";
+  const std::string common = "render --scene " + out("room.obj") +
+                             " --size 96x72 --frames 0-5 --out ";
   const CommandResult small = run(common + out("small/%04d.exr") + " --memory 256M");
   ASSERT_EQ(small.status, 0) << small.output;
   EXPECT_NE(small.output.find("textures: 1 of 1 map_Kd images read"), std::string::npos)

@@ -195,8 +195,7 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
        "colour-only EXR (`--exr-channels color`: what the scoring reads); with all the "
        "channels a frame also pays its pixel flow and about 60 ms more of writing at "
        "640x480 (the conference room: 75 against 15 ms a frame on the output thread), "
-       "the "
-       "same for every mode. Peak RSS: the child's ru_maxrss (the "
+       "the same for every mode. Peak RSS: the child's ru_maxrss (the "
        "setup-only run peaked at "
     << fixed(r.setup_peak_rss_mb, 1) << " MB; this process held "
     << fixed(r.bench_rss_mb, 1)
