@@ -128,19 +128,22 @@ const KeyframeReflections::Cell* KeyframeReflections::find(std::uint64_t key) co
   }
 }
 
-bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
-                                 float footprint, V3f& shading) const {
-  if (hits_.empty() || !finite(p) || !finite(n)) return false;
+namespace {
+// The levels a point of this footprint searches (0: unknown, every level).
+void level_span(float footprint, int& first, int& last) {
   const bool known = footprint > 0.0f && std::isfinite(footprint);
   const int own = known ? level_of(footprint) : 0;
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  int count = 0;
-  V3f sum(0, 0, 0);
-  float weight = 0;
-  const int first = known ? std::max(own - 1, kMinLevel) : kMinLevel;
-  const int last = known ? std::min(own + 1, kMaxLevel) : kMaxLevel;
-  for (int level = first; level <= last; ++level) {
-    if (!(levels_ >> (level + 32) & 1)) continue;
+  first = known ? std::max(own - 1, kMinLevel) : kMinLevel;
+  last = known ? std::min(own + 1, kMaxLevel) : kMaxLevel;
+}
+}  // namespace
+
+bool KeyframeReflections::cells_for_levels(const V3f& p, int first, int last,
+                                           Cells& cells) {
+  cells.first = first;
+  cells.levels = std::min(last - first + 1, Cells::kLevels);
+  for (int i = 0; i < cells.levels; ++i) {
+    const int level = first + i;
     const double inv = std::ldexp(1.0, -level);
     // The two cells along each axis that hold every point within half a cell of p.
     std::int64_t base[3];
@@ -149,43 +152,111 @@ bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
     for (int a = 0; a < 3; ++a)
       inside = inside && cell_index(static_cast<double>(at[a]) - std::ldexp(0.5, level),
                                     inv, base[a]);
+    cells.inside[i] = inside;
     if (!inside) continue;
-    // The eight cells' keys from their shared prefixes (14 mixes, not 32).
-    std::uint64_t keys[2][2][2];
+    // The eight cells' keys from their shared prefixes (14 mixes, not 32), in the order
+    // the records are summed: z, then y, then x.
     const std::uint64_t lk = level_key(level);
+    std::uint64_t kxy[2][2];
     for (int dx = 0; dx < 2; ++dx) {
       const std::uint64_t kx = then(lk, base[0] + dx);
-      for (int dy = 0; dy < 2; ++dy) {
-        const std::uint64_t kxy = then(kx, base[1] + dy);
-        for (int dz = 0; dz < 2; ++dz) keys[dz][dy][dx] = then(kxy, base[2] + dz);
-      }
+      for (int dy = 0; dy < 2; ++dy) kxy[dy][dx] = then(kx, base[1] + dy);
     }
+    std::uint64_t* keys = cells.keys[i];
     for (int dz = 0; dz < 2; ++dz)
       for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
-          const Cell* c = find(keys[dz][dy][dx]);
-          if (!c) continue;
-          for (std::uint32_t k = c->begin; k < c->end; ++k) {
-            const SecondaryHit& h = hits_[k];
-            if (h.id != id || !(h.normal().dot(n) >= kMinNormalCosine)) continue;
-            const float d = (h.position - p).length();
-            if (!(d < h.footprint)) continue;
-            const float w = 1.0f - d / h.footprint;
-            const V3f value = h.shading();
-            sum += value * w;
-            weight += w;
-            const float level_sum = value.x + value.y + value.z;
-            lo = std::min(lo, level_sum);
-            hi = std::max(hi, level_sum);
-            ++count;
-          }
-        }
+        for (int dx = 0; dx < 2; ++dx) *keys++ = then(kxy[dy][dx], base[2] + dz);
   }
+  return true;
+}
+
+bool KeyframeReflections::cells_around(const V3f& p, float footprint, Cells& cells) {
+  if (!finite(p)) return false;
+  int first = 0, last = 0;
+  level_span(footprint, first, last);
+  if (last - first + 1 > Cells::kLevels) return false;  // unknown: every level
+  return cells_for_levels(p, first, last, cells);
+}
+
+bool KeyframeReflections::occupied(const Cells& cells, int i) const {
+  return cells.inside[i] && (levels_ >> (cells.first + i + 32) & 1);
+}
+
+void KeyframeReflections::prefetch(const Cells& cells) const {
+  if (hits_.empty()) return;
+  const std::size_t mask = table_.size() - 1;
+  for (int i = 0; i < cells.levels; ++i)
+    if (occupied(cells, i))
+      for (std::uint64_t key : cells.keys[i])
+        __builtin_prefetch(&table_[static_cast<std::size_t>(key) & mask]);
+}
+
+void KeyframeReflections::gather(std::uint32_t id, const Cells& cells, const V3f& p,
+                                 const V3f& n, Gathered& g) const {
+  // Every cell's table slot fetched together, then the records of the cells found
+  // fetched together, then summed in the order of the levels and cells: one probe after
+  // another, each a cache miss in a table of a keyframe's records, was most of the time.
+  prefetch(cells);
+  const Cell* found[Cells::kLevels * 8];
+  int count = 0;
+  for (int i = 0; i < cells.levels; ++i)
+    if (occupied(cells, i))
+      for (std::uint64_t key : cells.keys[i])
+        if (const Cell* c = find(key)) {
+          __builtin_prefetch(&hits_[c->begin]);
+          found[count++] = c;
+        }
+  for (int k = 0; k < count; ++k)
+    for (std::uint32_t r = found[k]->begin; r < found[k]->end; ++r) {
+      const SecondaryHit& h = hits_[r];
+      if (h.id != id) continue;
+      const V3f offset = h.position - p;
+      // Far records out before their normal is decoded (the exact test follows; the
+      // margin keeps a record at the footprint's rounding edge for it).
+      if (!(offset.length2() <= 1.0001f * h.footprint * h.footprint)) continue;
+      if (!(h.normal().dot(n) >= kMinNormalCosine)) continue;
+      const float d = offset.length();
+      if (!(d < h.footprint)) continue;
+      const float w = 1.0f - d / h.footprint;
+      const V3f value = h.shading();
+      g.sum += value * w;
+      g.weight += w;
+      const float level_sum = value.x + value.y + value.z;
+      g.lo = std::min(g.lo, level_sum);
+      g.hi = std::max(g.hi, level_sum);
+      ++g.count;
+    }
+}
+
+bool KeyframeReflections::resolve(const Gathered& g, V3f& shading) {
   // One record cannot tell a smooth light from an edge; records that disagree lie
   // across one.
-  if (count < kMinRecords || !(weight > 0.0f) || hi - lo > kMaxRange * hi) return false;
-  shading = sum / weight;
+  if (g.count < kMinRecords || !(g.weight > 0.0f) || g.hi - g.lo > kMaxRange * g.hi)
+    return false;
+  shading = g.sum / g.weight;
   return true;
+}
+
+bool KeyframeReflections::sample(std::uint32_t id, const Cells& cells, const V3f& p,
+                                 const V3f& n, V3f& shading) const {
+  if (hits_.empty() || !finite(p) || !finite(n)) return false;
+  Gathered g;
+  gather(id, cells, p, n, g);
+  return resolve(g, shading);
+}
+
+bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
+                                 float footprint, V3f& shading) const {
+  if (hits_.empty() || !finite(p) || !finite(n)) return false;
+  int first = 0, last = 0;
+  level_span(footprint, first, last);
+  Gathered g;
+  Cells cells;
+  for (int group = first; group <= last; group += Cells::kLevels) {
+    cells_for_levels(p, group, last, cells);
+    gather(id, cells, p, n, g);
+  }
+  return resolve(g, shading);
 }
 
 std::size_t KeyframeReflections::bytes() const {

@@ -26,6 +26,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace wt {
@@ -39,6 +40,24 @@ class KeyframeReflections {
   // ray's footprint there, 0: unknown, every level is searched); false where no record is
   // within reach.
   bool sample(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
+              V3f& shading) const;
+
+  // The cells a point searches, whatever the keyframe (their keys do not depend on its
+  // records): a caller that samples several keyframes at one point computes them once,
+  // and starts fetching every keyframe's (prefetch) before it samples any, so that it
+  // waits for their memory once.
+  struct Cells {
+    static constexpr int kLevels = 3;  // a known footprint's level and the two beside
+    int first = 0, levels = 0;
+    bool inside[kLevels] = {};
+    std::uint64_t keys[kLevels][8] = {};
+  };
+  // False for a footprint that is not known (0: every level is searched) or a point
+  // that is not finite: sample with the footprint instead.
+  static bool cells_around(const V3f& p, float footprint, Cells& cells);
+  void prefetch(const Cells& cells) const;
+  // sample(id, p, n, footprint, shading), bit for bit, for cells_around(p, footprint).
+  bool sample(std::uint32_t id, const Cells& cells, const V3f& p, const V3f& n,
               V3f& shading) const;
 
   std::size_t size() const { return hits_.size(); }
@@ -63,6 +82,19 @@ class KeyframeReflections {
     std::uint32_t begin = 0, end = 0;  // its records: hits_[begin, end)
   };
   const Cell* find(std::uint64_t key) const;
+  // The records' sums so far, over levels in increasing order.
+  struct Gathered {
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    int count = 0;
+    V3f sum{0, 0, 0};
+    float weight = 0;
+  };
+  // The cells of levels [first, first + Cells::kLevels) within [first, last].
+  static bool cells_for_levels(const V3f& p, int first, int last, Cells& cells);
+  bool occupied(const Cells& cells, int level_index) const;
+  void gather(std::uint32_t id, const Cells& cells, const V3f& p, const V3f& n,
+              Gathered& g) const;
+  static bool resolve(const Gathered& g, V3f& shading);
 
   SecondaryHits hits_;        // sorted by their cells' keys
   std::vector<Cell> table_;   // open addressing, a power of two long; end == 0: empty

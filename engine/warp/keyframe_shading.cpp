@@ -75,9 +75,17 @@ bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f
   if (!options_.reflections) return false;
   V3f value[2];
   bool seen[2] = {false, false};
-  for (int k = 0; k < 2; ++k) {
-    const KeyframeReflections* r = keys_[k].frame->reflections.get();
-    seen[k] = r && r->sample(id, p, n, footprint, value[k]);
+  const KeyframeReflections* r[2] = {keys_[0].frame->reflections.get(),
+                                     keys_[1].frame->reflections.get()};
+  KeyframeReflections::Cells cells;
+  if (KeyframeReflections::cells_around(p, footprint, cells)) {
+    // Both keyframes' cells on their way before either is read.
+    for (const KeyframeReflections* k : r)
+      if (k) k->prefetch(cells);
+    for (int k = 0; k < 2; ++k) seen[k] = r[k] && r[k]->sample(id, cells, p, n, value[k]);
+  } else {
+    for (int k = 0; k < 2; ++k)
+      seen[k] = r[k] && r[k]->sample(id, p, n, footprint, value[k]);
   }
   return weigh(value, seen, shading);
 }

@@ -172,6 +172,53 @@ TEST(KeyframeReflections, TheOrderOfTheRecordsChangesNoResult) {
   EXPECT_LE(a.bytes(), KeyframeReflections::bytes_for(hits.size()));
 }
 
+TEST(KeyframeReflections, CellsComputedOnceGiveTheSameShadingBitForBit) {
+  // Records of many sizes on two objects; points of known footprints sampled through
+  // their cells (as a caller that samples two keyframes at one point does) and through
+  // the footprint: the same answer, bit for bit, and the same as prefetching changes
+  // nothing. A footprint not known has no cells: every level is searched instead.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  SecondaryHits hits;
+  for (int k = 0; k < 4000; ++k) {
+    const float v = 1.0f + 0.08f * u(rng);
+    const float f = 0.005f * std::pow(40.0f, u(rng));  // 5 mm to 20 cm
+    const V3f n = V3f(0.05f * (u(rng) - 0.5f), 1, 0.05f * (u(rng) - 0.5f)).normalized();
+    hits.push_back(
+        hit({u(rng), 0.02f * u(rng), u(rng)}, f, {v, v, 0.5f * v}, k % 3 ? 3u : 5u, n));
+  }
+  const KeyframeReflections r(hits);
+  int found = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const V3f p(u(rng), 0.02f * u(rng), u(rng));
+    const float f = 0.005f * std::pow(40.0f, u(rng));
+    const std::uint32_t id = k % 4 ? 3u : 5u;
+    KeyframeReflections::Cells cells;
+    ASSERT_TRUE(KeyframeReflections::cells_around(p, f, cells));
+    r.prefetch(cells);
+    V3f by_footprint(-1, -1, -1), by_cells(-1, -1, -1);
+    const bool a = r.sample(id, p, kUp, f, by_footprint);
+    const bool b = r.sample(id, cells, p, kUp, by_cells);
+    ASSERT_EQ(a, b) << k;
+    EXPECT_EQ(std::memcmp(&by_footprint, &by_cells, sizeof(V3f)), 0) << k;
+    found += a;
+  }
+  EXPECT_GT(found, 300);  // the comparison saw shaded points, not only misses
+  KeyframeReflections::Cells cells;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(KeyframeReflections::cells_around({0.5f, 0, 0.5f}, 0.0f, cells));
+  EXPECT_FALSE(KeyframeReflections::cells_around({0.5f, 0, 0.5f}, nan, cells));
+  EXPECT_FALSE(KeyframeReflections::cells_around({0.5f, 0, 0.5f}, inf, cells));
+  EXPECT_FALSE(KeyframeReflections::cells_around({nan, 0, 0.5f}, 0.05f, cells));
+  // A footprint not known: the point still finds the records around it on any level.
+  const KeyframeReflections pair(
+      {hit({0, 0, 0}, 0.1f, {1, 1, 1}), hit({0.1f, 0, 0}, 0.1f, {1, 1, 1})});
+  V3f s;
+  EXPECT_TRUE(pair.sample(3, {0.05f, 0, 0}, kUp, 0.0f, s));
+  EXPECT_NEAR(s.x, 1.0f, 1e-4f);
+}
+
 // The atrium's frame 104 traced with its reflections kept: the frame is the same as
 // without, the records the same for 1 and 2 threads, on the mirror and glass and what
 // they show, and no more than the cap.
