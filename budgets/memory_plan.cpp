@@ -105,9 +105,10 @@ MemoryPlan plan_holding(const RunShape& s, int keyframes_held, int slack) {
   if (s.recursion)
     add(slack > 0
             ? "segment analysis and the metric (besides the warps, in turn with "
-              "their scratch)"
+              "their scratch; between analyses a segment's middle-frame records)"
             : "segment analysis and the metric on one thread (besides the warps, in "
-              "turn with their scratch)",
+              "turn with their scratch; between analyses a segment's middle-frame "
+              "records)",
         s.analysis_bytes - (slack > 0 ? 0 : s.metric_thread_bytes));
   add("filter workspace", s.filter_bytes);
   add("output: " + std::to_string(plan.output_jobs) +

@@ -4,6 +4,7 @@
 #include "engine/warp/blend.hpp"
 #include "engine/warp/depth_test.hpp"
 #include "engine/warp/forward_warp.hpp"
+#include "engine/warp/middle_frame_records.hpp"
 #include "engine/warp/pixel_flow.hpp"
 
 #include <algorithm>
@@ -177,7 +178,10 @@ std::size_t analysis_beyond_derive_bytes(int width, int height, int metric_threa
       AnimationQualityMetric::working_set_bytes(width, height, metric_threads) -
       resident + analysis_working_set_bytes(width, height, expected_share);
   const std::size_t freed = WarpWorkspace::bytes_for(width, height, true);
-  return resident + (in_turn > freed ? in_turn - freed : 0);
+  // Between the analyses, while a segment is derived, its middle frame's records take
+  // their place.
+  return resident + std::max(in_turn > freed ? in_turn - freed : 0,
+                             middle_frame_records_bytes(width, height));
 }
 
 SegmentAnalysis analyse_segment(const Segment& segment, const Frame& key_a,

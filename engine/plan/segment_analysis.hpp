@@ -96,7 +96,8 @@ std::size_t analysis_working_set_bytes(int width, int height,
 // What a run's analyses hold besides its derive workspace (whose two warps they borrow,
 // and whose warps' scratch they free while they compare): the metric's bank and tables
 // for the whole run; while one runs, its own planes and the metric's scratch and
-// results, less the bytes the warps' scratch gave back.
+// results, less the bytes the warps' scratch gave back; between them, while a segment
+// is derived, its middle frame's records (engine/warp/middle_frame_records.hpp).
 std::size_t analysis_beyond_derive_bytes(int width, int height, int metric_threads,
                                          bool expected_share = false);
 

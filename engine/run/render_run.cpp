@@ -427,6 +427,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
                      viewing, &account);
   frames.set_keyframe_shading(o.keyframe_shading);
   frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
+  frames.set_middle_shading(o.middle_shading);
   frames.set_keyframe_capacity(plan.keyframes_held);
   frames.set_metric_threads(plan.metric_threads);
 
@@ -505,7 +506,9 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.aqm_seconds += fs.aqm_seconds;
     r.output_seconds += seconds_since(t1);
     r.primary_rays += fs.primary_rays;
-    r.traced_pixels += fs.traced;
+    r.traced_pixels += fs.traced + fs.middle_traced;
+    r.from_middle += fs.from_middle;
+    r.middle_traced += fs.middle_traced;
     r.secondary_hits += fs.secondary_hits;
     r.secondary_hits_from_keyframes += fs.secondary_hits_from_keyframes;
     r.secondary_hits_from_reflections += fs.secondary_hits_from_reflections;

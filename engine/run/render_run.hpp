@@ -56,6 +56,10 @@ struct RunOptions {
   // ... and those their pixels do not show from what the keyframes' own mirror and glass
   // rays hit (Frame::reflections; with keyframe_shading only).
   bool keyframe_reflections = true;
+  // Hybrid: each segment's middle frame is derived first, and its traced pixels shade
+  // the hole points of the segment's other frames that they hold
+  // (engine/warp/middle_frame_records.hpp; with keyframe_shading only).
+  bool middle_shading = true;
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half
@@ -136,6 +140,9 @@ struct RunSummary {
   // shading came from the keyframes (of those, from their reflections).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
                 secondary_hits_from_reflections = 0;
+  // The derived frames' traced pixels shaded from their segments' middle frames, and the
+  // pixels traced to derive those middle frames first (in traced_pixels too).
+  std::size_t from_middle = 0, middle_traced = 0;
   double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0,
          source_waited = 0, wall = 0;
   std::int64_t peak_accounted = 0, budget = 0;

@@ -80,6 +80,8 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
         : o.keyframe_reflections ? "keyframes"
                                  : "pixels")
     << '\n';
+  t << "hole_shading=" << (o.keyframe_shading && o.middle_shading ? "middle" : "trace")
+    << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half")
     << (o.exr_channels == ExrChannels::Color ? " colour only" : "") << ", png "
     << (o.png16 ? 16 : 8) << '\n';

@@ -69,8 +69,9 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
 
   start = std::chrono::steady_clock::now();
   if (st.traced > 0) {
-    const KeyframeShading lookup(key_a, key_b, time, warp_options);
+    const KeyframeShading lookup(key_a, key_b, time, warp_options, {}, options.middle);
     tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr);
+    st.from_middle = lookup.primary_found();
     st.secondary_hits = lookup.asked();
     st.secondary_hits_from_keyframes = lookup.found();
     st.secondary_hits_from_reflections = lookup.found_in_reflections();

@@ -8,6 +8,7 @@
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/blend.hpp"
 #include "engine/warp/forward_warp.hpp"
+#include "engine/warp/keyframe_reflections.hpp"
 #include "engine/warp/keyframe_shading.hpp"
 
 #include <cstddef>
@@ -31,6 +32,10 @@ struct DeriveOptions {
   // from the keyframes that saw them (engine/warp/keyframe_shading.hpp); false: every
   // hit is shaded (the bench's row `hybrid-shaded`).
   bool keyframe_shading = true;
+  // The records of the segment's middle frame's traced pixels (may be null;
+  // engine/warp/middle_frame_records.hpp): the holes and re-traced diffuse hits they hold
+  // are shaded from them. With keyframe_shading only.
+  const KeyframeReflections* middle = nullptr;
 };
 
 struct DeriveStats {
@@ -39,6 +44,8 @@ struct DeriveStats {
   std::size_t unseen = 0;   // pixels traced because a probe found another surface
   std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, unseen)
   std::size_t probes = 0, failed_probes = 0;
+  // Traced pixels (holes, unseen) shaded from the middle frame's records.
+  std::size_t from_middle = 0;
   // Diffuse hits of the traced pixels' mirror and glass rays, those of them whose
   // shading a keyframe held, and of those, the ones its reflections held.
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,

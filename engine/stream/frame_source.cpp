@@ -1,6 +1,7 @@
 #include "engine/stream/frame_source.hpp"
 
 #include "engine/util/error.hpp"
+#include "engine/warp/middle_frame_records.hpp"
 
 #include <algorithm>
 #include "engine/util/timing.hpp"
@@ -103,6 +104,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   DeriveOptions options;
   if (leaf) options.retrace_objects = leaf->retrace_objects;
   options.keyframe_shading = keyframe_shading_;
+  options.middle = leaf ? middle_.get() : nullptr;
   DeriveStats ds;
   reset_frame(out, frame, walk_.camera(frame, width_, height_));
   derive_frame(a, b, tracer_, out, options, &ds, &workspace_);
@@ -110,11 +112,36 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.holes = ds.holes;
   stats.objects = ds.objects;
   stats.unseen = ds.unseen;
+  stats.from_middle = ds.from_middle;
   stats.secondary_hits = ds.secondary_hits;
   stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
   stats.secondary_hits_from_reflections = ds.secondary_hits_from_reflections;
   stats.warp_seconds += ds.warp_seconds;
-  stats.blend_seconds = ds.blend_seconds;
+  stats.blend_seconds += ds.blend_seconds;
+  stats.trace_seconds += ds.trace_seconds;
+}
+
+void FrameSource::prepare_middle(const SegmentAnalysis& leaf, Frame& out,
+                                 FrameStats& stats) {
+  const Segment& seg = leaf.segment;
+  const int m = seg.middle();
+  if (!middle_shading_ || !keyframe_shading_ || leaf.camera_at_rest || m <= seg.a ||
+      m >= seg.b)
+    return;
+  // Only what the keyframes did not see is traced (no re-traced objects: their pixels
+  // are view-dependent, no record of them serves another frame).
+  DeriveOptions options;
+  options.keyframe_shading = keyframe_shading_;
+  DeriveStats ds;
+  reset_frame(out, m, walk_.camera(m, width_, height_));
+  derive_frame(keys_->get(seg.a).frame, keys_->get(seg.b).frame, tracer_, out, options,
+               &ds, &workspace_);
+  middle_ = std::make_unique<KeyframeReflections>(
+      middle_frame_records(out, tracer_.scene(), tracer_.options().prefilter_textures,
+                           middle_frame_record_cap(width_, height_)));
+  stats.middle_traced = ds.traced;
+  stats.warp_seconds += ds.warp_seconds;
+  stats.blend_seconds += ds.blend_seconds;
   stats.trace_seconds += ds.trace_seconds;
 }
 
@@ -141,7 +168,8 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
           account_,
           static_cast<std::int64_t>(analysis_beyond_derive_bytes(
               width_, height_, metric_threads_, placement_.expected_share)),
-          "the metric and the segment analysis (in turn with the warps' scratch)");
+          "the metric and the segment analysis (in turn with the warps' scratch; "
+          "between analyses a segment's middle-frame records)");
       metric_ = std::make_unique<AnimationQualityMetric>(width_, height_, viewing_,
                                                          metric_threads_);
     }
@@ -150,10 +178,12 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
         [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(),
         metric_.get(), placement_, &workspace_.warps);
     leaf_.reset();
+    middle_.reset();
   }
   // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the
   // next.
   while (!leaf_ || frame >= leaf_->segment.b) {
+    middle_.reset();  // its bytes go back to the analyses that come next
     const std::size_t before = stats.decisions.size();
     std::optional<SegmentAnalysis> next = recursion_->next_leaf(&stats.decisions);
     for (std::size_t i = before; i < stats.decisions.size(); ++i) {
@@ -163,10 +193,15 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
     if (!next) break;
     leaf_ = std::move(next);
     keys_->drop_before(leaf_->segment.a);
+    middle_pending_ = true;
   }
   if (frame == leaf_->segment.a || frame == leaf_->segment.b)
     return emit_keyframe(frame, out, stats);
   stats.segment = *leaf_;
+  if (middle_pending_) {
+    middle_pending_ = false;
+    prepare_middle(*leaf_, out, stats);
+  }
   derive(frame, &*leaf_, leaf_->segment, out, stats);
 }
 

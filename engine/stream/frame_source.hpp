@@ -36,6 +36,10 @@ struct FrameStats {
   // came from the keyframes (DeriveStats).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
                 secondary_hits_from_reflections = 0;
+  // Traced pixels shaded from the middle frame's records (DeriveStats::from_middle),
+  // and the pixels traced ahead to derive the middle frame for them (on the segment's
+  // first derived frame; its time is in this frame's).
+  std::size_t from_middle = 0, middle_traced = 0;
 };
 
 class FrameSource {
@@ -50,6 +54,10 @@ class FrameSource {
   // Whether derived frames take the shading of their re-traced rays' diffuse hits from
   // the keyframes (DeriveOptions::keyframe_shading; the default).
   void set_keyframe_shading(bool on) { keyframe_shading_ = on; }
+  // Whether each segment's middle frame is derived first and its traced pixels shade
+  // the points of the segment's other frames that they hold (hybrid mode, with
+  // keyframe shading; engine/warp/middle_frame_records.hpp; the default).
+  void set_middle_shading(bool on) { middle_shading_ = on; }
   // Whether the keyframes keep what their mirror and glass rays hit for those lookups
   // (Frame::reflections; the default). Before the first frame.
   void set_keyframe_reflections(bool on) {
@@ -79,6 +87,9 @@ class FrameSource {
   void emit_keyframe(int frame, Frame& out, FrameStats& stats);
   void derive(int frame, const SegmentAnalysis* leaf, const Segment& seg, Frame& out,
               FrameStats& stats);
+  // Derives the leaf's middle frame into `out` (the slot of the leaf's first derived
+  // frame, which is derived next) and keeps its traced pixels' records.
+  void prepare_middle(const SegmentAnalysis& leaf, Frame& out, FrameStats& stats);
   // Starts the trace of the keyframe that ends the initial segment after `seg`.
   void prefetch_after(const Segment& seg);
 
@@ -100,6 +111,11 @@ class FrameSource {
   int last_frame_ = -1;
   std::unique_ptr<SegmentRecursion> recursion_;  // of the current initial segment
   std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
+  bool middle_shading_ = true;
+  bool middle_pending_ = false;  // the leaf's middle frame is still to be derived
+  // Its records, while the leaf is derived (in turn with the segment analysis, whose
+  // bytes they borrow: analysis_beyond_derive_bytes).
+  std::unique_ptr<KeyframeReflections> middle_;
 };
 
 }  // namespace wt

@@ -81,5 +81,10 @@ Footprint primary_footprint(const Camera& camera, const V3f& wi, const V3f& n,
 // Per world axis, the root of the squared components of the edges: the width of the box
 // with the variance of the parallelogram's projection on that axis.
 V3f box_widths(const Footprint& f);
+// The side of a square of the footprint's area, as a record's footprint is measured
+// (SecondaryHit::footprint): the geometric mean of its two steps.
+inline float footprint_size(const Footprint& f) {
+  return std::sqrt(f.dpdx.length() * f.dpdy.length());
+}
 
 }  // namespace wt

@@ -103,6 +103,15 @@ class ShadingLookup {
                             float /*footprint*/, V3f& /*shading*/) const {
     return false;
   }
+  // The shading over its albedo of a diffuse point that a primary ray hits (object `id`,
+  // unit shading normal n facing the ray, the pixel's footprint there): what a frame
+  // traced near this one holds of it (a derived frame's holes: the traced pixels of its
+  // segment's middle frame, engine/warp/middle_frame_records.hpp), or false. Asked only
+  // of surfaces whose light is view-independent (no highlight, no emission).
+  virtual bool primary(std::uint32_t /*id*/, const V3f& /*p*/, const V3f& /*n*/,
+                       float /*footprint*/, V3f& /*shading*/) const {
+    return false;
+  }
 };
 
 }  // namespace wt

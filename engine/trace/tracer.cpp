@@ -537,6 +537,19 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
               s.has_albedo = true;
             }
             if (pass == Pass::Shade) {
+              // A diffuse point whose shading a frame traced nearby holds (a derived
+              // frame's hole, which its segment's middle frame traced): no shadow rays.
+              if (lookup && s.material->kind == MaterialClass::Diffuse) {
+                const float footprint = footprint_size(primary_footprint(
+                    cam, wi, s.shading_normal, frame.depth(x, y), 1.0f));
+                V3f shading;
+                if (lookup->primary(frame.id(x, y), s.position, s.shading_normal,
+                                    footprint, shading)) {
+                  frame.color(x, y) =
+                      (s.has_albedo ? s.albedo : integrator_->albedo(s)) * shading;
+                  return;
+                }
+              }
               frame.color(x, y) = integrator_->shade(s, wi, 0, 1.0f, lookup, kept);
               if (kept && kept->size() > kTileHits) kept->resize(kTileHits);
             }

@@ -11,11 +11,13 @@ namespace wt {
 
 KeyframeShading::KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
                                  const WarpOptions& options,
-                                 const KeyframeShadingOptions& lookup)
+                                 const KeyframeShadingOptions& lookup,
+                                 const KeyframeReflections* middle)
     : retexture_(options.textures),
       // warp_shading demodulates image-mapped surfaces only with the tracer's albedo.
       images_demodulated_(static_cast<bool>(options.image_albedo)),
-      options_(lookup) {
+      options_(lookup),
+      middle_(middle) {
   const float t =
       std::isfinite(time) ? static_cast<float>(std::clamp(time, 0.0, 1.0)) : 0.5f;
   const Frame* frames[2] = {&key_a, &key_b};
@@ -95,6 +97,15 @@ bool KeyframeShading::diffuse_part(std::uint32_t id, const V3f& p, const V3f& n,
   return from_reflections(id, p, n, footprint, shading);
 }
 
+bool KeyframeShading::primary(std::uint32_t id, const V3f& p, const V3f& n,
+                              float footprint, V3f& shading) const {
+  if (!middle_) return false;
+  primary_asked_.fetch_add(1, std::memory_order_relaxed);
+  if (!middle_->sample(id, p, n, footprint, shading)) return false;
+  primary_found_.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
 bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
                              float footprint, V3f& shading, bool& times_albedo) const {
   asked_.fetch_add(1, std::memory_order_relaxed);
@@ -108,13 +119,16 @@ bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
   if (!image || images_demodulated_)
     for (int k = 0; k < 2; ++k)
       seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
-  // A reflection's record is the shading over the albedo, whatever the surface.
-  bool reflected = false;
+  // A record (the keyframes' reflections, the middle frame's traced pixels) is the
+  // shading over the albedo, whatever the surface.
+  bool record = false, reflected = false;
   if (!weigh(value, seen, shading)) {
-    if (!from_reflections(id, p, n, footprint, shading)) return false;
-    reflected = true;
+    reflected = from_reflections(id, p, n, footprint, shading);
+    if (!reflected && !(middle_ && middle_->sample(id, p, n, footprint, shading)))
+      return false;
+    record = true;
   }
-  times_albedo = demodulated || reflected;
+  times_albedo = demodulated || record;
   found_.fetch_add(1, std::memory_order_relaxed);
   if (reflected) reflected_.fetch_add(1, std::memory_order_relaxed);
   return true;

@@ -8,7 +8,10 @@
 // keyframe's pixels show is looked up among the points their own mirror and glass rays
 // hit (Frame::reflections, engine/warp/keyframe_reflections.hpp), weighed the same way. A
 // point that neither keyframe saw (hidden, outside the view, seen from its other side) is
-// shaded by the tracer as before.
+// looked up among the segment's middle frame's records where they are given (its traced
+// pixels: engine/warp/middle_frame_records.hpp), else shaded by the tracer as before.
+// Those records also serve the derived frame's own holes (primary()): what neither
+// keyframe saw, the middle frame traced once for the whole segment.
 //
 // The keyframes' shading planes carry what the warp carries (warp_shading): the colour
 // over the albedo on re-textured surfaces, whose albedo the tracer then takes over the
@@ -17,6 +20,7 @@
 #include "engine/texture/retexture.hpp"
 #include "engine/trace/shading_lookup.hpp"
 #include "engine/warp/forward_warp.hpp"
+#include "engine/warp/keyframe_reflections.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -40,15 +44,28 @@ class KeyframeShading final : public ShadingLookup {
   // key_a). options: the warp's, as the keyframes' shading planes were made with them
   // (warp_shading); a keyframe without a shading plane of its size serves only the
   // surfaces that are not re-textured, from its colour.
+  // middle (may be null): the records of the segment's middle frame's traced pixels.
   KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
-                  const WarpOptions& options, const KeyframeShadingOptions& lookup = {});
+                  const WarpOptions& options, const KeyframeShadingOptions& lookup = {},
+                  const KeyframeReflections* middle = nullptr);
 
   bool lookup(std::uint32_t id, const V3f& p, const V3f& n, float footprint, V3f& shading,
               bool& times_albedo) const override;
   // From the keyframes' reflections only (their pixels show the reflection too).
   bool diffuse_part(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
                     V3f& shading) const override;
+  // From the middle frame's records only: a hole of the derived frame is what neither
+  // keyframe's pixels show.
+  bool primary(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
+               V3f& shading) const override;
 
+  // Hole pixels (primary()) asked for and those the middle frame's records held.
+  std::uint64_t primary_asked() const {
+    return primary_asked_.load(std::memory_order_relaxed);
+  }
+  std::uint64_t primary_found() const {
+    return primary_found_.load(std::memory_order_relaxed);
+  }
   // Lookups asked for, those a keyframe held, and of those, the ones its reflections
   // held (statistics: relaxed counters).
   std::uint64_t asked() const { return asked_.load(std::memory_order_relaxed); }
@@ -76,7 +93,9 @@ class KeyframeShading final : public ShadingLookup {
   RetexturedObjects retexture_;
   bool images_demodulated_ = false;
   KeyframeShadingOptions options_;
+  const KeyframeReflections* middle_ = nullptr;
   mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0};
+  mutable std::atomic<std::uint64_t> primary_asked_{0}, primary_found_{0};
 };
 
 }  // namespace wt

@@ -108,6 +108,9 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       // own mirrors and glass showed.
       {"hybrid-pixels",
        {"--mode", "hybrid", "--key-every", every, "--secondary-shading", "pixels"}},
+      // Every hole pixel shaded by the tracer, none from its segment's middle frame.
+      {"hybrid-holes-traced",
+       {"--mode", "hybrid", "--key-every", every, "--hole-shading", "trace"}},
       // The coverage filter's other detections: every pixel's rooks (as the reference),
       // and the silhouettes followed from the pixel centres without the probes.
       {"hybrid-rooks",

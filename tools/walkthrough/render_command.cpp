@@ -93,6 +93,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.sigma_time = s.sigma_time;
   o.keyframe_shading = s.secondary_shading != "trace";
   o.keyframe_reflections = s.secondary_shading == "keyframes";
+  o.middle_shading = s.hole_shading == "middle";
   o.float_color = s.float_color;
   o.exr_channels = s.exr_channels == "color" ? ExrChannels::Color : ExrChannels::All;
   o.png16 = s.png16;
@@ -195,6 +196,12 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                  static_cast<double>(r.secondary_hits) * 1e-6,
                  100.0 * static_cast<double>(r.secondary_hits_from_reflections) /
                      static_cast<double>(r.secondary_hits));
+  if (r.middle_traced > 0)
+    std::fprintf(stderr,
+                 "walkthrough: holes: %.2f M pixels shaded from their segments' middle "
+                 "frames, which traced %.2f M pixels ahead for them\n",
+                 static_cast<double>(r.from_middle) * 1e-6,
+                 static_cast<double>(r.middle_traced) * 1e-6);
   std::fprintf(
       stderr,
       "walkthrough: %d frames, trace %.3f s/frame, warp+blend %.3f s/frame, "
@@ -395,6 +402,13 @@ void add_render_command(CLI::App& app, int* status) {
          "tracer (trace)")
       ->capture_default_str()
       ->check(CLI::IsMember({"keyframes", "pixels", "trace"}));
+  cmd->add_option("--hole-shading", s.hole_shading,
+                  "hybrid: each segment's middle frame is derived first and the points "
+                  "of the other frames' holes that its traced pixels hold are shaded "
+                  "from them (middle), or every hole pixel is shaded by the tracer "
+                  "(trace); with --secondary-shading keyframes or pixels")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"middle", "trace"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,
                   "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()

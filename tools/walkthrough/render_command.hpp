@@ -44,6 +44,7 @@ struct RenderSettings {
   bool overwrite = true;
   std::string filter = "coverage";
   std::string secondary_shading = "keyframes";
+  std::string hole_shading = "middle";
   std::string coverage_detection = "probes";
   bool no_filter = false;
   float sigma_space = 0.65f;
