@@ -155,6 +155,69 @@ V3f PatternFilter::albedo(const V3f& p) const {
   return m.diffuse * a + m.pattern_color * (1.0f - a);
 }
 
+void PatternFilter::albedos(const V3f* p, int count, V3f* out) const {
+  const Material& m = material_;
+  count = std::clamp(count, 0, kMaxPoints);
+  if (!tiles_) {
+    for (int s = 0; s < count; ++s) out[s] = m.diffuse;
+    return;
+  }
+  // What albedo() does per point, with the taps of all points in one array.
+  double v[kMaxPoints] = {};
+  int tapped[kMaxPoints];
+  int nt = 0;
+  for (int s = 0; s < count; ++s) {
+    const double centre[3] = {p[s].x, p[s].y, p[s].z};
+    auto one_cell = [&](int a) {
+      return std::floor((centre[a] - reach_[a]) * inv_h_) ==
+             std::floor((centre[a] + reach_[a]) * inv_h_);
+    };
+    if (fade_ == 1.0 && one_cell(0) && one_cell(1) && one_cell(2))
+      v[s] = wave_point(centre[0], inv_h_) * wave_point(centre[1], inv_h_) *
+             wave_point(centre[2], inv_h_);
+    else if (fade_ > 0.0)
+      tapped[nt++] = s;
+  }
+  if (nt > 0) {
+    const int n = taps_, per = n * n, total = nt * per;
+    constexpr int kMax = kMaxPoints * kMaxTaps * kMaxTaps;
+    double qx[kMax], qy[kMax], qz[kMax], bx[kMax], by[kMax], bz[kMax];
+    for (int t = 0; t < nt; ++t) {
+      const V3f& c = p[tapped[t]];
+      const double centre[3] = {c.x, c.y, c.z};
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double oi = offsets_[i], oj = offsets_[j];
+          const int k = t * per + j * n + i;
+          qx[k] = centre[0] + oi * dx_[0] + oj * dy_[0];
+          qy[k] = centre[1] + oi * dx_[1] + oj * dy_[1];
+          qz[k] = centre[2] + oi * dx_[2] + oj * dy_[2];
+        }
+    }
+    box_means(qx, total, 0, bx);
+    box_means(qz, total, 2, bz);
+    if (!flat_y_) box_means(qy, total, 1, by);
+    for (int t = 0; t < nt; ++t) {
+      double sum = 0.0;
+      const int first = t * per;
+      if (flat_y_) {
+        const double cy = p[tapped[t]].y;
+        double fy;
+        box_means(&cy, 1, 1, &fy);
+        for (int k = 0; k < per; ++k) sum += bx[first + k] * fy * bz[first + k];
+      } else {
+        for (int k = 0; k < per; ++k)
+          sum += bx[first + k] * by[first + k] * bz[first + k];
+      }
+      v[tapped[t]] = sum * (fade_ / per);
+    }
+  }
+  for (int s = 0; s < count; ++s) {
+    const auto a = static_cast<float>(0.5 * (1.0 + v[s]));
+    out[s] = m.diffuse * a + m.pattern_color * (1.0f - a);
+  }
+}
+
 V3f albedo_at(const Material& m, const V3f& p, const Footprint& f) {
   if (m.pattern != Pattern::Tiles) return m.diffuse;
   return PatternFilter(m, f).albedo(p);

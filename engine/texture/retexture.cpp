@@ -55,7 +55,8 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   const double x0 = std::floor(u), y0 = std::floor(v);
   // The pattern's filter per footprint, prepared once for the samples that share it.
   const PatternFilter first_filter(m, first_footprint);
-  auto sample = [&](int k, const PatternFilter& filter) {
+  // Sample k's point on the plane, where its pattern is read.
+  auto sample_point = [&](int k) {
     const V2f o = sp.offsets[static_cast<std::size_t>(k)];
     const Imath::V3d d = camera.ray_direction(x0 + static_cast<double>(o.x),
                                               y0 + static_cast<double>(o.y));
@@ -66,11 +67,15 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
     const V3f p(static_cast<float>(camera.eye.x + d.x * t),
                 static_cast<float>(camera.eye.y + d.y * t),
                 static_cast<float>(camera.eye.z + d.z * t));
-    return filter.albedo(pattern_point(m, p, facing));
+    return pattern_point(m, p, facing);
   };
+  static_assert(all <= PatternFilter::kMaxPoints);
+  V3f points[all], albedos[all];
+  for (int k = 0; k < first; ++k) points[k] = sample_point(k);
+  first_filter.albedos(points, first, albedos);
   V3f sum(0, 0, 0), lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
   for (int k = 0; k < first; ++k) {
-    const V3f a = sample(k, first_filter);
+    const V3f a = albedos[k];
     sum += a;
     const V3f r(std::sqrt(std::clamp(a.x, 0.0f, 1.0f)),
                 std::sqrt(std::clamp(a.y, 0.0f, 1.0f)),
@@ -85,7 +90,9 @@ V3f reference_albedo(const Material& m, const Camera& camera, double u, double v
   const Footprint all_footprint =
       primary_footprint(camera, centre_wi, facing, centre_depth, all_spacing);
   const PatternFilter all_filter(m, all_footprint);
-  for (int k = first; k < all; ++k) sum += sample(k, all_filter);
+  for (int k = first; k < all; ++k) points[k] = sample_point(k);
+  all_filter.albedos(points + first, all - first, albedos + first);
+  for (int k = first; k < all; ++k) sum += albedos[k];
   return sum / static_cast<float>(all);
 }
 

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -192,6 +193,45 @@ TEST(TextureFilter, PreparedFilterIsTheTapsFormulaForEveryTapCountAndPoint) {
       }
   std::printf("  %d points, largest difference %.3g\n", checked, worst);
   EXPECT_LT(worst, 1e-6);
+}
+
+TEST(TextureFilter, BatchedPointsGiveEachPointsAlbedoBitForBit) {
+  // PatternFilter::albedos (a pixel's samples at once) against albedo() one point at a
+  // time: every tap count, the floor and a tilted surface, footprints inside one cell,
+  // across cells and faded out (up to five periods), batches of 1 to 16 points.
+  const Material m = tiles();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> pos(-1.0f, 1.0f), len(0.001f, 5.0f);
+  const float s = m.pattern_period;
+  int checked = 0;
+  for (const bool flat : {true, false})
+    for (int taps = 1; taps <= 8; ++taps)
+      for (int k = 0; k < 8; ++k) {
+        const V3f a(len(rng) * s, flat ? 0.0f : len(rng) * s * 0.5f, len(rng) * s * 0.3f),
+            b(-len(rng) * s * 0.2f, flat ? 0.0f : len(rng) * s * 0.1f, len(rng) * s);
+        const PatternFilter filter(m, Footprint{a, b, taps});
+        for (int count = 1; count <= PatternFilter::kMaxPoints; count += 5) {
+          V3f points[PatternFilter::kMaxPoints], got[PatternFilter::kMaxPoints];
+          for (int q = 0; q < count; ++q)
+            points[q] = V3f(pos(rng), flat ? 0.013f : pos(rng), pos(rng));
+          filter.albedos(points, count, got);
+          for (int q = 0; q < count; ++q) {
+            const V3f want = filter.albedo(points[q]);
+            ASSERT_EQ(std::memcmp(&got[q], &want, sizeof(V3f)), 0)
+                << "taps " << taps << " point " << q << " of " << count;
+            ++checked;
+          }
+        }
+      }
+  EXPECT_EQ(checked, 2 * 8 * 8 * (1 + 6 + 11 + 16));
+  // A material without tiles: its diffuse colour for every point.
+  Material plain = m;
+  plain.pattern = Pattern::None;
+  const PatternFilter none(plain, Footprint{});
+  V3f p[2] = {V3f(0, 0, 0), V3f(1, 2, 3)}, out[2];
+  none.albedos(p, 2, out);
+  EXPECT_EQ(out[0], plain.diffuse);
+  EXPECT_EQ(out[1], plain.diffuse);
 }
 
 TEST(TextureFilter, FootprintsStayFiniteFromZeroToTangentRays) {
