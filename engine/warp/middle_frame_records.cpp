@@ -4,6 +4,7 @@
 #include "engine/texture/retexture.hpp"
 #include "engine/warp/keyframe_reflections.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wt {
@@ -18,6 +19,11 @@ SecondaryHits middle_frame_records(const Frame& frame, const Scene& scene,
   SecondaryHits records;
   const Camera& camera = frame.camera;
   const int w = frame.width(), h = frame.height();
+  // As many as there are traced pixels (at most the cap), so that the list holds no
+  // more than the memory plan's records.
+  std::size_t traced = 0;
+  for (std::size_t i = 0; i < frame.traced.size(); ++i) traced += frame.traced[i] != 0;
+  records.reserve(std::min(traced, max_records));
   for (int y = 0; y < h && records.size() < max_records; ++y)
     for (int x = 0; x < w && records.size() < max_records; ++x) {
       if (!frame.traced(x, y)) continue;
@@ -50,6 +56,7 @@ SecondaryHits middle_frame_records(const Frame& frame, const Scene& scene,
           footprint_size(primary_footprint(camera, dir / dir.length(), n, depth, 1.0f));
       records.emplace_back(p, n, id, footprint, shading);
     }
+  records.shrink_to_fit();  // here, before the records' sort and table are held beside
   return records;
 }
 
