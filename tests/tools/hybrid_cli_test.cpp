@@ -76,6 +76,51 @@ TEST_F(HybridCli, ACameraAtRestDerivesWithoutWarping) {
   EXPECT_NE(r.err.find("38 frames reused"), std::string::npos) << r.err;
 }
 
+TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
+  // The atrium's segment 100-125 (its largest holes), small: the middle frame is derived
+  // ahead on the segment's first derived frame, and the others shade holes from it; with
+  // --hole-shading trace none is, and the same pixels are traced.
+  std::vector<std::string> common{"--frames",  "100-124", "--size",   "80x60",
+                                  "--threads", "2",       "--filter", "none"};
+  std::vector<nlohmann::json> runs[2];
+  std::string err[2];
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::string> args = common;
+    const std::string name = k ? "t.jsonl" : "m.jsonl";
+    args.insert(args.end(), {"--stats", file(name), "--out", file(name + "_%04d.png")});
+    if (k) args.insert(args.end(), {"--hole-shading", "trace"});
+    const ProcessResult r = render(args);
+    ASSERT_TRUE(r.exited(0)) << r.describe();
+    runs[k] = stats(name);
+    err[k] = r.err;
+  }
+  ASSERT_EQ(runs[0].size(), 25u);
+  ASSERT_EQ(runs[1].size(), 25u);
+  double from_middle = 0, ahead = 0;
+  for (std::size_t i = 0; i < runs[0].size(); ++i) {
+    const nlohmann::json &m = runs[0][i], &t = runs[1][i];
+    ASSERT_EQ(m["frame"], t["frame"]);
+    const double share = m["traced_share_from_middle"].get<double>();
+    EXPECT_LE(share, m["traced_share"].get<double>()) << m.dump();
+    EXPECT_EQ(t["traced_share_from_middle"].get<double>(), 0.0);
+    EXPECT_EQ(t["middle_traced_share"].get<double>(), 0.0);
+    EXPECT_EQ(m["traced_share_holes"], t["traced_share_holes"]) << m["frame"];
+    from_middle += share;
+    const double traced_ahead = m["middle_traced_share"].get<double>();
+    if (m["frame"] == 101) {
+      EXPECT_GT(traced_ahead, 0.0);  // the segment's first derived frame
+    } else {
+      EXPECT_EQ(traced_ahead, 0.0) << m["frame"];
+    }
+    ahead += traced_ahead;
+  }
+  EXPECT_GT(from_middle, 0.5 * ahead);  // the frames shade more than the middle traced
+  EXPECT_NE(err[0].find("shaded from their segments' middle frames"), std::string::npos)
+      << err[0];
+  EXPECT_EQ(err[1].find("shaded from their segments' middle frames"), std::string::npos)
+      << err[1];
+}
+
 TEST_F(HybridCli, OneAndTwoThreadsGiveTheSameFrames) {
   for (const char* threads : {"1", "2"})
     ASSERT_TRUE(render({"--scene", "cornell", "--frames", "0-14", "--size", "40x30",
