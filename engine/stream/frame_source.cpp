@@ -178,7 +178,6 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
         [this](int f) { return walk_.camera(f, width_, height_); }, walk_.frame_count(),
         metric_.get(), placement_, &workspace_.warps);
     leaf_.reset();
-    middle_.reset();
   }
   // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the
   // next.

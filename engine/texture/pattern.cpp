@@ -108,51 +108,9 @@ void PatternFilter::box_means(const double* __restrict q, int count, int axis,
 }
 
 V3f PatternFilter::albedo(const V3f& p) const {
-  const Material& m = material_;
-  if (!tiles_) return m.diffuse;
-  // A checkerboard of cubes half a period wide, in all three world axes (on the floor the
-  // y factor is constant): the product of three square waves, +1 on the diffuse cells. A
-  // box filter is separable, so the filtered pattern is the product of the three
-  // filtered waves, and the albedo the mix of the two colours by it.
-  double v = 0.0;
-  const double centre[3] = {p.x, p.y, p.z};
-  auto one_cell = [&](int a) {
-    return std::floor((centre[a] - reach_[a]) * inv_h_) ==
-           std::floor((centre[a] + reach_[a]) * inv_h_);
-  };
-  // Where every tap's box lies inside one cell along each axis the filtered wave is the
-  // cell's value (the box mean of a constant): most samples on the near floor, and the
-  // sixteen small ones of a refined pixel away from the tile edges.
-  if (fade_ == 1.0 && one_cell(0) && one_cell(1) && one_cell(2)) {
-    v = wave_point(centre[0], inv_h_) * wave_point(centre[1], inv_h_) *
-        wave_point(centre[2], inv_h_);
-  } else if (fade_ > 0.0) {
-    const int n = taps_, count = n * n;
-    // The taps' centres, then each axis' box means over all of them at once.
-    double qx[kMaxTaps * kMaxTaps], qy[kMaxTaps * kMaxTaps], qz[kMaxTaps * kMaxTaps];
-    double bx[kMaxTaps * kMaxTaps], by[kMaxTaps * kMaxTaps], bz[kMaxTaps * kMaxTaps];
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double oi = offsets_[i], oj = offsets_[j];
-        const int k = j * n + i;
-        qx[k] = centre[0] + oi * dx_[0] + oj * dy_[0];
-        qy[k] = centre[1] + oi * dx_[1] + oj * dy_[1];
-        qz[k] = centre[2] + oi * dx_[2] + oj * dy_[2];
-      }
-    box_means(qx, count, 0, bx);
-    box_means(qz, count, 2, bz);
-    if (flat_y_) {
-      double fy;
-      box_means(centre + 1, 1, 1, &fy);
-      for (int k = 0; k < count; ++k) v += bx[k] * fy * bz[k];
-    } else {
-      box_means(qy, count, 1, by);
-      for (int k = 0; k < count; ++k) v += bx[k] * by[k] * bz[k];
-    }
-    v *= fade_ / count;
-  }
-  const auto a = static_cast<float>(0.5 * (1.0 + v));
-  return m.diffuse * a + m.pattern_color * (1.0f - a);
+  V3f out;
+  albedos(&p, 1, &out);
+  return out;
 }
 
 void PatternFilter::albedos(const V3f* p, int count, V3f* out) const {
@@ -162,7 +120,10 @@ void PatternFilter::albedos(const V3f* p, int count, V3f* out) const {
     for (int s = 0; s < count; ++s) out[s] = m.diffuse;
     return;
   }
-  // What albedo() does per point, with the taps of all points in one array.
+  // A checkerboard of cubes half a period wide, in all three world axes (on the floor the
+  // y factor is constant): the product of three square waves, +1 on the diffuse cells. A
+  // box filter is separable, so the filtered pattern is the product of the three
+  // filtered waves, and the albedo the mix of the two colours by it.
   double v[kMaxPoints] = {};
   int tapped[kMaxPoints];
   int nt = 0;
@@ -172,6 +133,9 @@ void PatternFilter::albedos(const V3f* p, int count, V3f* out) const {
       return std::floor((centre[a] - reach_[a]) * inv_h_) ==
              std::floor((centre[a] + reach_[a]) * inv_h_);
     };
+    // Where every tap's box lies inside one cell along each axis the filtered wave is
+    // the cell's value (the box mean of a constant): most samples on the near floor, and
+    // the sixteen small ones of a refined pixel away from the tile edges.
     if (fade_ == 1.0 && one_cell(0) && one_cell(1) && one_cell(2))
       v[s] = wave_point(centre[0], inv_h_) * wave_point(centre[1], inv_h_) *
              wave_point(centre[2], inv_h_);
@@ -179,6 +143,7 @@ void PatternFilter::albedos(const V3f* p, int count, V3f* out) const {
       tapped[nt++] = s;
   }
   if (nt > 0) {
+    // The taps' centres of every point, then each axis' box means over all at once.
     const int n = taps_, per = n * n, total = nt * per;
     constexpr int kMax = kMaxPoints * kMaxTaps * kMaxTaps;
     double qx[kMax], qy[kMax], qz[kMax], bx[kMax], by[kMax], bz[kMax];

@@ -20,10 +20,10 @@ class PatternFilter {
  public:
   PatternFilter(const Material& m, const Footprint& footprint);
   V3f albedo(const V3f& p) const;
-  // albedo(p[k]) into out[k] for count <= kMaxPoints points, bit for bit: the taps of
-  // every point that needs them go through each axis' box means at once (a pixel's
-  // sub-samples share one filter; a few points' taps fill the vector lanes that one
-  // point's four leave idle).
+  // albedo(p[k]) into out[k] for count <= kMaxPoints points: the taps of every point
+  // that needs them go through each axis' box means at once (a pixel's sub-samples share
+  // one filter; a few points' taps fill the vector lanes that one point's four leave
+  // idle). Each point's albedo is the same, bit for bit, whatever the batch.
   static constexpr int kMaxPoints = 16;
   void albedos(const V3f* p, int count, V3f* out) const;
 

@@ -138,7 +138,7 @@ void level_span(float footprint, int& first, int& last) {
 }
 }  // namespace
 
-bool KeyframeReflections::cells_for_levels(const V3f& p, int first, int last,
+void KeyframeReflections::cells_for_levels(const V3f& p, int first, int last,
                                            Cells& cells) {
   cells.first = first;
   cells.levels = std::min(last - first + 1, Cells::kLevels);
@@ -167,7 +167,6 @@ bool KeyframeReflections::cells_for_levels(const V3f& p, int first, int last,
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) *keys++ = then(kxy[dy][dx], base[2] + dz);
   }
-  return true;
 }
 
 bool KeyframeReflections::cells_around(const V3f& p, float footprint, Cells& cells) {
@@ -175,7 +174,8 @@ bool KeyframeReflections::cells_around(const V3f& p, float footprint, Cells& cel
   int first = 0, last = 0;
   level_span(footprint, first, last);
   if (last - first + 1 > Cells::kLevels) return false;  // unknown: every level
-  return cells_for_levels(p, first, last, cells);
+  cells_for_levels(p, first, last, cells);
+  return true;
 }
 
 bool KeyframeReflections::occupied(const Cells& cells, int i) const {

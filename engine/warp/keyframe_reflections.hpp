@@ -90,7 +90,7 @@ class KeyframeReflections {
     float weight = 0;
   };
   // The cells of levels [first, first + Cells::kLevels) within [first, last].
-  static bool cells_for_levels(const V3f& p, int first, int last, Cells& cells);
+  static void cells_for_levels(const V3f& p, int first, int last, Cells& cells);
   bool occupied(const Cells& cells, int level_index) const;
   void gather(std::uint32_t id, const Cells& cells, const V3f& p, const V3f& n,
               Gathered& g) const;
