@@ -47,7 +47,8 @@ nlohmann::json frame_stats_json(const Frame& frame, const FrameStats& st,
   if (!st.key && !st.reused)
     j["secondary_hits"] = {{"diffuse", st.secondary_hits},
                            {"from_keyframes", st.secondary_hits_from_keyframes},
-                           {"from_reflections", st.secondary_hits_from_reflections}};
+                           {"from_reflections", st.secondary_hits_from_reflections},
+                           {"from_middle", st.secondary_hits_from_middle}};
   if (st.segment) j["segment"] = analysis_json(*st.segment);
   if (!st.decisions.empty()) {
     j["decisions"] = nlohmann::json::array();

@@ -512,6 +512,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.secondary_hits += fs.secondary_hits;
     r.secondary_hits_from_keyframes += fs.secondary_hits_from_keyframes;
     r.secondary_hits_from_reflections += fs.secondary_hits_from_reflections;
+    r.secondary_hits_from_middle += fs.secondary_hits_from_middle;
     r.keyframes += fs.key ? 1 : 0;
     r.reused += fs.reused ? 1 : 0;
     for (const SegmentAnalysis& a : fs.decisions) {

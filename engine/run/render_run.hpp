@@ -139,7 +139,7 @@ struct RunSummary {
   // Diffuse hits of the derived frames' re-traced mirror and glass rays, and those whose
   // shading came from the keyframes (of those, from their reflections).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
-                secondary_hits_from_reflections = 0;
+                secondary_hits_from_reflections = 0, secondary_hits_from_middle = 0;
   // The derived frames' traced pixels shaded from their segments' middle frames, and the
   // pixels traced to derive those middle frames first (in traced_pixels too).
   std::size_t from_middle = 0, middle_traced = 0;

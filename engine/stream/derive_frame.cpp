@@ -69,12 +69,15 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
 
   start = std::chrono::steady_clock::now();
   if (st.traced > 0) {
-    const KeyframeShading lookup(key_a, key_b, time, warp_options, {}, options.middle);
-    tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr);
+    const KeyframeShading lookup(key_a, key_b, time, warp_options, {}, options.middle,
+                                 options.middle_reflections);
+    tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr,
+                        options.secondary_hits, options.max_secondary_hits);
     st.from_middle = lookup.primary_found();
     st.secondary_hits = lookup.asked();
     st.secondary_hits_from_keyframes = lookup.found();
     st.secondary_hits_from_reflections = lookup.found_in_reflections();
+    st.secondary_hits_from_middle = lookup.found_in_middle();
   }
   st.trace_seconds = seconds_since(start);
 }

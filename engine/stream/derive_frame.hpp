@@ -36,6 +36,14 @@ struct DeriveOptions {
   // engine/warp/middle_frame_records.hpp): the holes and re-traced diffuse hits they hold
   // are shaded from them. With keyframe_shading only.
   const KeyframeReflections* middle = nullptr;
+  // The diffuse hits that the middle frame's re-traced mirror and glass rays shaded (the
+  // ones its keyframes did not hold; may be null): they serve the secondary hits of the
+  // segment's other frames.
+  const KeyframeReflections* middle_reflections = nullptr;
+  // Where the diffuse hits that the traced pixels' mirror and glass rays shaded go (may
+  // be null; the first max_secondary_hits): the middle frame's, for middle_reflections.
+  SecondaryHits* secondary_hits = nullptr;
+  std::size_t max_secondary_hits = 0;
 };
 
 struct DeriveStats {
@@ -47,9 +55,10 @@ struct DeriveStats {
   // Traced pixels (holes, unseen) shaded from the middle frame's records.
   std::size_t from_middle = 0;
   // Diffuse hits of the traced pixels' mirror and glass rays, those of them whose
-  // shading a keyframe held, and of those, the ones its reflections held.
+  // shading a keyframe (or the middle frame) held, and of those, the ones the keyframes'
+  // reflections held and the ones the middle frame held.
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
-                secondary_hits_from_reflections = 0;
+                secondary_hits_from_reflections = 0, secondary_hits_from_middle = 0;
   double warp_seconds = 0, blend_seconds = 0, trace_seconds = 0;
 };
 

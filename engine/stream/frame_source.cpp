@@ -12,6 +12,12 @@
 namespace wt {
 
 namespace {
+bool reflects(const Scene& scene, std::uint32_t id) {
+  if (id == 0 || id > scene.objects.size()) return false;
+  const MaterialClass kind = scene.materials[scene.objects[id - 1].material].kind;
+  return kind == MaterialClass::Mirror || kind == MaterialClass::Glass;
+}
+
 // `out` as Frame(index, camera) makes it, reusing its planes when they have the size.
 void reset_frame(Frame& out, int index, const Camera& camera) {
   if (out.width() != camera.width || out.height() != camera.height ||
@@ -105,6 +111,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   if (leaf) options.retrace_objects = leaf->retrace_objects;
   options.keyframe_shading = keyframe_shading_;
   options.middle = leaf ? middle_.get() : nullptr;
+  options.middle_reflections = leaf ? middle_reflections_.get() : nullptr;
   DeriveStats ds;
   reset_frame(out, frame, walk_.camera(frame, width_, height_));
   derive_frame(a, b, tracer_, out, options, &ds, &workspace_);
@@ -116,6 +123,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.secondary_hits = ds.secondary_hits;
   stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
   stats.secondary_hits_from_reflections = ds.secondary_hits_from_reflections;
+  stats.secondary_hits_from_middle = ds.secondary_hits_from_middle;
   stats.warp_seconds += ds.warp_seconds;
   stats.blend_seconds += ds.blend_seconds;
   stats.trace_seconds += ds.trace_seconds;
@@ -128,10 +136,18 @@ void FrameSource::prepare_middle(const SegmentAnalysis& leaf, Frame& out,
   if (!middle_shading_ || !keyframe_shading_ || leaf.camera_at_rest || m <= seg.a ||
       m >= seg.b)
     return;
-  // Only what the keyframes did not see is traced (no re-traced objects: their pixels
-  // are view-dependent, no record of them serves another frame).
+  // What the keyframes did not see is traced, and of the re-traced objects the mirrors
+  // and glass, for the diffuse hits of their rays (a glossy pixel is view-dependent: no
+  // record of it serves another frame).
   DeriveOptions options;
   options.keyframe_shading = keyframe_shading_;
+  SecondaryHits hits;
+  for (const std::uint32_t id : leaf.retrace_objects)
+    if (reflects(tracer_.scene(), id)) options.retrace_objects.push_back(id);
+  if (!options.retrace_objects.empty()) {
+    options.secondary_hits = &hits;
+    options.max_secondary_hits = middle_frame_reflection_cap(width_, height_);
+  }
   DeriveStats ds;
   reset_frame(out, m, walk_.camera(m, width_, height_));
   derive_frame(keys_->get(seg.a).frame, keys_->get(seg.b).frame, tracer_, out, options,
@@ -139,6 +155,8 @@ void FrameSource::prepare_middle(const SegmentAnalysis& leaf, Frame& out,
   middle_ = std::make_unique<KeyframeReflections>(
       middle_frame_records(out, tracer_.scene(), tracer_.options().prefilter_textures,
                            middle_frame_record_cap(width_, height_)));
+  if (!hits.empty())
+    middle_reflections_ = std::make_unique<KeyframeReflections>(std::move(hits));
   stats.middle_traced = ds.traced;
   stats.warp_seconds += ds.warp_seconds;
   stats.blend_seconds += ds.blend_seconds;
@@ -182,7 +200,8 @@ void FrameSource::render_hybrid(int frame, Frame& out, FrameStats& stats) {
   // The leaf that holds the frame: a leaf [a, b] covers a .. b - 1, its b starts the
   // next.
   while (!leaf_ || frame >= leaf_->segment.b) {
-    middle_.reset();  // its bytes go back to the analyses that come next
+    middle_.reset();  // their bytes go back to the analyses that come next
+    middle_reflections_.reset();
     const std::size_t before = stats.decisions.size();
     std::optional<SegmentAnalysis> next = recursion_->next_leaf(&stats.decisions);
     for (std::size_t i = before; i < stats.decisions.size(); ++i) {

@@ -35,7 +35,7 @@ struct FrameStats {
   // Diffuse hits of the re-traced pixels' mirror and glass rays, and those whose shading
   // came from the keyframes (DeriveStats).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
-                secondary_hits_from_reflections = 0;
+                secondary_hits_from_reflections = 0, secondary_hits_from_middle = 0;
   // Traced pixels shaded from the middle frame's records (DeriveStats::from_middle),
   // and the pixels traced ahead to derive the middle frame for them (on the segment's
   // first derived frame; its time is in this frame's).
@@ -116,6 +116,7 @@ class FrameSource {
   // Its records, while the leaf is derived (in turn with the segment analysis, whose
   // bytes they borrow: analysis_beyond_derive_bytes).
   std::unique_ptr<KeyframeReflections> middle_;
+  std::unique_ptr<KeyframeReflections> middle_reflections_;  // its mirror and glass hits
 };
 
 }  // namespace wt

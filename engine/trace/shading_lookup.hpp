@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,22 @@ struct SecondaryHit {
   std::uint16_t unused = 0;  // every byte set: records compare bit for bit
 };
 using SecondaryHits = std::vector<SecondaryHit>;
+
+// How a trace collects a frame's secondary hits (engine/trace/tracer.cpp): tile by tile
+// (kSecondaryHitTile pixels square, each tile's at most kTileSecondaryHits), a band of
+// kSecondaryHitBandTileRows tile rows apart before they join the list; and the bytes
+// such a band holds in a width-wide frame (each tile's list grown by doubling).
+inline constexpr int kSecondaryHitTile = 16;
+inline constexpr std::size_t kTileSecondaryHits =
+    2 * static_cast<std::size_t>(kSecondaryHitTile * kSecondaryHitTile);
+inline constexpr int kSecondaryHitBandTileRows = 4;
+inline std::size_t secondary_hits_band_bytes(int width) {
+  const std::size_t tiles_x =
+      static_cast<std::size_t>(std::max(width, 0) + kSecondaryHitTile - 1) /
+      kSecondaryHitTile;
+  return tiles_x * kSecondaryHitBandTileRows * 2 * kTileSecondaryHits *
+         sizeof(SecondaryHit);
+}
 
 namespace detail {
 inline float sign_of(float v) { return v < 0.0f ? -1.0f : 1.0f; }

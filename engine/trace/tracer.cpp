@@ -20,11 +20,11 @@
 namespace wt {
 
 namespace {
-constexpr int kTile = 16;  // tiles handed to threads
-// A keyframe's secondary hits (Tracer::trace): at most two a pixel in a tile; tiles
-// traced in bands of this many rows while they are kept.
-constexpr std::size_t kTileHits = 2 * kTile * kTile;
-constexpr int kBandTileRows = 4;
+constexpr int kTile = kSecondaryHitTile;  // tiles handed to threads
+// A frame's secondary hits (Tracer::trace): at most two a pixel in a tile; tiles traced
+// in bands of this many rows while they are kept (shading_lookup.hpp).
+constexpr std::size_t kTileHits = kTileSecondaryHits;
+constexpr int kBandTileRows = kSecondaryHitBandTileRows;
 constexpr int kBlock = 4;  // 4 x 4 pixels per 16-wide coherent packet
 
 // The scale on which the reference compares its first samples to decide whether a pixel
@@ -235,10 +235,8 @@ V3f Tracer::unshadowed_highlight(std::uint32_t id, const V3f& p, const V3f& n,
 }
 
 std::size_t Tracer::secondary_hits_trace_bytes(int width) {
-  const std::size_t tiles_x =
-      static_cast<std::size_t>(std::max(width, 0) + kTile - 1) / kTile;
   // Each tile's list at its cap and one pixel's hits past it, grown by doubling.
-  return tiles_x * kBandTileRows * 2 * kTileHits * sizeof(SecondaryHit);
+  return secondary_hits_band_bytes(width);
 }
 
 TraceStats Tracer::trace(Frame& frame, SecondaryHits* secondary_hits,
@@ -246,8 +244,10 @@ TraceStats Tracer::trace(Frame& frame, SecondaryHits* secondary_hits,
   return run(frame, nullptr, Pass::Shade, nullptr, secondary_hits, max_secondary_hits);
 }
 TraceStats Tracer::trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
-                                const ShadingLookup* lookup) const {
-  return run(frame, &mask, Pass::Shade, lookup);
+                                const ShadingLookup* lookup,
+                                SecondaryHits* secondary_hits,
+                                std::size_t max_secondary_hits) const {
+  return run(frame, &mask, Pass::Shade, lookup, secondary_hits, max_secondary_hits);
 }
 TraceStats Tracer::trace_reference(Frame& frame) const {
   return run(frame, nullptr, Pass::Reference);

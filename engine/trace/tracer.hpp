@@ -71,8 +71,12 @@ class Tracer {
   // Only where mask != 0; other pixels are left as they are. lookup (may be null): the
   // shading of diffuse points that mirror and glass rays hit, where it has them
   // (derived frames: their keyframes', engine/warp/keyframe_shading.hpp).
+  // secondary_hits (may be null): as trace()'s, the diffuse hits its mirror and glass
+  // rays shaded (not those the lookup gave), the first max_secondary_hits.
   TraceStats trace_masked(Frame& frame, const Plane<std::uint8_t>& mask,
-                          const ShadingLookup* lookup = nullptr) const;
+                          const ShadingLookup* lookup = nullptr,
+                          SecondaryHits* secondary_hits = nullptr,
+                          std::size_t max_secondary_hits = 0) const;
   // Adaptive supersampling; the G-buffer comes from the pixel centre.
   TraceStats trace_reference(Frame& frame) const;
   // Primary rays only: depth, id, material and normal, no shading (colour left as is).

@@ -12,12 +12,14 @@ namespace wt {
 KeyframeShading::KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
                                  const WarpOptions& options,
                                  const KeyframeShadingOptions& lookup,
-                                 const KeyframeReflections* middle)
+                                 const KeyframeReflections* middle,
+                                 const KeyframeReflections* middle_reflections)
     : retexture_(options.textures),
       // warp_shading demodulates image-mapped surfaces only with the tracer's albedo.
       images_demodulated_(static_cast<bool>(options.image_albedo)),
       options_(lookup),
-      middle_(middle) {
+      middle_(middle),
+      middle_reflections_(middle_reflections) {
   const float t =
       std::isfinite(time) ? static_cast<float>(std::clamp(time, 0.0, 1.0)) : 0.5f;
   const Frame* frames[2] = {&key_a, &key_b};
@@ -94,7 +96,16 @@ bool KeyframeShading::from_reflections(std::uint32_t id, const V3f& p, const V3f
 
 bool KeyframeShading::diffuse_part(std::uint32_t id, const V3f& p, const V3f& n,
                                    float footprint, V3f& shading) const {
-  return from_reflections(id, p, n, footprint, shading);
+  return from_reflections(id, p, n, footprint, shading) ||
+         (middle_reflections_ &&
+          middle_reflections_->sample(id, p, n, footprint, shading));
+}
+
+bool KeyframeShading::from_middle(std::uint32_t id, const V3f& p, const V3f& n,
+                                  float footprint, V3f& shading) const {
+  return (middle_reflections_ &&
+          middle_reflections_->sample(id, p, n, footprint, shading)) ||
+         (middle_ && middle_->sample(id, p, n, footprint, shading));
 }
 
 bool KeyframeShading::primary(std::uint32_t id, const V3f& p, const V3f& n,
@@ -121,16 +132,18 @@ bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
       seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
   // A record (the keyframes' reflections, the middle frame's traced pixels) is the
   // shading over the albedo, whatever the surface.
-  bool record = false, reflected = false;
+  bool record = false, reflected = false, middle = false;
   if (!weigh(value, seen, shading)) {
     reflected = from_reflections(id, p, n, footprint, shading);
-    if (!reflected && !(middle_ && middle_->sample(id, p, n, footprint, shading)))
-      return false;
+    // The middle frame's own mirror and glass hits first: the same kind of shading.
+    middle = !reflected && from_middle(id, p, n, footprint, shading);
+    if (!reflected && !middle) return false;
     record = true;
   }
   times_albedo = demodulated || record;
   found_.fetch_add(1, std::memory_order_relaxed);
   if (reflected) reflected_.fetch_add(1, std::memory_order_relaxed);
+  if (middle) from_middle_.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
 

@@ -8,9 +8,10 @@
 // keyframe's pixels show is looked up among the points their own mirror and glass rays
 // hit (Frame::reflections, engine/warp/keyframe_reflections.hpp), weighed the same way. A
 // point that neither keyframe saw (hidden, outside the view, seen from its other side) is
-// looked up among the segment's middle frame's records where they are given (its traced
-// pixels: engine/warp/middle_frame_records.hpp), else shaded by the tracer as before.
-// Those records also serve the derived frame's own holes (primary()): what neither
+// looked up among the segment's middle frame's records where they are given (the diffuse
+// hits its own mirror and glass rays shaded, then its traced pixels:
+// engine/warp/middle_frame_records.hpp), else shaded by the tracer as before. The traced
+// pixels' records also serve the derived frame's own holes (primary()): what neither
 // keyframe saw, the middle frame traced once for the whole segment.
 //
 // The keyframes' shading planes carry what the warp carries (warp_shading): the colour
@@ -44,10 +45,13 @@ class KeyframeShading final : public ShadingLookup {
   // key_a). options: the warp's, as the keyframes' shading planes were made with them
   // (warp_shading); a keyframe without a shading plane of its size serves only the
   // surfaces that are not re-textured, from its colour.
-  // middle (may be null): the records of the segment's middle frame's traced pixels.
+  // middle (may be null): the records of the segment's middle frame's traced pixels;
+  // middle_reflections (may be null): the diffuse hits its mirror and glass rays shaded,
+  // which serve the secondary hits only (they had the tracer's secondary light samples).
   KeyframeShading(const Frame& key_a, const Frame& key_b, double time,
                   const WarpOptions& options, const KeyframeShadingOptions& lookup = {},
-                  const KeyframeReflections* middle = nullptr);
+                  const KeyframeReflections* middle = nullptr,
+                  const KeyframeReflections* middle_reflections = nullptr);
 
   bool lookup(std::uint32_t id, const V3f& p, const V3f& n, float footprint, V3f& shading,
               bool& times_albedo) const override;
@@ -73,6 +77,11 @@ class KeyframeShading final : public ShadingLookup {
   std::uint64_t found_in_reflections() const {
     return reflected_.load(std::memory_order_relaxed);
   }
+  // ... and those the segment's middle frame held (its mirror and glass hits, or its
+  // traced pixels).
+  std::uint64_t found_in_middle() const {
+    return from_middle_.load(std::memory_order_relaxed);
+  }
 
  private:
   struct Key {
@@ -88,13 +97,17 @@ class KeyframeShading final : public ShadingLookup {
   // The keyframes' reflections at p, weighed by the frame's time.
   bool from_reflections(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
                         V3f& shading) const;
+  // The middle frame's mirror and glass hits at p, else its traced pixels' records.
+  bool from_middle(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
+                   V3f& shading) const;
 
   Key keys_[2];
   RetexturedObjects retexture_;
   bool images_demodulated_ = false;
   KeyframeShadingOptions options_;
   const KeyframeReflections* middle_ = nullptr;
-  mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0};
+  const KeyframeReflections* middle_reflections_ = nullptr;
+  mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0}, from_middle_{0};
   mutable std::atomic<std::uint64_t> primary_asked_{0}, primary_found_{0};
 };
 

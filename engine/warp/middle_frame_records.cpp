@@ -60,9 +60,20 @@ SecondaryHits middle_frame_records(const Frame& frame, const Scene& scene,
   return records;
 }
 
+std::size_t middle_frame_reflection_cap(int width, int height) {
+  return static_cast<std::size_t>(std::max(width, 0)) *
+         static_cast<std::size_t>(std::max(height, 0)) / 4;
+}
+
 std::size_t middle_frame_records_bytes(int width, int height) {
-  const std::size_t cap = middle_frame_record_cap(width, height);
-  return KeyframeReflections::bytes_for(cap) + KeyframeReflections::build_bytes(cap);
+  const std::size_t pixels = middle_frame_record_cap(width, height);
+  const std::size_t hits = middle_frame_reflection_cap(width, height);
+  // The hits while the frame is traced (a band of tiles' apart), then beside them the
+  // pixels' records and their sort, then the hits' sort.
+  return KeyframeReflections::bytes_for(pixels) + KeyframeReflections::bytes_for(hits) +
+         std::max({secondary_hits_band_bytes(width),
+                   KeyframeReflections::build_bytes(pixels),
+                   KeyframeReflections::build_bytes(hits)});
 }
 
 }  // namespace wt

@@ -26,6 +26,11 @@ namespace wt {
 // holes than that is split by the planner: PlacementOptions::split_hole_share).
 inline constexpr double kMiddleRecordShare = 0.25;
 std::size_t middle_frame_record_cap(int width, int height);
+// The middle frame's re-traced mirrors and glass: the diffuse hits of their rays that it
+// shaded (those its keyframes did not hold) serve the segment's other frames' mirror and
+// glass rays as a keyframe's reflections do, at most as many as a keyframe keeps (one for
+// every fourth pixel).
+std::size_t middle_frame_reflection_cap(int width, int height);
 
 // The records of frame's traced pixels (Frame::traced) on diffuse surfaces without an
 // image map, in raster order, at most max_records: the point (the pixel centre's ray at
@@ -35,8 +40,9 @@ SecondaryHits middle_frame_records(const Frame& frame, const Scene& scene,
                                    bool prefilter_textures, std::size_t max_records);
 
 // What the records of a width x height frame's middle frame hold at most, while they are
-// made and while they serve (KeyframeReflections of middle_frame_record_cap records and
-// its sort).
+// made and while they serve: the two KeyframeReflections (of middle_frame_record_cap
+// traced pixels and middle_frame_reflection_cap hits), the larger sort of the two, and
+// while the middle frame is traced, a band of tiles' hits.
 std::size_t middle_frame_records_bytes(int width, int height);
 
 }  // namespace wt

@@ -97,9 +97,20 @@ TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
   ASSERT_EQ(runs[0].size(), 25u);
   ASSERT_EQ(runs[1].size(), 25u);
   double from_middle = 0, ahead = 0;
+  std::uint64_t hits_from_middle = 0;
   for (std::size_t i = 0; i < runs[0].size(); ++i) {
     const nlohmann::json &m = runs[0][i], &t = runs[1][i];
     ASSERT_EQ(m["frame"], t["frame"]);
+    // The re-traced mirror and glass rays' diffuse hits: some from the middle frame (its
+    // own mirror and glass hits, or its pixels), counted among those from records.
+    if (m.contains("secondary_hits")) {
+      const nlohmann::json& h = m["secondary_hits"];
+      EXPECT_LE(h["from_middle"].get<std::uint64_t>(),
+                h["from_keyframes"].get<std::uint64_t>());
+      hits_from_middle += h["from_middle"].get<std::uint64_t>();
+      EXPECT_EQ(t["secondary_hits"]["from_middle"].get<std::uint64_t>(), 0u);
+      EXPECT_EQ(t["secondary_hits"]["diffuse"], h["diffuse"]);
+    }
     const double share = m["traced_share_from_middle"].get<double>();
     EXPECT_LE(share, m["traced_share"].get<double>()) << m.dump();
     EXPECT_EQ(t["traced_share_from_middle"].get<double>(), 0.0);
@@ -114,6 +125,7 @@ TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
     }
     ahead += traced_ahead;
   }
+  EXPECT_GT(hits_from_middle, 0u);
   EXPECT_GT(from_middle, 0.5 * ahead);  // the frames shade more than the middle traced
   EXPECT_NE(err[0].find("shaded from their segments' middle frames"), std::string::npos)
       << err[0];

@@ -9,6 +9,7 @@
 #include "engine/stream/derive_frame.hpp"
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/keyframe_reflections.hpp"
+#include "engine/warp/middle_frame_records.hpp"
 
 #include <gtest/gtest.h>
 
@@ -305,6 +306,77 @@ TEST(KeyframeShading, TheKeyframesReflectionsServeMostOfTheRestAlike) {
               n, diff / sum, worst);
   EXPECT_LT(diff / sum, 0.01);
   EXPECT_LT(worst, 0.25);
+}
+
+// The atrium's segment 50-75 (the mirror turns past what the keyframes' mirror rays saw)
+// at 160x120: the middle frame 62 derived first with its mirrors and glass re-traced
+// keeps the diffuse hits its rays shaded (DeriveOptions::secondary_hits), and frames 56
+// and 68 derived with them take a larger share of their hits from records, with the same
+// pixels traced, every other pixel and the G-buffer bit for bit the same, and the mirror
+// and glass pixels close to the frames derived without them.
+TEST(KeyframeShading, TheMiddleFramesMirrorAndGlassHitsServeTheSegmentsOtherFrames) {
+  const Scene scene = make_atrium();
+  const Tracer tracer = atrium_tracer(scene);
+  SecondaryHits hits_a, hits_b;
+  auto [a, b] = atrium_keyframes(tracer, 50, 75, &hits_a, &hits_b);
+  a.reflections = std::make_shared<const KeyframeReflections>(std::move(hits_a));
+  b.reflections = std::make_shared<const KeyframeReflections>(std::move(hits_b));
+  const CameraPath path = atrium_path();
+  DeriveOptions ahead = retracing_view_dependent(scene);
+  SecondaryHits hits_m;
+  ahead.secondary_hits = &hits_m;
+  ahead.max_secondary_hits = middle_frame_reflection_cap(160, 120);
+  DeriveStats sm;
+  const Frame middle =
+      derive_frame(62, path.pose(62).camera(160, 120), a, b, tracer, ahead, &sm);
+  // What the middle frame kept: hits its keyframes did not hold, at most the cap.
+  ASSERT_GT(hits_m.size(), 200u);
+  EXPECT_LE(hits_m.size(), ahead.max_secondary_hits);
+  EXPECT_LE(hits_m.size(), sm.secondary_hits - sm.secondary_hits_from_keyframes);
+  const KeyframeReflections kept(std::move(hits_m));
+  for (const int f : {56, 68}) {
+    const Camera cam = path.pose(f).camera(160, 120);
+    const DeriveOptions without = retracing_view_dependent(scene);
+    DeriveOptions with = without;
+    with.middle_reflections = &kept;
+    DeriveStats s0, s1;
+    const Frame f0 = derive_frame(f, cam, a, b, tracer, without, &s0);
+    const Frame f1 = derive_frame(f, cam, a, b, tracer, with, &s1);
+    ASSERT_EQ(s0.secondary_hits, s1.secondary_hits);
+    ASSERT_GT(s0.secondary_hits, 1000u);
+    const auto share = [](std::uint64_t n, std::uint64_t of) {
+      return static_cast<double>(n) / static_cast<double>(of);
+    };
+    const double before = share(s0.secondary_hits_from_keyframes, s0.secondary_hits);
+    const double after = share(s1.secondary_hits_from_keyframes, s1.secondary_hits);
+    EXPECT_EQ(s0.secondary_hits_from_middle, 0u);
+    EXPECT_GT(s1.secondary_hits_from_middle, 0u);
+    EXPECT_EQ(s1.secondary_hits_from_keyframes - s0.secondary_hits_from_keyframes,
+              s1.secondary_hits_from_middle);
+    EXPECT_EQ(std::memcmp(f0.traced.data(), f1.traced.data(), f0.traced.bytes()), 0);
+    EXPECT_EQ(std::memcmp(f0.depth.data(), f1.depth.data(), f0.depth.bytes()), 0);
+    EXPECT_EQ(std::memcmp(f0.id.data(), f1.id.data(), f0.id.bytes()), 0);
+    double diff = 0, sum = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < f0.color.size(); ++i) {
+      if (!f0.traced[i]) {
+        ASSERT_EQ(f0.color[i], f1.color[i]);
+        continue;
+      }
+      const V3f d = f1.color[i] - f0.color[i];
+      diff += std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+      sum += f0.color[i].x + f0.color[i].y + f0.color[i].z;
+      ++n;
+    }
+    std::printf(
+        "  frame %d: %llu diffuse hits, %.1f %% from records without the middle frame's, "
+        "%.1f %% with them; traced pixels' mean relative difference %.4f\n",
+        f, static_cast<unsigned long long>(s0.secondary_hits), 100.0 * before,
+        100.0 * after, diff / sum);
+    EXPECT_GT(after, before + 0.05);
+    ASSERT_GT(n, 500u);
+    EXPECT_LT(diff / sum, 0.01);
+  }
 }
 
 }  // namespace

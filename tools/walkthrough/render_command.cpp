@@ -190,11 +190,13 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
     std::fprintf(stderr,
                  "walkthrough: re-traced mirror and glass rays: %.1f %% of their %.2f M "
                  "diffuse hits shaded from the keyframes (%.1f %% from their "
-                 "reflections)\n",
+                 "reflections, %.1f %% from the segments' middle frames)\n",
                  100.0 * static_cast<double>(r.secondary_hits_from_keyframes) /
                      static_cast<double>(r.secondary_hits),
                  static_cast<double>(r.secondary_hits) * 1e-6,
                  100.0 * static_cast<double>(r.secondary_hits_from_reflections) /
+                     static_cast<double>(r.secondary_hits),
+                 100.0 * static_cast<double>(r.secondary_hits_from_middle) /
                      static_cast<double>(r.secondary_hits));
   if (r.middle_traced > 0)
     std::fprintf(stderr,
