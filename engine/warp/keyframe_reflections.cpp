@@ -59,6 +59,12 @@ bool finite(const V3f& v) {
 std::size_t table_size(std::size_t cells) {
   return std::bit_ceil(std::max<std::size_t>(cells + cells / 2, 16));
 }
+// The occupancy bits: eight per table slot (at most one in twelve set), in words.
+std::size_t occupancy_words(std::size_t slots) { return slots / 8; }
+// A key's bit: from its high half, which the slot (its low bits) does not use.
+std::size_t occupancy_bit(std::uint64_t key, std::size_t bits) {
+  return static_cast<std::size_t>(key >> 32) & (bits - 1);
+}
 
 }  // namespace
 
@@ -106,7 +112,8 @@ KeyframeReflections::KeyframeReflections(SecondaryHits hits) {
   for (std::size_t i = 0; i < kept; ++i)
     cells += i == 0 || order[i].first != order[i - 1].first;
   table_.assign(table_size(cells), Cell{});
-  const std::size_t mask = table_.size() - 1;
+  occupancy_.assign(occupancy_words(table_.size()), 0);
+  const std::size_t mask = table_.size() - 1, bits = occupancy_.size() * 64;
   for (std::size_t i = 0; i < kept;) {
     const std::uint64_t key = order[i].first;
     std::size_t j = i + 1;
@@ -114,11 +121,19 @@ KeyframeReflections::KeyframeReflections(SecondaryHits hits) {
     std::size_t slot = static_cast<std::size_t>(key) & mask;
     while (table_[slot].end != 0) slot = (slot + 1) & mask;
     table_[slot] = {key, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)};
+    const std::size_t bit = occupancy_bit(key, bits);
+    occupancy_[bit / 64] |= std::uint64_t{1} << (bit % 64);
     i = j;
   }
 }
 
+bool KeyframeReflections::may_hold(std::uint64_t key) const {
+  const std::size_t bit = occupancy_bit(key, occupancy_.size() * 64);
+  return occupancy_[bit / 64] >> (bit % 64) & 1;
+}
+
 const KeyframeReflections::Cell* KeyframeReflections::find(std::uint64_t key) const {
+  if (!may_hold(key)) return nullptr;
   const std::size_t mask = table_.size() - 1;
   for (std::size_t slot = static_cast<std::size_t>(key) & mask;;
        slot = (slot + 1) & mask) {
@@ -188,7 +203,8 @@ void KeyframeReflections::prefetch(const Cells& cells) const {
   for (int i = 0; i < cells.levels; ++i)
     if (occupied(cells, i))
       for (std::uint64_t key : cells.keys[i])
-        __builtin_prefetch(&table_[static_cast<std::size_t>(key) & mask]);
+        if (may_hold(key))
+          __builtin_prefetch(&table_[static_cast<std::size_t>(key) & mask]);
 }
 
 void KeyframeReflections::gather(std::uint32_t id, const Cells& cells, const V3f& p,
@@ -196,6 +212,9 @@ void KeyframeReflections::gather(std::uint32_t id, const Cells& cells, const V3f
   // Every cell's table slot fetched together, then the records of the cells found
   // fetched together, then summed in the order of the levels and cells: one probe after
   // another, each a cache miss in a table of a keyframe's records, was most of the time.
+  // Of the 23 cells a point asks on average, 2.5 hold records (the atrium's frames
+  // 50-69 at 640x480): the occupancy bits, a small array that stays in the cache, keep
+  // most of the others from reaching the table.
   prefetch(cells);
   const Cell* found[Cells::kLevels * 8];
   int count = 0;
@@ -260,11 +279,14 @@ bool KeyframeReflections::sample(std::uint32_t id, const V3f& p, const V3f& n,
 }
 
 std::size_t KeyframeReflections::bytes() const {
-  return hits_.capacity() * sizeof(SecondaryHit) + table_.capacity() * sizeof(Cell);
+  return hits_.capacity() * sizeof(SecondaryHit) + table_.capacity() * sizeof(Cell) +
+         occupancy_.capacity() * sizeof(std::uint64_t);
 }
 
 std::size_t KeyframeReflections::bytes_for(std::size_t hits) {
-  return hits * sizeof(SecondaryHit) + table_size(hits) * sizeof(Cell);
+  const std::size_t slots = table_size(hits);
+  return hits * sizeof(SecondaryHit) + slots * sizeof(Cell) +
+         occupancy_words(slots) * sizeof(std::uint64_t);
 }
 
 std::size_t KeyframeReflections::build_bytes(std::size_t hits) {

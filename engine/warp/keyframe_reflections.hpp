@@ -81,6 +81,8 @@ class KeyframeReflections {
     std::uint64_t key = 0;
     std::uint32_t begin = 0, end = 0;  // its records: hits_[begin, end)
   };
+  // False: no cell of this key holds records (true: one may).
+  bool may_hold(std::uint64_t key) const;
   const Cell* find(std::uint64_t key) const;
   // The records' sums so far, over levels in increasing order.
   struct Gathered {
@@ -96,9 +98,10 @@ class KeyframeReflections {
               Gathered& g) const;
   static bool resolve(const Gathered& g, V3f& shading);
 
-  SecondaryHits hits_;        // sorted by their cells' keys
-  std::vector<Cell> table_;   // open addressing, a power of two long; end == 0: empty
-  std::uint64_t levels_ = 0;  // bit L + 32: some record lies on level L
+  SecondaryHits hits_;       // sorted by their cells' keys
+  std::vector<Cell> table_;  // open addressing, a power of two long; end == 0: empty
+  std::vector<std::uint64_t> occupancy_;  // bit occupancy_bit(key): a cell of key is in
+  std::uint64_t levels_ = 0;              // bit L + 32: some record lies on level L
 };
 
 }  // namespace wt

@@ -172,6 +172,64 @@ TEST(KeyframeReflections, TheOrderOfTheRecordsChangesNoResult) {
   EXPECT_LE(a.bytes(), KeyframeReflections::bytes_for(hits.size()));
 }
 
+TEST(KeyframeReflections, ALargeTableFindsWhatEveryRecordWithinReachGives) {
+  // Twenty thousand records over 4 m^2 of floor, of two objects, a footprint of about
+  // 3 cm (levels within one of a 3 cm point's): most of the cells a point asks hold
+  // nothing (the occupancy bits keep them from the table). Each point's shading against
+  // the rule written out over every record: of its object, on its side, within the
+  // record's footprint, weighed by the tent; at least two, agreeing within a tenth.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  SecondaryHits hits;
+  for (int k = 0; k < 20000; ++k) {
+    const float v = 1.0f + 0.15f * u(rng);  // some agree within a tenth, some do not
+    const V3f n = k % 7 ? kUp : V3f(0.2f, 0.98f, 0).normalized();  // another side
+    hits.push_back(hit({2.0f * u(rng), 0.002f * u(rng), 2.0f * u(rng)},
+                       0.02f + 0.02f * u(rng), {v, v, 0.5f * v}, k % 3 ? 3u : 5u, n));
+  }
+  const KeyframeReflections r(hits);
+  int found = 0, missed = 0;
+  for (int k = 0; k < 4000; ++k) {
+    // Inside the floor and beyond its edges (where no cell holds anything).
+    const V3f p(2.4f * u(rng) - 0.2f, 0.001f, 2.4f * u(rng) - 0.2f);
+    const std::uint32_t id = k % 4 ? 3u : 5u;
+    V3f sum(0, 0, 0);
+    float weight = 0, lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    int count = 0;
+    for (const SecondaryHit& h : hits) {
+      // The records as the table holds them (half floats).
+      const SecondaryHit kept(h.position, h.normal(), h.id, h.footprint, h.shading());
+      if (kept.id != id ||
+          !(kept.normal().dot(kUp) >= KeyframeReflections::kMinNormalCosine))
+        continue;
+      const float d = (kept.position - p).length();
+      if (!(d < kept.footprint)) continue;
+      const float w = 1.0f - d / kept.footprint;
+      const V3f value = kept.shading();
+      sum += value * w;
+      weight += w;
+      lo = std::min(lo, value.x + value.y + value.z);
+      hi = std::max(hi, value.x + value.y + value.z);
+      ++count;
+    }
+    const bool expected = count >= KeyframeReflections::kMinRecords && weight > 0.0f &&
+                          !(hi - lo > KeyframeReflections::kMaxRange * hi);
+    V3f s;
+    const bool got = r.sample(id, p, kUp, 0.03f, s);
+    ASSERT_EQ(got, expected) << "point " << k << ": " << count << " records";
+    if (!got) {
+      ++missed;
+      continue;
+    }
+    ++found;
+    EXPECT_NEAR(s.x, sum.x / weight, 1e-5f);
+    EXPECT_NEAR(s.z, sum.z / weight, 1e-5f);
+  }
+  EXPECT_GT(found, 400);  // both outcomes are tried
+  EXPECT_GT(missed, 400);
+  EXPECT_LE(r.bytes(), KeyframeReflections::bytes_for(hits.size()));
+}
+
 TEST(KeyframeReflections, CellsComputedOnceGiveTheSameShadingBitForBit) {
   // Records of many sizes on two objects; points of known footprints sampled through
   // their cells (as a caller that samples two keyframes at one point does) and through
