@@ -104,14 +104,17 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p,
                                           const PlacementOptions& options) {
   const int w = p.width(), h = p.height();
   struct Count {
-    std::size_t pixels = 0, above_1jnd = 0, largest_group = 0;
+    std::size_t pixels = 0, above_1jnd = 0, largest_group = 0, masked = 0;
   };
   std::map<std::uint32_t, Count> objects;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (ignore[i] || id[i] == 0 ||
-        !is_view_dependent(static_cast<MaterialClass>(material[i])))
+    if (id[i] == 0 || !is_view_dependent(static_cast<MaterialClass>(material[i])))
       continue;
     Count& c = objects[id[i]];
+    if (ignore[i]) {
+      ++c.masked;
+      continue;
+    }
     ++c.pixels;
     if (p[i] >= 0.75f) ++c.above_1jnd;
   }
@@ -147,7 +150,9 @@ std::vector<std::uint32_t> select_objects(const Plane<float>& p,
   for (const auto& [obj, c] : objects)
     if (c.largest_group >= static_cast<std::size_t>(options.min_group) ||
         static_cast<double>(c.above_1jnd) >
-            options.object_share * static_cast<double>(c.pixels))
+            options.object_share * static_cast<double>(c.pixels) ||
+        static_cast<double>(c.masked) >
+            options.unjudged_share * static_cast<double>(c.pixels + c.masked))
       selected.push_back(obj);
   return selected;  // std::map iterates in id order: sorted
 }

@@ -25,6 +25,11 @@ struct PlacementOptions {
   double split_hole_share = 0.25;
   double object_share = 0.25;  // re-trace an object with more of its pixels above 1 JND
   int min_group = 16;          // ... or an 8-connected group this large above 2 JND
+  // ... or more of its pixels masked from the metric (holes and their margin) than this
+  // share: the metric cannot judge what the warps show of it, and it stands between
+  // traced pixels that show the highlight where m's eye sees it (a glossy torus the
+  // camera nears: the keyframes' pixels splatted apart, the holes between them traced).
+  double unjudged_share = 0.5;
   // Holes are masked with a margin: the metric's band filters spread a hole's edge over
   // several pixels, and what a hole shows is traced anyway.
   int hole_margin = 4;
@@ -103,7 +108,9 @@ std::size_t analysis_beyond_derive_bytes(int width, int height, int metric_threa
 
 // The ids of view-dependent objects to re-trace from a probability map at m and m's item
 // buffer: an 8-connected group of at least min_group of the object's pixels with
-// P >= 0.9375 (2 JND), or more than object_share of its pixels with P >= 0.75 (1 JND).
+// P >= 0.9375 (2 JND), or more than object_share of its pixels with P >= 0.75 (1 JND)
+// (of those not masked by `ignore`), or more than unjudged_share of all its pixels
+// masked.
 std::vector<std::uint32_t> select_objects(const Plane<float>& probability,
                                           const Plane<std::uint32_t>& id,
                                           const Plane<std::uint8_t>& material,

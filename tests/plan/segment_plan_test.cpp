@@ -62,14 +62,43 @@ TEST(SelectObjects, MoreThanObjectShareAboveOneJndSelects) {
   EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
 }
 
-TEST(SelectObjects, DiffuseObjectsAndMaskedPixelsAreNeverSelected) {
+TEST(SelectObjects, DiffuseObjectsAreNeverSelectedAndMaskedPixelsDoNotCount) {
   PlacementOptions o;
   Maps m;
   block(m, 0, 0, 20, 20, 2, kDiffuse, 1.0f);
-  block(m, 20, 0, 20, 20, 5, kMirror, 1.0f);
+  block(m, 20, 0, 20, 20, 5, kMirror, 0.0f);
+  // The masked rows of the mirror (e.g. holes) are above 2 JND: they do not count.
+  for (int y = 0; y < 8; ++y)
+    for (int x = 20; x < 40; ++x) {
+      m.p(x, y) = 1.0f;
+      m.ignore(x, y) = 1;
+    }
   for (int y = 0; y < 20; ++y)
-    for (int x = 20; x < 40; ++x) m.ignore(x, y) = 1;  // e.g. holes
+    for (int x = 0; x < 20; ++x) m.ignore(x, y) = 1;  // the diffuse object all masked
   EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
+}
+
+TEST(SelectObjects, AnObjectMostlyMaskedFromTheMetricIsReTraced) {
+  // A view-dependent object whose pixels are mostly holes or their margin (a glossy
+  // torus the camera nears: the keyframes' pixels splatted apart, the holes between
+  // them traced with the highlight where the frame's eye sees it): the metric cannot
+  // judge what the warps show of it.
+  PlacementOptions o;
+  Maps m;
+  block(m, 0, 0, 20, 10, 9, kMirror, 0.0f);  // 200 pixels, no visible difference
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 20; ++x) m.ignore(x, y) = 1;  // half masked: still judged
+  EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
+  m.ignore(0, 5) = 1;  // one more: more than half
+  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o),
+            (std::vector<std::uint32_t>{9}));
+  o.unjudged_share = 0.6;
+  EXPECT_TRUE(select_objects(m.p, m.id, m.material, m.ignore, o).empty());
+  o.unjudged_share = 0.5;
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 20; ++x) m.ignore(x, y) = 1;  // all of it masked
+  EXPECT_EQ(select_objects(m.p, m.id, m.material, m.ignore, o),
+            (std::vector<std::uint32_t>{9}));
 }
 
 class CornellPlan : public ::testing::Test {

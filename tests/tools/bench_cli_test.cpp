@@ -170,6 +170,21 @@ TEST_F(BenchCli, QuickRunGivesOneFiniteRowPerMode) {
       << "the table goes to stdout too";
   EXPECT_TRUE(is_png(out + "/bench.png"));
   EXPECT_FALSE(fs::exists(out + "/bench.png.tmp"));
+
+  // The planner's outcome beside the one-sample trace's (with the same antialiasing)
+  // over the same frames: what the derived frames add to it.
+  EXPECT_NE(md.find("`trace+filter` row's"), std::string::npos) << md;
+  const Csv segments = read_csv(out + "/hybrid/segments.csv");
+  ASSERT_FALSE(segments.rows.empty());
+  for (const auto& row : segments.rows) {
+    const double actual = number(row, "actual_share_above_1jnd"),
+                 trace = number(row, "trace_share_above_1jnd"),
+                 added = number(row, "added_share_above_1jnd");
+    ASSERT_TRUE(std::isfinite(trace) && std::isfinite(added)) << row.at("a");
+    EXPECT_GE(trace, 0);
+    EXPECT_LE(trace, 1);
+    EXPECT_NEAR(added, actual - trace, 1e-6);  // each printed to 6 digits
+  }
 }
 
 // The table's PSNR against brute force: the kept frames read back and the mean squared

@@ -71,6 +71,7 @@ struct BenchSettings {
   bool quick = false, keep_frames = false, no_plot = false;
   std::vector<std::string> only;  // --modes: the modes to render (empty: all)
   std::string reuse_reference;    // --reuse-reference: an earlier bench's folder
+  std::string light_cache;        // --light-cache: every child's (empty: none)
   bool frames_given = false, size_given = false;
 };
 
@@ -187,6 +188,7 @@ int run_bench(BenchSettings s) {
                                   "--out",     (mode_dir / "%04d.exr").string(),
                                   "--quiet"};
     if (stats) a.insert(a.end(), {"--stats", (mode_dir / "stats.jsonl").string()});
+    if (!s.light_cache.empty()) a.insert(a.end(), {"--light-cache", s.light_cache});
     return a;
   };
   auto run_render = [&](const std::string& name, std::vector<std::string> args) {
@@ -230,6 +232,16 @@ int run_bench(BenchSettings s) {
                                   "--out",
                                   (setup_dir / "%04d.exr").string(),
                                   "--quiet"};
+    if (!s.light_cache.empty()) {
+      // Once to keep the light (if it is not kept yet), then the setup that loads it.
+      a.insert(a.end(), {"--light-cache", s.light_cache});
+      std::fprintf(stderr, "bench: scene setup, the light kept in %s ...",
+                   s.light_cache.c_str());
+      const ChildRun first = run_render("setup", a);
+      std::fprintf(stderr, " %.2f s\n", first.wall_seconds);
+      report.light_cache = s.light_cache;
+      report.setup_computing_seconds = first.wall_seconds;
+    }
     std::fprintf(stderr, "bench: scene setup (one 8x8 frame) ...");
     const ChildRun r = run_render("setup", a);
     std::fprintf(stderr, " %.2f s\n", r.wall_seconds);
@@ -298,13 +310,22 @@ int run_bench(BenchSettings s) {
                            range.first, range.last, viewing, metric_threads);
   report.rows[0].error.psnr_db = report.rows[0].error.min_psnr_db =
       99;  // identical by definition
+  for (std::size_t m = 1; m < specs.size(); ++m) report.rows[m].error = errors[m - 1];
+  // What the hybrid's derived frames add to the one-sample trace's error is what its
+  // planner estimates: the trace with the same antialiasing where the bench has it.
+  const std::vector<double>* trace_shares = nullptr;
+  for (const char* baseline : {"trace+filter", "trace"})
+    for (std::size_t m = 1; m < specs.size() && !trace_shares; ++m)
+      if (report.rows[m].mode == baseline) {
+        trace_shares = &report.rows[m].error.frame_shares;
+        report.planner_baseline = baseline;
+      }
   for (std::size_t m = 1; m < specs.size(); ++m) {
     BenchRow& row = report.rows[m];
-    row.error = errors[m - 1];
     if (row.stages.frames > row.stages.keyframes &&
         row.options.find("hybrid") != std::string::npos) {
       row.planner = planner_agreement((dir / row.mode / "stats.jsonl").string(),
-                                      range.first, row.error.frame_shares);
+                                      range.first, row.error.frame_shares, trace_shares);
       write_segments_csv((dir / row.mode / "segments.csv").string(), row.planner);
     }
   }
@@ -396,6 +417,10 @@ void add_bench_command(CLI::App& app, int* status) {
   cmd->add_option("--reuse-reference", s.reuse_reference,
                   "take the reference from an earlier bench's folder (run with "
                   "--keep-frames, same walkthrough, size, frames, fps and threads)");
+  cmd->add_option("--light-cache", s.light_cache,
+                  "every child keeps and loads the scene's indirect light in this folder "
+                  "(render --light-cache): the modes' times then leave out its gather, "
+                  "as a render farm's or a repeated render's do");
   cmd->callback([settings, status] { *status = run_bench(*settings); });
 }
 

@@ -191,7 +191,14 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
     << fixed(r.setup_seconds, 2)
     << " s here as measured by a run that renders one 8x8 frame, and the neighbours past "
        "the "
-       "range that the filter needs). Every mode but the reference writes its frames as "
+       "range that the filter needs)"
+    << (r.light_cache.empty()
+            ? std::string(".")
+            : "; every mode loads the scene's indirect light from the light cache `" +
+                  r.light_cache +
+                  "` (the first setup run, which kept it there unless it was kept " +
+                  "already, took " + fixed(r.setup_computing_seconds, 2) + " s).")
+    << " Every mode but the reference writes its frames as "
        "colour-only EXR (`--exr-channels color`: what the scoring reads); with all the "
        "channels a frame also pays its pixel flow and about 60 ms more of writing at "
        "640x480 (the conference room: 75 against 15 ms a frame on the output thread), "
@@ -230,17 +237,25 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
            "way between the warps, against the second warp, "
            "`segment.expected_share_above_1jnd`) and the mean share of its derived "
            "frames against the reference, with each figure's correlation with the "
-           "outcome. Per segment in `<mode>/segments.csv`.\n\n"
+           "outcome. The estimate counts holes and re-traced objects as the trace's, "
+           "and no comparison of two one-sample warps sees what every one-sample frame "
+           "gets wrong: the last columns are the "
+        << (r.planner_baseline.empty() ? std::string("one-sample trace's")
+                                       : "`" + r.planner_baseline + "` row's")
+        << " share over the same frames and what the derived frames add to it, with "
+           "the estimate's correlation with that. Per segment in "
+           "`<mode>/segments.csv`.\n\n"
         << "| mode | segments | warps' difference, mean | correlation | expected, mean | "
-           "correlation | actual, mean |\n"
-        << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+           "correlation | actual, mean | trace, mean | added, mean | correlation |\n"
+        << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
       planner_header = true;
     }
-    double pred = 0, act = 0, expected = 0;
-    std::size_t with_expected = 0;
+    double pred = 0, act = 0, expected = 0, trace = 0;
+    std::size_t with_expected = 0, with_trace = 0;
     for (const SegmentOutcome& s : p.segments) {
       pred += s.predicted, act += s.actual;
       if (s.expected >= 0) expected += s.expected, ++with_expected;
+      if (s.trace >= 0) trace += s.trace, ++with_trace;
     }
     const double n = static_cast<double>(p.segments.size());
     const std::string none = "-";
@@ -251,7 +266,14 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
               ? fixed(100 * expected / static_cast<double>(with_expected), 2) + " %"
               : none)
       << " | " << (with_expected >= 3 ? fixed(p.expected_correlation, 2) : none) << " | "
-      << fixed(100 * act / n, 2) << " % |\n";
+      << fixed(100 * act / n, 2) << " % | ";
+    if (with_trace == p.segments.size())
+      o << fixed(100 * trace / n, 2) << " % | " << fixed(100 * (act - trace) / n, 2)
+        << " % | "
+        << (with_expected >= 3 && with_trace >= 3 ? fixed(p.added_correlation, 2) : none)
+        << " |\n";
+    else
+      o << "- | - | - |\n";
   }
   o << "\n" << goals(r) << "\n" << plot_note << "\n";
   write_text(path, o.str());
@@ -260,10 +282,12 @@ void write_bench_markdown(const std::string& path, const BenchReport& r,
 void write_segments_csv(const std::string& path, const PlannerAgreement& p) {
   std::ostringstream o;
   o << "a,b,frames,predicted_share_above_1jnd,actual_share_above_1jnd,"
-       "expected_share_above_1jnd\n";
+       "expected_share_above_1jnd,trace_share_above_1jnd,added_share_above_1jnd\n";
   for (const SegmentOutcome& s : p.segments)
     o << s.a << ',' << s.b << ',' << s.frames << ',' << general(s.predicted) << ','
-      << general(s.actual) << ',' << (s.expected >= 0 ? general(s.expected) : "") << '\n';
+      << general(s.actual) << ',' << (s.expected >= 0 ? general(s.expected) : "") << ','
+      << (s.trace >= 0 ? general(s.trace) : "") << ','
+      << (s.trace >= 0 ? general(s.added()) : "") << '\n';
   write_text(path, o.str());
 }
 

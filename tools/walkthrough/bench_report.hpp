@@ -25,8 +25,15 @@ struct BenchRow {
 
 struct BenchReport {
   std::string scene, frames_text;
+  // The mode whose frames the planner's outcome is measured from (trace+filter, else
+  // trace; empty: neither was rendered).
+  std::string planner_baseline;
   int frames = 0, width = 0, height = 0, threads = 0;
   double setup_seconds = 0, setup_peak_rss_mb = 0;  // a run that only loads the scene
+  // --light-cache: the folder every child keeps the light in, and the setup run's time
+  // when it computed the light (setup_seconds is then one that loads it).
+  std::string light_cache;
+  double setup_computing_seconds = 0;
   double bench_rss_mb =
       0;  // this process's resident set before its children (bounds what they inherit)
   std::string viewing;         // describe() of the evaluation's viewing conditions

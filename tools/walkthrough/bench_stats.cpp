@@ -69,7 +69,9 @@ StageFigures read_stage_figures(const std::string& path, int expected_frames) {
 }
 
 PlannerAgreement planner_agreement(const std::string& path, int first,
-                                   const std::vector<double>& shares) {
+                                   const std::vector<double>& shares,
+                                   const std::vector<double>* trace_shares) {
+  const bool traced = trace_shares && trace_shares->size() == shares.size();
   std::ifstream in(path);
   if (!in) throw Error("'" + path + "': cannot open the stats");
   PlannerAgreement r;
@@ -84,18 +86,23 @@ PlannerAgreement planner_agreement(const std::string& path, int first,
     if (frame < first || k >= shares.size()) continue;
     if (r.segments.empty() || r.segments.back().a != a || r.segments.back().b != b)
       r.segments.push_back({a, b, 0, seg.value("share_above_1jnd", 0.0), 0.0,
-                            seg.value("expected_share_above_1jnd", -1.0)});
+                            seg.value("expected_share_above_1jnd", -1.0),
+                            traced ? 0.0 : -1.0});
     SegmentOutcome& s = r.segments.back();
     s.actual += shares[k];
+    if (traced) s.trace += (*trace_shares)[k];
     ++s.frames;
   }
-  for (SegmentOutcome& s : r.segments) s.actual /= s.frames;
+  for (SegmentOutcome& s : r.segments) {
+    s.actual /= s.frames;
+    if (traced) s.trace /= s.frames;
+  }
   // Pearson's correlation of a figure of the segments with their outcome, over those
   // that have it (0 with fewer than 3).
-  auto correlation = [&](auto figure) {
+  auto correlation = [&](auto figure, auto outcome) {
     std::vector<std::pair<double, double>> xy;
     for (const SegmentOutcome& s : r.segments)
-      if (figure(s) >= 0) xy.emplace_back(figure(s), s.actual);
+      if (figure(s) >= 0) xy.emplace_back(figure(s), outcome(s));
     if (xy.size() < 3) return 0.0;
     const double n = static_cast<double>(xy.size());
     double mx = 0, my = 0;
@@ -108,9 +115,14 @@ PlannerAgreement planner_agreement(const std::string& path, int first,
     }
     return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
   };
-  r.correlation = correlation([](const SegmentOutcome& s) { return s.predicted; });
+  const auto actual = [](const SegmentOutcome& s) { return s.actual; };
+  r.correlation =
+      correlation([](const SegmentOutcome& s) { return s.predicted; }, actual);
   r.expected_correlation =
-      correlation([](const SegmentOutcome& s) { return s.expected; });
+      correlation([](const SegmentOutcome& s) { return s.expected; }, actual);
+  if (traced)
+    r.added_correlation = correlation([](const SegmentOutcome& s) { return s.expected; },
+                                      [](const SegmentOutcome& s) { return s.added(); });
   return r;
 }
 
