@@ -9,6 +9,7 @@ wt_library(wt_io
   scene_source.cpp
   video_stream.cpp
   encoder_process.cpp
-  file_fingerprint.cpp)
-target_link_libraries(wt_io PUBLIC wt_scene OpenEXR::OpenEXR PNG::PNG
+  file_fingerprint.cpp
+  light_cache_folder.cpp)
+target_link_libraries(wt_io PUBLIC wt_scene wt_trace OpenEXR::OpenEXR PNG::PNG
   PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)

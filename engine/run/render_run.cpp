@@ -21,6 +21,7 @@
 #include "engine/util/timing.hpp"
 #include "io/atomic_file.hpp"
 #include "io/exr_io.hpp"
+#include "io/light_cache_folder.hpp"
 #include "io/output_pattern.hpp"
 #include "io/png_io.hpp"
 #include "io/scene_source.hpp"
@@ -104,6 +105,7 @@ struct RenderRun::State {
   MemoryPlan memory;
   std::unique_ptr<MemoryAccount> account;
   std::unique_ptr<AccountedBytes> scene_bytes, lighting_bytes, lighting_setup_bytes;
+  std::unique_ptr<LightCacheFolder> light_cache;  // before the tracer that uses it
   std::unique_ptr<Tracer> tracer;
   ViewingConditions viewing;
   FrameSelection selection;  // the frames to write
@@ -271,6 +273,10 @@ RenderRun::RenderRun(const RunOptions& options, const SetupHooks& stages)
       st.account.get(),
       std::max<std::int64_t>(0, shape.lighting_setup_bytes - shape.lighting_bytes),
       "the lighting's set-up");
+  if (!o.light_cache.empty()) {
+    st.light_cache = std::make_unique<LightCacheFolder>(o.light_cache);
+    topt.light_cache = st.light_cache.get();
+  }
   begins("building the BVH and the lighting");
   st.tracer = std::make_unique<Tracer>(
       st.source.scene, topt,
@@ -351,6 +357,7 @@ void RenderRun::fill_setup(int first, int last, double load_seconds) {
     setup.bvh_bytes = st.tracer->embree().bytes();
     setup.bvh_build_peak_bytes = st.tracer->embree().build_peak_bytes();
     setup.light_samples = st.tracer->light_sample_count();
+    setup.light_cache = st.tracer->light_cache_report();
     if (const TextureMaps* maps = st.tracer->texture_maps()) {
       std::size_t loaded = 0;
       for (std::size_t k = 0; k < maps->size(); ++k) loaded += maps->loaded(k);

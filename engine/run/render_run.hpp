@@ -73,8 +73,11 @@ struct RunOptions {
   bool y4m_420 = false;
   std::string video_file;
   std::string stats_file;  // per-frame statistics as JSON lines; empty: none
-  bool resume = false;     // keep the frames on disk that this run would make
-  bool overwrite = true;   // without resume: false refuses a range with existing files
+  // The folder where the scene's indirect light is kept between runs
+  // (io/light_cache_folder.hpp); empty: computed every run. The frames are the same.
+  std::string light_cache;
+  bool resume = false;    // keep the frames on disk that this run would make
+  bool overwrite = true;  // without resume: false refuses a range with existing files
 };
 
 // What the run has set up, once the tracer is built and before the first frame.
@@ -95,6 +98,7 @@ struct RunSetup {
   std::string viewing;       // the metric's conditions (hybrid only; empty otherwise)
   std::string light;         // what --light did to the scene, and why; empty: nothing
   std::string textures;      // the texture maps and their cache; empty: none
+  std::string light_cache;   // what the light cache did (Tracer); empty: none given
   int first_missing = 0;     // with resume: the first frame to render
   int kept = 0;              // with resume: frames of the selection kept
   std::string fingerprint;   // this run's (run_fingerprint.hpp), in every frame it writes

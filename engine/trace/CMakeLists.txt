@@ -4,5 +4,6 @@ wt_library(wt_trace
   direct_light.cpp
   indirect_light.cpp
   integrator.cpp
-  tracer.cpp)
+  tracer.cpp
+  light_cache.cpp)
 target_link_libraries(wt_trace PUBLIC wt_texture wt_budgets embree)

@@ -3,12 +3,14 @@
 #include "engine/texture/pattern.hpp"
 #include "engine/trace/sampling.hpp"
 #include "engine/trace/single_ray.hpp"
+#include "engine/util/error.hpp"
 #include "engine/util/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <unordered_map>
 
 namespace wt {
@@ -308,15 +310,14 @@ void smooth(const std::vector<PointRef>& pts, float cell, std::vector<V3f>& valu
 }
 }  // namespace
 
-IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
-                             int threads, const TextureMaps* maps)
-    : scene_(scene) {
-  const float cell = std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
-  stores_.resize(scene.objects.size());
-  values_.resize(scene.objects.size());
-  std::vector<std::vector<PointRef>> points(scene.objects.size());
+namespace {
+// Every object's store (its lattices) from the geometry alone; its points into points.
+void lay_out(const Scene& scene, float cell, std::vector<IndirectLight::Store>& stores,
+             std::vector<std::vector<PointRef>>& points) {
+  stores.resize(scene.objects.size());
+  points.resize(scene.objects.size());
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-    Store& st = stores_[o];
+    IndirectLight::Store& st = stores[o];
     const Mesh& m = scene.objects[o];
     st.cells.resize(m.triangle_count());
     st.offset.resize(m.triangle_count());
@@ -332,6 +333,45 @@ IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_poin
       st.lattice_points += lattice_index(n, 0, n) + 1;
     }
     points[o] = make_points(m, st);
+  }
+}
+
+float cell_of(const Scene& scene) {
+  return std::max(scene.bounds().size().length() * kCellShare, 1e-6f);
+}
+}  // namespace
+
+IndirectLight::IndirectLight(const Scene& scene, Values stored) : scene_(scene) {
+  std::vector<std::vector<PointRef>> points;
+  lay_out(scene, cell_of(scene), stores_, points);
+  if (stored.values.size() != scene.objects.size())
+    throw Error("the stored indirect light has " + std::to_string(stored.values.size()) +
+                " objects, the scene " + std::to_string(scene.objects.size()));
+  for (std::size_t o = 0; o < points.size(); ++o) {
+    if (stored.values[o].size() != 2 * points[o].size())
+      throw Error("the stored indirect light of object " + std::to_string(o + 1) +
+                  " has " + std::to_string(stored.values[o].size()) + " values, its " +
+                  std::to_string(points[o].size()) + " points need twice as many");
+    for (const V3f& v : stored.values[o])
+      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        throw Error("the stored indirect light of object " + std::to_string(o + 1) +
+                    " holds a value that is not finite");
+    points_ += points[o].size();
+  }
+  values_ = std::move(stored.values);
+  rays_per_point_ = stored.rays_per_point;
+  bounces_ = stored.bounces;
+  last_change_ = stored.last_change;
+}
+
+IndirectLight::IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point,
+                             int threads, const TextureMaps* maps)
+    : scene_(scene) {
+  const float cell = cell_of(scene);
+  std::vector<std::vector<PointRef>> points;
+  lay_out(scene, cell, stores_, points);
+  values_.resize(scene.objects.size());
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     values_[o].assign(2 * points[o].size(), V3f(0, 0, 0));
     points_ += points[o].size();
   }

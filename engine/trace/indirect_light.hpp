@@ -10,8 +10,8 @@
 // walls of two triangles, like the Cornell box) a lattice of points inside the triangle,
 // so that large surfaces still get a smoothly varying indirect light. The geometry that
 // is traced is left as it is (no T-junction cracks).
-#include "engine/trace/direct_light.hpp"
 #include "engine/texture/texture_maps.hpp"
+#include "engine/trace/direct_light.hpp"
 #include "engine/trace/surface.hpp"
 
 #include <embree3/rtcore.h>
@@ -27,6 +27,19 @@ class IndirectLight {
   // maps: the scene's texture maps (null: none), whose mean colours the bounces see.
   IndirectLight(const Scene& scene, RTCScene rtc, int rays_per_point, int threads,
                 const TextureMaps* maps = nullptr);
+  // What the gather computes for a scene, all that a light cache keeps: the values of
+  // every object's points (the layout follows from the geometry) and the gather's
+  // figures.
+  struct Values {
+    std::vector<std::vector<V3f>> values;  // [object][2 * point + side]
+    int rays_per_point = 0, bounces = 0;
+    double last_change = 0.0;
+  };
+  // The store of values computed before for this scene (engine/trace/light_cache.hpp),
+  // bit for bit what the gather gave. Throws wt::Error when they do not fit its layout
+  // (another object count, another number of points on an object) or are not finite.
+  IndirectLight(const Scene& scene, Values stored);
+  Values values() const { return {values_, rays_per_point_, bounces_, last_change_}; }
   V3f irradiance(const SurfacePoint& s) const;
   std::size_t point_count() const { return points_; }
   int rays_per_point() const { return rays_per_point_; }

@@ -8,6 +8,8 @@
 #include "engine/trace/embree_scene.hpp"
 #include "engine/trace/indirect_light.hpp"
 #include "engine/trace/integrator.hpp"
+#include "engine/trace/light_cache.hpp"
+#include "engine/util/error.hpp"
 #include "engine/util/parallel.hpp"
 
 #include <array>
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace wt {
@@ -153,8 +156,7 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
     maps.threads = options.threads;
     textures_ = std::make_unique<TextureMaps>(scene.texture_files, maps);
   }
-  indirect_ = std::make_unique<IndirectLight>(
-      scene, embree_->handle(), options.indirect_rays, options.threads, textures_.get());
+  build_indirect_light();
   integrator_ = std::make_unique<Integrator>(
       scene, embree_->handle(), *direct_,
       secondary_direct_ ? *secondary_direct_ : *direct_, *indirect_, options.max_depth,
@@ -164,6 +166,34 @@ Tracer::Tracer(const Scene& scene, const TraceOptions& options, MemoryAccount* a
 }
 
 Tracer::~Tracer() = default;
+
+void Tracer::build_indirect_light() {
+  const TraceOptions& o = options_;
+  LightCache* cache = o.indirect_rays > 0 ? o.light_cache : nullptr;
+  auto compute = [&] {
+    indirect_ = std::make_unique<IndirectLight>(
+        scene_, embree_->handle(), o.indirect_rays, o.threads, textures_.get());
+  };
+  if (!cache) return compute();
+  const std::uint64_t key = light_cache_key(scene_, o.indirect_rays, textures_.get());
+  const std::string where = cache->where(key);
+  std::string problem;
+  if (std::optional<IndirectLight::Values> kept = cache->load(key, problem)) {
+    try {
+      indirect_ = std::make_unique<IndirectLight>(scene_, std::move(*kept));
+      light_cache_report_ = "loaded from " + where;
+      return;
+    } catch (const Error& e) {
+      problem = "'" + where + "' does not fit the scene (" + e.what() + ")";
+    }
+  }
+  compute();
+  std::string kept_problem;
+  const bool kept = cache->store(key, indirect_->values(), kept_problem);
+  light_cache_report_ =
+      (problem.empty() ? "" : problem + "; ") +
+      (kept ? "computed, kept in " + where : "computed, not kept (" + kept_problem + ")");
+}
 
 std::int64_t texture_plan_bytes(const Scene& scene, const TraceOptions& options) {
   if (scene.texture_files.empty()) return 0;

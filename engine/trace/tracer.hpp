@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
 
 namespace wt {
 
@@ -19,6 +20,7 @@ class MemoryAccount;
 class EmbreeScene;
 class DirectLight;
 class IndirectLight;
+class LightCache;
 class Integrator;
 class TextureMaps;
 
@@ -43,6 +45,9 @@ struct TraceOptions {
   // The cap of the texture maps' tile cache (budgets/ sizes it; the images do not change
   // with it, only how often tiles are re-read).
   std::size_t texture_cache_bytes = std::size_t{64} << 20;
+  // Where the indirect light is kept between runs (null: computed every time). The
+  // tracer loads it when kept for this scene, else computes and keeps it.
+  LightCache* light_cache = nullptr;
 };
 
 struct TraceStats {
@@ -119,6 +124,10 @@ class Tracer {
   double setup_seconds() const { return setup_seconds_; }
   int light_sample_count() const;
   const IndirectLight& indirect_light() const { return *indirect_; }
+  // What the light cache did (TraceOptions::light_cache): "loaded from F", "computed,
+  // kept in F", and why a kept file was not used or a new one not kept; empty without
+  // a cache.
+  const std::string& light_cache_report() const { return light_cache_report_; }
   const TextureMaps* texture_maps() const { return textures_.get(); }
   // The bytes of the light samples and the indirect light store (the BVH is counted
   // through Embree's memory monitor).
@@ -145,7 +154,9 @@ class Tracer {
   std::unique_ptr<TextureMaps> textures_;          // null: the scene has none
   std::unique_ptr<IndirectLight> indirect_;
   std::unique_ptr<Integrator> integrator_;
+  void build_indirect_light();  // computed, or loaded from options_.light_cache
   double setup_seconds_ = 0;
+  std::string light_cache_report_;
 };
 
 }  // namespace wt

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -94,8 +95,8 @@ TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
            "f 1/1 2/2 3/3 4/4\nf 5/1 8/2 7/3 6/4\nf 1/1 5/2 6/3 2/4\nf 2/1 6/2 7/3 3/4\n"
            "f 3/1 7/2 8/3 4/4\nf 4/1 8/2 5/3 1/4\n";
   }
-  const std::string common = "render --scene " + out("room.obj") +
-                             " --size 96x72 --frames 0-5 --out ";
+  const std::string common =
+      "render --scene " + out("room.obj") + " --size 96x72 --frames 0-5 --out ";
   const CommandResult small = run(common + out("small/%04d.exr") + " --memory 256M");
   ASSERT_EQ(small.status, 0) << small.output;
   EXPECT_NE(small.output.find("textures: 1 of 1 map_Kd images read"), std::string::npos)
@@ -122,6 +123,48 @@ TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
 // A room whose only light is a dim lamp (Ke 0.3 on 0.25 m^2, as the lava of the
 // downloaded voxel scene): auto adds the default ceiling lights and says so; --light
 // scene keeps it as the file says, near black. The truth: the frames' mean brightness.
+// The scene's indirect light kept between runs: the second run (and one that names the
+// folder by $WALKTHROUGH_LIGHT_CACHE) loads it, says so, and writes the same files byte
+// for byte (the folder is not one of the options that make the pixels); without the
+// option the report says nothing of a cache.
+TEST_F(RenderCli, AKeptLightCacheGivesTheSameFrames) {
+  const std::string common = "render --scene cornell --size 32x24 --frames 0-3 --out ";
+  const CommandResult plain = run(common + out("plain/%04d.png"));
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  EXPECT_EQ(plain.output.find("light cache"), std::string::npos) << plain.output;
+  const std::string cache = " --light-cache " + out("cache");
+  const CommandResult first = run(common + out("first/%04d.png") + cache);
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(
+      first.output.find("light cache: computed, kept in " + out("cache") + "/light-"),
+      std::string::npos)
+      << first.output;
+  const CommandResult second = run(common + out("second/%04d.png") + cache);
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_NE(second.output.find("light cache: loaded from " + out("cache") + "/light-"),
+            std::string::npos)
+      << second.output;
+  ::setenv("WALKTHROUGH_LIGHT_CACHE", out("cache").c_str(), 1);
+  const CommandResult by_env = run(common + out("env/%04d.png"));
+  ::unsetenv("WALKTHROUGH_LIGHT_CACHE");
+  ASSERT_EQ(by_env.status, 0) << by_env.output;
+  EXPECT_NE(by_env.output.find("light cache: loaded from"), std::string::npos)
+      << by_env.output;
+  auto bytes = [&](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (int f = 0; f <= 3; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof name, "/%04d.png", f);
+    const std::string want = bytes(out("plain") + name);
+    ASSERT_FALSE(want.empty());
+    EXPECT_EQ(bytes(out("first") + name), want) << f;
+    EXPECT_EQ(bytes(out("second") + name), want) << f;
+    EXPECT_EQ(bytes(out("env") + name), want) << f;
+  }
+}
+
 TEST_F(RenderCli, ADimSceneGetsTheDefaultLightAndSaysSo) {
   {
     std::ofstream mtl(out("room.mtl"));

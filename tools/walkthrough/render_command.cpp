@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iterator>
 #include <memory>
@@ -98,6 +99,10 @@ RunOptions run_options(const RenderSettings& s) {
   o.exr_channels = s.exr_channels == "color" ? ExrChannels::Color : ExrChannels::All;
   o.png16 = s.png16;
   o.stats_file = s.stats_file;
+  o.light_cache = s.light_cache;
+  if (o.light_cache.empty())
+    if (const char* e = std::getenv("WALKTHROUGH_LIGHT_CACHE"); e && *e)
+      o.light_cache = e;
   o.resume = s.resume;
   o.overwrite = s.overwrite;
   return o;
@@ -124,6 +129,8 @@ void print_setup(const RunSetup& u, const RenderSettings& s, const RunOptions& o
   if (!u.viewing.empty()) std::fprintf(stderr, "  metric: %s\n", u.viewing.c_str());
   if (!u.light.empty()) std::fprintf(stderr, "  light: %s\n", u.light.c_str());
   if (!u.textures.empty()) std::fprintf(stderr, "  textures: %s\n", u.textures.c_str());
+  if (!u.light_cache.empty())
+    std::fprintf(stderr, "  light cache: %s\n", u.light_cache.c_str());
 }
 
 std::string plural(int n, const char* one, const char* many) {
@@ -434,6 +441,10 @@ void add_render_command(CLI::App& app, int* status) {
       ->check(CLI::PositiveNumber)
       ->check(finite_number());
   cmd->add_option("--stats", s.stats_file, "per-frame statistics as JSON lines");
+  cmd->add_option("--light-cache", s.light_cache,
+                  "keep the scene's indirect light in this folder between runs (render "
+                  "farm chunks, --resume, the next render of the scene load it instead "
+                  "of computing it; default $WALKTHROUGH_LIGHT_CACHE, else none)");
   cmd->add_flag("--resume", s.resume,
                 "keep the frames on disk that this run's options made (their "
                 "fingerprint matches); render the rest (and the neighbours they need); "

@@ -30,6 +30,7 @@ struct RenderSettings {
   std::string tracking = "pursuit";
   int threads = 0;
   std::string memory = kDefaultMemory;
+  std::string light_cache;  // empty: $WALKTHROUGH_LIGHT_CACHE, else none
   std::string out = "out/%04d.png";
   bool out_given = false;
   std::string pipe;
