@@ -128,6 +128,7 @@ TEST_F(RenderCli, ATextureCacheBelowTheTexturesSizeRendersTheSameFrames) {
 // for byte (the folder is not one of the options that make the pixels); without the
 // option the report says nothing of a cache.
 TEST_F(RenderCli, AKeptLightCacheGivesTheSameFrames) {
+  ::unsetenv("WALKTHROUGH_LIGHT_CACHE");  // the caller's own cache is not this test's
   const std::string common = "render --scene cornell --size 32x24 --frames 0-3 --out ";
   const CommandResult plain = run(common + out("plain/%04d.png"));
   ASSERT_EQ(plain.status, 0) << plain.output;
