@@ -31,7 +31,8 @@ class LightCache {
 
 // What the indirect light of `scene` depends on: its geometry, materials and lights, the
 // gather's ray count, the texture maps' mean colours (maps may be null: none), and the
-// program itself (its build id: another build may gather otherwise).
+// program itself (its build id: another build may gather otherwise; a program without
+// one does not use a cache, Tracer).
 std::uint64_t light_cache_key(const Scene& scene, int rays_per_point,
                               const TextureMaps* maps);
 

@@ -9,6 +9,7 @@
 #include "engine/trace/indirect_light.hpp"
 #include "engine/trace/integrator.hpp"
 #include "engine/trace/light_cache.hpp"
+#include "engine/util/build_id.hpp"
 #include "engine/util/error.hpp"
 #include "engine/util/parallel.hpp"
 
@@ -175,6 +176,13 @@ void Tracer::build_indirect_light() {
         scene_, embree_->handle(), o.indirect_rays, o.threads, textures_.get());
   };
   if (!cache) return compute();
+  if (program_build_id() == "unknown") {
+    // The key could not tell this build's values from another's.
+    compute();
+    light_cache_report_ =
+        "not used: the program carries no build id (link with --build-id)";
+    return;
+  }
   const std::uint64_t key = light_cache_key(scene_, o.indirect_rays, textures_.get());
   const std::string where = cache->where(key);
   std::string problem;
