@@ -435,6 +435,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   frames.set_keyframe_shading(o.keyframe_shading);
   frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
   frames.set_middle_shading(o.middle_shading);
+  frames.set_trace_edges(o.trace_edges);
   frames.set_keyframe_capacity(plan.keyframes_held);
   frames.set_metric_threads(plan.metric_threads);
 

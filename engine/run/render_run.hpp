@@ -60,6 +60,9 @@ struct RunOptions {
   // the hole points of the segment's other frames that they hold
   // (engine/warp/middle_frame_records.hpp; with keyframe_shading only).
   bool middle_shading = true;
+  // Derived frames trace the pixels at edges between objects
+  // (DeriveOptions::trace_edges).
+  bool trace_edges = true;
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half

@@ -82,6 +82,7 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
     << '\n';
   t << "hole_shading=" << (o.keyframe_shading && o.middle_shading ? "middle" : "trace")
     << '\n';
+  t << "edge_pixels=" << (o.trace_edges ? "trace" : "warp") << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half")
     << (o.exr_channels == ExrChannels::Color ? " colour only" : "") << ", png "
     << (o.png16 ? 16 : 8) << '\n';

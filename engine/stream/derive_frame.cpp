@@ -49,6 +49,10 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
     }
     st.traced += mask[i];
   }
+  if (options.trace_edges) {
+    st.edges = mark_object_edges(frame.id, mask);
+    st.traced += st.edges;
+  }
   if (options.probe.spacing > 0) {
     VisibilityProbeStats probe;
     probe_visibility(
@@ -80,6 +84,30 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
     st.secondary_hits_from_middle = lookup.found_in_middle();
   }
   st.trace_seconds = seconds_since(start);
+}
+
+std::size_t mark_object_edges(const Plane<std::uint32_t>& id, Plane<std::uint8_t>& mask) {
+  const int w = id.width(), h = id.height();
+  // Found first, then marked: a pixel marked is not an edge for its neighbours' test.
+  std::vector<std::size_t> edges;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t own = id(x, y);
+      if (own == 0 || mask(x, y)) continue;
+      bool edge = false;
+      for (int dy = -1; dy <= 1 && !edge; ++dy)
+        for (int dx = -1; dx <= 1 && !edge; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+          const std::uint32_t other = id(xx, yy);
+          edge = other != own && other != 0;
+        }
+      if (edge)
+        edges.push_back(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                        static_cast<std::size_t>(x));
+    }
+  for (const std::size_t i : edges) mask[i] = 1;
+  return edges.size();
 }
 
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {

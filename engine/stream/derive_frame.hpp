@@ -28,6 +28,14 @@ struct DeriveOptions {
   // Sparse primary rays that find surfaces neither keyframe saw in front (a thin wall,
   // the inside of a solid): the pixels around them are traced.
   VisibilityProbeOptions probe;
+  // Pixels where the blended frame shows two objects side by side (another object among
+  // the 8 neighbours; the background does not count) are traced: the warp's error
+  // gathers there. Which object a warped edge pixel shows, and with what shading, the
+  // splats and the blend's depth test decide, and at an edge without a depth jump (the
+  // floor meeting a wall, a frame on its wall) they take another surface or another
+  // sample of it than the trace; the coverage antialiasing then resolves the edge from
+  // the frame's own centres. False: warped (the bench's row `hybrid-edges-warped`).
+  bool trace_edges = true;
   // Diffuse points that the traced pixels' mirror and glass rays hit take their shading
   // from the keyframes that saw them (engine/warp/keyframe_shading.hpp); false: every
   // hit is shaded (the bench's row `hybrid-shaded`).
@@ -50,7 +58,8 @@ struct DeriveStats {
   std::size_t holes = 0;    // pixels neither keyframe supplied
   std::size_t objects = 0;  // pixels of re-traced objects (not holes)
   std::size_t unseen = 0;   // pixels traced because a probe found another surface
-  std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, unseen)
+  std::size_t edges = 0;    // pixels traced as edges between objects (none of the above)
+  std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, edges, unseen)
   std::size_t probes = 0, failed_probes = 0;
   // Traced pixels (holes, unseen) shaded from the middle frame's records.
   std::size_t from_middle = 0;
@@ -72,6 +81,11 @@ struct DeriveWorkspace {
 // `base` with the tracer's scene as the warp's textures, filtered as the tracer filters
 // them.
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base = {});
+
+// Marks in mask the pixels of an object (id > 0) with another object among their 8
+// neighbours (the background, id 0, does not count) that mask did not hold; returns how
+// many (DeriveOptions::trace_edges).
+std::size_t mark_object_edges(const Plane<std::uint32_t>& id, Plane<std::uint8_t>& mask);
 
 // What deriving a width x height frame holds besides the frame and its keyframes: the
 // workspace (two warps and the warp's scratch, the visibility probes) and the blend's

@@ -110,6 +110,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   DeriveOptions options;
   if (leaf) options.retrace_objects = leaf->retrace_objects;
   options.keyframe_shading = keyframe_shading_;
+  options.trace_edges = trace_edges_;
   options.middle = leaf ? middle_.get() : nullptr;
   options.middle_reflections = leaf ? middle_reflections_.get() : nullptr;
   DeriveStats ds;
@@ -119,6 +120,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.holes = ds.holes;
   stats.objects = ds.objects;
   stats.unseen = ds.unseen;
+  stats.edges = ds.edges;
   stats.from_middle = ds.from_middle;
   stats.secondary_hits = ds.secondary_hits;
   stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
@@ -141,6 +143,7 @@ void FrameSource::prepare_middle(const SegmentAnalysis& leaf, Frame& out,
   // record of it serves another frame).
   DeriveOptions options;
   options.keyframe_shading = keyframe_shading_;
+  options.trace_edges = trace_edges_;  // its traced edges shade the other frames' too
   SecondaryHits hits;
   for (const std::uint32_t id : leaf.retrace_objects)
     if (reflects(tracer_.scene(), id)) options.retrace_objects.push_back(id);

@@ -26,7 +26,7 @@ const char* mode_name(RenderMode mode);
 struct FrameStats {
   bool key = true;
   bool reused = false;  // the camera rests: the keyframe itself, no warp
-  std::size_t traced = 0, holes = 0, objects = 0, unseen = 0, pixels = 0;
+  std::size_t traced = 0, holes = 0, objects = 0, unseen = 0, edges = 0, pixels = 0;
   double aqm_seconds = 0;
   std::optional<SegmentAnalysis> segment;  // the derived segment that holds the frame
   std::vector<SegmentAnalysis> decisions;  // the analyses made while this frame was due
@@ -58,6 +58,9 @@ class FrameSource {
   // the points of the segment's other frames that they hold (hybrid mode, with
   // keyframe shading; engine/warp/middle_frame_records.hpp; the default).
   void set_middle_shading(bool on) { middle_shading_ = on; }
+  // Whether derived frames trace the pixels at edges between objects
+  // (DeriveOptions::trace_edges; the default).
+  void set_trace_edges(bool on) { trace_edges_ = on; }
   // Whether the keyframes keep what their mirror and glass rays hit for those lookups
   // (Frame::reflections; the default). Before the first frame.
   void set_keyframe_reflections(bool on) {
@@ -112,6 +115,7 @@ class FrameSource {
   std::unique_ptr<SegmentRecursion> recursion_;  // of the current initial segment
   std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
   bool middle_shading_ = true;
+  bool trace_edges_ = true;
   bool middle_pending_ = false;  // the leaf's middle frame is still to be derived
   // Its records, while the leaf is derived (in turn with the segment analysis, whose
   // bytes they borrow: analysis_beyond_derive_bytes).

@@ -157,11 +157,14 @@ TEST_F(HybridDecisions, APureTurnWarpsExactlyAndItsHolesAreAtTheBorder) {
       << "share above 1 JND " << p.analyses.front().share_above_1jnd;
   EXPECT_FALSE(p.analyses.front().split);
   // A derived frame of the turn: every hole lies where the view enters at the image's
-  // left or right border (what neither keyframe saw), none inside.
+  // left or right border (what neither keyframe saw), none inside. (The pixels where
+  // two objects meet, traced by default, are not holes: left to the warps here.)
+  DeriveOptions holes_only;
+  holes_only.trace_edges = false;
   for (int f : {6, 12, 18}) {
     DeriveStats ds;
     const Frame d = derive_frame(f, walk_->camera(f, kW, kH), key(0), key(24), *tracer_,
-                                 DeriveOptions{}, &ds);
+                                 holes_only, &ds);
     Frame traced(f, walk_->camera(f, kW, kH));
     tracer_->trace(traced);
     int inner_holes = 0;

@@ -91,7 +91,7 @@ class DerivedFrame : public ::testing::Test {
         traced += derived.traced(x, y);
         if (!seen_by(key_a, truth, x, y) && !seen_by(key_b, truth, x, y)) ++disoccluded;
       }
-    EXPECT_EQ(traced, stats.holes + stats.unseen);
+    EXPECT_EQ(traced, stats.holes + stats.unseen + stats.edges);
     const Plane<std::uint8_t> edge = testing::near_edges(truth.depth, truth.id, 1);
     Plane<std::uint8_t> use(w, h, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -172,7 +172,9 @@ TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
   EXPECT_EQ(std::memcmp(f1.traced.data(), f2.traced.data(), f1.traced.bytes()), 0);
   // Every pixel where the blend shows the object (a derive without re-tracing tells) is
   // traced, and every traced pixel equals a full trace of the frame there.
-  const Frame plain = derive_frame(13, cam, a, b, tracer, DeriveOptions{});
+  DeriveOptions plain_options;  // where the blend shows the object (edges too)
+  plain_options.trace_edges = false;
+  const Frame plain = derive_frame(13, cam, a, b, tracer, plain_options);
   std::size_t traced = 0, blended_object = 0;
   for (std::size_t i = 0; i < f1.traced.size(); ++i) {
     traced += f1.traced[i];
@@ -186,12 +188,76 @@ TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
     }
   }
   EXPECT_EQ(traced, stats.traced);
-  EXPECT_EQ(stats.holes + stats.objects + stats.unseen, stats.traced);
+  EXPECT_EQ(stats.holes + stats.objects + stats.unseen + stats.edges, stats.traced);
   EXPECT_EQ(stats.objects, blended_object);
   EXPECT_GE(stats.objects, 200u);
   // Reusing a workspace gives the same frame again.
   const Frame f3 = derive_frame(13, cam, a, b, tracer, two, nullptr, &ws);
   EXPECT_EQ(std::memcmp(f3.color.data(), f2.color.data(), f3.color.bytes()), 0);
+}
+
+TEST(ObjectEdges, ThePixelsWhereTwoObjectsMeetAreMarkedNotThoseAtTheBackground) {
+  // Object 1 on the left, object 2 on the right, background (0) in the top row.
+  Plane<std::uint32_t> id(6, 4, 1u);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 3; x < 6; ++x) id(x, y) = 2;
+  for (int x = 0; x < 6; ++x) id(x, 0) = 0;
+  Plane<std::uint8_t> mask(6, 4, 0);
+  mask(2, 3) = 1;  // already traced (a hole): not counted again
+  EXPECT_EQ(mark_object_edges(id, mask), 5u);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 6; ++x) {
+      const bool edge = y > 0 && (x == 2 || x == 3);  // beside the other object
+      EXPECT_EQ(mask(x, y), edge ? 1 : 0) << x << "," << y;
+    }
+  Plane<std::uint8_t> none(6, 4, 0);
+  Plane<std::uint32_t> one(6, 4, 7u);
+  EXPECT_EQ(mark_object_edges(one, none), 0u);
+}
+
+TEST(ObjectEdges, ADerivedFramesEdgesAreTracedAndAreTheTracesPixels) {
+  const Scene scene = make_cornell_box();
+  const CameraPath path = cornell_path();
+  TraceOptions topt;
+  topt.threads = 2;
+  const Tracer tracer(scene, topt);
+  const int w = 96, h = 72;
+  Frame a(10, path.pose(10).camera(w, h)), b(18, path.pose(18).camera(w, h));
+  tracer.trace(a);
+  tracer.trace(b);
+  const Camera cam = path.pose(13).camera(w, h);
+  Frame full(13, cam);
+  tracer.trace(full);
+  DeriveOptions warped;
+  warped.trace_edges = false;
+  DeriveStats with, without;
+  const Frame f = derive_frame(13, cam, a, b, tracer, DeriveOptions{}, &with);
+  const Frame g = derive_frame(13, cam, a, b, tracer, warped, &without);
+  EXPECT_EQ(without.edges, 0u);
+  EXPECT_GT(with.edges, 100u);  // the box's outlines and the room's corners
+  EXPECT_EQ(with.traced, without.traced + with.edges);
+  std::size_t traced = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      traced += f.traced(x, y);
+      if (f.traced(x, y)) {
+        ASSERT_EQ(f.color(x, y), full.color(x, y)) << x << "," << y;
+        continue;
+      }
+      // Two untraced neighbours (both as the blend gave them) show one object, or one
+      // of them the background: else both would have been traced.
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h || f.traced(xx, yy) ||
+              f.id(xx, yy) == 0)
+            continue;
+          ASSERT_TRUE(f.id(x, y) == 0 || f.id(xx, yy) == f.id(x, y)) << x << "," << y;
+        }
+    }
+  EXPECT_EQ(traced, with.traced);
+  EXPECT_LT(without.traced, with.traced);
+  (void)g;
 }
 
 }  // namespace

@@ -112,6 +112,9 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       // Every hole pixel shaded by the tracer, none from its segment's middle frame.
       {"hybrid-holes-traced",
        {"--mode", "hybrid", "--key-every", every, "--hole-shading", "trace"}},
+      // The pixels where objects meet as the warps give them, not traced.
+      {"hybrid-edges-warped",
+       {"--mode", "hybrid", "--key-every", every, "--edge-pixels", "warp"}},
       // The coverage filter's other detections: every pixel's rooks (as the reference),
       // and the silhouettes followed from the pixel centres without the probes.
       {"hybrid-rooks",

@@ -95,6 +95,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.keyframe_shading = s.secondary_shading != "trace";
   o.keyframe_reflections = s.secondary_shading == "keyframes";
   o.middle_shading = s.hole_shading == "middle";
+  o.trace_edges = s.edge_pixels == "trace";
   o.float_color = s.float_color;
   o.exr_channels = s.exr_channels == "color" ? ExrChannels::Color : ExrChannels::All;
   o.png16 = s.png16;
@@ -418,6 +419,11 @@ void add_render_command(CLI::App& app, int* status) {
                   "(trace); with --secondary-shading keyframes or pixels")
       ->capture_default_str()
       ->check(CLI::IsMember({"middle", "trace"}));
+  cmd->add_option("--edge-pixels", s.edge_pixels,
+                  "hybrid and fixed: derived frames trace the pixels where two objects "
+                  "meet (trace), or keep what the warps give there (warp)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "warp"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,
                   "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()

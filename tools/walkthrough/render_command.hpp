@@ -46,6 +46,7 @@ struct RenderSettings {
   std::string filter = "coverage";
   std::string secondary_shading = "keyframes";
   std::string hole_shading = "middle";
+  std::string edge_pixels = "trace";
   std::string coverage_detection = "probes";
   bool no_filter = false;
   float sigma_space = 0.65f;
