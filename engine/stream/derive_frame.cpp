@@ -88,8 +88,8 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
 
 std::size_t mark_object_edges(const Plane<std::uint32_t>& id, Plane<std::uint8_t>& mask) {
   const int w = id.width(), h = id.height();
-  // Found first, then marked: a pixel marked is not an edge for its neighbours' test.
-  std::vector<std::size_t> edges;
+  // The test reads ids only, so marking as it goes changes no other pixel's verdict.
+  std::size_t marked = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint32_t own = id(x, y);
@@ -102,12 +102,12 @@ std::size_t mark_object_edges(const Plane<std::uint32_t>& id, Plane<std::uint8_t
           const std::uint32_t other = id(xx, yy);
           edge = other != own && other != 0;
         }
-      if (edge)
-        edges.push_back(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                        static_cast<std::size_t>(x));
+      if (edge) {
+        mask(x, y) = 1;
+        ++marked;
+      }
     }
-  for (const std::size_t i : edges) mask[i] = 1;
-  return edges.size();
+  return marked;
 }
 
 WarpOptions retexturing_warp(const Tracer& tracer, WarpOptions base) {

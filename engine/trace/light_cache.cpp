@@ -12,8 +12,8 @@ namespace wt {
 
 namespace {
 
-// Bumped when the kept values change meaning (the build id changes with any code, but
-// a build without one falls back to the version alone).
+// Bumped when the kept file's meaning changes (the build id in the key already changes
+// with any code; a program without one uses no cache, Tracer).
 constexpr const char* kLightFormat = "walkthrough-light-1";
 
 struct Hasher {

@@ -140,22 +140,36 @@ TEST_F(DerivedFrame, DiffuseAtriumWalkingForward) {
   check(scene, atrium_path(), 20, 320, 240, "atrium");
 }
 
+// The Cornell box's keyframes 10 and 18 and a full trace of frame 13 between them, at
+// 96 x 72, with a cheap tracer (few light samples, no indirect light).
+struct CornellSegment {
+  static constexpr int w = 96, h = 72;
+  Scene scene = make_cornell_box();
+  Tracer tracer{scene, [] {
+                  TraceOptions t;
+                  t.light_samples = 4;
+                  t.indirect_rays = 0;
+                  return t;
+                }()};
+  CameraPath path = cornell_path();
+  Frame a{10, path.pose(10).camera(w, h)}, b{18, path.pose(18).camera(w, h)};
+  Camera cam = path.pose(13).camera(w, h);
+  Frame full{13, cam};
+  CornellSegment() {
+    tracer.trace(a);
+    tracer.trace(b);
+    tracer.trace(full);
+  }
+};
+
 TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
-  const Scene scene = make_cornell_box();
-  TraceOptions topt;
-  topt.light_samples = 4;
-  topt.indirect_rays = 0;
-  const Tracer tracer(scene, topt);
-  const CameraPath path = cornell_path();
-  const int w = 96, h = 72;
-  Frame a(10, path.pose(10).camera(w, h)), b(18, path.pose(18).camera(w, h));
-  tracer.trace(a);
-  tracer.trace(b);
-  const Camera cam = path.pose(13).camera(w, h);
+  const CornellSegment s;
+  const Tracer& tracer = s.tracer;
+  const int w = s.w, h = s.h;
+  const Frame &a = s.a, &b = s.b, &full = s.full;
+  const Camera& cam = s.cam;
   // The object at the image centre (a box or a wall) is re-traced: its pixels, whatever
   // the blend showed there, come from the tracer.
-  Frame full(13, cam);
-  tracer.trace(full);
   const std::uint32_t object = full.id(w / 2, h / 2);
   ASSERT_NE(object, 0u);
   DeriveOptions one, two;
@@ -216,23 +230,16 @@ TEST(ObjectEdges, ThePixelsWhereTwoObjectsMeetAreMarkedNotThoseAtTheBackground) 
 }
 
 TEST(ObjectEdges, ADerivedFramesEdgesAreTracedAndAreTheTracesPixels) {
-  const Scene scene = make_cornell_box();
-  const CameraPath path = cornell_path();
-  TraceOptions topt;
-  topt.threads = 2;
-  const Tracer tracer(scene, topt);
-  const int w = 96, h = 72;
-  Frame a(10, path.pose(10).camera(w, h)), b(18, path.pose(18).camera(w, h));
-  tracer.trace(a);
-  tracer.trace(b);
-  const Camera cam = path.pose(13).camera(w, h);
-  Frame full(13, cam);
-  tracer.trace(full);
+  const CornellSegment s;
+  const Tracer& tracer = s.tracer;
+  const int w = s.w, h = s.h;
+  const Frame &a = s.a, &b = s.b, &full = s.full;
+  const Camera& cam = s.cam;
   DeriveOptions warped;
   warped.trace_edges = false;
   DeriveStats with, without;
   const Frame f = derive_frame(13, cam, a, b, tracer, DeriveOptions{}, &with);
-  const Frame g = derive_frame(13, cam, a, b, tracer, warped, &without);
+  (void)derive_frame(13, cam, a, b, tracer, warped, &without);
   EXPECT_EQ(without.edges, 0u);
   EXPECT_GT(with.edges, 100u);  // the box's outlines and the room's corners
   EXPECT_EQ(with.traced, without.traced + with.edges);
@@ -257,7 +264,6 @@ TEST(ObjectEdges, ADerivedFramesEdgesAreTracedAndAreTheTracesPixels) {
     }
   EXPECT_EQ(traced, with.traced);
   EXPECT_LT(without.traced, with.traced);
-  (void)g;
 }
 
 }  // namespace
