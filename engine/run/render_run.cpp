@@ -436,6 +436,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
   frames.set_keyframe_reflections(o.keyframe_shading && o.keyframe_reflections);
   frames.set_middle_shading(o.middle_shading);
   frames.set_trace_edges(o.trace_edges);
+  frames.set_traced_from_keyframes(o.traced_from_keyframes);
   frames.set_keyframe_capacity(plan.keyframes_held);
   frames.set_metric_threads(plan.metric_threads);
 
@@ -515,6 +516,7 @@ RunSummary RenderRun::run(const RunHooks& hooks) {
     r.output_seconds += seconds_since(t1);
     r.primary_rays += fs.primary_rays;
     r.traced_pixels += fs.traced + fs.middle_traced;
+    r.from_keyframes += fs.from_keyframes;
     r.from_middle += fs.from_middle;
     r.middle_traced += fs.middle_traced;
     r.secondary_hits += fs.secondary_hits;

@@ -63,6 +63,9 @@ struct RunOptions {
   // Derived frames trace the pixels at edges between objects
   // (DeriveOptions::trace_edges).
   bool trace_edges = true;
+  // ... and take their traced diffuse pixels' shading from the keyframes' pixels that
+  // show them (DeriveOptions::traced_from_keyframes; with keyframe_shading only).
+  bool traced_from_keyframes = true;
   // Image files: pattern with a frame number (io/output_pattern.hpp); empty: none.
   std::string out_pattern;
   bool float_color = false;  // EXR colour as float instead of half
@@ -147,9 +150,10 @@ struct RunSummary {
   // shading came from the keyframes (of those, from their reflections).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
                 secondary_hits_from_reflections = 0, secondary_hits_from_middle = 0;
-  // The derived frames' traced pixels shaded from their segments' middle frames, and the
-  // pixels traced to derive those middle frames first (in traced_pixels too).
-  std::size_t from_middle = 0, middle_traced = 0;
+  // The derived frames' traced pixels shaded from their keyframes' pixels and from their
+  // segments' middle frames, and the pixels traced to derive those middle frames first
+  // (in traced_pixels too).
+  std::size_t from_keyframes = 0, from_middle = 0, middle_traced = 0;
   double source_busy = 0, keyframe_busy = 0, filter_busy = 0, output_busy = 0,
          source_waited = 0, wall = 0;
   std::int64_t peak_accounted = 0, budget = 0;

@@ -83,6 +83,8 @@ RunFingerprint run_fingerprint(const RunOptions& o, double fps) {
   t << "hole_shading=" << (o.keyframe_shading && o.middle_shading ? "middle" : "trace")
     << '\n';
   t << "edge_pixels=" << (o.trace_edges ? "trace" : "warp") << '\n';
+  t << "traced_shading="
+    << (o.keyframe_shading && o.traced_from_keyframes ? "keyframes" : "trace") << '\n';
   t << "encoding=" << (o.float_color ? "exr float" : "exr half")
     << (o.exr_channels == ExrChannels::Color ? " colour only" : "") << ", png "
     << (o.png16 ? 16 : 8) << '\n';

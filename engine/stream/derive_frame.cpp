@@ -73,10 +73,13 @@ void derive_frame(const Frame& key_a, const Frame& key_b, const Tracer& tracer,
 
   start = std::chrono::steady_clock::now();
   if (st.traced > 0) {
-    const KeyframeShading lookup(key_a, key_b, time, warp_options, {}, options.middle,
-                                 options.middle_reflections);
+    KeyframeShadingOptions shading;
+    shading.primary_from_keyframes = options.traced_from_keyframes;
+    const KeyframeShading lookup(key_a, key_b, time, warp_options, shading,
+                                 options.middle, options.middle_reflections);
     tracer.trace_masked(frame, mask, options.keyframe_shading ? &lookup : nullptr,
                         options.secondary_hits, options.max_secondary_hits);
+    st.from_keyframes = lookup.primary_from_keyframes();
     st.from_middle = lookup.primary_found();
     st.secondary_hits = lookup.asked();
     st.secondary_hits_from_keyframes = lookup.found();

@@ -40,6 +40,12 @@ struct DeriveOptions {
   // from the keyframes that saw them (engine/warp/keyframe_shading.hpp); false: every
   // hit is shaded (the bench's row `hybrid-shaded`).
   bool keyframe_shading = true;
+  // With keyframe_shading: the traced diffuse pixels (edges, holes) take their shading
+  // from the keyframes' pixels that show their point, as the warp's pixels do, before
+  // the middle frame's records (KeyframeShadingOptions::primary_from_keyframes); false:
+  // from the middle frame's records, else shaded (the bench's row
+  // `hybrid-traced-shaded`).
+  bool traced_from_keyframes = true;
   // The records of the segment's middle frame's traced pixels (may be null;
   // engine/warp/middle_frame_records.hpp): the holes and re-traced diffuse hits they hold
   // are shaded from them. With keyframe_shading only.
@@ -61,8 +67,8 @@ struct DeriveStats {
   std::size_t edges = 0;    // pixels traced as edges between objects (none of the above)
   std::size_t traced = 0;   // pixels ray traced (holes, re-traced objects, edges, unseen)
   std::size_t probes = 0, failed_probes = 0;
-  // Traced pixels (holes, unseen) shaded from the middle frame's records.
-  std::size_t from_middle = 0;
+  // Traced pixels shaded from the keyframes' pixels, and from the middle frame's records.
+  std::size_t from_keyframes = 0, from_middle = 0;
   // Diffuse hits of the traced pixels' mirror and glass rays, those of them whose
   // shading a keyframe (or the middle frame) held, and of those, the ones the keyframes'
   // reflections held and the ones the middle frame held.

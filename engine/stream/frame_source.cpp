@@ -111,6 +111,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   if (leaf) options.retrace_objects = leaf->retrace_objects;
   options.keyframe_shading = keyframe_shading_;
   options.trace_edges = trace_edges_;
+  options.traced_from_keyframes = traced_from_keyframes_;
   options.middle = leaf ? middle_.get() : nullptr;
   options.middle_reflections = leaf ? middle_reflections_.get() : nullptr;
   DeriveStats ds;
@@ -121,6 +122,7 @@ void FrameSource::derive(int frame, const SegmentAnalysis* leaf, const Segment& 
   stats.objects = ds.objects;
   stats.unseen = ds.unseen;
   stats.edges = ds.edges;
+  stats.from_keyframes = ds.from_keyframes;
   stats.from_middle = ds.from_middle;
   stats.secondary_hits = ds.secondary_hits;
   stats.secondary_hits_from_keyframes = ds.secondary_hits_from_keyframes;
@@ -144,6 +146,7 @@ void FrameSource::prepare_middle(const SegmentAnalysis& leaf, Frame& out,
   DeriveOptions options;
   options.keyframe_shading = keyframe_shading_;
   options.trace_edges = trace_edges_;  // its traced edges shade the other frames' too
+  options.traced_from_keyframes = traced_from_keyframes_;
   SecondaryHits hits;
   for (const std::uint32_t id : leaf.retrace_objects)
     if (reflects(tracer_.scene(), id)) options.retrace_objects.push_back(id);

@@ -36,10 +36,10 @@ struct FrameStats {
   // came from the keyframes (DeriveStats).
   std::uint64_t secondary_hits = 0, secondary_hits_from_keyframes = 0,
                 secondary_hits_from_reflections = 0, secondary_hits_from_middle = 0;
-  // Traced pixels shaded from the middle frame's records (DeriveStats::from_middle),
-  // and the pixels traced ahead to derive the middle frame for them (on the segment's
-  // first derived frame; its time is in this frame's).
-  std::size_t from_middle = 0, middle_traced = 0;
+  // Traced pixels shaded from the keyframes' pixels and from the middle frame's records
+  // (DeriveStats), and the pixels traced ahead to derive the middle frame for them (on
+  // the segment's first derived frame; its time is in this frame's).
+  std::size_t from_keyframes = 0, from_middle = 0, middle_traced = 0;
 };
 
 class FrameSource {
@@ -61,6 +61,9 @@ class FrameSource {
   // Whether derived frames trace the pixels at edges between objects
   // (DeriveOptions::trace_edges; the default).
   void set_trace_edges(bool on) { trace_edges_ = on; }
+  // Whether derived frames' traced diffuse pixels take their shading from the keyframes'
+  // pixels that show them (DeriveOptions::traced_from_keyframes; the default).
+  void set_traced_from_keyframes(bool on) { traced_from_keyframes_ = on; }
   // Whether the keyframes keep what their mirror and glass rays hit for those lookups
   // (Frame::reflections; the default). Before the first frame.
   void set_keyframe_reflections(bool on) {
@@ -116,6 +119,7 @@ class FrameSource {
   std::optional<SegmentAnalysis> leaf_;          // the current segment to derive
   bool middle_shading_ = true;
   bool trace_edges_ = true;
+  bool traced_from_keyframes_ = true;
   bool middle_pending_ = false;  // the leaf's middle frame is still to be derived
   // Its records, while the leaf is derived (in turn with the segment analysis, whose
   // bytes they borrow: analysis_beyond_derive_bytes).

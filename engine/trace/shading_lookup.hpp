@@ -120,13 +120,16 @@ class ShadingLookup {
                             float /*footprint*/, V3f& /*shading*/) const {
     return false;
   }
-  // The shading over its albedo of a diffuse point that a primary ray hits (object `id`,
-  // unit shading normal n facing the ray, the pixel's footprint there): what a frame
-  // traced near this one holds of it (a derived frame's holes: the traced pixels of its
-  // segment's middle frame, engine/warp/middle_frame_records.hpp), or false. Asked only
-  // of surfaces whose light is view-independent (no highlight, no emission).
+  // The shading of a diffuse point that a primary ray hits (object `id`, unit shading
+  // normal n facing the ray, the pixel's footprint there), as lookup() gives it (with
+  // times_albedo: over its albedo): what the frames traced near this one hold of it (a
+  // derived frame's traced pixels: its keyframes' pixels that show the point, else the
+  // traced pixels of its segment's middle frame, engine/warp/middle_frame_records.hpp),
+  // or false. Asked only of surfaces whose light is view-independent (no highlight, no
+  // emission).
   virtual bool primary(std::uint32_t /*id*/, const V3f& /*p*/, const V3f& /*n*/,
-                       float /*footprint*/, V3f& /*shading*/) const {
+                       float /*footprint*/, V3f& /*shading*/,
+                       bool& /*times_albedo*/) const {
     return false;
   }
 };

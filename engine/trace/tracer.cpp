@@ -581,10 +581,13 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
                 const float footprint = footprint_size(primary_footprint(
                     cam, wi, s.shading_normal, frame.depth(x, y), 1.0f));
                 V3f shading;
+                bool times_albedo = true;
                 if (lookup->primary(frame.id(x, y), s.position, s.shading_normal,
-                                    footprint, shading)) {
+                                    footprint, shading, times_albedo)) {
                   frame.color(x, y) =
-                      (s.has_albedo ? s.albedo : integrator_->albedo(s)) * shading;
+                      times_albedo
+                          ? (s.has_albedo ? s.albedo : integrator_->albedo(s)) * shading
+                          : shading;
                   return;
                 }
               }

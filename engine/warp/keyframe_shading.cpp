@@ -109,38 +109,47 @@ bool KeyframeShading::from_middle(std::uint32_t id, const V3f& p, const V3f& n,
 }
 
 bool KeyframeShading::primary(std::uint32_t id, const V3f& p, const V3f& n,
-                              float footprint, V3f& shading) const {
-  if (!middle_) return false;
+                              float footprint, V3f& shading, bool& times_albedo) const {
   primary_asked_.fetch_add(1, std::memory_order_relaxed);
-  if (!middle_->sample(id, p, n, footprint, shading)) return false;
+  if (options_.primary_from_keyframes &&
+      keyframe_pixels(id, p, n, shading, times_albedo)) {
+    primary_from_keyframes_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  if (!middle_ || !middle_->sample(id, p, n, footprint, shading)) return false;
+  times_albedo = true;  // a record: the shading over the albedo
   primary_found_.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
+bool KeyframeShading::keyframe_pixels(std::uint32_t id, const V3f& p, const V3f& n,
+                                      V3f& shading, bool& times_albedo) const {
+  const bool image = retexture_.image(id);
+  const bool demodulated = retexture_[id] != nullptr || image;
+  // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
+  // without it the keyframe's colour holds its own footprint's texels: not taken.
+  if (image && !images_demodulated_) return false;
+  V3f value[2];
+  bool seen[2] = {false, false};
+  for (int k = 0; k < 2; ++k) seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
+  if (!weigh(value, seen, shading)) return false;
+  times_albedo = demodulated;
   return true;
 }
 
 bool KeyframeShading::lookup(std::uint32_t id, const V3f& p, const V3f& n,
                              float footprint, V3f& shading, bool& times_albedo) const {
   asked_.fetch_add(1, std::memory_order_relaxed);
-  const bool pattern = retexture_[id] != nullptr;
-  const bool image = retexture_.image(id);
-  const bool demodulated = pattern || image;
-  V3f value[2];
-  bool seen[2] = {false, false};
-  // An image map's colour is demodulated in the keyframes only with the tracer's albedo;
-  // without it the keyframe's colour holds its own footprint's texels: not taken.
-  if (!image || images_demodulated_)
-    for (int k = 0; k < 2; ++k)
-      seen[k] = sample(keys_[k], id, p, n, demodulated, value[k]);
   // A record (the keyframes' reflections, the middle frame's traced pixels) is the
   // shading over the albedo, whatever the surface.
-  bool record = false, reflected = false, middle = false;
-  if (!weigh(value, seen, shading)) {
+  bool reflected = false, middle = false;
+  if (!keyframe_pixels(id, p, n, shading, times_albedo)) {
     reflected = from_reflections(id, p, n, footprint, shading);
     // The middle frame's own mirror and glass hits first: the same kind of shading.
     middle = !reflected && from_middle(id, p, n, footprint, shading);
     if (!reflected && !middle) return false;
-    record = true;
+    times_albedo = true;
   }
-  times_albedo = demodulated || record;
   found_.fetch_add(1, std::memory_order_relaxed);
   if (reflected) reflected_.fetch_add(1, std::memory_order_relaxed);
   if (middle) from_middle_.fetch_add(1, std::memory_order_relaxed);

@@ -37,6 +37,10 @@ struct KeyframeShadingOptions {
   // Whether the keyframes' reflections (Frame::reflections) serve the points their
   // pixels do not show (false: those are shaded; the bench's comparison).
   bool reflections = true;
+  // Whether the derived frame's traced diffuse pixels (primary()) take their shading
+  // from the keyframes' pixels that show their point, as the warp does (false: from the
+  // middle frame's records only, else shaded; the bench's row `hybrid-edges-shaded`).
+  bool primary_from_keyframes = true;
 };
 
 class KeyframeShading final : public ShadingLookup {
@@ -61,14 +65,19 @@ class KeyframeShading final : public ShadingLookup {
   // From the middle frame's records only: a hole of the derived frame is what neither
   // keyframe's pixels show.
   bool primary(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
-               V3f& shading) const override;
+               V3f& shading, bool& times_albedo) const override;
 
-  // Hole pixels (primary()) asked for and those the middle frame's records held.
+  // Traced diffuse pixels (primary()) asked for and those the middle frame's records
+  // held.
   std::uint64_t primary_asked() const {
     return primary_asked_.load(std::memory_order_relaxed);
   }
   std::uint64_t primary_found() const {
     return primary_found_.load(std::memory_order_relaxed);
+  }
+  // ... and those the keyframes' pixels held.
+  std::uint64_t primary_from_keyframes() const {
+    return primary_from_keyframes_.load(std::memory_order_relaxed);
   }
   // Lookups asked for, those a keyframe held, and of those, the ones its reflections
   // held (statistics: relaxed counters).
@@ -91,6 +100,10 @@ class KeyframeShading final : public ShadingLookup {
   };
   bool sample(const Key& key, std::uint32_t id, const V3f& p, const V3f& n,
               bool demodulated, V3f& out) const;
+  // The two keyframes' pixels that show p, weighed by the frame's time (times_albedo:
+  // the value is the shading over the albedo, as on re-textured surfaces).
+  bool keyframe_pixels(std::uint32_t id, const V3f& p, const V3f& n, V3f& shading,
+                       bool& times_albedo) const;
   // The values the two keyframes gave (seen[k]: keyframe k gave one), weighed by the
   // frame's time; false where neither did.
   bool weigh(const V3f (&value)[2], const bool (&seen)[2], V3f& shading) const;
@@ -108,7 +121,8 @@ class KeyframeShading final : public ShadingLookup {
   const KeyframeReflections* middle_ = nullptr;
   const KeyframeReflections* middle_reflections_ = nullptr;
   mutable std::atomic<std::uint64_t> asked_{0}, found_{0}, reflected_{0}, from_middle_{0};
-  mutable std::atomic<std::uint64_t> primary_asked_{0}, primary_found_{0};
+  mutable std::atomic<std::uint64_t> primary_asked_{0}, primary_found_{0},
+      primary_from_keyframes_{0};
 };
 
 }  // namespace wt

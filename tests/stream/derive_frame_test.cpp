@@ -176,6 +176,9 @@ TEST(DeriveFrame, RetracedObjectsAreTracedAndThreadsChangeNothing) {
   one.warp.threads = one.blend.threads = 1;
   two.warp.threads = two.blend.threads = 2;
   one.retrace_objects = two.retrace_objects = {object};
+  // Every traced pixel shaded by the tracer (else the diffuse ones take the keyframes'
+  // shading where those show their point: ObjectEdges below).
+  one.traced_from_keyframes = two.traced_from_keyframes = false;
   DeriveStats stats;
   DeriveWorkspace ws;
   const Frame f1 = derive_frame(13, cam, a, b, tracer, one, &stats);
@@ -235,22 +238,36 @@ TEST(ObjectEdges, ADerivedFramesEdgesAreTracedAndAreTheTracesPixels) {
   const int w = s.w, h = s.h;
   const Frame &a = s.a, &b = s.b, &full = s.full;
   const Camera& cam = s.cam;
-  DeriveOptions warped;
+  DeriveOptions warped, shaded;
   warped.trace_edges = false;
-  DeriveStats with, without;
+  shaded.traced_from_keyframes = false;
+  DeriveStats with, without, shaded_stats;
   const Frame f = derive_frame(13, cam, a, b, tracer, DeriveOptions{}, &with);
+  const Frame g = derive_frame(13, cam, a, b, tracer, shaded, &shaded_stats);
   (void)derive_frame(13, cam, a, b, tracer, warped, &without);
   EXPECT_EQ(without.edges, 0u);
   EXPECT_GT(with.edges, 100u);  // the box's outlines and the room's corners
   EXPECT_EQ(with.traced, without.traced + with.edges);
+  EXPECT_EQ(shaded_stats.traced, with.traced);
+  EXPECT_EQ(shaded_stats.from_keyframes, 0u);
+  // Most edge pixels are diffuse points that a keyframe shows: their shading is taken
+  // from there.
+  EXPECT_GT(static_cast<double>(with.from_keyframes),
+            0.5 * static_cast<double>(with.edges));
+  EXPECT_LE(with.from_keyframes, with.traced);
   std::size_t traced = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       traced += f.traced(x, y);
+      ASSERT_EQ(g.traced(x, y), f.traced(x, y));
       if (f.traced(x, y)) {
-        ASSERT_EQ(f.color(x, y), full.color(x, y)) << x << "," << y;
+        // The trace's surface; its colour the trace's where shaded by the tracer.
+        ASSERT_EQ(f.id(x, y), full.id(x, y)) << x << "," << y;
+        ASSERT_EQ(f.depth(x, y), full.depth(x, y)) << x << "," << y;
+        ASSERT_EQ(g.color(x, y), full.color(x, y)) << x << "," << y;
         continue;
       }
+      ASSERT_EQ(g.color(x, y), f.color(x, y));
       // Two untraced neighbours (both as the blend gave them) show one object, or one
       // of them the background: else both would have been traced.
       for (int dy = -1; dy <= 1; ++dy)
@@ -264,6 +281,75 @@ TEST(ObjectEdges, ADerivedFramesEdgesAreTracedAndAreTheTracesPixels) {
     }
   EXPECT_EQ(traced, with.traced);
   EXPECT_LT(without.traced, with.traced);
+}
+
+TEST(ObjectEdges, TracedPixelsShadedFromTheKeyframesAgreeWithTheTracersShading) {
+  // The atrium's segment 100-125 at 160 x 120, its keyframes with their shading planes
+  // as the keyframe stage holds them; frames 106 and 118 derived with their traced
+  // diffuse pixels (edges, holes) shaded from the keyframes, and by the tracer.
+  const Scene scene = make_atrium();
+  TraceOptions topt;
+  topt.threads = 2;
+  const Tracer tracer(scene, topt);
+  const CameraPath path = atrium_path();
+  const int w = 160, h = 120;
+  Frame key_a(100, path.pose(100).camera(w, h)), key_b(125, path.pose(125).camera(w, h));
+  const WarpOptions warp = retexturing_warp(tracer);
+  tracer.trace(key_a);
+  tracer.trace(key_b);
+  warp_shading(key_a, warp, key_a.shading);
+  warp_shading(key_b, warp, key_b.shading);
+  for (const int f : {106, 118}) {
+    const Camera cam = path.pose(f).camera(w, h);
+    DeriveOptions shaded, one_thread, edges_warped;
+    shaded.traced_from_keyframes = false;
+    edges_warped.trace_edges = false;
+    one_thread.warp.threads = one_thread.blend.threads = 1;
+    DeriveStats ks, ss;
+    const Frame looked_up = derive_frame(f, cam, key_a, key_b, tracer, {}, &ks);
+    const Frame traced = derive_frame(f, cam, key_a, key_b, tracer, shaded, &ss);
+    const Frame looked_up1 = derive_frame(f, cam, key_a, key_b, tracer, one_thread);
+    const Frame warp_only = derive_frame(f, cam, key_a, key_b, tracer, edges_warped);
+    EXPECT_EQ(std::memcmp(looked_up.color.data(), looked_up1.color.data(),
+                          looked_up.color.bytes()),
+              0);
+    EXPECT_EQ(ks.traced, ss.traced);
+    Frame full(f, cam);
+    tracer.trace(full);
+    Plane<std::uint8_t> taken(w, h, 0), warped(w, h, 0);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < taken.size(); ++i) {
+      ASSERT_EQ(looked_up.traced[i], traced.traced[i]);
+      ASSERT_EQ(looked_up.id[i], traced.id[i]);
+      if (!traced.traced[i]) {
+        ASSERT_EQ(looked_up.color[i], traced.color[i]);
+        continue;
+      }
+      differ += looked_up.color[i] != traced.color[i];
+      taken[i] = 1;
+      // The edge pixels shaded from the keyframes where the warps (the edges not
+      // traced) show the trace's surface: for comparison, the warp's colour there.
+      warped[i] = looked_up.color[i] != traced.color[i] && !warp_only.traced[i] &&
+                  warp_only.id[i] == full.id[i];
+    }
+    // Most traced pixels are edges between diffuse objects, and their points are seen
+    // by a keyframe; only those change, and they agree with the trace at least as well
+    // as the warp's colours there do (where the warp shows the trace's surface).
+    const testing::Psnr lookup_psnr =
+        testing::display_psnr(looked_up.color, full.color, &warped);
+    const testing::Psnr warp_psnr =
+        testing::display_psnr(warp_only.color, full.color, &warped);
+    std::printf(
+        "  frame %d: %zu traced (%zu edges), %zu shaded from the keyframes, %zu "
+        "differ; against the trace where the warp shows its surface: %.2f dB, the "
+        "warp's %.2f dB\n",
+        f, ks.traced, ks.edges, ks.from_keyframes, differ, lookup_psnr.db, warp_psnr.db);
+    EXPECT_GT(static_cast<double>(ks.from_keyframes),
+              0.5 * static_cast<double>(ks.edges));
+    EXPECT_EQ(differ, ks.from_keyframes);
+    EXPECT_EQ(ss.from_keyframes, 0u);
+    EXPECT_GE(lookup_psnr.db, warp_psnr.db);
+  }
 }
 
 }  // namespace

@@ -96,8 +96,10 @@ TEST(MiddleFrame, ShadesMostHolesOfItsSegmentCloseToTheTraceAndChangesNothingEls
   warp_shading(key_a, warp, key_a.shading);
   warp_shading(key_b, warp, key_b.shading);
   DeriveStats ms;
-  const Frame middle =
-      derive_frame(m, path.pose(m).camera(w, h), key_a, key_b, tracer, {}, &ms);
+  DeriveOptions middle_options;  // its records as the tracer shaded them
+  middle_options.traced_from_keyframes = false;
+  const Frame middle = derive_frame(m, path.pose(m).camera(w, h), key_a, key_b, tracer,
+                                    middle_options, &ms);
   const KeyframeReflections records(middle_frame_records(
       middle, scene, tracer.options().prefilter_textures, middle_frame_record_cap(w, h)));
   ASSERT_GT(records.size(), 200u);
@@ -105,6 +107,9 @@ TEST(MiddleFrame, ShadesMostHolesOfItsSegmentCloseToTheTraceAndChangesNothingEls
     const Camera cam = path.pose(f).camera(w, h);
     DeriveOptions traced, shaded, one_thread;
     shaded.middle = one_thread.middle = &records;
+    // The records' share of the holes (the keyframes' pixels serve none of this test's).
+    traced.traced_from_keyframes = shaded.traced_from_keyframes =
+        one_thread.traced_from_keyframes = false;
     one_thread.warp.threads = one_thread.blend.threads = 1;
     DeriveStats ts, ss;
     const Frame plain = derive_frame(f, cam, key_a, key_b, tracer, traced, &ts);

@@ -98,12 +98,24 @@ int lines_in(const std::string& path) {
 
 using BenchCli = wt::testing::TempDirTest;
 
-const std::vector<std::string> modes = {
-    "reference",     "trace",         "trace+filter",        "trace+paper",
-    "fixed",         "hybrid",        "hybrid-nofilter",     "hybrid-paper",
-    "hybrid-shaded", "hybrid-pixels", "hybrid-holes-traced", "hybrid-edges-warped",
-    "hybrid-rooks",  "hybrid-grow",   "hybrid-s0.05",        "hybrid-s0.2",
-    "hybrid-s0.4"};
+const std::vector<std::string> modes = {"reference",
+                                        "trace",
+                                        "trace+filter",
+                                        "trace+paper",
+                                        "fixed",
+                                        "hybrid",
+                                        "hybrid-nofilter",
+                                        "hybrid-paper",
+                                        "hybrid-shaded",
+                                        "hybrid-pixels",
+                                        "hybrid-holes-traced",
+                                        "hybrid-edges-warped",
+                                        "hybrid-traced-shaded",
+                                        "hybrid-rooks",
+                                        "hybrid-grow",
+                                        "hybrid-s0.05",
+                                        "hybrid-s0.2",
+                                        "hybrid-s0.4"};
 
 // The quick run on the Cornell box (its setup is cheap; the atrium's would triple the
 // time).
@@ -233,7 +245,7 @@ TEST_F(BenchCli, MissingGnuplotIsReportedAfterTheTable) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("gnuplot was not found"), std::string::npos) << r.output;
   EXPECT_EQ(read_csv(out + "/bench.csv").rows.size(),
-            15u);  // 14 modes and one --split-shares
+            16u);  // 15 modes and one --split-shares
   EXPECT_TRUE(fs::exists(out + "/bench.md"));
   EXPECT_FALSE(fs::exists(out + "/bench.png"));
 

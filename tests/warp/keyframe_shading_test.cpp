@@ -140,6 +140,46 @@ TEST(KeyframeShading, PointsNoKeyframeSawAreShadedInstead) {
   EXPECT_EQ(lookup.found(), 0u);
 }
 
+TEST(KeyframeShading,
+     ATracedPixelsPointTakesTheKeyframesPixelsThenTheMiddleFramesRecords) {
+  const Frame a = wall_keyframe(0, 1.0f), b = wall_keyframe(10, 3.0f);
+  // The middle frame's records: two points on the wall left of the keyframes' view (a
+  // lookup takes at least two records).
+  const V3f off_view = on_wall(a, -4.5, 8.5);
+  const V3f shading(0.25f, 0.5f, 0.75f);
+  const KeyframeReflections middle(
+      SecondaryHits{SecondaryHit(off_view, kFacing, 1, 0.2f, shading),
+                    SecondaryHit(on_wall(a, -4.0, 8.5), kFacing, 1, 0.2f, shading)});
+  KeyframeShadingOptions only_middle;
+  only_middle.primary_from_keyframes = false;
+  const KeyframeShading lookup(a, b, 0.25, WarpOptions{}, {}, &middle);
+  const KeyframeShading without(a, b, 0.25, WarpOptions{}, only_middle, &middle);
+  V3f s;
+  bool times_albedo = true;
+  // Seen by both keyframes: their colours weighed by the time (3/4 a, 1/4 b), no albedo.
+  ASSERT_TRUE(lookup.primary(1, on_wall(a, 7.5, 4.5), kFacing, 0.2f, s, times_albedo));
+  EXPECT_FALSE(times_albedo);
+  EXPECT_NEAR(s.x, 7.0f, 1e-3f);
+  EXPECT_NEAR(s.y, 4.0f, 1e-3f);
+  EXPECT_NEAR(s.z, 0.75f * 1.0f + 0.25f * 3.0f, 1e-4f);
+  // Outside both keyframes' views: the middle frame's record, over the albedo.
+  ASSERT_TRUE(lookup.primary(1, off_view, kFacing, 0.2f, s, times_albedo));
+  EXPECT_TRUE(times_albedo);
+  EXPECT_NEAR(s.y, 0.5f, 1e-3f);
+  // Neither: another object, the wall's other side, a point behind it.
+  EXPECT_FALSE(lookup.primary(2, on_wall(a, 7.5, 4.5), kFacing, 0.2f, s, times_albedo));
+  EXPECT_FALSE(lookup.primary(1, on_wall(a, 7.5, 4.5), -kFacing, 0.2f, s, times_albedo));
+  EXPECT_FALSE(
+      lookup.primary(1, on_wall(a, 7.5, 4.5) * 1.2f, kFacing, 0.2f, s, times_albedo));
+  EXPECT_EQ(lookup.primary_asked(), 5u);
+  EXPECT_EQ(lookup.primary_from_keyframes(), 1u);
+  EXPECT_EQ(lookup.primary_found(), 1u);
+  // Without the keyframes' pixels only the record serves.
+  EXPECT_FALSE(without.primary(1, on_wall(a, 7.5, 4.5), kFacing, 0.2f, s, times_albedo));
+  EXPECT_TRUE(without.primary(1, off_view, kFacing, 0.2f, s, times_albedo));
+  EXPECT_EQ(without.primary_from_keyframes(), 0u);
+}
+
 TEST(KeyframeShading, OnlyTheCornersOnThePointsSurfaceCount) {
   Frame a = wall_keyframe(0, 1.0f);
   // Between centres (7.5, 4.5) .. (8.5, 5.5): the right column shows another object, the

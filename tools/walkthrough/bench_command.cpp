@@ -115,6 +115,10 @@ std::vector<ModeSpec> modes(const BenchSettings& s) {
       // The pixels where objects meet as the warps give them, not traced.
       {"hybrid-edges-warped",
        {"--mode", "hybrid", "--key-every", every, "--edge-pixels", "warp"}},
+      // The traced diffuse pixels (edges, holes) shaded by the tracer (and the middle
+      // frame's records), not taken from the keyframes' pixels.
+      {"hybrid-traced-shaded",
+       {"--mode", "hybrid", "--key-every", every, "--traced-shading", "trace"}},
       // The coverage filter's other detections: every pixel's rooks (as the reference),
       // and the silhouettes followed from the pixel centres without the probes.
       {"hybrid-rooks",

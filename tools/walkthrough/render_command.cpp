@@ -96,6 +96,7 @@ RunOptions run_options(const RenderSettings& s) {
   o.keyframe_reflections = s.secondary_shading == "keyframes";
   o.middle_shading = s.hole_shading == "middle";
   o.trace_edges = s.edge_pixels == "trace";
+  o.traced_from_keyframes = s.traced_shading == "keyframes";
   o.float_color = s.float_color;
   o.exr_channels = s.exr_channels == "color" ? ExrChannels::Color : ExrChannels::All;
   o.png16 = s.png16;
@@ -206,6 +207,11 @@ void print_summary(const RunSummary& r, const RunSetup& u, RenderMode mode, int 
                      static_cast<double>(r.secondary_hits),
                  100.0 * static_cast<double>(r.secondary_hits_from_middle) /
                      static_cast<double>(r.secondary_hits));
+  if (r.from_keyframes > 0)
+    std::fprintf(stderr,
+                 "walkthrough: traced pixels: %.2f M diffuse ones shaded from the "
+                 "keyframes' pixels that show them\n",
+                 static_cast<double>(r.from_keyframes) * 1e-6);
   if (r.middle_traced > 0)
     std::fprintf(stderr,
                  "walkthrough: holes: %.2f M pixels shaded from their segments' middle "
@@ -424,6 +430,14 @@ void add_render_command(CLI::App& app, int* status) {
                   "meet (trace), or keep what the warps give there (warp)")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "warp"}));
+  cmd->add_option("--traced-shading", s.traced_shading,
+                  "hybrid and fixed: a derived frame's traced diffuse pixels (edges, "
+                  "holes) take their shading from the keyframes' pixels that show their "
+                  "point, as the warp's pixels do (keyframes), or from the middle "
+                  "frame's records and the tracer (trace); with --secondary-shading "
+                  "keyframes or pixels")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"keyframes", "trace"}));
   cmd->add_option("--filter-sigma-space", s.sigma_space,
                   "paper filter: Gaussian width in pixels (5 taps)")
       ->capture_default_str()

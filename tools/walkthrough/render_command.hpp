@@ -47,6 +47,7 @@ struct RenderSettings {
   std::string secondary_shading = "keyframes";
   std::string hole_shading = "middle";
   std::string edge_pixels = "trace";
+  std::string traced_shading = "keyframes";
   std::string coverage_detection = "probes";
   bool no_filter = false;
   float sigma_space = 0.65f;
