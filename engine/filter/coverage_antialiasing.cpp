@@ -136,6 +136,10 @@ std::size_t coverage_working_set_bytes(int width, int height, int colors) {
   const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) *
                         static_cast<std::size_t>(band_rows(width));
   constexpr std::size_t kMax = 16;
+  // The surface slopes of a band's pixels and of the kLookup rows on either side.
+  const std::size_t band_slopes =
+      static_cast<std::size_t>(std::max(width, 0)) *
+      static_cast<std::size_t>(band_rows(width) + 2 * kLookup) * sizeof(float);
   // Rook points and hits of a band's silhouettes; for every pixel of a band at most: the
   // other samples' points and hits, a colour and a flag per sample, its index and
   // count, and every sample to be shaded (its point, slot and colour).
@@ -157,7 +161,8 @@ std::size_t coverage_working_set_bytes(int width, int height, int colors) {
       kChainBatch * (sizeof(V2d) + sizeof(int) + sizeof(PrimaryHit)) +
       kChainBatch / kRooks * sizeof(int) +
       kChainBatch * (sizeof(V2d) + sizeof(PrimaryHit));
-  return detection + chains + n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit))) +
+  return detection + chains + band_slopes +
+         n * (kRooks * (sizeof(V2d) + sizeof(PrimaryHit))) +
          n * ((kMax - kRooks) * (sizeof(V2d) + sizeof(PrimaryHit)) +
               kMax * (c * sizeof(V3f) + 1) + 2 * sizeof(int) + sizeof(std::size_t)) +
          n * kMax * (sizeof(V2d) + sizeof(std::size_t) + sizeof(V3f));
@@ -233,10 +238,22 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   auto chained = [&](int x, int y) {
     return !ends.empty() && ends.end(x, y).bounces > 0;
   };
+  // The centres' surface slopes of the band being resolved and the kLookup rows around
+  // it, once: each sub-sample asks for those of the centres around it (every call
+  // computed them again: a fifth of the resolve's own time). Elsewhere computed.
+  std::vector<float> band_slopes;
+  int slopes_y0 = 0, slopes_y1 = 0;  // the rows band_slopes holds
+  auto slope_at = [&](int x, int y) {
+    return y >= slopes_y0 && y < slopes_y1
+               ? band_slopes[static_cast<std::size_t>(y - slopes_y0) *
+                                 static_cast<std::size_t>(w) +
+                             static_cast<std::size_t>(x)]
+               : surface_slope(f, x, y);
+  };
   // What the centre of (x, y) shows directly, and what it shows at the end of its chain
   // where it is a mirror or glass (else the same).
   auto direct = [&](int x, int y) {
-    return Seen{f.id(x, y), f.depth(x, y), surface_slope(f, x, y), 0};
+    return Seen{f.id(x, y), f.depth(x, y), slope_at(x, y), 0};
   };
   auto seen = [&](int x, int y) {
     if (!chained(x, y)) return direct(x, y);
@@ -264,12 +281,29 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
       return !chained(qx, qy) || !c.holds(ends.end(qx, qy), tol, 1.5f);
     });
   };
-  // Whether a direct pixel's neighbours' centres show another surface than its own.
+  // Whether a direct pixel's neighbours' centres show another surface than its own
+  // (on_surface at a reach of 1.5 pixels, written out over the rows: every pixel of the
+  // frame asks).
   auto centre_edge = [&](int x, int y) {
-    const Seen c = direct(x, y);
-    return any_neighbour(x, y, [&](int qx, int qy) {
-      return !c.holds(PrimaryHit{f.id(qx, qy), f.depth(qx, qy), 0}, tol, 1.5f);
-    });
+    const std::uint32_t id = f.id(x, y);
+    const float d = f.depth(x, y);
+    const bool background = is_background(d);
+    const float reach = tol * d + surface_slope(f, x, y) * 1.5f;
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
+    for (int qy = std::max(y - 1, 0); qy <= std::min(y + 1, h - 1); ++qy) {
+      const std::uint32_t* ids = &f.id(0, qy);
+      const float* depths = &f.depth(0, qy);
+      for (int qx = x0; qx <= x1; ++qx) {
+        if (ids[qx] != id) return true;
+        const float dq = depths[qx];
+        if (background || is_background(dq)) {
+          if (background != is_background(dq)) return true;
+        } else if (!(std::abs(dq - d) <= reach)) {
+          return true;
+        }
+      }
+    }
+    return false;
   };
   // The sub-samples of a pixel whose centre is chained are followed through mirrors and
   // glass; the others are primary hits (a rook of the mirror's frame that lands on the
@@ -430,6 +464,16 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   const int rows = band_rows(w);
   for (int y0 = 0; y0 < h; y0 += rows) {
     const int y1 = std::min(h, y0 + rows);
+    slopes_y0 = slopes_y1 = 0;  // none while the band's are computed
+    const int sy0 = std::max(0, y0 - kLookup), sy1 = std::min(h, y1 + kLookup);
+    band_slopes.resize(static_cast<std::size_t>(sy1 - sy0) * static_cast<std::size_t>(w));
+    parallel_for(sy1 - sy0, threads, [&](int r) {
+      for (int x = 0; x < w; ++x)
+        band_slopes[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) +
+                    static_cast<std::size_t>(x)] = surface_slope(f, x, sy0 + r);
+    });
+    slopes_y0 = sy0;
+    slopes_y1 = sy1;
     // The band's silhouettes, their rooks traced again (a few per cent of the pixels:
     // cheaper than holding every candidate's hits).
     b.silhouettes.clear();

@@ -44,11 +44,6 @@ Camera Camera::look_at(const V3d& eye, const V3d& target, const V3d& up, double 
   return c;
 }
 
-V3d Camera::ray_direction(double u, double v) const {
-  const double x = (u - cx) / focal, y = (v - cy) / focal;
-  return right() * x + down() * y + forward();
-}
-
 V2d Camera::project(const V3d& world, double* depth) const {
   const V3d p = world - eye;
   const double z = p.dot(forward());

@@ -27,8 +27,12 @@ struct Camera {
   Imath::V3d down() const { return {rotation[1][0], rotation[1][1], rotation[1][2]}; }
 
   // World direction through image point (u, v) (pixel units, not normalised) scaled so
-  // that its camera-space z is 1: a hit at ray parameter t has depth t.
-  Imath::V3d ray_direction(double u, double v) const;
+  // that its camera-space z is 1: a hit at ray parameter t has depth t. (Inline: every
+  // primary ray of a packet asks for one.)
+  Imath::V3d ray_direction(double u, double v) const {
+    const double x = (u - cx) / focal, y = (v - cy) / focal;
+    return right() * x + down() * y + forward();
+  }
   // Camera-space coordinates of a world point.
   Imath::V3d to_camera(const Imath::V3d& world) const {
     const Imath::V3d p = world - eye;
