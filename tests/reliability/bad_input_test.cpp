@@ -417,6 +417,8 @@ INSTANTIATE_TEST_SUITE_P(
         ArgsCase{"ScaleZero", "--scene {d}/cube.obj --scale 0", 2, {"--scale"}},
         ArgsCase{"UpAxisUnknown", "--up x", 2, {"--up"}},
         ArgsCase{"PipeUnknown", "--pipe mkv", 2, {"--pipe"}},
+        ArgsCase{
+            "TracedShadingUnknown", "--traced-shading warp", 2, {"--traced-shading"}},
         ArgsCase{"StatsInAMissingFolder",
                  "--stats {d}/none/s.jsonl",
                  1,

@@ -133,6 +133,49 @@ TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
       << err[1];
 }
 
+TEST_F(HybridCli, TracedPixelsAreShadedFromTheKeyframesAndTheStatsSaySo) {
+  // The atrium's frames 100-112, small: by default the derived frames' traced diffuse
+  // pixels (most of them edges) take their shading from the keyframes; with
+  // --traced-shading trace none does, and the same pixels are traced.
+  std::vector<std::string> common{"--frames",  "100-112", "--size",   "80x60",
+                                  "--threads", "2",       "--filter", "none"};
+  std::vector<nlohmann::json> runs[2];
+  std::string err[2];
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::string> args = common;
+    const std::string name = k ? "t.jsonl" : "k.jsonl";
+    args.insert(args.end(), {"--stats", file(name), "--out", file(name + "_%04d.png")});
+    if (k) args.insert(args.end(), {"--traced-shading", "trace"});
+    const ProcessResult r = render(args);
+    ASSERT_TRUE(r.exited(0)) << r.describe();
+    runs[k] = stats(name);
+    err[k] = r.err;
+  }
+  ASSERT_EQ(runs[0].size(), 13u);
+  ASSERT_EQ(runs[1].size(), 13u);
+  double from_keyframes = 0, edges = 0;
+  for (std::size_t i = 0; i < runs[0].size(); ++i) {
+    const nlohmann::json &k = runs[0][i], &t = runs[1][i];
+    ASSERT_EQ(k["frame"], t["frame"]);
+    EXPECT_EQ(k["traced_share"], t["traced_share"]) << k["frame"];
+    EXPECT_NE(k["fingerprint"], t["fingerprint"]);
+    const double share = k["traced_share_from_keyframes"].get<double>();
+    EXPECT_LE(share, k["traced_share"].get<double>()) << k.dump();
+    EXPECT_EQ(t["traced_share_from_keyframes"].get<double>(), 0.0);
+    if (k["kind"] == "key") {
+      EXPECT_EQ(share, 0.0);
+      continue;
+    }
+    from_keyframes += share;
+    edges += k["traced_share_edges"].get<double>();
+  }
+  EXPECT_GT(from_keyframes, 0.5 * edges);
+  EXPECT_NE(err[0].find("shaded from the keyframes' pixels"), std::string::npos)
+      << err[0];
+  EXPECT_EQ(err[1].find("shaded from the keyframes' pixels"), std::string::npos)
+      << err[1];
+}
+
 TEST_F(HybridCli, OneAndTwoThreadsGiveTheSameFrames) {
   for (const char* threads : {"1", "2"})
     ASSERT_TRUE(render({"--scene", "cornell", "--frames", "0-14", "--size", "40x30",
