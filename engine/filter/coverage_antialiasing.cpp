@@ -294,6 +294,7 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
       const std::uint32_t* ids = &f.id(0, qy);
       const float* depths = &f.depth(0, qy);
       for (int qx = x0; qx <= x1; ++qx) {
+        if (qx == x && qy == y) continue;  // the neighbours only
         if (ids[qx] != id) return true;
         const float dq = depths[qx];
         if (background || is_background(dq)) {
@@ -464,6 +465,14 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
   const int rows = band_rows(w);
   for (int y0 = 0; y0 < h; y0 += rows) {
     const int y1 = std::min(h, y0 + rows);
+    // The band's silhouettes, their rooks traced again (a few per cent of the pixels:
+    // cheaper than holding every candidate's hits).
+    b.silhouettes.clear();
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < w; ++x)
+        if (state(x, y) & kSilhouette) b.silhouettes.push_back((y - y0) * w + x);
+    const std::size_t nsil = b.silhouettes.size();
+    if (nsil == 0) continue;
     slopes_y0 = slopes_y1 = 0;  // none while the band's are computed
     const int sy0 = std::max(0, y0 - kLookup), sy1 = std::min(h, y1 + kLookup);
     band_slopes.resize(static_cast<std::size_t>(sy1 - sy0) * static_cast<std::size_t>(w));
@@ -474,13 +483,6 @@ void coverage_antialias(const Frame& f, std::span<const Plane<V3f>* const> input
     });
     slopes_y0 = sy0;
     slopes_y1 = sy1;
-    // The band's silhouettes, their rooks traced again (a few per cent of the pixels:
-    // cheaper than holding every candidate's hits).
-    b.silhouettes.clear();
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < w; ++x)
-        if (state(x, y) & kSilhouette) b.silhouettes.push_back((y - y0) * w + x);
-    const std::size_t nsil = b.silhouettes.size();
     b.points.resize(nsil * kRooks);
     b.hits.resize(nsil * kRooks);
     for (std::size_t e = 0; e < nsil; ++e)

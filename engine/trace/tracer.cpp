@@ -576,7 +576,8 @@ TraceStats Tracer::run(Frame& frame, const Plane<std::uint8_t>* mask, Pass pass,
             }
             if (pass == Pass::Shade) {
               // A diffuse point whose shading a frame traced nearby holds (a derived
-              // frame's hole, which its segment's middle frame traced): no shadow rays.
+              // frame's edge or hole that its keyframes' pixels show, or that its
+              // segment's middle frame traced): no shadow rays.
               if (lookup && s.material->kind == MaterialClass::Diffuse) {
                 const float footprint = footprint_size(primary_footprint(
                     cam, wi, s.shading_normal, frame.depth(x, y), 1.0f));

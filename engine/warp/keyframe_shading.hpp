@@ -10,9 +10,10 @@
 // point that neither keyframe saw (hidden, outside the view, seen from its other side) is
 // looked up among the segment's middle frame's records where they are given (the diffuse
 // hits its own mirror and glass rays shaded, then its traced pixels:
-// engine/warp/middle_frame_records.hpp), else shaded by the tracer as before. The traced
-// pixels' records also serve the derived frame's own holes (primary()): what neither
-// keyframe saw, the middle frame traced once for the whole segment.
+// engine/warp/middle_frame_records.hpp), else shaded by the tracer as before. The derived
+// frame's own traced diffuse pixels (primary(): its edges and holes) take the keyframes'
+// pixels that show their point the same way, then the middle frame's traced pixels'
+// records: what neither keyframe saw, the middle frame traced once for the whole segment.
 //
 // The keyframes' shading planes carry what the warp carries (warp_shading): the colour
 // over the albedo on re-textured surfaces, whose albedo the tracer then takes over the
@@ -39,7 +40,7 @@ struct KeyframeShadingOptions {
   bool reflections = true;
   // Whether the derived frame's traced diffuse pixels (primary()) take their shading
   // from the keyframes' pixels that show their point, as the warp does (false: from the
-  // middle frame's records only, else shaded; the bench's row `hybrid-edges-shaded`).
+  // middle frame's records only, else shaded; the bench's row `hybrid-traced-shaded`).
   bool primary_from_keyframes = true;
 };
 
@@ -62,8 +63,10 @@ class KeyframeShading final : public ShadingLookup {
   // From the keyframes' reflections only (their pixels show the reflection too).
   bool diffuse_part(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
                     V3f& shading) const override;
-  // From the middle frame's records only: a hole of the derived frame is what neither
-  // keyframe's pixels show.
+  // A traced pixel's point: from the keyframes' pixels that show it (with
+  // primary_from_keyframes), else from the middle frame's records (a hole of the derived
+  // frame is mostly what neither keyframe's pixels show); the middle frame's own mirror
+  // and glass hits do not serve it (they had the secondary light samples).
   bool primary(std::uint32_t id, const V3f& p, const V3f& n, float footprint,
                V3f& shading, bool& times_albedo) const override;
 

@@ -346,7 +346,9 @@ TEST(ObjectEdges, TracedPixelsShadedFromTheKeyframesAgreeWithTheTracersShading) 
         f, ks.traced, ks.edges, ks.from_keyframes, differ, lookup_psnr.db, warp_psnr.db);
     EXPECT_GT(static_cast<double>(ks.from_keyframes),
               0.5 * static_cast<double>(ks.edges));
-    EXPECT_EQ(differ, ks.from_keyframes);
+    // Only the looked-up pixels may change (one could equal the tracer's, e.g. black).
+    EXPECT_LE(differ, ks.from_keyframes);
+    EXPECT_GT(static_cast<double>(differ), 0.5 * static_cast<double>(ks.edges));
     EXPECT_EQ(ss.from_keyframes, 0u);
     EXPECT_GE(lookup_psnr.db, warp_psnr.db);
   }
