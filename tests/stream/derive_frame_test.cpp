@@ -7,6 +7,7 @@
 // probes; pixels that show another object than the trace are at most 0.2 %.
 #include "engine/stream/derive_frame.hpp"
 #include "engine/scene/builtin_scenes.hpp"
+#include "tests/warp/atrium_keyframes.hpp"
 #include "tests/warp/image_checks.hpp"
 
 #include <gtest/gtest.h>
@@ -293,12 +294,8 @@ TEST(ObjectEdges, TracedPixelsShadedFromTheKeyframesAgreeWithTheTracersShading) 
   const Tracer tracer(scene, topt);
   const CameraPath path = atrium_path();
   const int w = 160, h = 120;
-  Frame key_a(100, path.pose(100).camera(w, h)), key_b(125, path.pose(125).camera(w, h));
-  const WarpOptions warp = retexturing_warp(tracer);
-  tracer.trace(key_a);
-  tracer.trace(key_b);
-  warp_shading(key_a, warp, key_a.shading);
-  warp_shading(key_b, warp, key_b.shading);
+  const testing::KeyframePair keys = testing::atrium_keyframes(tracer, 100, 125);
+  const Frame &key_a = keys.a, &key_b = keys.b;
   for (const int f : {106, 118}) {
     const Camera cam = path.pose(f).camera(w, h);
     DeriveOptions shaded, one_thread, edges_warped;

@@ -7,6 +7,7 @@
 #include "engine/stream/derive_frame.hpp"
 #include "engine/warp/keyframe_reflections.hpp"
 #include "engine/warp/middle_frame_records.hpp"
+#include "tests/warp/atrium_keyframes.hpp"
 #include "tests/warp/image_checks.hpp"
 
 #include <gtest/gtest.h>
@@ -88,13 +89,9 @@ TEST(MiddleFrame, ShadesMostHolesOfItsSegmentCloseToTheTraceAndChangesNothingEls
   const Tracer tracer(scene, topt);
   const CameraPath path = atrium_path();
   const int w = 160, h = 120, a = 100, b = 125, m = 112;
-  Frame key_a(a, path.pose(a).camera(w, h)), key_b(b, path.pose(b).camera(w, h));
   // As the keyframe stage holds them: with their shading planes.
-  const WarpOptions warp = retexturing_warp(tracer);
-  tracer.trace(key_a);
-  tracer.trace(key_b);
-  warp_shading(key_a, warp, key_a.shading);
-  warp_shading(key_b, warp, key_b.shading);
+  const testing::KeyframePair keys = testing::atrium_keyframes(tracer, a, b);
+  const Frame &key_a = keys.a, &key_b = keys.b;
   DeriveStats ms;
   DeriveOptions middle_options;  // its records as the tracer shaded them
   middle_options.traced_from_keyframes = false;

@@ -114,8 +114,8 @@ TEST(Visibility, WalkingThroughAThinWall) {
       straight_walk({0.3, 1.5, 5.2}, {0.3, 1.5, 6.8}, {0, -0.1, 1}, 17);
   for (auto [a, b] : {std::pair{0, 8}, std::pair{4, 12}, std::pair{0, 16}}) {
     const Visibility v = derived_against_traces(scene, path, a, b, 96, 72);
-    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b,
-                v.worst_frame, 100 * v.worst_share);
+    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b, v.worst_frame,
+                100 * v.worst_share);
     EXPECT_LE(v.worst_share, kMaxWrongShare)
         << "keyframes " << a << "-" << b << ": frame " << v.worst_frame
         << " shows another object than its trace";
@@ -129,8 +129,8 @@ TEST(Visibility, GrazingAWallAFewCentimetresAway) {
       straight_walk({-2.97, 1.4, 1.0}, {-2.97, 1.4, 4.0}, {-0.25, -0.05, 1}, 17);
   for (auto [a, b] : {std::pair{0, 8}, std::pair{0, 16}}) {
     const Visibility v = derived_against_traces(scene, path, a, b, 96, 72);
-    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b,
-                v.worst_frame, 100 * v.worst_share);
+    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b, v.worst_frame,
+                100 * v.worst_share);
     EXPECT_LE(v.worst_share, kMaxWrongShare) << "keyframes " << a << "-" << b;
   }
 }
@@ -140,14 +140,13 @@ TEST(Visibility, ANearObjectLeavingTheView) {
   // The sphere (centre (0.8, 0.5, 9)) passes 0.6 m from the camera and leaves the view
   // at the bottom left as the camera turns away from it.
   const Imath::V3d up(0, 1, 0);
-  const CameraPath path(
-      {{0, {1.6, 1.1, 7.6}, {0.9, 0.6, 9.0}, up, 60},
-       {16, {1.4, 1.1, 9.2}, {2.4, 1.0, 11.0}, up, 60}},
-      30.0, "visibility test turn");
+  const CameraPath path({{0, {1.6, 1.1, 7.6}, {0.9, 0.6, 9.0}, up, 60},
+                         {16, {1.4, 1.1, 9.2}, {2.4, 1.0, 11.0}, up, 60}},
+                        30.0, "visibility test turn");
   for (auto [a, b] : {std::pair{0, 8}, std::pair{0, 16}}) {
     const Visibility v = derived_against_traces(scene, path, a, b, 96, 72);
-    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b,
-                v.worst_frame, 100 * v.worst_share);
+    std::printf("  keyframes %d-%d: worst frame %d, %.2f %% wrong\n", a, b, v.worst_frame,
+                100 * v.worst_share);
     EXPECT_LE(v.worst_share, kMaxWrongShare) << "keyframes " << a << "-" << b;
   }
 }

@@ -27,6 +27,19 @@ class HybridCli : public wt::testing::TempDirTest {
     for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
     return lines;
   }
+  // A render of `args` with its stats in `name` (its frames beside them): the stats
+  // lines and what it printed (no lines where it failed; the failure is reported).
+  struct StatsRun {
+    std::vector<nlohmann::json> lines;
+    std::string err;
+  };
+  StatsRun render_with_stats(std::vector<std::string> args, const std::string& name) {
+    args.insert(args.end(), {"--stats", file(name), "--out", file(name + "_%04d.png")});
+    const ProcessResult r = render(args);
+    EXPECT_TRUE(r.exited(0)) << r.describe();
+    if (!r.exited(0)) return {{}, r.err};
+    return {stats(name), r.err};
+  }
   std::string bytes(const std::string& name) const {
     std::ifstream in(file(name), std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -82,24 +95,16 @@ TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
   // --hole-shading trace none is, and the same pixels are traced.
   std::vector<std::string> common{"--frames",  "100-124", "--size",   "80x60",
                                   "--threads", "2",       "--filter", "none"};
-  std::vector<nlohmann::json> runs[2];
-  std::string err[2];
-  for (int k = 0; k < 2; ++k) {
-    std::vector<std::string> args = common;
-    const std::string name = k ? "t.jsonl" : "m.jsonl";
-    args.insert(args.end(), {"--stats", file(name), "--out", file(name + "_%04d.png")});
-    if (k) args.insert(args.end(), {"--hole-shading", "trace"});
-    const ProcessResult r = render(args);
-    ASSERT_TRUE(r.exited(0)) << r.describe();
-    runs[k] = stats(name);
-    err[k] = r.err;
-  }
-  ASSERT_EQ(runs[0].size(), 25u);
-  ASSERT_EQ(runs[1].size(), 25u);
+  std::vector<std::string> traced = common;
+  traced.insert(traced.end(), {"--hole-shading", "trace"});
+  const StatsRun run[2] = {render_with_stats(common, "m.jsonl"),
+                           render_with_stats(traced, "t.jsonl")};
+  ASSERT_EQ(run[0].lines.size(), 25u);
+  ASSERT_EQ(run[1].lines.size(), 25u);
   double from_middle = 0, ahead = 0;
   std::uint64_t hits_from_middle = 0;
-  for (std::size_t i = 0; i < runs[0].size(); ++i) {
-    const nlohmann::json &m = runs[0][i], &t = runs[1][i];
+  for (std::size_t i = 0; i < run[0].lines.size(); ++i) {
+    const nlohmann::json &m = run[0].lines[i], &t = run[1].lines[i];
     ASSERT_EQ(m["frame"], t["frame"]);
     // The re-traced mirror and glass rays' diffuse hits: some from the middle frame (its
     // own mirror and glass hits, or its pixels), counted among those from records.
@@ -127,10 +132,12 @@ TEST_F(HybridCli, HolesAreShadedFromTheSegmentsMiddleFrameAndTheStatsSaySo) {
   }
   EXPECT_GT(hits_from_middle, 0u);
   EXPECT_GT(from_middle, 0.5 * ahead);  // the frames shade more than the middle traced
-  EXPECT_NE(err[0].find("shaded from their segments' middle frames"), std::string::npos)
-      << err[0];
-  EXPECT_EQ(err[1].find("shaded from their segments' middle frames"), std::string::npos)
-      << err[1];
+  EXPECT_NE(run[0].err.find("shaded from their segments' middle frames"),
+            std::string::npos)
+      << run[0].err;
+  EXPECT_EQ(run[1].err.find("shaded from their segments' middle frames"),
+            std::string::npos)
+      << run[1].err;
 }
 
 TEST_F(HybridCli, TracedPixelsAreShadedFromTheKeyframesAndTheStatsSaySo) {
@@ -139,23 +146,15 @@ TEST_F(HybridCli, TracedPixelsAreShadedFromTheKeyframesAndTheStatsSaySo) {
   // --traced-shading trace none does, and the same pixels are traced.
   std::vector<std::string> common{"--frames",  "100-112", "--size",   "80x60",
                                   "--threads", "2",       "--filter", "none"};
-  std::vector<nlohmann::json> runs[2];
-  std::string err[2];
-  for (int k = 0; k < 2; ++k) {
-    std::vector<std::string> args = common;
-    const std::string name = k ? "t.jsonl" : "k.jsonl";
-    args.insert(args.end(), {"--stats", file(name), "--out", file(name + "_%04d.png")});
-    if (k) args.insert(args.end(), {"--traced-shading", "trace"});
-    const ProcessResult r = render(args);
-    ASSERT_TRUE(r.exited(0)) << r.describe();
-    runs[k] = stats(name);
-    err[k] = r.err;
-  }
-  ASSERT_EQ(runs[0].size(), 13u);
-  ASSERT_EQ(runs[1].size(), 13u);
+  std::vector<std::string> traced = common;
+  traced.insert(traced.end(), {"--traced-shading", "trace"});
+  const StatsRun run[2] = {render_with_stats(common, "k.jsonl"),
+                           render_with_stats(traced, "t.jsonl")};
+  ASSERT_EQ(run[0].lines.size(), 13u);
+  ASSERT_EQ(run[1].lines.size(), 13u);
   double from_keyframes = 0, edges = 0;
-  for (std::size_t i = 0; i < runs[0].size(); ++i) {
-    const nlohmann::json &k = runs[0][i], &t = runs[1][i];
+  for (std::size_t i = 0; i < run[0].lines.size(); ++i) {
+    const nlohmann::json &k = run[0].lines[i], &t = run[1].lines[i];
     ASSERT_EQ(k["frame"], t["frame"]);
     EXPECT_EQ(k["traced_share"], t["traced_share"]) << k["frame"];
     EXPECT_NE(k["fingerprint"], t["fingerprint"]);
@@ -170,10 +169,10 @@ TEST_F(HybridCli, TracedPixelsAreShadedFromTheKeyframesAndTheStatsSaySo) {
     edges += k["traced_share_edges"].get<double>();
   }
   EXPECT_GT(from_keyframes, 0.5 * edges);
-  EXPECT_NE(err[0].find("shaded from the keyframes' pixels"), std::string::npos)
-      << err[0];
-  EXPECT_EQ(err[1].find("shaded from the keyframes' pixels"), std::string::npos)
-      << err[1];
+  EXPECT_NE(run[0].err.find("shaded from the keyframes' pixels"), std::string::npos)
+      << run[0].err;
+  EXPECT_EQ(run[1].err.find("shaded from the keyframes' pixels"), std::string::npos)
+      << run[1].err;
 }
 
 TEST_F(HybridCli, OneAndTwoThreadsGiveTheSameFrames) {

@@ -10,6 +10,7 @@
 #include "engine/trace/tracer.hpp"
 #include "engine/warp/keyframe_reflections.hpp"
 #include "engine/warp/middle_frame_records.hpp"
+#include "tests/warp/atrium_keyframes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -62,25 +63,8 @@ Tracer atrium_tracer(const Scene& scene) {
   return Tracer(scene, topt);
 }
 
-// Keyframes ka and kb of the atrium's path at 160x120, traced with their warp shading
-// (and, where hits_a and hits_b are given, the diffuse hits of their mirror and glass
-// rays), as the keyframe stage makes them.
-struct KeyframePair {
-  Frame a, b;
-};
-KeyframePair atrium_keyframes(const Tracer& tracer, int ka, int kb,
-                              SecondaryHits* hits_a = nullptr,
-                              SecondaryHits* hits_b = nullptr) {
-  const CameraPath path = atrium_path();
-  KeyframePair k{Frame(ka, path.pose(ka).camera(160, 120)),
-                 Frame(kb, path.pose(kb).camera(160, 120))};
-  tracer.trace(k.a, hits_a);
-  tracer.trace(k.b, hits_b);
-  const WarpOptions warp = retexturing_warp(tracer);
-  warp_shading(k.a, warp, k.a.shading);
-  warp_shading(k.b, warp, k.b.shading);
-  return k;
-}
+using testing::atrium_keyframes;
+using testing::KeyframePair;
 
 DeriveOptions retracing_view_dependent(const Scene& scene) {
   DeriveOptions o;
